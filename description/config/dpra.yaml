@@ -1,0 +1,58 @@
+# DPRA design parameters: the one source of truth, read by the xacro (load_yaml)
+# and by dpra_pin.params. SI units: metres, radians, kilograms.
+#   paper   = Lee and Park (1998), section 5
+#   assumed = not published; the value fixed by geometry.md or chosen here
+# Every key can be overridden: `dpra urdf --set cp=0.03` or `--params my.yaml`.
+
+# --- leg anchors (paper) ---
+rB1: 0.250            # paper: radius of B1..B3 on Base-1
+rP1: 0.080            # paper: radius of P1..P3 on Platform-1
+rB2: 0.080            # paper: radius of B4, B5 on Base-2
+rP2: 0.150            # paper: radius of P4, P5 on Platform-2
+cp: 0.020             # paper: offset between the two axes of every offset universal joint
+zeta1: 0.3490658503988659   # paper: 20 deg, angle of B4, B5 from x of Base-2
+zeta2: 0.7853981633974483   # paper: 45 deg, angle of P4, P5 from x of Platform-2
+
+# --- actuator ranges (paper) ---
+L13_min: 0.754        # paper: stroke of linear actuators 1-3
+L13_max: 1.128
+L45_min: 0.630        # paper: stroke of linear actuators 4-5
+L45_max: 0.800
+theta6_min: -3.141592653589793   # paper: roll actuator, -180 deg
+theta6_max: 3.141592653589793    # paper: +180 deg
+
+# --- central axis (assumed, geometry.md) ---
+h2: 0.0               # assumed: Base-2 origin O2 above Platform-1 origin O3, along z3
+l2: 0.710             # assumed: central post O2 -> O4 along z2
+d6: 0.100             # assumed: tool point O6 beyond O5, along z6
+
+# --- passive joint limits (assumed; used by the URDF and the workspace flag) ---
+theta12_limit: 1.0471975511965976   # assumed: 60 deg, |theta1|, |theta2| of the central U-joint
+theta3_min: 0.500                   # assumed: travel of the central prismatic joint
+theta3_max: 1.300
+theta45_limit: 1.3089969389957472   # assumed: 75 deg, |theta4|, |theta5| of the central post U-joint
+leg_u_limit: 1.0471975511965976     # assumed: 60 deg, |leg{i}_u1|, |leg{i}_u2|
+
+# --- drives (paper: lead and ratio; assumed: efficiencies) ---
+screw_lead: 0.005     # paper: ball-screw lead of actuators 1-5 (m/rev)
+screw_efficiency: 0.9 # assumed
+worm_ratio: 90.0      # paper: worm gear 1/90 on theta6
+worm_efficiency: 0.5  # assumed
+
+# --- masses (assumed; the paper gives 150 kg for the whole robot) ---
+mass_base_1: 40.0     # assumed (fixed, carries no load in statics)
+mass_central_u: 2.0   # assumed: each cross of the central universal joints
+mass_platform_1: 25.0 # assumed: Platform-1 with the sleeve of the central prismatic
+mass_base_2: 15.0     # assumed: Base-2 with the central post
+mass_platform_2: 12.0 # assumed
+mass_tool: 8.0        # assumed: roll drive and tool holder
+mass_leg_cross: 0.5   # assumed: each leg universal-joint cross
+mass_leg_cylinder: 5.0 # assumed: each leg cylinder (motor, screw housing)
+mass_leg_rod: 2.0     # assumed: each leg rod
+
+# --- visual geometry (assumed; also sets the inertias of simple solids) ---
+visual_leg_radius: 0.030
+visual_rod_radius: 0.018
+visual_post_radius: 0.040
+visual_disc_thickness: 0.020
+visual_cylinder_length: 0.500   # length of each leg cylinder, from its universal joint

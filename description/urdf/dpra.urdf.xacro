@@ -1,0 +1,182 @@
+<?xml version="1.0"?>
+<!-- Double Parallel Robot Arm (Lee and Park, 1998): open-tree description.
+     Frames, axes and names follow geometry.md. The five spherical joints are cut open:
+     each leg ends at leg{i}_tip, which the loop closures of ../config/closures.yaml
+     attach to platform_1_anchor_{1,2,3} or base_2_anchor_{4,5}.
+     Parameters come from ../config/dpra.yaml, or from the file given as params:=FILE. -->
+<robot name="dpra" xmlns:xacro="http://www.ros.org/wiki/xacro">
+
+  <xacro:arg name="params" default=""/>
+  <xacro:if value="${'$(arg params)' == ''}">
+    <xacro:property name="p" value="${xacro.load_yaml('../config/dpra.yaml')}"/>
+  </xacro:if>
+  <xacro:unless value="${'$(arg params)' == ''}">
+    <xacro:property name="p" value="${xacro.load_yaml('$(arg params)')}"/>
+  </xacro:unless>
+
+  <xacro:include filename="macros.xacro"/>
+
+  <material name="base_grey"><color rgba="0.45 0.45 0.48 1"/></material>
+  <material name="joint_grey"><color rgba="0.25 0.25 0.25 1"/></material>
+  <material name="platform_1_blue"><color rgba="0.15 0.35 0.85 1"/></material>
+  <material name="base_2_cyan"><color rgba="0.10 0.70 0.75 1"/></material>
+  <material name="platform_2_orange"><color rgba="0.95 0.55 0.10 1"/></material>
+  <material name="tool_red"><color rgba="0.85 0.10 0.10 1"/></material>
+  <material name="leg_green"><color rgba="0.20 0.70 0.25 1"/></material>
+  <material name="leg_purple"><color rgba="0.55 0.25 0.75 1"/></material>
+  <material name="rod_silver"><color rgba="0.80 0.80 0.82 1"/></material>
+
+  <xacro:property name="t" value="${p.visual_disc_thickness}"/>
+  <xacro:property name="r_leg" value="${p.visual_leg_radius}"/>
+
+  <!-- Base-1, the world frame {0}: origin O0, z up. -->
+  <link name="base_1">
+    <xacro:cylinder_inertial mass="${p.mass_base_1}" radius="${p.rB1 + r_leg}" length="${t}"
+        z="${-t / 2}"/>
+    <xacro:cylinder_shape radius="${p.rB1 + r_leg}" length="${t}" z="${-t / 2}"
+        material="base_grey"/>
+  </link>
+
+  <!-- Central axis, first part: universal joint U1 (theta1 about x0, offset cp,
+       theta2 about the moving y) and the prismatic joint theta3 to O3 (Eq. 7). -->
+  <joint name="theta1" type="revolute">
+    <parent link="base_1"/>
+    <child link="central_u1_cross"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="${-p.theta12_limit}" upper="${p.theta12_limit}" effort="0" velocity="10"/>
+  </joint>
+  <link name="central_u1_cross">
+    <xacro:sphere_inertial mass="${p.mass_central_u}" radius="${p.visual_post_radius}"/>
+    <visual>
+      <geometry><sphere radius="${p.visual_post_radius}"/></geometry>
+      <material name="joint_grey"/>
+    </visual>
+  </link>
+  <joint name="theta2" type="revolute">
+    <parent link="central_u1_cross"/>
+    <child link="central_guide"/>
+    <origin xyz="0 0 ${p.cp}" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="${-p.theta12_limit}" upper="${p.theta12_limit}" effort="0" velocity="10"/>
+  </joint>
+  <link name="central_guide">
+    <xacro:cylinder_inertial mass="${p.mass_central_u}" radius="${p.visual_post_radius}"
+        length="${p.theta3_min}" z="${p.theta3_min / 2}"/>
+    <xacro:cylinder_shape radius="${p.visual_post_radius}" length="${p.theta3_min}"
+        z="${p.theta3_min / 2}" material="joint_grey"/>
+  </link>
+  <joint name="theta3" type="prismatic">
+    <parent link="central_guide"/>
+    <child link="platform_1"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="${p.theta3_min}" upper="${p.theta3_max}" effort="0" velocity="1"/>
+  </joint>
+
+  <!-- Platform-1, frame {3} at O3, with the sliding rod of the central prismatic. -->
+  <link name="platform_1">
+    <xacro:cylinder_inertial mass="${p.mass_platform_1}" radius="${p.rP1 + r_leg}" length="${t}"
+        z="0"/>
+    <xacro:cylinder_shape radius="${p.rP1 + r_leg}" length="${t}" z="0"
+        material="platform_1_blue"/>
+    <visual>
+      <origin xyz="0 0 ${-p.theta3_min / 2}" rpy="0 0 0"/>
+      <geometry><cylinder radius="${p.visual_rod_radius}" length="${p.theta3_min}"/></geometry>
+      <material name="rod_silver"/>
+    </visual>
+  </link>
+  <xacro:fixed_frame name="platform_1_anchor_1" parent="platform_1"
+      xyz="${p.rP1 * cos(radians(120))} ${p.rP1 * sin(radians(120))} 0"/>
+  <xacro:fixed_frame name="platform_1_anchor_2" parent="platform_1"
+      xyz="${p.rP1 * cos(radians(240))} ${p.rP1 * sin(radians(240))} 0"/>
+  <xacro:fixed_frame name="platform_1_anchor_3" parent="platform_1" xyz="${p.rP1} 0 0"/>
+
+  <!-- Base-2, frame {2} at O2 = O3 + h2 z3, rigid with Platform-1, with the central
+       post of length l2 to O4. -->
+  <joint name="base_2_joint" type="fixed">
+    <parent link="platform_1"/>
+    <child link="base_2"/>
+    <origin xyz="0 0 ${p.h2}" rpy="0 0 0"/>
+  </joint>
+  <link name="base_2">
+    <xacro:cylinder_inertial mass="${p.mass_base_2}" radius="${p.visual_post_radius}"
+        length="${p.l2}" z="${p.l2 / 2}"/>
+    <xacro:cylinder_shape radius="${p.visual_post_radius}" length="${p.l2}" z="${p.l2 / 2}"
+        material="base_2_cyan"/>
+    <visual>
+      <origin xyz="0 0 ${t}" rpy="0 0 0"/>
+      <geometry><cylinder radius="${p.rB2 + r_leg}" length="${t}"/></geometry>
+      <material name="base_2_cyan"/>
+    </visual>
+  </link>
+  <xacro:fixed_frame name="base_2_anchor_4" parent="base_2"
+      xyz="${p.rB2 * cos(p.zeta1)} ${p.rB2 * sin(p.zeta1)} 0"/>
+  <xacro:fixed_frame name="base_2_anchor_5" parent="base_2"
+      xyz="${p.rB2 * cos(p.zeta1)} ${-p.rB2 * sin(p.zeta1)} 0"/>
+
+  <!-- Central axis, second part: universal joint U3 at O4 (theta4 about y2, offset cp,
+       theta5 about the moving x) to Platform-2 {5} (Eq. 14), then the roll theta6. -->
+  <joint name="theta4" type="revolute">
+    <parent link="base_2"/>
+    <child link="central_u3_cross"/>
+    <origin xyz="0 0 ${p.l2}" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="${-p.theta45_limit}" upper="${p.theta45_limit}" effort="0" velocity="10"/>
+  </joint>
+  <link name="central_u3_cross">
+    <xacro:sphere_inertial mass="${p.mass_central_u}" radius="${p.visual_post_radius}"/>
+    <visual>
+      <geometry><sphere radius="${p.visual_post_radius}"/></geometry>
+      <material name="joint_grey"/>
+    </visual>
+  </link>
+  <joint name="theta5" type="revolute">
+    <parent link="central_u3_cross"/>
+    <child link="platform_2"/>
+    <origin xyz="0 0 ${p.cp}" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="${-p.theta45_limit}" upper="${p.theta45_limit}" effort="0" velocity="10"/>
+  </joint>
+  <link name="platform_2">
+    <xacro:cylinder_inertial mass="${p.mass_platform_2}" radius="${p.rP2 + r_leg}" length="${t}"
+        z="0"/>
+    <xacro:cylinder_shape radius="${p.rP2 + r_leg}" length="${t}" z="0"
+        material="platform_2_orange"/>
+  </link>
+  <joint name="theta6" type="revolute">
+    <parent link="platform_2"/>
+    <child link="tool_flange"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="${p.theta6_min}" upper="${p.theta6_max}" effort="200" velocity="3"/>
+  </joint>
+  <link name="tool_flange">
+    <xacro:cylinder_inertial mass="${p.mass_tool}" radius="${p.visual_rod_radius * 2}"
+        length="${p.d6 + t}" z="${p.d6 / 2}"/>
+    <visual>
+      <origin xyz="0 0 ${p.d6 / 2}" rpy="0 0 0"/>
+      <geometry><cylinder radius="${p.visual_rod_radius * 2}" length="${p.d6 + t}"/></geometry>
+      <material name="tool_red"/>
+    </visual>
+    <visual>
+      <origin xyz="${p.rP2 / 2} 0 ${t}" rpy="0 0 0"/>
+      <geometry><box size="${p.rP2} ${t} ${t}"/></geometry>
+      <material name="tool_red"/>
+    </visual>
+  </link>
+  <xacro:fixed_frame name="tool" parent="tool_flange" xyz="0 0 ${p.d6}"/>
+
+  <!-- Legs 1-3 from Base-1 at B_i (Eq. 6a, 8); legs 4-5 from Platform-2 at p_i (Eq. 15). -->
+  <xacro:leg i="1" parent="base_1" xyz="${p.rB1 * cos(radians(120))} ${p.rB1 * sin(radians(120))} 0"
+      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" material="leg_green"/>
+  <xacro:leg i="2" parent="base_1" xyz="${p.rB1 * cos(radians(240))} ${p.rB1 * sin(radians(240))} 0"
+      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" material="leg_green"/>
+  <xacro:leg i="3" parent="base_1" xyz="${p.rB1} 0 0"
+      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" material="leg_green"/>
+  <xacro:leg i="4" parent="platform_2" xyz="${p.rP2 * cos(p.zeta2)} ${p.rP2 * sin(p.zeta2)} 0"
+      sign="-1" lower="${p.L45_min}" upper="${p.L45_max}" material="leg_purple"/>
+  <xacro:leg i="5" parent="platform_2" xyz="${p.rP2 * cos(p.zeta2)} ${-p.rP2 * sin(p.zeta2)} 0"
+      sign="-1" lower="${p.L45_min}" upper="${p.L45_max}" material="leg_purple"/>
+
+</robot>

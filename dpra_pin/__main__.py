@@ -1,0 +1,7 @@
+"""``python -m dpra_pin`` runs the ``dpra`` command line."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

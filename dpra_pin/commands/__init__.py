@@ -1,0 +1,12 @@
+"""Subcommands of ``dpra``: each module has ``register(subparsers)``.
+
+``register`` adds the subcommand's parser and sets ``func`` to a function taking the
+parsed arguments and returning the exit status.
+"""
+
+from __future__ import annotations
+
+from . import urdf
+
+#: The registration functions, in the order ``dpra --help`` lists them.
+REGISTRY = [urdf.register]

@@ -1,0 +1,147 @@
+"""Exception hierarchy of dpra_pin.
+
+Every error the library raises on purpose derives from :class:`DpraError` and carries
+the offending values as attributes, so callers can react to them and the CLI can print
+one clear line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+__all__ = [
+    "BrowserNotFoundError",
+    "ConvergenceError",
+    "DpraError",
+    "InputError",
+    "OutOfStrokeError",
+    "ParameterError",
+    "SingularityError",
+    "UnreachablePoseError",
+]
+
+
+class DpraError(Exception):
+    """Root of every error raised by dpra_pin."""
+
+
+class ParameterError(DpraError, ValueError):
+    """A design parameter is unknown, not a number, or out of its allowed range.
+
+    Attributes:
+        name: The parameter's key (as in ``description/config/dpra.yaml``).
+        value: The offending value.
+        reason: Why it is rejected, with the allowed range.
+    """
+
+    def __init__(self, name: str, value: object, reason: str) -> None:
+        self.name = name
+        self.value = value
+        self.reason = reason
+        super().__init__(f"parameter {name!r} = {value!r}: {reason}")
+
+
+class InputError(DpraError, ValueError):
+    """An input array has the wrong shape or holds non-finite values.
+
+    Attributes:
+        what: The name of the input.
+        value: The offending value (as given).
+        reason: What was expected.
+    """
+
+    def __init__(self, what: str, value: object, reason: str) -> None:
+        self.what = what
+        self.value = value
+        self.reason = reason
+        super().__init__(f"{what}: {reason}")
+
+
+class OutOfStrokeError(DpraError, ValueError):
+    """Actuator coordinates outside their strokes.
+
+    Attributes:
+        violations: One ``(name, value, low, high)`` tuple per offending actuator
+            (SI: m for legs, rad for ``theta6``).
+    """
+
+    def __init__(self, violations: Sequence[tuple[str, float, float, float]]) -> None:
+        self.violations = [tuple(v) for v in violations]
+        parts = []
+        for name, value, low, high in self.violations:
+            excess = low - value if value < low else value - high
+            side = "below" if value < low else "above"
+            parts.append(
+                f"{name} = {value:.6g} is {excess:.3g} {side} its range [{low:.6g}, {high:.6g}]"
+            )
+        super().__init__("out of stroke: " + "; ".join(parts))
+
+
+class UnreachablePoseError(DpraError, ValueError):
+    """A tool pose (or a Platform-1 position) that the mechanism cannot reach.
+
+    Attributes:
+        reason: Which condition fails.
+        value: The offending quantity, when there is one.
+    """
+
+    def __init__(self, reason: str, value: object = None) -> None:
+        self.reason = reason
+        self.value = value
+        super().__init__(f"unreachable pose: {reason}")
+
+
+class ConvergenceError(DpraError, RuntimeError):
+    """An iterative solve did not converge.
+
+    Attributes:
+        solver: Which solver.
+        iterations: Iterations done.
+        residual: Residual reached (m for loop closures, m^2 for the GC equations).
+        tolerance: Residual that was asked for.
+    """
+
+    def __init__(self, solver: str, iterations: int, residual: float, tolerance: float) -> None:
+        self.solver = solver
+        self.iterations = iterations
+        self.residual = residual
+        self.tolerance = tolerance
+        super().__init__(
+            f"{solver} did not converge: residual {residual:.3g} after {iterations} "
+            f"iterations (tolerance {tolerance:.3g})"
+        )
+
+
+class SingularityError(DpraError, ArithmeticError):
+    """A matrix that must be inverted is singular (or numerically so).
+
+    Attributes:
+        matrix: Name of the matrix.
+        condition_number: Its 2-norm condition number (``inf`` if exactly singular).
+        threshold: The largest condition number accepted.
+    """
+
+    def __init__(self, matrix: str, condition_number: float, threshold: float) -> None:
+        self.matrix = matrix
+        self.condition_number = condition_number
+        self.threshold = threshold
+        super().__init__(
+            f"singular configuration: condition number of {matrix} is "
+            f"{condition_number:.3g} (limit {threshold:.3g})"
+        )
+
+
+class BrowserNotFoundError(DpraError, FileNotFoundError):
+    """No headless Chromium to render a screenshot with.
+
+    Attributes:
+        tried: The executable names looked for.
+    """
+
+    def __init__(self, tried: Sequence[str]) -> None:
+        self.tried = list(tried)
+        super().__init__(
+            "no Chromium found (looked for "
+            + ", ".join(self.tried)
+            + "); install it with `apt-get install chromium` or set DPRA_CHROMIUM=/path"
+        )

@@ -1,0 +1,264 @@
+"""Design parameters of the DPRA: one frozen, validated dataclass read from YAML.
+
+The values live in ``description/config/dpra.yaml`` (packaged as
+``dpra_pin.description``); the xacro description reads the same file with
+``xacro.load_yaml``, so no number is typed twice. All values are SI (m, rad, kg).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .errors import ParameterError
+
+__all__ = ["ACTUATOR_NAMES", "Params", "default_params_path", "load_params", "parse_overrides"]
+
+#: Names of the actuated coordinates ``a``, in order (geometry.md).
+ACTUATOR_NAMES: tuple[str, ...] = ("L1", "L2", "L3", "L4", "L5", "theta6")
+
+_HALF_PI = math.pi / 2
+
+
+def _spec(kind: str, low: float | None = None, high: float | None = None) -> dict:
+    return {"kind": kind, "low": low, "high": high}
+
+
+def _positive() -> dict:
+    return _spec("open", 0.0, None)
+
+
+def _nonnegative() -> dict:
+    return _spec("closed", 0.0, None)
+
+
+@dataclass(frozen=True)
+class Params:
+    """DPRA design parameters (geometry.md), SI units.
+
+    Attributes mirror the keys of ``dpra.yaml``; see that file for which values are
+    the paper's and which are assumed. Build one with :func:`load_params`.
+    """
+
+    rB1: float = field(metadata=_positive())
+    rP1: float = field(metadata=_nonnegative())
+    rB2: float = field(metadata=_nonnegative())
+    rP2: float = field(metadata=_positive())
+    cp: float = field(metadata=_nonnegative())
+    zeta1: float = field(metadata=_spec("open", 0.0, _HALF_PI))
+    zeta2: float = field(metadata=_spec("open", 0.0, _HALF_PI))
+    L13_min: float = field(metadata=_positive())
+    L13_max: float = field(metadata=_positive())
+    L45_min: float = field(metadata=_positive())
+    L45_max: float = field(metadata=_positive())
+    theta6_min: float = field(metadata=_spec("closed", -2 * math.pi, 2 * math.pi))
+    theta6_max: float = field(metadata=_spec("closed", -2 * math.pi, 2 * math.pi))
+    h2: float = field(metadata=_nonnegative())
+    l2: float = field(metadata=_positive())
+    d6: float = field(metadata=_nonnegative())
+    theta12_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
+    theta3_min: float = field(metadata=_positive())
+    theta3_max: float = field(metadata=_positive())
+    theta45_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
+    leg_u_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
+    screw_lead: float = field(metadata=_positive())
+    screw_efficiency: float = field(metadata=_spec("halfopen", 0.0, 1.0))
+    worm_ratio: float = field(metadata=_positive())
+    worm_efficiency: float = field(metadata=_spec("halfopen", 0.0, 1.0))
+    mass_base_1: float = field(metadata=_nonnegative())
+    mass_central_u: float = field(metadata=_nonnegative())
+    mass_platform_1: float = field(metadata=_nonnegative())
+    mass_base_2: float = field(metadata=_nonnegative())
+    mass_platform_2: float = field(metadata=_nonnegative())
+    mass_tool: float = field(metadata=_nonnegative())
+    mass_leg_cross: float = field(metadata=_nonnegative())
+    mass_leg_cylinder: float = field(metadata=_nonnegative())
+    mass_leg_rod: float = field(metadata=_nonnegative())
+    visual_leg_radius: float = field(metadata=_positive())
+    visual_rod_radius: float = field(metadata=_positive())
+    visual_post_radius: float = field(metadata=_positive())
+    visual_disc_thickness: float = field(metadata=_positive())
+    visual_cylinder_length: float = field(metadata=_positive())
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            _check_range(f.name, value, f.metadata)
+        for low, high in (
+            ("L13_min", "L13_max"),
+            ("L45_min", "L45_max"),
+            ("theta6_min", "theta6_max"),
+            ("theta3_min", "theta3_max"),
+        ):
+            lo, hi = getattr(self, low), getattr(self, high)
+            if not lo < hi:
+                raise ParameterError(low, lo, f"must be less than {high} = {hi!r}")
+        if self.cp >= self.L45_min:
+            raise ParameterError("cp", self.cp, f"must be less than L45_min = {self.L45_min!r}")
+
+    # --- derived quantities (the anchor points of geometry.md) -------------------------
+
+    @cached_property
+    def stroke_low(self) -> np.ndarray:
+        """Lower bounds of ``a = (L1, L2, L3, L4, L5, theta6)`` (m, rad)."""
+        return np.array([self.L13_min] * 3 + [self.L45_min] * 2 + [self.theta6_min])
+
+    @cached_property
+    def stroke_high(self) -> np.ndarray:
+        """Upper bounds of ``a`` (m, rad)."""
+        return np.array([self.L13_max] * 3 + [self.L45_max] * 2 + [self.theta6_max])
+
+    @cached_property
+    def phi(self) -> np.ndarray:
+        """Angles of legs 1-3 around the z axis: 120, 240, 0 deg (Eq. 6), rad."""
+        return np.radians([120.0, 240.0, 0.0])
+
+    @cached_property
+    def base1_anchors(self) -> np.ndarray:
+        """``B_i`` in {0}, i = 1..3, shape (3, 3), one row per leg (Eq. 6a)."""
+        return self.rB1 * np.stack([np.cos(self.phi), np.sin(self.phi), np.zeros(3)], axis=1)
+
+    @cached_property
+    def platform1_anchors(self) -> np.ndarray:
+        """``p_i`` in {3}, i = 1..3, shape (3, 3) (Eq. 6b)."""
+        return self.rP1 * np.stack([np.cos(self.phi), np.sin(self.phi), np.zeros(3)], axis=1)
+
+    @cached_property
+    def base2_anchors(self) -> np.ndarray:
+        """``b_i`` in {2}, i = 4, 5, shape (2, 3); leg 4 takes +zeta1, leg 5 -zeta1."""
+        c, s = math.cos(self.zeta1), math.sin(self.zeta1)
+        return self.rB2 * np.array([[c, s, 0.0], [c, -s, 0.0]])
+
+    @cached_property
+    def platform2_anchors(self) -> np.ndarray:
+        """``p_i`` in {5}, i = 4, 5, shape (2, 3); leg 4 takes +zeta2, leg 5 -zeta2."""
+        c, s = math.cos(self.zeta2), math.sin(self.zeta2)
+        return self.rP2 * np.array([[c, s, 0.0], [c, -s, 0.0]])
+
+    # --- conversions -------------------------------------------------------------------
+
+    def as_dict(self) -> dict[str, float]:
+        """All parameters as a plain ``{name: value}`` mapping (SI)."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    def replace(self, **changes: float) -> Params:
+        """A copy with some values changed (validated again)."""
+        return Params.from_mapping({**self.as_dict(), **changes})
+
+    def to_yaml(self, path: str | Path) -> Path:
+        """Write the parameters to a YAML file that the xacro can load.
+
+        Floats are written with ``repr`` precision, so the round trip is exact.
+        """
+        path = Path(path)
+        path.write_text(yaml.safe_dump(self.as_dict(), sort_keys=False))
+        return path
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, object]) -> Params:
+        """Validate a complete ``{name: value}`` mapping into :class:`Params`.
+
+        Raises:
+            ParameterError: An unknown or missing key, a non-number, a value out of
+                range, or an inconsistent pair (e.g. a stroke with min >= max).
+        """
+        names = [f.name for f in dataclasses.fields(cls)]
+        for key in values:
+            if key not in names:
+                raise ParameterError(
+                    str(key), values[key], "unknown parameter; known: " + ", ".join(names)
+                )
+        missing = [n for n in names if n not in values]
+        if missing:
+            raise ParameterError(missing[0], None, "missing from the parameter file")
+        return cls(**{n: _as_float(n, values[n]) for n in names})
+
+
+def _as_float(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(name, value, "must be a number (SI units)")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(name, value, "must be finite")
+    return value
+
+
+def _check_range(name: str, value: float, spec: Mapping[str, object]) -> None:
+    kind, low, high = spec["kind"], spec["low"], spec["high"]
+    lo_ok = low is None or (value > low if kind in ("open", "halfopen") else value >= low)
+    hi_ok = high is None or (value < high if kind == "open" else value <= high)
+    if lo_ok and hi_ok:
+        return
+    left = "(" if kind in ("open", "halfopen") else "["
+    right = ")" if kind == "open" else "]"
+    lo_s = "-inf" if low is None else f"{low:.6g}"
+    hi_s = "inf" if high is None else f"{high:.6g}"
+    raise ParameterError(name, value, f"must be in {left}{lo_s}, {hi_s}{right}")
+
+
+def default_params_path() -> Path:
+    """Path of the packaged ``dpra.yaml``."""
+    return Path(str(resources.files("dpra_pin.description") / "config" / "dpra.yaml"))
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ParameterError("params", str(path), f"cannot read: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ParameterError("params", str(path), f"not valid YAML: {exc}") from None
+    if not isinstance(data, dict):
+        raise ParameterError("params", str(path), "must be a mapping of name: value")
+    return data
+
+
+def parse_overrides(items: Iterable[str]) -> dict[str, float]:
+    """Parse ``NAME=VALUE`` strings (the CLI's ``--set``) into a mapping.
+
+    Raises:
+        ParameterError: A malformed item or a value that is not a number.
+    """
+    out: dict[str, float] = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise ParameterError(item, item, "expected NAME=VALUE")
+        try:
+            out[name] = float(text)
+        except ValueError:
+            raise ParameterError(name, text, "must be a number (SI units)") from None
+    return out
+
+
+def load_params(
+    path: str | Path | None = None, overrides: Mapping[str, object] | None = None
+) -> Params:
+    """Load and validate the design parameters.
+
+    Args:
+        path: A YAML file. Keys it gives replace the packaged defaults; ``None`` uses
+            the defaults alone.
+        overrides: Values applied last, e.g. ``{"cp": 0.03}``.
+
+    Returns:
+        The validated :class:`Params`.
+
+    Raises:
+        ParameterError: Unknown key, non-number, or a value out of range.
+    """
+    values = _read_yaml(default_params_path())
+    if path is not None:
+        values.update(_read_yaml(Path(path)))
+    if overrides:
+        values.update(overrides)
+    return Params.from_mapping(values)
