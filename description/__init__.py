@@ -1,4 +1,4 @@
 """The DPRA description (xacro, parameters, loop closures), packaged as data.
 
-Installed as ``dpra_pin.description``; found with ``importlib.resources``.
+Installed as ``dpra_pin.data``; found with ``importlib.resources``.
 """

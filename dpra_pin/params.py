@@ -1,7 +1,7 @@
 """Design parameters of the DPRA: one frozen, validated dataclass read from YAML.
 
 The values live in ``description/config/dpra.yaml`` (packaged as
-``dpra_pin.description``); the xacro description reads the same file with
+``dpra_pin.data``); the xacro description reads the same file with
 ``xacro.load_yaml``, so no number is typed twice. All values are SI (m, rad, kg).
 """
 
@@ -206,7 +206,7 @@ def _check_range(name: str, value: float, spec: Mapping[str, object]) -> None:
 
 def default_params_path() -> Path:
     """Path of the packaged ``dpra.yaml``."""
-    return Path(str(resources.files("dpra_pin.description") / "config" / "dpra.yaml"))
+    return Path(str(resources.files("dpra_pin.data") / "config" / "dpra.yaml"))
 
 
 def _read_yaml(path: Path) -> dict:

@@ -1,0 +1,147 @@
+"""The Pinocchio model of the DPRA: open tree, geometry and loop-closure constraints.
+
+:func:`load` builds everything from the generated URDF and the closures sidecar:
+the kinematic :class:`pinocchio.Model` (21 one-dof joints, ``nq = nv = 21``), the visual
+and collision :class:`pinocchio.GeometryModel`, and one 3D
+:class:`pinocchio.PointAnchorConstraintModel` per cut spherical joint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from .description import ClosureSpec, load_closures, urdf_string
+from .errors import InputError
+from .params import Params, load_params
+
+__all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "load"]
+
+#: The central axis joints theta1..theta6 (geometry.md).
+CENTRAL_JOINTS: tuple[str, ...] = tuple(f"theta{k}" for k in range(1, 7))
+#: The joints of each leg, in chain order: (u1, u2, prismatic), legs 1..5.
+LEG_JOINTS: tuple[tuple[str, str, str], ...] = tuple(
+    (f"leg{i}_u1", f"leg{i}_u2", f"leg{i}_prismatic") for i in range(1, 6)
+)
+
+
+@dataclass(frozen=True, eq=False)
+class DpraModel:
+    """Everything Pinocchio needs for the closed-loop DPRA.
+
+    Attributes:
+        params: The design parameters the model was built from.
+        urdf: The generated open-tree URDF.
+        model: The kinematic tree (21 one-dof joints rooted at ``base_1``).
+        visual_model: Visual geometry (for meshcat).
+        collision_model: Collision geometry.
+        constraint_models: One 3D point-anchor constraint per closure, in the order of
+            ``closures.closures``: the point ``leg{i}_tip`` (joint 1) and its anchor
+            (joint 2) must coincide.
+        closures: The closures sidecar.
+        actuated_idx: Indices in ``q`` (= in ``v``) of ``a = (L1, .., L5, theta6)``.
+        passive_idx: Indices of the other 15 coordinates, in increasing order.
+        central_idx: Indices of ``theta1..theta6``.
+        leg_idx: Indices of ``(u1, u2, prismatic)`` of each leg, shape (5, 3).
+        tool_frame: Frame id of ``tool`` (frame {6}).
+    """
+
+    params: Params
+    urdf: str
+    model: pin.Model
+    visual_model: pin.GeometryModel
+    collision_model: pin.GeometryModel
+    constraint_models: tuple[pin.PointAnchorConstraintModel, ...]
+    closures: ClosureSpec
+    actuated_idx: np.ndarray
+    passive_idx: np.ndarray
+    central_idx: np.ndarray
+    leg_idx: np.ndarray
+    tool_frame: int
+    _frame_ids: dict[str, int] = field(repr=False)
+
+    def frame_id(self, name: str) -> int:
+        """Frame id of a named frame (raises :class:`InputError` if unknown)."""
+        try:
+            return self._frame_ids[name]
+        except KeyError:
+            raise InputError("frame", name, "no such frame in the DPRA model") from None
+
+    def create_data(self) -> tuple[pin.Data, list]:
+        """A fresh ``pin.Data`` and the constraint datas, one per closure."""
+        return self.model.createData(), [cm.createData() for cm in self.constraint_models]
+
+    def configuration(self, central: np.ndarray, legs: np.ndarray) -> np.ndarray:
+        """Assemble the 21-vector ``q`` from the central joints and the leg joints.
+
+        Args:
+            central: ``theta1..theta6`` (rad, m for theta3), shape (6,).
+            legs: ``(u1, u2, L)`` per leg (rad, rad, m), shape (5, 3).
+        """
+        q = np.empty(self.model.nq)
+        q[self.central_idx] = central
+        q[self.leg_idx.ravel()] = np.asarray(legs, dtype=float).ravel()
+        return q
+
+    def actuators(self, q: np.ndarray) -> np.ndarray:
+        """The actuated coordinates ``a`` read from ``q``."""
+        return np.asarray(q)[self.actuated_idx].copy()
+
+
+def _q_index(model: pin.Model, joint: str) -> int:
+    jid = model.getJointId(joint)
+    if jid >= model.njoints:
+        raise InputError("joint", joint, "missing from the generated URDF")
+    if model.nqs[jid] != 1 or model.nvs[jid] != 1:
+        raise InputError("joint", joint, "expected a one-dof joint")
+    return int(model.idx_qs[jid])
+
+
+def load(params: Params | None = None) -> DpraModel:
+    """Build the closed-loop Pinocchio model of the DPRA.
+
+    Args:
+        params: Design parameters; ``None`` uses the packaged defaults.
+
+    Returns:
+        A :class:`DpraModel`.
+    """
+    params = params if params is not None else load_params()
+    urdf = urdf_string(params)
+    model = pin.buildModelFromXML(urdf)
+    visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
+    collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)
+    spec = load_closures()
+    frame_ids = {f.name: i for i, f in enumerate(model.frames)}
+
+    constraints = []
+    for closure in spec.closures:
+        f1 = model.frames[frame_ids[closure.frame1]]
+        f2 = model.frames[frame_ids[closure.frame2]]
+        cm = pin.PointAnchorConstraintModel(
+            model, f1.parentJoint, f1.placement, f2.parentJoint, f2.placement
+        )
+        cm.name = closure.name
+        constraints.append(cm)
+
+    actuated = np.array([_q_index(model, j) for j in spec.actuated_joints])
+    passive = np.array(sorted(set(range(model.nq)) - set(actuated.tolist())))
+    central = np.array([_q_index(model, j) for j in CENTRAL_JOINTS])
+    legs = np.array([[_q_index(model, j) for j in leg] for leg in LEG_JOINTS])
+    return DpraModel(
+        params=params,
+        urdf=urdf,
+        model=model,
+        visual_model=visual,
+        collision_model=collision,
+        constraint_models=tuple(constraints),
+        closures=spec,
+        actuated_idx=actuated,
+        passive_idx=passive,
+        central_idx=central,
+        leg_idx=legs,
+        tool_frame=frame_ids["tool"],
+        _frame_ids=frame_ids,
+    )
