@@ -44,7 +44,8 @@ def add_params_options(parser: argparse.ArgumentParser) -> None:
 
 def params_from_args(args: argparse.Namespace) -> Params:
     """The validated parameters named by ``--params`` and ``--set``."""
-    return load_params(getattr(args, "params", None), parse_overrides(getattr(args, "overrides", [])))
+    overrides = parse_overrides(getattr(args, "overrides", []))
+    return load_params(getattr(args, "params", None), overrides)
 
 
 def emit_json(data: object) -> None:
@@ -82,7 +83,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         The exit status: 0 on success, 1 when a check fails, 2 on bad input.
     """
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, usage errors (already printed)
+        return int(exc.code or 0)
     try:
         status = args.func(args)
     except DpraError as exc:

@@ -1,0 +1,79 @@
+import math
+
+import pytest
+import yaml
+
+from dpra_pin.errors import ParameterError
+from dpra_pin.params import default_params_path, load_params, parse_overrides
+
+
+def test_defaults_are_the_paper_values_in_si(params):
+    # geometry.md table, mm and degrees converted here
+    assert params.rB1 == pytest.approx(250e-3)
+    assert params.rP1 == pytest.approx(80e-3)
+    assert params.rB2 == pytest.approx(80e-3)
+    assert params.rP2 == pytest.approx(150e-3)
+    assert params.cp == pytest.approx(20e-3)
+    assert params.zeta1 == pytest.approx(math.radians(20))
+    assert params.zeta2 == pytest.approx(math.radians(45))
+    assert (params.L13_min, params.L13_max) == pytest.approx((0.754, 1.128))
+    assert (params.L45_min, params.L45_max) == pytest.approx((0.630, 0.800))
+    assert (params.theta6_min, params.theta6_max) == pytest.approx((-math.pi, math.pi))
+    assert (params.h2, params.l2, params.d6) == pytest.approx((0.0, 0.710, 0.100))
+
+
+def test_yaml_file_is_the_source(params):
+    raw = yaml.safe_load(default_params_path().read_text())
+    assert raw == params.as_dict()
+
+
+def test_override_and_user_file(tmp_path):
+    assert load_params(overrides={"cp": 0.03}).cp == 0.03
+    f = tmp_path / "mine.yaml"
+    f.write_text("rP2: 0.2\nl2: 0.8\n")
+    p = load_params(f, {"l2": 0.75})
+    assert (p.rP2, p.l2, p.rB1) == (0.2, 0.75, 0.25)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "name", "words"),
+    [
+        ({"rB1": -0.1}, "rB1", "(0, inf)"),
+        ({"rP2": 0.0}, "rP2", "(0, inf)"),
+        ({"L13_min": 1.2}, "L13_min", "less than L13_max"),
+        ({"L45_max": 0.6}, "L45_min", "less than L45_max"),
+        ({"bogus": 1.0}, "bogus", "unknown parameter"),
+        ({"cp": "abc"}, "cp", "must be a number"),
+        ({"cp": True}, "cp", "must be a number"),
+        ({"cp": float("nan")}, "cp", "finite"),
+        ({"zeta1": 2.0}, "zeta1", "(0, 1.5708)"),
+        ({"screw_efficiency": 1.5}, "screw_efficiency", "(0, 1]"),
+    ],
+)
+def test_bad_parameters_are_named(overrides, name, words):
+    with pytest.raises(ParameterError) as info:
+        load_params(overrides=overrides)
+    assert info.value.name == name
+    assert words in str(info.value)
+
+
+def test_parse_overrides():
+    assert parse_overrides(["cp=0.03", " l2 = 0.7"]) == {"cp": 0.03, "l2": 0.7}
+    with pytest.raises(ParameterError, match="NAME=VALUE"):
+        parse_overrides(["cp"])
+    with pytest.raises(ParameterError, match="must be a number"):
+        parse_overrides(["cp=1cm"])
+
+
+def test_bad_user_file(tmp_path):
+    f = tmp_path / "bad.yaml"
+    f.write_text("- 1\n- 2\n")
+    with pytest.raises(ParameterError, match="mapping"):
+        load_params(f)
+    with pytest.raises(ParameterError, match="cannot read"):
+        load_params(tmp_path / "missing.yaml")
+
+
+def test_params_are_frozen(params):
+    with pytest.raises(AttributeError):
+        params.cp = 1.0
