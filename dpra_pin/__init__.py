@@ -14,13 +14,18 @@ from .errors import (
     SingularityError,
     UnreachablePoseError,
 )
+from .closed_loop import ClosedLoopSolution, closure_distances, solve_closed_loop
+from .description import urdf_string, write_urdf
+from .model import DpraModel, load
 from .params import ACTUATOR_NAMES, Params, load_params
 
 __all__ = [
     "ACTUATOR_NAMES",
     "BrowserNotFoundError",
+    "ClosedLoopSolution",
     "ConvergenceError",
     "DpraError",
+    "DpraModel",
     "InputError",
     "OutOfStrokeError",
     "ParameterError",
@@ -28,5 +33,10 @@ __all__ = [
     "SingularityError",
     "UnreachablePoseError",
     "__version__",
+    "closure_distances",
+    "load",
     "load_params",
+    "solve_closed_loop",
+    "urdf_string",
+    "write_urdf",
 ]
