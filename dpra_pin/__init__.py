@@ -4,6 +4,8 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
+from .closed_loop import ClosedLoopSolution, closure_distances, solve_closed_loop
+from .description import urdf_string, write_urdf
 from .errors import (
     BrowserNotFoundError,
     ConvergenceError,
@@ -14,8 +16,6 @@ from .errors import (
     SingularityError,
     UnreachablePoseError,
 )
-from .closed_loop import ClosedLoopSolution, closure_distances, solve_closed_loop
-from .description import urdf_string, write_urdf
 from .model import DpraModel, load
 from .params import ACTUATOR_NAMES, Params, load_params
 
