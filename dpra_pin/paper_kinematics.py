@@ -76,6 +76,7 @@ METHOD_CONSTANT = "constant-jacobian"
 METHOD_FALLBACK = "newton-line-search"
 
 _HALF_PI = 0.5 * math.pi
+_FALLBACK_MIN_ITER = 100  # iteration budget of the line-search fallback, at least
 _MAX_STEP = 1.0  # a constant-Jacobian step larger than this (m or rad) is divergence
 _sin, _cos, _sqrt, _atan2, _hypot = math.sin, math.cos, math.sqrt, math.atan2, math.hypot
 _isfinite = math.isfinite
@@ -847,7 +848,7 @@ def _solve1(k, L, tol, ftol, max_iter):
         Lsq,
         tol,
         ftol,
-        2 * max_iter,
+        max(2 * max_iter, _FALLBACK_MIN_ITER),
     )
     if x is None:
         raise ConvergenceError("first mechanism (legs 1-3) GC Newton", it, fm, ftol)
@@ -869,7 +870,7 @@ def _solve2(k, L, tol, ftol, max_iter):
         Lsq,
         tol,
         ftol,
-        2 * max_iter,
+        max(2 * max_iter, _FALLBACK_MIN_ITER),
     )
     if x is None:
         raise ConvergenceError("second mechanism (legs 4-5) GC Newton", it, fm, ftol)
@@ -970,7 +971,7 @@ def direct_kinematics(
        ``max |F| <= ftol`` (Eq. 18 with a constant matrix, as the paper does after Merlet).
     3. If that does not converge within ``max_iter`` iterations (divergence, NaN, a
        singular ``J0``), full Newton with a backtracking line search restarts from the
-       initial value (up to ``2 max_iter`` iterations).
+       initial value (up to ``max(2 max_iter, 100)`` iterations).
     4. ``Kin_center(t1..t6)`` (Eq. 1) gives the tool pose.
 
     Args:
