@@ -16,7 +16,14 @@ from . import __version__
 from .errors import DpraError
 from .params import Params, load_params, parse_overrides
 
-__all__ = ["add_params_options", "emit_json", "main", "params_from_args"]
+__all__ = [
+    "add_numbers",
+    "add_params_options",
+    "emit_json",
+    "get_numbers",
+    "main",
+    "params_from_args",
+]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -46,6 +53,17 @@ def params_from_args(args: argparse.Namespace) -> Params:
     """The validated parameters named by ``--params`` and ``--set``."""
     overrides = parse_overrides(getattr(args, "overrides", []))
     return load_params(getattr(args, "params", None), overrides)
+
+
+def add_numbers(parser: argparse.ArgumentParser, names: Sequence[str], help: str) -> None:
+    """Add one float positional per name (so a missing one is named in the error)."""
+    for name in names:
+        parser.add_argument(name, type=float, metavar=name.upper(), help=help)
+
+
+def get_numbers(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
+    """The positionals added by :func:`add_numbers`, in order."""
+    return [getattr(args, name) for name in names]
 
 
 def emit_json(data: object) -> None:

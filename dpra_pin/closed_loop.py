@@ -138,7 +138,7 @@ def solve_closed_loop(
     a: object,
     q0: np.ndarray | None = None,
     *,
-    tol: float = 1e-12,
+    tol: float = 1e-14,
     max_iter: int = 50,
     data: pin.Data | None = None,
     cdatas: list | None = None,
@@ -153,7 +153,9 @@ def solve_closed_loop(
         a: Actuators ``(L1, .., L5, theta6)``, m and rad, inside their strokes.
         q0: Warm start (its actuated entries are replaced by ``a``); ``None`` uses
             :func:`initial_guess`.
-        tol: Largest tip-to-anchor distance accepted, m.
+        tol: Largest tip-to-anchor distance accepted, m (the default, 1e-14 m, is a few
+            ulps of the robot's 2 m size; Newton converges quadratically, so it costs
+            about one iteration more than 1e-12).
         max_iter: Newton iterations at most.
         data, cdatas: Workspace from :meth:`DpraModel.create_data`, to reuse.
 

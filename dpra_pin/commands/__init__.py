@@ -6,7 +6,7 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import urdf
+from . import check, kinematics, urdf
 
 #: The registration functions, in the order ``dpra --help`` lists them.
-REGISTRY = [urdf.register]
+REGISTRY = [urdf.register, kinematics.register, check.register]

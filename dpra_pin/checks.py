@@ -1,0 +1,339 @@
+"""The closed-loop checks behind ``dpra check``: the paper's method against Pinocchio.
+
+Each check runs over seeded random actuator vectors drawn uniformly inside the strokes
+(every such vector is an assembly of the DPRA: the direct kinematics is unique) and
+reports its worst error next to its tolerance. :func:`run_checks` returns a
+:class:`CheckReport`; the CLI prints it and exits non-zero if any row fails.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from .closed_loop import closure_distances, solve_closed_loop
+from .errors import DpraError
+from .model import DpraModel
+from .paper_kinematics import (
+    direct_kinematics,
+    direct_kinematics_batch,
+    inverse_kinematics,
+    kin_center,
+    leg_lengths_batch,
+)
+
+__all__ = ["CheckReport", "CheckRow", "home_actuators", "run_checks", "sample_actuators"]
+
+
+@dataclass(frozen=True)
+class CheckRow:
+    """One check: its worst value over the samples and the tolerance it must meet.
+
+    Attributes:
+        name: What is compared.
+        worst: The worst value found (``unit``).
+        tolerance: The largest value accepted.
+        unit: Unit of ``worst`` and ``tolerance``.
+    """
+
+    name: str
+    worst: float
+    tolerance: float
+    unit: str
+
+    @property
+    def passed(self) -> bool:
+        """True when ``worst <= tolerance`` (NaN fails)."""
+        return bool(self.worst <= self.tolerance)
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """All rows of ``dpra check`` and the statistics that have no tolerance.
+
+    Attributes:
+        rows: The checks.
+        stats: Figures reported alongside (iteration counts, fallback rates, ...).
+        samples: Number of random actuator vectors.
+        seed: Seed of the random generator.
+    """
+
+    rows: tuple[CheckRow, ...]
+    stats: dict = field(default_factory=dict)
+    samples: int = 0
+    seed: int = 0
+
+    @property
+    def passed(self) -> bool:
+        """True when every row passes."""
+        return all(r.passed for r in self.rows)
+
+    def as_dict(self) -> dict:
+        """JSON-ready form."""
+        return {
+            "passed": self.passed,
+            "samples": self.samples,
+            "seed": self.seed,
+            "rows": [
+                {
+                    "name": r.name,
+                    "worst": r.worst,
+                    "tolerance": r.tolerance,
+                    "unit": r.unit,
+                    "passed": r.passed,
+                }
+                for r in self.rows
+            ],
+            "stats": self.stats,
+        }
+
+
+def sample_actuators(dm: DpraModel, n: int, rng: np.random.Generator) -> np.ndarray:
+    """``n`` feasible actuator vectors spread across the workspace, shape (n, 6).
+
+    Not every vector of the stroke box is an assembly (two legs at their minimum and one
+    at its maximum cannot meet Platform-1), so the samples are drawn in joint space:
+    central joints uniform within their limits (params), kept when all five leg lengths
+    (the inverse kinematics of each leg) fall inside the strokes.
+    """
+    p = dm.params
+    low = np.array(
+        [
+            -p.theta12_limit,
+            -p.theta12_limit,
+            p.theta3_min,
+            -p.theta45_limit,
+            -p.theta45_limit,
+            p.theta6_min,
+        ]
+    )
+    high = np.array(
+        [
+            p.theta12_limit,
+            p.theta12_limit,
+            p.theta3_max,
+            p.theta45_limit,
+            p.theta45_limit,
+            p.theta6_max,
+        ]
+    )
+    out: list[np.ndarray] = []
+    count = 0
+    while count < n:
+        theta = rng.uniform(low, high, size=(max(4 * n, 1000), 6))
+        lengths = leg_lengths_batch(p, theta)
+        ok = np.all((lengths >= p.stroke_low[:5]) & (lengths <= p.stroke_high[:5]), axis=1)
+        block = np.column_stack([lengths[ok], theta[ok, 5]])
+        out.append(block)
+        count += len(block)
+    return np.concatenate(out)[:n]
+
+
+def home_actuators(dm: DpraModel) -> np.ndarray:
+    """The actuators of geometry.md's home: L1 = L2 = mid-stroke of legs 1-3.
+
+    theta1 = theta2 = theta4 = theta5 = theta6 = 0 and theta3 such that L1 = L2 =
+    (L13_min + L13_max) / 2, found by the paper's direct kinematics of the symmetric
+    configuration (a one-dimensional Newton on theta3).
+    """
+    from .paper_kinematics import leg_lengths
+
+    p = dm.params
+    target = 0.5 * (p.L13_min + p.L13_max)
+    t3 = target
+    for _ in range(50):
+        f = leg_lengths(p, [0, 0, t3, 0, 0, 0])[0] - target
+        h = 1e-7
+        df = (leg_lengths(p, [0, 0, t3 + h, 0, 0, 0])[0] - target - f) / h
+        t3 -= f / df
+        if abs(f) < 1e-15:
+            break
+    lengths = leg_lengths(p, [0, 0, t3, 0, 0, 0])
+    return np.array([*lengths, 0.0])
+
+
+def _rotation_error(Ra: np.ndarray, Rb: np.ndarray) -> float:
+    return float(np.linalg.norm(pin.log3(Ra.T @ Rb)))
+
+
+def _pose_rows(dm: DpraModel, A: np.ndarray) -> tuple[list[CheckRow], dict]:
+    """Paper DK vs the Pinocchio closed-loop solve on the same actuators."""
+    model = dm.model
+    data, cdatas = dm.create_data()
+    pos_err = rot_err = closure_paper = closure_pin = 0.0
+    iters_pin = []
+    for a in A:
+        dk = direct_kinematics(dm.params, a)
+        sol = solve_closed_loop(dm, a, data=data, cdatas=cdatas)
+        iters_pin.append(sol.iterations)
+        pin.framesForwardKinematics(model, data, sol.q)
+        tool = data.oMf[dm.tool_frame]
+        pos_err = max(pos_err, float(np.linalg.norm(tool.translation - dk.pose.translation)))
+        rot_err = max(rot_err, _rotation_error(tool.rotation, dk.pose.rotation))
+        q_paper = dm.configuration(dk.central_joints, dk.leg_joints)
+        closure_paper = max(closure_paper, float(closure_distances(dm, q_paper, data).max()))
+        closure_pin = max(closure_pin, sol.residual)
+    rows = [
+        CheckRow("paper DK vs Pinocchio solve: tool position", pos_err, 1e-9, "m"),
+        CheckRow("paper DK vs Pinocchio solve: tool rotation", rot_err, 1e-9, "rad"),
+        CheckRow("paper DK q closes the loops in Pinocchio", closure_paper, 1e-10, "m"),
+        CheckRow("Pinocchio closed-loop solve residual", closure_pin, 1e-12, "m"),
+    ]
+    stats = {
+        "pinocchio_iterations_median": float(np.median(iters_pin)),
+        "pinocchio_iterations_max": int(np.max(iters_pin)),
+    }
+    return rows, stats
+
+
+def _round_trip_rows(dm: DpraModel, A: np.ndarray) -> list[CheckRow]:
+    """Direct then inverse, and inverse then direct."""
+    p = dm.params
+    err_da = err_pose = 0.0
+    for a in A:
+        dk = direct_kinematics(p, a)
+        ik = inverse_kinematics(p, dk.pose)
+        err_da = max(err_da, float(np.abs(ik.actuators - a).max()))
+        # inverse then direct: a pose made by the central chain, not by the DK
+        frames = kin_center(p, dk.central_joints)
+        ik2 = inverse_kinematics(p, frames.tool)
+        dk2 = direct_kinematics(p, ik2.actuators)
+        err_pose = max(
+            err_pose,
+            float(np.linalg.norm(dk2.pose.translation - frames.O6)),
+            _rotation_error(dk2.pose.rotation, frames.R6),
+        )
+    return [
+        CheckRow("direct then inverse kinematics: actuators", err_da, 1e-9, "m|rad"),
+        CheckRow("inverse then direct kinematics: tool pose", err_pose, 1e-9, "m|rad"),
+    ]
+
+
+def _batch_rows(dm: DpraModel, A: np.ndarray) -> list[CheckRow]:
+    p = dm.params
+    batch = direct_kinematics_batch(p, A)
+    err = 0.0
+    for k, a in enumerate(A):
+        dk = direct_kinematics(p, a)
+        err = max(
+            err,
+            float(np.abs(batch.positions[k] - dk.pose.translation).max()),
+            float(np.abs(batch.central_joints[k] - dk.central_joints).max()),
+        )
+    return [CheckRow("batch DK equals scalar DK", err, 1e-12, "m|rad")]
+
+
+def _convergence(dm: DpraModel, A: np.ndarray, levels: int) -> tuple[list[CheckRow], dict]:
+    """Constant-Jacobian Newton: fallback rate in the interior and on a stroke grid.
+
+    The grid spans every actuator from its minimum to its maximum; some of its corners
+    are no assembly at all. A grid point where the paper's method fails counts as a
+    failure only if the Pinocchio closed-loop solve finds an assembly there.
+    """
+    p = dm.params
+    interior = direct_kinematics_batch(p, A)
+    lo, hi = p.stroke_low, p.stroke_high
+    axes = [np.linspace(lo[k], hi[k], levels) for k in range(5)]
+    grid = np.array([[*c, 0.0] for c in itertools.product(*axes)])
+    on_grid = direct_kinematics_batch(p, grid)
+    missed = 0
+    for a in grid[~on_grid.converged]:
+        try:
+            solve_closed_loop(dm, a)
+        except DpraError:
+            continue  # no assembly: Pinocchio finds none either
+        missed += 1
+    ok = on_grid.converged
+    it = on_grid.iterations[ok].max(axis=1)
+    stats = {
+        "interior_iterations_median": float(np.median(interior.iterations.max(axis=1))),
+        "interior_iterations_max": int(interior.iterations.max()),
+        "interior_fallback_rate": float(interior.fallback.mean()),
+        "grid_levels_per_actuator": levels,
+        "grid_points": len(grid),
+        "grid_iterations_median": float(np.median(it)),
+        "grid_iterations_max": int(it.max()),
+        "grid_fallback_rate": float(on_grid.fallback[ok].mean()),
+        "grid_no_assembly": int((~ok).sum()) - missed,
+    }
+    rows = [
+        CheckRow(
+            "constant-Jacobian Newton fallback rate (random samples)",
+            float(interior.fallback.mean()),
+            0.0,
+            "fraction",
+        ),
+        CheckRow(
+            "stroke grid: DK fails where Pinocchio assembles",
+            float(missed),
+            0.0,
+            "count",
+        ),
+    ]
+    return rows, stats
+
+
+#: Extra checks (e.g. the Jacobians) registered by other modules: each takes
+#: ``(dm, actuator samples, rng)`` and returns ``(rows, stats)``.
+EXTRA_CHECKS: list[Callable[[DpraModel, np.ndarray, np.random.Generator], tuple]] = []
+
+
+def run_checks(dm: DpraModel, samples: int = 1000, seed: int = 0) -> CheckReport:
+    """Run every closed-loop check.
+
+    Args:
+        dm: The model.
+        samples: Random actuator vectors (uniform inside the strokes).
+        seed: Seed of ``numpy.random.default_rng``.
+
+    Returns:
+        The :class:`CheckReport`.
+    """
+    rng = np.random.default_rng(seed)
+    A = sample_actuators(dm, samples, rng)
+    home = home_actuators(dm)
+    home_dk = direct_kinematics(dm.params, home)
+    home_q = dm.configuration(home_dk.central_joints, home_dk.leg_joints)
+    home_gap = float(closure_distances(dm, home_q).max())
+    rows = [CheckRow("home configuration closes", home_gap, 1e-12, "m")]
+    stats: dict = {"home_actuators": home.tolist()}
+    pose_rows, pose_stats = _pose_rows(dm, A)
+    rows += pose_rows
+    stats.update(pose_stats)
+    rows += _round_trip_rows(dm, A[: max(1, samples // 2)])
+    rows += _batch_rows(dm, A[: max(1, samples // 4)])
+    conv_rows, conv_stats = _convergence(dm, A, levels=5 if samples >= 100 else 3)
+    rows += conv_rows
+    stats.update(conv_stats)
+    for extra in EXTRA_CHECKS:
+        extra_rows, extra_stats = extra(dm, A, rng)
+        rows += extra_rows
+        stats.update(extra_stats)
+    return CheckReport(tuple(rows), stats, samples, seed)
+
+
+def format_report(report: CheckReport) -> str:
+    """The human-readable table of ``dpra check``."""
+    width = max(len(r.name) for r in report.rows)
+    lines = [
+        f"dpra check: {report.samples} random actuator vectors (seed {report.seed})",
+        f"{'check':<{width}}  {'worst':>10}  {'tolerance':>10}  unit      result",
+    ]
+    for r in report.rows:
+        status = "ok" if r.passed else "FAIL"
+        lines.append(
+            f"{r.name:<{width}}  {r.worst:>10.3g}  {r.tolerance:>10.3g}  {r.unit:<8}  {status}"
+        )
+    lines.append("")
+    for key, value in report.stats.items():
+        if isinstance(value, float) and not math.isnan(value):
+            value = f"{value:.4g}"
+        lines.append(f"  {key}: {value}")
+    lines.append("")
+    lines.append("all checks passed" if report.passed else "SOME CHECKS FAILED")
+    return "\n".join(lines)

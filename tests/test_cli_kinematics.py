@@ -1,0 +1,105 @@
+"""``dpra dk``, ``dpra ik`` and ``dpra check`` through ``main([...])``."""
+
+import json
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from reference import central_chain, leg_joint_angles, leg_vectors, random_feasible_theta
+
+from dpra_pin.checks import run_checks
+from dpra_pin.cli import main
+
+
+def _json(capsys, argv):
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("method", ["paper", "pinocchio"])
+def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
+    th = random_feasible_theta(params, rng, 1)[0]
+    a = [*leg_joint_angles(params, th)[:, 2], th[5]]
+    out = _json(capsys, ["dk", *(repr(float(x)) for x in a), "--method", method, "--json"])
+    assert set(out) == {
+        "position",
+        "rotation",
+        "rpy",
+        "central_joints",
+        "actuators",
+        "iterations",
+        "residual",
+        "method",
+    }
+    R, O = central_chain(params, th)["tool"]
+    np.testing.assert_allclose(out["position"], O, atol=1e-10)
+    np.testing.assert_allclose(out["rotation"], R, atol=1e-10)
+    np.testing.assert_allclose(pin.rpy.rpyToMatrix(np.array(out["rpy"])), R, atol=1e-10)
+    np.testing.assert_allclose(out["central_joints"], th, atol=1e-9)
+    assert out["residual"] < 1e-12 and out["iterations"] > 0
+    assert out["method"].startswith(method)
+
+
+def test_ik_json_matches_the_reference_legs(params, rng, capsys):
+    th = random_feasible_theta(params, rng, 1)[0]
+    R, O = central_chain(params, th)["tool"]
+    rpy = pin.rpy.matrixToRpy(R)
+    out = _json(capsys, ["ik", *(repr(float(x)) for x in [*O, *rpy]), "--json"])
+    expected = [np.hypot(d[0], np.hypot(d[1], d[2]) - params.cp) for d in leg_vectors(params, th)]
+    np.testing.assert_allclose(out["actuators"], [*expected, th[5]], atol=1e-10)
+    np.testing.assert_allclose(out["central_joints"], th, atol=1e-10)
+
+
+def test_dk_human_table(capsys):
+    assert main(["dk", "0.941", "0.941", "0.941242", "0.714898", "0.714898", "0"]) == 0
+    out = capsys.readouterr().out
+    assert "1775.763" in out and "theta3" in out and "constant-jacobian" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        (["dk", "1", "1", "1"], "required: L4, L5, THETA6"),
+        (["dk", "0.9", "0.9", "0.9", "0.7", "0.7", "0", "7"], "unrecognized arguments"),
+        (["dk", "0.9", "0.9", "nan", "0.7", "0.7", "0"], "non-finite value for L3"),
+        (["dk", "0.9", "0.9", "0.9", "0.9", "0.7", "0"], "L4 = 0.9 is 0.1 above its range"),
+        (["dk", "0.9", "0.9", "0.9", "0.7", "0.7", "4"], "theta6 = 4"),
+        (["dk", "0.754", "0.754", "1.128", "0.7", "0.7", "0"], "no assembly"),
+        (["ik", "0", "0", "2.7", "0", "0", "0"], "L1 = "),
+        (["ik", "0", "0", "-1", "0", "0", "0"], "unreachable"),
+        (["ik", "0", "0", "1.7", "0", "2.5", "0"], "unreachable"),
+        (["ik", "0", "0", "inf", "0", "0", "0"], "finite"),
+        (["check", "--samples", "0"], "at least 1"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(argv, words, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    assert words in err, err
+    assert "Traceback" not in err
+
+
+def test_check_passes_and_reports_json(capsys):
+    assert main(["check", "--samples", "40", "--seed", "3", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["passed"] and out["samples"] == 40
+    names = [r["name"] for r in out["rows"]]
+    assert any("paper DK vs Pinocchio" in n for n in names)
+    assert out["stats"]["interior_fallback_rate"] == 0.0
+    assert "grid_iterations_max" in out["stats"]
+
+
+def test_check_fails_when_a_tolerance_is_broken(dm, monkeypatch, capsys):
+    import dpra_pin.checks as checks
+
+    original = checks._pose_rows
+
+    def broken(dm_, A):
+        rows, stats = original(dm_, A)
+        return [checks.CheckRow(r.name, r.worst + 1.0, r.tolerance, r.unit) for r in rows], stats
+
+    monkeypatch.setattr(checks, "_pose_rows", broken)
+    assert main(["check", "--samples", "5"]) == 1
+    assert "FAIL" in capsys.readouterr().out
+    assert not run_checks(dm, 5).passed
