@@ -76,6 +76,7 @@ METHOD_CONSTANT = "constant-jacobian"
 METHOD_FALLBACK = "newton-line-search"
 
 _HALF_PI = 0.5 * math.pi
+_BLOCK = 8192  # samples per block of the batch solver (keeps the temporaries in cache)
 _FALLBACK_MIN_ITER = 100  # iteration budget of the line-search fallback, at least
 _MAX_STEP = 1.0  # a constant-Jacobian step larger than this (m or rad) is divergence
 _sin, _cos, _sqrt, _atan2, _hypot = math.sin, math.cos, math.sqrt, math.atan2, math.hypot
@@ -1472,12 +1473,24 @@ def direct_kinematics_batch(
             exc = OutOfStrokeError(_stroke_violations(k, A[row].tolist()))
             exc.sample = row
             raise exc
-    L = [A[:, j] for j in range(5)]
-    Lsq = [v * v for v in L]
-    X1_0 = _init1_batch(k, L[0], L[1], L[2])
-    X2_0 = _init2_batch(k, L[3], L[4])
-    X1, it1, r1, ok1 = _const_batch(k, _f1_batch, _inv3_batch, X1_0, Lsq[:3], tol, ftol, max_iter)
-    X2, it2, r2, ok2 = _const_batch(k, _f2_batch, _inv2_batch, X2_0, Lsq[3:], tol, ftol, max_iter)
+    X1 = np.empty((3, N))
+    X2 = np.empty((2, N))
+    it1 = np.empty(N, dtype=np.int64)
+    it2 = np.empty(N, dtype=np.int64)
+    r1, r2 = np.empty(N), np.empty(N)
+    ok1, ok2 = np.empty(N, dtype=bool), np.empty(N, dtype=bool)
+    for lo in range(0, N, _BLOCK):  # blocks that stay in cache; vectorised inside
+        sl = slice(lo, min(N, lo + _BLOCK))
+        L = [A[sl, j] for j in range(5)]
+        Lsq = [v * v for v in L]
+        X1_0 = _init1_batch(k, L[0], L[1], L[2])
+        X2_0 = _init2_batch(k, L[3], L[4])
+        X1[:, sl], it1[sl], r1[sl], ok1[sl] = _const_batch(
+            k, _f1_batch, _inv3_batch, X1_0, Lsq[:3], tol, ftol, max_iter
+        )
+        X2[:, sl], it2[sl], r2[sl], ok2[sl] = _const_batch(
+            k, _f2_batch, _inv2_batch, X2_0, Lsq[3:], tol, ftol, max_iter
+        )
     fallback = ~(ok1 & ok2)
     converged = np.ones(N, dtype=bool)
     for i in np.nonzero(fallback)[0].tolist():
