@@ -515,6 +515,11 @@ class DpraViewer:
         return self._q.copy()
 
     @property
+    def server(self) -> MeshcatServer | None:
+        """The meshcat server started by :func:`show`, if any."""
+        return self._server
+
+    @property
     def actuators(self) -> np.ndarray:
         """The actuators of the displayed configuration."""
         return self.dm.actuators(self._q)

@@ -6,7 +6,7 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import check, kinematics, urdf
+from . import check, kinematics, urdf, view
 
 #: The registration functions, in the order ``dpra --help`` lists them.
-REGISTRY = [urdf.register, kinematics.register, check.register]
+REGISTRY = [urdf.register, kinematics.register, check.register, view.register]

@@ -1,0 +1,163 @@
+"""``dpra view``: the closed-loop DPRA in a meshcat viewer (browser), HTML or PNG."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from ..cli import add_params_options, params_from_args
+from ..errors import InputError
+
+#: Time step of ``--animate`` when neither ``--dt`` nor a ``t`` column gives one, s.
+DEFAULT_DT = 0.05
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``view`` subcommand."""
+    parser = sub.add_parser(
+        "view",
+        help="show the robot in a meshcat viewer; write HTML or a PNG",
+        description="Start a meshcat server on 127.0.0.1, display the DPRA in the "
+        "closed-loop configuration of the given actuators (or pose; default: home), print "
+        "the viewer URL and serve until Ctrl-C. With --html, --screenshot or --no-wait, "
+        "write the files and exit. SI units (m, rad).",
+    )
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument(
+        "--actuators",
+        nargs=6,
+        type=float,
+        metavar=("L1", "L2", "L3", "L4", "L5", "THETA6"),
+        help="actuator coordinates (m, rad)",
+    )
+    where.add_argument(
+        "--pose",
+        nargs=6,
+        type=float,
+        metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
+        help="tool pose: position of O6 (m) and roll-pitch-yaw (rad), by inverse kinematics",
+    )
+    parser.add_argument(
+        "--frames",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="draw the axes of base_1, platform_1, platform_2, tool (default: yes)",
+    )
+    parser.add_argument(
+        "--anchors",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="draw the loop-closure anchors (default: yes)",
+    )
+    parser.add_argument("--html", metavar="FILE", help="write a self-contained HTML file")
+    parser.add_argument("--screenshot", metavar="FILE.png", help="render a PNG (headless Chromium)")
+    parser.add_argument(
+        "--animate",
+        metavar="FILE.csv|demo",
+        help="play an actuator trajectory: a CSV with columns [t,]L1,L2,L3,L4,L5,theta6 "
+        "(header optional), or 'demo' for a built-in one",
+    )
+    parser.add_argument(
+        "--dt",
+        type=float,
+        metavar="S",
+        help=f"animation time step, s (default: from the t column, else {DEFAULT_DT})",
+    )
+    parser.add_argument(
+        "--size",
+        nargs=2,
+        type=int,
+        default=(1024, 768),
+        metavar=("W", "H"),
+        help="screenshot size in pixels (default: 1024 768)",
+    )
+    parser.add_argument("--no-wait", action="store_true", help="exit instead of serving")
+    add_params_options(parser)
+    parser.set_defaults(func=run)
+
+
+def _pose_configuration(dm, pose_values):
+    """The closed configuration of a tool pose (inverse kinematics, then Pinocchio)."""
+    from ..closed_loop import solve_closed_loop
+    from ..paper_kinematics import inverse_kinematics, leg_joints, pose_from_xyzrpy
+
+    ik = inverse_kinematics(dm.params, pose_from_xyzrpy(*pose_values), check_strokes=True)
+    q0 = dm.configuration(ik.central_joints, leg_joints(dm.params, ik.central_joints))
+    return solve_closed_loop(dm, ik.actuators, q0).q
+
+
+def _trajectory(args: argparse.Namespace, params, home):
+    import numpy as np
+
+    from ..viewer import demo_trajectory, read_actuator_csv
+
+    if args.dt is not None and not (np.isfinite(args.dt) and args.dt > 0):
+        raise InputError("--dt", args.dt, "expected a positive time step in s")
+    if args.animate == "demo":
+        dt = args.dt if args.dt is not None else DEFAULT_DT
+        return demo_trajectory(params, home, dt=dt), dt
+    t, A = read_actuator_csv(args.animate, params)
+    if args.dt is not None:
+        dt = args.dt
+    elif t is not None and t.size > 1:
+        steps = np.diff(t)
+        dt = float(np.mean(steps))
+        if np.max(np.abs(steps - dt)) > 1e-6 * max(dt, 1e-9) + 1e-9:
+            raise InputError(
+                "--animate", args.animate, "the t column is not uniformly spaced; give --dt"
+            )
+    else:
+        dt = DEFAULT_DT
+    return A, dt
+
+
+def run(args: argparse.Namespace) -> int:
+    """Show the robot; write ``--html`` / ``--screenshot``; serve unless told not to."""
+    from ..model import load
+    from ..viewer import find_chromium, home_configuration, show
+
+    params = params_from_args(args)
+    if args.size[0] <= 0 or args.size[1] <= 0:
+        raise InputError("--size", args.size, "expected positive pixel counts")
+    if args.screenshot:
+        find_chromium()  # fail before starting anything
+    dm = load(params)
+    home = home_configuration(dm).q
+    animation = _trajectory(args, params, dm.actuators(home)) if args.animate else None
+    if args.pose is not None:
+        q = _pose_configuration(dm, args.pose)
+        dv = show(dm, q, frames=args.frames, anchors=args.anchors)
+    elif args.actuators is not None:
+        dv = show(dm, actuators=args.actuators, frames=args.frames, anchors=args.anchors)
+    else:
+        dv = show(dm, home, frames=args.frames, anchors=args.anchors)
+    try:
+        sys.stdout.write(dv.url + "\n")
+        sys.stdout.flush()
+        if animation is not None:
+            traj, dt = animation
+            dv.animate(traj, dt, repetitions=1000 if args.animate == "demo" else 1)
+        if args.html or args.screenshot:
+            html = dv.static_html()
+            if args.html:
+                try:
+                    with open(args.html, "w", encoding="utf-8") as fh:
+                        fh.write(html)
+                except OSError as exc:
+                    raise InputError("--html", args.html, f"cannot write: {exc.strerror}") from None
+            if args.screenshot:
+                dv.screenshot(args.screenshot, html=html, size=tuple(args.size))
+            return 0
+        if args.no_wait:
+            return 0
+        sys.stderr.write("serving the viewer; press Ctrl-C to stop\n")
+        try:
+            while dv.server is None or dv.server.process.poll() is None:
+                time.sleep(0.5)
+        except KeyboardInterrupt:
+            return 0
+        sys.stderr.write("dpra view: the meshcat server stopped\n")
+        return 1
+    finally:
+        dv.close()
