@@ -11,12 +11,23 @@ from .errors import (
     ConvergenceError,
     DpraError,
     InputError,
+    NoAssemblyError,
     OutOfStrokeError,
     ParameterError,
     SingularityError,
     UnreachablePoseError,
 )
 from .model import DpraModel, load
+from .paper_kinematics import (
+    DirectKinematicsResult,
+    InverseKinematicsResult,
+    direct_kinematics,
+    direct_kinematics_batch,
+    inverse_kinematics,
+    inverse_kinematics_batch,
+    kin_center,
+    pose_from_xyzrpy,
+)
 from .params import ACTUATOR_NAMES, Params, load_params
 
 __all__ = [
@@ -24,9 +35,12 @@ __all__ = [
     "BrowserNotFoundError",
     "ClosedLoopSolution",
     "ConvergenceError",
+    "DirectKinematicsResult",
     "DpraError",
     "DpraModel",
     "InputError",
+    "InverseKinematicsResult",
+    "NoAssemblyError",
     "OutOfStrokeError",
     "ParameterError",
     "Params",
@@ -34,8 +48,14 @@ __all__ = [
     "UnreachablePoseError",
     "__version__",
     "closure_distances",
+    "direct_kinematics",
+    "direct_kinematics_batch",
+    "inverse_kinematics",
+    "inverse_kinematics_batch",
+    "kin_center",
     "load",
     "load_params",
+    "pose_from_xyzrpy",
     "solve_closed_loop",
     "urdf_string",
     "write_urdf",

@@ -14,6 +14,7 @@ __all__ = [
     "ConvergenceError",
     "DpraError",
     "InputError",
+    "NoAssemblyError",
     "OutOfStrokeError",
     "ParameterError",
     "SingularityError",
@@ -109,6 +110,38 @@ class ConvergenceError(DpraError, RuntimeError):
         super().__init__(
             f"{solver} did not converge: residual {residual:.3g} after {iterations} "
             f"iterations (tolerance {tolerance:.3g})"
+        )
+
+
+class NoAssemblyError(ConvergenceError):
+    """Actuator lengths inside their strokes that no configuration realises.
+
+    The stroke box is larger than the reachable set: e.g. legs 1-3 at (min, min, max)
+    cannot all meet Platform-1. Raised when the paper's Newton and its line-search
+    fallback both stall at a non-zero residual.
+
+    Attributes:
+        mechanism: ``"first"`` (legs 1-3) or ``"second"`` (legs 4-5).
+        lengths: The leg lengths of that mechanism (m).
+    """
+
+    def __init__(
+        self,
+        mechanism: str,
+        lengths: Sequence[float],
+        iterations: int,
+        residual: float,
+        tolerance: float,
+    ) -> None:
+        self.mechanism = mechanism
+        self.lengths = [float(x) for x in lengths]
+        legs = "L1, L2, L3" if mechanism == "first" else "L4, L5"
+        super().__init__(f"{mechanism} mechanism GC Newton", iterations, residual, tolerance)
+        self.args = (
+            f"no assembly: {legs} = ({', '.join(f'{x:.6g}' for x in self.lengths)}) m are "
+            f"each inside their strokes but no configuration of the {mechanism} mechanism "
+            f"realises them (Newton with line search stalls at residual {residual:.3g} m^2 "
+            f"after {iterations} iterations)",
         )
 
 

@@ -33,7 +33,13 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 
-from .errors import ConvergenceError, InputError, OutOfStrokeError, UnreachablePoseError
+from .errors import (
+    ConvergenceError,
+    InputError,
+    NoAssemblyError,
+    OutOfStrokeError,
+    UnreachablePoseError,
+)
 from .params import ACTUATOR_NAMES, Params
 
 __all__ = [
@@ -835,7 +841,7 @@ def _line_search(fj, f, inv, x, Lsq, tol, ftol, max_iter):
 
 
 def _solve1(k, L, tol, ftol, max_iter):
-    """First mechanism: ``(x, iterations, residual, method)``; raises ConvergenceError."""
+    """First mechanism: ``(x, iterations, residual, method)``; raises NoAssemblyError."""
     Lsq = (L[0] * L[0], L[1] * L[1], L[2] * L[2])
     x0 = _init1(k, L[0], L[1], L[2])
     res = _const1(k, x0, Lsq, tol, ftol, max_iter)
@@ -852,12 +858,12 @@ def _solve1(k, L, tol, ftol, max_iter):
         max(2 * max_iter, _FALLBACK_MIN_ITER),
     )
     if x is None:
-        raise ConvergenceError("first mechanism (legs 1-3) GC Newton", it, fm, ftol)
+        raise NoAssemblyError("first", L[:3], it, fm, ftol)
     return x, it, fm, METHOD_FALLBACK
 
 
 def _solve2(k, L, tol, ftol, max_iter):
-    """Second mechanism: ``(x, iterations, residual, method)``; raises ConvergenceError."""
+    """Second mechanism: ``(x, iterations, residual, method)``; raises NoAssemblyError."""
     Lsq = (L[3] * L[3], L[4] * L[4])
     x0 = _init2(k, L[3], L[4])
     res = _const2(k, x0, Lsq, tol, ftol, max_iter)
@@ -874,7 +880,7 @@ def _solve2(k, L, tol, ftol, max_iter):
         max(2 * max_iter, _FALLBACK_MIN_ITER),
     )
     if x is None:
-        raise ConvergenceError("second mechanism (legs 4-5) GC Newton", it, fm, ftol)
+        raise NoAssemblyError("second", L[3:5], it, fm, ftol)
     return x, it, fm, METHOD_FALLBACK
 
 
@@ -988,7 +994,7 @@ def direct_kinematics(
     Raises:
         InputError: ``a`` is not 6 finite numbers.
         OutOfStrokeError: An actuator is outside its stroke (each one is listed).
-        ConvergenceError: Even the line-search fallback did not converge (e.g. leg
+        NoAssemblyError: Even the line-search fallback did not converge (e.g. leg
             lengths that no configuration of the mechanism realises).
     """
     k = _consts(params)
