@@ -6,7 +6,13 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import check, kinematics, urdf, view
+from . import check, jacobian, kinematics, urdf, view
 
 #: The registration functions, in the order ``dpra --help`` lists them.
-REGISTRY = [urdf.register, kinematics.register, check.register, view.register]
+REGISTRY = [
+    urdf.register,
+    kinematics.register,
+    jacobian.register,
+    check.register,
+    view.register,
+]
