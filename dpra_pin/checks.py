@@ -26,6 +26,7 @@ from .paper_kinematics import (
     kin_center,
     leg_lengths_batch,
 )
+from .params import Params
 
 __all__ = ["CheckReport", "CheckRow", "home_actuators", "run_checks", "sample_actuators"]
 
@@ -93,7 +94,7 @@ class CheckReport:
         }
 
 
-def sample_actuators(dm: DpraModel, n: int, rng: np.random.Generator) -> np.ndarray:
+def sample_actuators(params: Params, n: int, rng: np.random.Generator) -> np.ndarray:
     """``n`` feasible actuator vectors spread across the workspace, shape (n, 6).
 
     Not every vector of the stroke box is an assembly (two legs at their minimum and one
@@ -101,7 +102,7 @@ def sample_actuators(dm: DpraModel, n: int, rng: np.random.Generator) -> np.ndar
     central joints uniform within their limits (params), kept when all five leg lengths
     (the inverse kinematics of each leg) fall inside the strokes.
     """
-    p = dm.params
+    p = params
     low = np.array(
         [
             -p.theta12_limit,
@@ -295,7 +296,7 @@ def run_checks(dm: DpraModel, samples: int = 1000, seed: int = 0) -> CheckReport
         The :class:`CheckReport`.
     """
     rng = np.random.default_rng(seed)
-    A = sample_actuators(dm, samples, rng)
+    A = sample_actuators(dm.params, samples, rng)
     home = home_actuators(dm)
     home_dk = direct_kinematics(dm.params, home)
     home_q = dm.configuration(home_dk.central_joints, home_dk.leg_joints)

@@ -6,7 +6,7 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import check, jacobian, kinematics, urdf, view
+from . import check, jacobian, kinematics, simulate, urdf, view
 
 #: The registration functions, in the order ``dpra --help`` lists them.
 REGISTRY = [
@@ -15,4 +15,5 @@ REGISTRY = [
     jacobian.register,
     check.register,
     view.register,
+    simulate.register,
 ]

@@ -1,0 +1,387 @@
+"""Velocity-control simulation of the DPRA: the control loop of the paper's Fig. 5.
+
+Each control period the controller reads the actuator positions, runs the paper's direct
+kinematics, builds the Jacobian (full, Eq. 28, or simplified, Eq. 28'), maps the desired
+tool twist to actuator velocity commands, and the actuators follow them exactly for one
+period (ideal velocity tracking). There is no position feedback, as in the paper: the
+path deviation measures what the kinematics, the Jacobian and the period do.
+
+The paper's experiment (section 5) is moved into this model's workspace: the tool goes
+in a straight line from (-0.6, 0, 1.7) m to (0.6, 0, 1.7) m at constant orientation
+R = I, at 200 mm/s with 0.1 s of acceleration and of deceleration.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import InputError, OutOfStrokeError
+from .jacobians import paper_jacobian, simplified_jacobian
+from .paper_kinematics import direct_kinematics, inverse_kinematics
+from .params import ACTUATOR_NAMES, Params
+
+__all__ = [
+    "PAPER_PERIODS",
+    "LinePath",
+    "SimulationResult",
+    "WorkspaceExitError",
+    "deviation_table",
+    "plot_simulation",
+    "simulate",
+    "write_csv",
+]
+
+#: The paper's cycle times (Table 1): full and simplified Jacobian, s.
+PAPER_PERIODS = {"full": 7.64e-3, "simplified": 4.3e-3}
+
+
+class WorkspaceExitError(OutOfStrokeError):
+    """The commanded motion would take an actuator out of its stroke.
+
+    Raised before the step that would leave the stroke is taken.
+
+    Attributes:
+        time: Simulation time of the rejected step, s.
+        position: Tool position at that time, m.
+    """
+
+    def __init__(self, violations, time: float, position: np.ndarray) -> None:
+        super().__init__(violations)
+        self.time = time
+        self.position = np.asarray(position)
+        self.args = (
+            f"the path leaves the workspace at t = {time:.4f} s, tool at "
+            f"({', '.join(f'{x:.4f}' for x in self.position)}) m: {self.args[0]}",
+        )
+
+
+@dataclass(frozen=True)
+class LinePath:
+    """A straight tool path at constant orientation with a trapezoidal speed profile.
+
+    Attributes:
+        start: Start point of O6 (m).
+        end: End point of O6 (m).
+        speed: Cruise speed (m/s).
+        accel_time: Duration of the acceleration and of the deceleration ramp (s).
+        rotation: Tool orientation, held constant (3x3).
+    """
+
+    start: tuple[float, float, float] = (-0.6, 0.0, 1.7)
+    end: tuple[float, float, float] = (0.6, 0.0, 1.7)
+    speed: float = 0.2
+    accel_time: float = 0.1
+    rotation: tuple = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+    def __post_init__(self) -> None:
+        for name in ("speed", "accel_time"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise InputError(name, v, "must be a positive number")
+        if not self.length > 0:
+            raise InputError("end", self.end, "must differ from start")
+        if self.speed * self.accel_time > self.length:
+            raise InputError("speed", self.speed, "too fast for the path: no cruise phase left")
+
+    @property
+    def length(self) -> float:
+        """Path length (m)."""
+        return float(np.linalg.norm(np.subtract(self.end, self.start)))
+
+    @property
+    def direction(self) -> np.ndarray:
+        """Unit vector from start to end."""
+        return np.subtract(self.end, self.start) / self.length
+
+    @property
+    def duration(self) -> float:
+        """Total time (s): the ramps plus the cruise."""
+        return self.length / self.speed + self.accel_time
+
+    def arc_length(self, t: np.ndarray | float) -> np.ndarray:
+        """Distance travelled along the path at time ``t`` (m)."""
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
+        ta, v, T = self.accel_time, self.speed, self.duration
+        acc = v / ta
+        return np.where(
+            t < ta,
+            0.5 * acc * t**2,
+            np.where(
+                t <= T - ta,
+                0.5 * v * ta + v * (t - ta),
+                self.length - 0.5 * acc * (T - t) ** 2,
+            ),
+        )
+
+    def position(self, t: np.ndarray | float) -> np.ndarray:
+        """Desired O6 at ``t`` (m), shape (..., 3)."""
+        s = self.arc_length(t)
+        return np.asarray(self.start) + np.multiply.outer(s, self.direction)
+
+    def speed_at(self, t: np.ndarray | float) -> np.ndarray:
+        """Desired speed along the path at ``t`` (m/s)."""
+        t = np.asarray(t, dtype=float)
+        ta, v, T = self.accel_time, self.speed, self.duration
+        return np.where(
+            (t < 0) | (t > T),
+            0.0,
+            np.where(t < ta, v * t / ta, np.where(t <= T - ta, v, v * (T - t) / ta)),
+        )
+
+    def pose(self, t: float) -> pin.SE3:
+        """Desired tool pose at ``t``."""
+        return pin.SE3(np.array(self.rotation), self.position(t))
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationResult:
+    """The trajectory of one simulated run.
+
+    Attributes:
+        times: Control instants t_k (s), shape (N+1,).
+        actuators: Actuator positions at t_k, shape (N+1, 6).
+        positions: Tool point O6 from the direct kinematics at t_k (m), (N+1, 3).
+        orientation_errors: Angle between R6 and the desired orientation (rad), (N+1,).
+        desired: Desired O6 at t_k (m), (N+1, 3).
+        commands: Actuator velocities applied during each period (m/s, rad/s), (N, 6).
+        period: Control period (s).
+        jacobian: ``"full"`` or ``"simplified"``.
+        delay: Whether each command was applied one period late.
+        path: The path followed.
+    """
+
+    times: np.ndarray
+    actuators: np.ndarray
+    positions: np.ndarray
+    orientation_errors: np.ndarray
+    desired: np.ndarray
+    commands: np.ndarray
+    period: float
+    jacobian: str
+    delay: bool
+    path: LinePath
+
+    @property
+    def cycles(self) -> int:
+        """Number of control periods simulated."""
+        return len(self.commands)
+
+    @property
+    def deviation(self) -> np.ndarray:
+        """Distance of O6 from the path's straight line at each t_k (m)."""
+        rel = self.positions - np.asarray(self.path.start)
+        along = rel @ self.path.direction
+        return np.linalg.norm(rel - np.outer(along, self.path.direction), axis=1)
+
+    @property
+    def tracking_error(self) -> np.ndarray:
+        """Distance of O6 from where the profile wants it at t_k (m)."""
+        return np.linalg.norm(self.positions - self.desired, axis=1)
+
+    @property
+    def max_deviation_mm(self) -> float:
+        """Largest path deviation (mm)."""
+        return float(self.deviation.max() * 1e3)
+
+    @property
+    def rms_deviation_mm(self) -> float:
+        """RMS path deviation over the control instants (mm)."""
+        return float(np.sqrt(np.mean(self.deviation**2)) * 1e3)
+
+    def summary(self) -> dict:
+        """JSON-ready figures of the run."""
+        return {
+            "max_deviation_mm": self.max_deviation_mm,
+            "rms_deviation_mm": self.rms_deviation_mm,
+            "max_tracking_error_mm": float(self.tracking_error.max() * 1e3),
+            "max_orientation_error_rad": float(self.orientation_errors.max()),
+            "period_s": self.period,
+            "jacobian": self.jacobian,
+            "delay": self.delay,
+            "cycles": self.cycles,
+        }
+
+
+def _jacobian_function(kind: str):
+    if kind == "full":
+        return lambda p, dk: paper_jacobian(p, dk.central_joints, dk.leg_joints).J
+    if kind == "simplified":
+        return lambda p, dk: simplified_jacobian(p, dk.central_joints, dk.leg_joints).J
+    raise InputError("jacobian", kind, "must be 'full' or 'simplified'")
+
+
+def simulate(
+    params: Params,
+    path: LinePath | None = None,
+    *,
+    jacobian: str = "full",
+    period: float = 1e-3,
+    delay: bool = False,
+) -> SimulationResult:
+    """Run the velocity-control loop of Fig. 5 along ``path``.
+
+    Every period ``[t_k, t_k + T]``: direct kinematics of the measured actuators
+    (paper method), Jacobian (Eq. 28 or 28'), command ``da/dt = J (v, 0)`` with ``v``
+    the mean desired tool velocity over the period (the exact displacement of the
+    profile divided by T), and the actuators advance by ``T da/dt``. With ``delay`` the
+    command computed from the measurement at ``t_k`` is applied during the next period
+    (one period of computation time), the first period standing still.
+
+    Args:
+        params: Design parameters.
+        path: The tool path; ``None`` is the paper's experiment (:class:`LinePath`).
+        jacobian: ``"full"`` or ``"simplified"``.
+        period: Control period T (s), in (1e-6, 0.1].
+        delay: Apply each command one period late.
+
+    Returns:
+        The :class:`SimulationResult`.
+
+    Raises:
+        InputError: A bad period or Jacobian kind.
+        UnreachablePoseError, OutOfStrokeError: The start pose cannot be reached.
+        WorkspaceExitError: A step would take an actuator out of its stroke; raised
+            before that step.
+    """
+    path = path if path is not None else LinePath()
+    if not (isinstance(period, (int, float)) and math.isfinite(period) and 1e-6 < period <= 0.1):
+        raise InputError("period", period, "must be in (1e-6, 0.1] s")
+    jac = _jacobian_function(jacobian)
+    n = math.ceil(path.duration / period - 1e-9)
+    times = np.arange(n + 1) * period
+    desired = path.position(times)
+    R_d = np.array(path.rotation)
+    a = inverse_kinematics(params, path.pose(0.0)).actuators.copy()
+    low, high = params.stroke_low, params.stroke_high
+
+    actuators = np.empty((n + 1, 6))
+    positions = np.empty((n + 1, 3))
+    rot_err = np.empty(n + 1)
+    commands = np.zeros((n, 6))
+    twist = np.zeros(6)
+    pending = np.zeros(6)
+    for k in range(n + 1):
+        dk = direct_kinematics(params, a)
+        actuators[k] = a
+        positions[k] = dk.pose.translation
+        rot_err[k] = np.linalg.norm(pin.log3(R_d.T @ dk.pose.rotation))
+        if k == n:
+            break
+        # the desired velocity for the period in which the command is applied
+        j = k + 1 if delay else k
+        twist[:3] = (desired[min(j + 1, n)] - desired[j]) / period if j < n else 0.0
+        cmd = jac(params, dk) @ twist
+        applied = pending if delay else cmd
+        pending = cmd
+        a_next = a + period * applied
+        out = np.flatnonzero((a_next < low) | (a_next > high))
+        if out.size:
+            violations = [(ACTUATOR_NAMES[i], a_next[i], low[i], high[i]) for i in out]
+            raise WorkspaceExitError(violations, float(times[k + 1]), positions[k])
+        commands[k] = applied
+        a = a_next
+    return SimulationResult(
+        times, actuators, positions, rot_err, desired, commands, period, jacobian, delay, path
+    )
+
+
+def write_csv(result: SimulationResult, path: str | Path) -> Path:
+    """Write the actuator trajectory as CSV: ``t,L1,L2,L3,L4,L5,theta6`` (s, m, rad).
+
+    ``dpra view --animate FILE`` plays it.
+    """
+    path = Path(path)
+    with path.open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["t", *ACTUATOR_NAMES])
+        for t, a in zip(result.times, result.actuators, strict=True):
+            writer.writerow([repr(float(t)), *(repr(float(x)) for x in a)])
+    return path
+
+
+def deviation_table(
+    params: Params, own_periods: dict[str, float] | None = None, path: LinePath | None = None
+) -> list[dict]:
+    """Path deviation for each Jacobian, control period and delay.
+
+    The periods are the paper's cycle times (7.64 ms, 4.3 ms) and, when given,
+    this implementation's own measured cycle time per Jacobian (``own_periods``).
+
+    Returns:
+        One :meth:`SimulationResult.summary` per run, with a ``period_label``.
+    """
+    periods = [("paper full (7.64 ms)", PAPER_PERIODS["full"])]
+    periods.append(("paper simplified (4.3 ms)", PAPER_PERIODS["simplified"]))
+    rows = []
+    for kind in ("full", "simplified"):
+        runs = list(periods)
+        if own_periods and kind in own_periods:
+            runs.append((f"own {kind} cycle", own_periods[kind]))
+        for label, period in runs:
+            for delay in (False, True):
+                s = simulate(params, path, jacobian=kind, period=period, delay=delay).summary()
+                rows.append({"period_label": label, **s})
+    return rows
+
+
+def plot_simulation(result: SimulationResult, directory: str | Path) -> list[Path]:
+    """Plots like the paper's Fig. 13 (velocity profiles) and Fig. 14 (paths), PNG.
+
+    Returns:
+        The paths of the files written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    tag = f"{result.jacobian}_{result.period * 1e3:.3g}ms" + ("_delay" if result.delay else "")
+    t = result.times
+    tc = t[:-1]
+    tool_v = np.diff(result.positions, axis=0) / result.period
+
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    ax1.plot(t, result.path.speed_at(t) * 1e3, "k--", lw=1, label="desired |v|")
+    for i, name in enumerate("xyz"):
+        ax1.plot(tc, tool_v[:, i] * 1e3, label=f"v_{name}")
+    ax1.set_ylabel("tool velocity (mm/s)")
+    ax1.legend(loc="right")
+    ax1.set_title(
+        f"Velocity profiles (Fig. 13): {result.jacobian} Jacobian, "
+        f"T = {result.period * 1e3:.3g} ms{', delayed' if result.delay else ''}"
+    )
+    for i, name in enumerate(ACTUATOR_NAMES[:5]):
+        ax2.plot(tc, result.commands[:, i] * 1e3, label=name)
+    ax2.set_ylabel("actuator velocity (mm/s)")
+    ax2.set_xlabel("time (s)")
+    ax2.legend(loc="right", ncol=2)
+    fig.tight_layout()
+    f1 = directory / f"velocity_{tag}.png"
+    fig.savefig(f1, dpi=110)
+    plt.close(fig)
+
+    x = result.positions * 1e3
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    axes[0].plot(x[:, 0], x[:, 1])
+    axes[0].set_ylabel("y (mm)")
+    axes[0].set_title("Position profiles (Fig. 14): x-y and x-z paths, deviation")
+    axes[1].plot(x[:, 0], x[:, 2])
+    axes[1].set_ylabel("z (mm)")
+    axes[2].plot(x[:, 0], result.deviation * 1e3)
+    axes[2].set_ylabel("path deviation (mm)")
+    axes[2].set_xlabel("x (mm)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    f2 = directory / f"path_{tag}.png"
+    fig.savefig(f2, dpi=110)
+    plt.close(fig)
+    return [f1, f2]
