@@ -63,7 +63,10 @@ __all__ = [
     "check_jacobians",
     "closed_loop_jacobians",
     "condition_numbers",
+    "configuration_from_actuators",
+    "fd_inverse_jacobian",
     "paper_jacobian",
+    "pose_closed_loop",
     "simplified_jacobian",
     "to_motor_order",
 ]
