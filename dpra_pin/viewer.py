@@ -8,7 +8,11 @@ that closes all five loops. Scene paths (under meshcat's ``/meshcat`` root):
 * ``dpra/visuals/<geometry>``: the URDF visuals (Pinocchio's naming);
 * ``dpra/frames/<name>``: axes of ``base_1``, ``platform_1``, ``platform_2``, ``tool``;
 * ``dpra/anchors/<name>``: small spheres at ``platform_1_anchor_{1,2,3}`` and
-  ``base_2_anchor_{4,5}``, the points the leg tips must meet.
+  ``base_2_anchor_{4,5}``, the points the leg tips must meet;
+* ``ground``: a 3 m floor grid at z = 0 (meshcat's own grid and axes are hidden).
+
+The default camera looks at the middle of the ~1.9 m tall robot
+(:meth:`DpraViewer.set_camera`).
 
 :meth:`DpraViewer.static_html` returns a self-contained HTML file (meshcat inlines its
 JavaScript, no network needed) and :meth:`DpraViewer.screenshot` renders one in headless
