@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -279,18 +278,93 @@ def _convergence(dm: DpraModel, A: np.ndarray, levels: int) -> tuple[list[CheckR
     return rows, stats
 
 
-#: Extra checks (e.g. the Jacobians) registered by other modules: each takes
-#: ``(dm, actuator samples, rng)`` and returns ``(rows, stats)``.
-EXTRA_CHECKS: list[Callable[[DpraModel, np.ndarray, np.random.Generator], tuple]] = []
+def _jacobian_rows(
+    dm: DpraModel, A: np.ndarray, rng: np.random.Generator, cond_threshold: float
+) -> tuple[list[CheckRow], dict]:
+    """The paper's Jacobians against Pinocchio and finite differences; statics.
+
+    Up to 500 configurations for the Jacobian comparison (:func:`check_jacobians`), 20
+    for the finite differences of the inverse kinematics, 50 for the statics (a random
+    pure wrench mapped by Pinocchio's loop-closure statics against ``-J^-T w``) and the
+    condition numbers over every sample.
+    """
+    from .jacobians import (
+        check_jacobians,
+        closed_loop_jacobians,
+        condition_numbers,
+        fd_inverse_jacobian,
+        paper_jacobian,
+    )
+    from .statics import static_forces
+
+    p = dm.params
+    jac = check_jacobians(dm, min(len(A), 500), rng)
+    data, cdatas = dm.create_data()
+    fd_pin = statics_err = 0.0
+    conds = {"J": [], "mechanism_1": [], "mechanism_2": [], "K_p": []}
+    flagged = 0
+    for k, a in enumerate(A):
+        dk = direct_kinematics(p, a)
+        q = dm.configuration(dk.central_joints, dk.leg_joints)
+        c = condition_numbers(dm, dk.central_joints, dk.leg_joints, threshold=np.inf)
+        for name in conds:
+            conds[name].append(getattr(c, name))
+        flagged += cond_threshold < c.J
+        if k < 20:
+            cl = closed_loop_jacobians(dm, q, data, cdatas)
+            fd = fd_inverse_jacobian(dm, q, data=data, cdatas=cdatas)
+            fd_pin = max(fd_pin, float(np.linalg.norm(cl.J_inverse - fd) / np.linalg.norm(fd)))
+        if k < 50:
+            w = rng.normal(size=6) * np.array([300, 300, 300, 60, 60, 60])
+            res = static_forces(dm, q, force=w[:3], moment=w[3:], gravity=False)
+            J = paper_jacobian(p, dk.central_joints, dk.leg_joints).J
+            expected = -np.linalg.solve(J.T, w)
+            statics_err = max(
+                statics_err, float(np.linalg.norm(res.tau_a - expected) / np.linalg.norm(expected))
+            )
+    rows = [
+        CheckRow(
+            "paper J vs Pinocchio closed-loop J^-1 (rel.)", jac["paper_vs_pinocchio"], 1e-8, "1"
+        ),
+        CheckRow("paper J vs finite differences of the IK (rel.)", jac["paper_vs_fd"], 1e-6, "1"),
+        CheckRow("Pinocchio J^-1 vs finite differences (rel.)", fd_pin, 1e-6, "1"),
+        CheckRow(
+            "paper J_c vs Pinocchio tool frame Jacobian", jac["Jc_vs_frame_jacobian"], 1e-12, "m|1"
+        ),
+        CheckRow("statics: Pinocchio vs -J^-T w, pure wrench (rel.)", statics_err, 1e-9, "1"),
+        CheckRow(
+            f"configurations with cond(J) > {cond_threshold:.3g}", float(flagged), 0.0, "count"
+        ),
+    ]
+    stats = {
+        "simplified_J_rate_error_median": jac["simplified_median"],
+        "simplified_J_rate_error_max": jac["simplified_max"],
+        "jacobian_samples": jac["n_samples"],
+    }
+    for name, values in conds.items():
+        stats[f"cond_{name}_range"] = [float(np.min(values)), float(np.max(values))]
+    return rows, stats
 
 
-def run_checks(dm: DpraModel, samples: int = 1000, seed: int = 0) -> CheckReport:
+#: Largest 2-norm condition number of the paper's J accepted by ``dpra check``.
+DEFAULT_COND_THRESHOLD = 1e3
+
+
+def run_checks(
+    dm: DpraModel,
+    samples: int = 1000,
+    seed: int = 0,
+    *,
+    cond_threshold: float = DEFAULT_COND_THRESHOLD,
+) -> CheckReport:
     """Run every closed-loop check.
 
     Args:
         dm: The model.
-        samples: Random actuator vectors (uniform inside the strokes).
+        samples: Random feasible actuator vectors (:func:`sample_actuators`).
         seed: Seed of ``numpy.random.default_rng``.
+        cond_threshold: Configurations whose Jacobian ``J`` has a larger 2-norm
+            condition number are counted as (near-)singular and fail the check.
 
     Returns:
         The :class:`CheckReport`.
@@ -311,10 +385,9 @@ def run_checks(dm: DpraModel, samples: int = 1000, seed: int = 0) -> CheckReport
     conv_rows, conv_stats = _convergence(dm, A, levels=5 if samples >= 100 else 3)
     rows += conv_rows
     stats.update(conv_stats)
-    for extra in EXTRA_CHECKS:
-        extra_rows, extra_stats = extra(dm, A, rng)
-        rows += extra_rows
-        stats.update(extra_stats)
+    jac_rows, jac_stats = _jacobian_rows(dm, A, rng, cond_threshold)
+    rows += jac_rows
+    stats.update(jac_stats)
     return CheckReport(tuple(rows), stats, samples, seed)
 
 

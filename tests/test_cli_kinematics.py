@@ -103,3 +103,14 @@ def test_check_fails_when_a_tolerance_is_broken(dm, monkeypatch, capsys):
     assert main(["check", "--samples", "5"]) == 1
     assert "FAIL" in capsys.readouterr().out
     assert not run_checks(dm, 5).passed
+
+
+def test_check_flags_ill_conditioned_configurations(capsys):
+    # cond(J) of the DPRA is about 14-31 across the workspace (dpra check's stats): a
+    # threshold of 10 must flag configurations and fail
+    assert main(["check", "--samples", "10", "--cond-threshold", "10", "--json"]) == 1
+    out = json.loads(capsys.readouterr().out)
+    row = next(r for r in out["rows"] if r["name"].startswith("configurations with cond"))
+    assert row["worst"] > 0 and not row["passed"]
+    lo, hi = out["stats"]["cond_J_range"]
+    assert 10 < lo <= hi

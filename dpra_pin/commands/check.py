@@ -21,6 +21,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--samples", type=int, default=1000, help="random samples (1000)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    parser.add_argument(
+        "--cond-threshold",
+        type=float,
+        default=1e3,
+        metavar="C",
+        help="flag configurations whose Jacobian condition number exceeds C (1000)",
+    )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run)
@@ -33,7 +40,10 @@ def run(args: argparse.Namespace) -> int:
 
     if args.samples < 1:
         raise InputError("--samples", args.samples, "must be at least 1")
-    report = run_checks(load(params_from_args(args)), args.samples, args.seed)
+    if not args.cond_threshold > 1:
+        raise InputError("--cond-threshold", args.cond_threshold, "must be greater than 1")
+    dm = load(params_from_args(args))
+    report = run_checks(dm, args.samples, args.seed, cond_threshold=args.cond_threshold)
     if args.json:
         emit_json(report.as_dict())
     else:
