@@ -6,7 +6,7 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import check, jacobian, kinematics, simulate, urdf, view
+from . import check, jacobian, kinematics, simulate, urdf, view, workspace
 
 #: The registration functions, in the order ``dpra --help`` lists them.
 REGISTRY = [
@@ -16,4 +16,5 @@ REGISTRY = [
     check.register,
     view.register,
     simulate.register,
+    workspace.register,
 ]

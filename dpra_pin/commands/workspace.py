@@ -1,0 +1,193 @@
+"""``dpra workspace``: positional and orientational workspaces, and the Stewart comparison."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+
+from ..cli import add_params_options, emit_json, params_from_args
+from ..errors import InputError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``workspace`` subcommand."""
+    parser = sub.add_parser(
+        "workspace",
+        help="workspace volume, section, orientation ranges; Stewart comparison",
+        description="The DPRA's positional workspace (Platform-1 centres O3 reachable with "
+        "L1..L3 in their strokes: volume by voxel counting, the section at height z, "
+        "height and width), its orientational workspace (theta4, theta5 with L4, L5 in "
+        "their strokes) and the same for a Stewart platform with the DPRA's leg "
+        "parameters (paper, section 5). SI units.",
+    )
+    parser.add_argument(
+        "--step", type=float, default=0.01, metavar="M", help="voxel edge (m), default 0.01"
+    )
+    parser.add_argument(
+        "--z", type=float, default=0.83, metavar="M", help="height of the section (m), 0.83"
+    )
+    parser.add_argument(
+        "--section-step", type=float, default=0.002, metavar="M", help="pixel edge (m), 0.002"
+    )
+    parser.add_argument(
+        "--angle-step",
+        type=float,
+        default=math.radians(0.25),
+        metavar="RAD",
+        help="pixel edge of the orientational grids (rad), 0.25 deg",
+    )
+    parser.add_argument(
+        "--beta-b",
+        type=float,
+        default=math.radians(15.0),
+        metavar="RAD",
+        help="Stewart layout: half angle of a base anchor pair (rad), 15 deg",
+    )
+    parser.add_argument(
+        "--beta-p",
+        type=float,
+        default=math.radians(15.0),
+        metavar="RAD",
+        help="Stewart layout: half angle of a platform anchor pair (rad), 15 deg",
+    )
+    parser.add_argument("--plots", metavar="DIR", help="write PNG and SVG plots to DIR")
+    parser.add_argument(
+        "--limits",
+        action="store_true",
+        help="also report the workspaces with the passive joint limits of the parameters",
+    )
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_params_options(parser)
+    parser.set_defaults(func=run)
+
+
+def _deg(pair) -> list[float]:
+    return [math.degrees(v) for v in pair]
+
+
+def _orient(o) -> dict:
+    a, b = o.names
+    return {
+        f"{a}_range": list(o.a_range),
+        f"{b}_range": list(o.b_range),
+        f"{a}_range_deg": _deg(o.a_range),
+        f"{b}_range_deg": _deg(o.b_range),
+        "area_rad2": o.area,
+        "half_square_rad": o.half_square,
+        "half_square_deg": math.degrees(o.half_square),
+        "at": list(o.at),
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compute and print (or emit as JSON) the workspace figures."""
+    from .. import workspace as ws
+
+    step = ws.check_step(args.step, "--step")
+    if step > 0.25:
+        raise InputError("--step", step, "is too coarse (must be <= 0.25 m)")
+    z = args.z
+    if not math.isfinite(z):
+        raise InputError("--z", z, "must be finite")
+    ws.check_step(args.section_step, "--section-step", minimum=2e-4)
+    ws.check_step(args.angle_step, "--angle-step", minimum=math.radians(0.01))
+    layout = ws.StewartLayout(beta_B=args.beta_b, beta_P=args.beta_p)
+    params = params_from_args(args)
+
+    def bar(label):
+        return None if args.json else ws.Progress(label)
+
+    t0 = time.perf_counter()
+    p1 = bar("DPRA positional")
+    full, lim = ws.positional_workspace(params, step, progress=p1)
+    if p1:
+        p1.close()
+    sec = ws.positional_section(params, z, args.section_step)
+    orient = ws.orientational_workspace(params, step=args.angle_step)
+    p2 = bar("Stewart positional")
+    sp_full, sp_lim = ws.stewart_positional_workspace(params, layout, step, progress=p2)
+    if p2:
+        p2.close()
+    sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
+    sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
+    sweep = full.sweep
+    out = {
+        "positional_volume_m3": full.volume,
+        "section": {"z": z, "area_m2": sec.area, "step_m": sec.step},
+        "height_m": full.height,
+        "width_m": full.width,
+        "extent_lo_m": full.lo.tolist(),
+        "extent_hi_m": full.hi.tolist(),
+        "orientational": _orient(orient),
+        "stewart": {
+            "positional_volume_m3": sp_full.volume,
+            "section": {"z": z, "area_m2": sp_sec.area},
+            "height_m": sp_full.height,
+            "width_m": sp_full.width,
+            "orientational": _orient(sp_orient),
+            "layout": layout.as_dict(),
+            "volume_ratio_dpra_over_stewart": full.volume / sp_full.volume
+            if sp_full.volume
+            else None,
+        },
+        "step_m": step,
+        "voxels": sweep.n_points,
+        "time_s": sweep.elapsed,
+        "points_per_second": sweep.points_per_second,
+        "stewart_time_s": sp_full.sweep.elapsed,
+    }
+    if args.limits:
+        lim_sec = ws.positional_section(params, z, args.section_step, limits=True)
+        lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
+        out["positional_volume_limits_m3"] = lim.volume
+        out["height_limits_m"] = lim.height
+        out["width_limits_m"] = lim.width
+        out["section"]["area_limits_m2"] = lim_sec.area
+        out["orientational_limits"] = _orient(lim_or)
+        out["stewart"]["positional_volume_limits_m3"] = sp_lim.volume
+        sp_lor = ws.stewart_orientational_workspace(
+            params, layout, step=args.angle_step, limits=True
+        )
+        out["stewart"]["orientational_limits"] = _orient(sp_lor)
+    if args.plots:
+        from ..workspace_plots import plot_all
+
+        out["plots"] = [str(p) for p in plot_all(params, args.plots, layout=layout, z=z)]
+    out["total_time_s"] = time.perf_counter() - t0
+    if args.json:
+        emit_json(out)
+        return 0
+    o, so = out["orientational"], out["stewart"]["orientational"]
+    lines = [
+        f"DPRA positional workspace (O3, L1..L3 in stroke), voxel step {step * 1e3:g} mm:",
+        f"  volume   {full.volume:.4f} m^3    height {full.height:.3f} m    "
+        f"width {full.width:.3f} m",
+        f"  section z = {z:g} m: area {sec.area:.4f} m^2 (pixel {sec.step * 1e3:g} mm)",
+        f"  sweep    {sweep.n_points} voxels in {sweep.elapsed:.2f} s "
+        f"({sweep.points_per_second / 1e6:.2f} M points/s)",
+        "DPRA orientational workspace (theta4, theta5; L4, L5 in stroke):",
+        "  theta4 {:.2f} .. {:.2f} deg, theta5 {:.2f} .. {:.2f} deg".format(
+            *o["theta4_range_deg"], *o["theta5_range_deg"]
+        ),
+        f"  area {o['area_rad2']:.4f} rad^2, largest centred square +-"
+        f"{o['half_square_deg']:.2f} deg",
+        f"Stewart platform (beta_B {math.degrees(layout.beta_B):.1f} deg, "
+        f"beta_P {math.degrees(layout.beta_P):.1f} deg):",
+        f"  volume   {sp_full.volume:.4f} m^3    section area {sp_sec.area:.4f} m^2",
+        "  alpha {:.2f} .. {:.2f} deg, beta {:.2f} .. {:.2f} deg, area {:.4f} rad^2".format(
+            *so["alpha_range_deg"], *so["beta_range_deg"], so["area_rad2"]
+        ),
+    ]
+    if args.limits:
+        lines += [
+            "with passive joint limits:",
+            f"  DPRA volume {lim.volume:.4f} m^3, section area "
+            f"{out['section']['area_limits_m2']:.4f} m^2; Stewart volume "
+            f"{sp_lim.volume:.4f} m^3",
+        ]
+    if args.plots:
+        lines.append("plots: " + ", ".join(out["plots"]))
+    sys.stdout.write("\n".join(lines) + "\n")
+    return 0
