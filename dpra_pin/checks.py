@@ -17,6 +17,7 @@ import pinocchio as pin
 
 from .closed_loop import closure_distances, solve_closed_loop
 from .errors import DpraError
+from .home import home_actuators
 from .model import DpraModel
 from .paper_kinematics import (
     direct_kinematics,
@@ -27,7 +28,7 @@ from .paper_kinematics import (
 )
 from .params import Params
 
-__all__ = ["CheckReport", "CheckRow", "home_actuators", "run_checks", "sample_actuators"]
+__all__ = ["CheckReport", "CheckRow", "run_checks", "sample_actuators"]
 
 
 @dataclass(frozen=True)
@@ -132,29 +133,6 @@ def sample_actuators(params: Params, n: int, rng: np.random.Generator) -> np.nda
         out.append(block)
         count += len(block)
     return np.concatenate(out)[:n]
-
-
-def home_actuators(dm: DpraModel) -> np.ndarray:
-    """The actuators of geometry.md's home: L1 = L2 = mid-stroke of legs 1-3.
-
-    theta1 = theta2 = theta4 = theta5 = theta6 = 0 and theta3 such that L1 = L2 =
-    (L13_min + L13_max) / 2, found by the paper's direct kinematics of the symmetric
-    configuration (a one-dimensional Newton on theta3).
-    """
-    from .paper_kinematics import leg_lengths
-
-    p = dm.params
-    target = 0.5 * (p.L13_min + p.L13_max)
-    t3 = target
-    for _ in range(50):
-        f = leg_lengths(p, [0, 0, t3, 0, 0, 0])[0] - target
-        h = 1e-7
-        df = (leg_lengths(p, [0, 0, t3 + h, 0, 0, 0])[0] - target - f) / h
-        t3 -= f / df
-        if abs(f) < 1e-15:
-            break
-    lengths = leg_lengths(p, [0, 0, t3, 0, 0, 0])
-    return np.array([*lengths, 0.0])
 
 
 def _rotation_error(Ra: np.ndarray, Rb: np.ndarray) -> float:
@@ -371,7 +349,7 @@ def run_checks(
     """
     rng = np.random.default_rng(seed)
     A = sample_actuators(dm.params, samples, rng)
-    home = home_actuators(dm)
+    home = home_actuators(dm=dm)
     home_dk = direct_kinematics(dm.params, home)
     home_q = dm.configuration(home_dk.central_joints, home_dk.leg_joints)
     home_gap = float(closure_distances(dm, home_q).max())

@@ -48,11 +48,10 @@ from pinocchio.visualize import MeshcatVisualizer
 from .closed_loop import (
     ClosedLoopSolution,
     check_actuators,
-    closure_distances,
-    constraint_jacobian,
     solve_closed_loop,
 )
 from .errors import BrowserNotFoundError, DpraError, InputError, OutOfStrokeError
+from .home import home_configuration
 from .model import DpraModel, load
 from .params import ACTUATOR_NAMES, Params
 
@@ -67,8 +66,6 @@ __all__ = [
     "ViewerError",
     "demo_trajectory",
     "find_chromium",
-    "home_actuators",
-    "home_configuration",
     "read_actuator_csv",
     "screenshot_html",
     "screenshot_url",
@@ -286,64 +283,6 @@ def _connect(zmq_url: str) -> meshcat.Visualizer:
 
 
 # --- configurations ------------------------------------------------------------------------
-
-
-def home_configuration(dm: DpraModel, tol: float = 1e-13) -> ClosedLoopSolution:
-    """The home configuration of geometry.md, closed with Pinocchio.
-
-    theta1 = theta2 = theta4 = theta5 = theta6 = 0 and theta3 such that L1 = L2 is
-    mid-stroke; the legs follow (Newton on the 15 leg coordinates with the central axis
-    held), and theta3 is found by a secant iteration on L1.
-
-    Returns:
-        The closed configuration (``iterations`` counts the secant steps).
-
-    Raises:
-        ConvergenceError: The iterations did not converge.
-    """
-    from .errors import ConvergenceError
-
-    params = dm.params
-    target = 0.5 * (params.L13_min + params.L13_max)
-    data, cdatas = dm.create_data()
-    leg_cols = dm.leg_idx.ravel()
-    i_theta3 = dm.central_idx[2]
-    i_L1 = dm.leg_idx[0, 2]
-    q = np.zeros(dm.model.nq)
-    q[dm.leg_idx[:3, 2]] = target
-    q[dm.leg_idx[3:, 2]] = 0.5 * (params.L45_min + params.L45_max)
-
-    def close_legs(theta3: float) -> float:
-        q[i_theta3] = theta3
-        for _ in range(50):
-            r, K = constraint_jacobian(dm, data, cdatas, q)
-            if np.abs(r).max() < tol:
-                return float(q[i_L1] - target)
-            q[leg_cols] += np.linalg.lstsq(K[:, leg_cols], -r, rcond=None)[0]
-        raise ConvergenceError("home legs Newton", 50, float(np.abs(r).max()), tol)
-
-    t0, t1 = target - params.cp, target - params.cp + 1e-3
-    f0, f1 = close_legs(t0), close_legs(t1)
-    for it in range(1, 51):
-        if abs(f1) < tol:
-            close_legs(t1)
-            return ClosedLoopSolution(
-                q=q.copy(), iterations=it, residual=float(closure_distances(dm, q).max())
-            )
-        t0, t1 = t1, t1 - f1 * (t1 - t0) / (f1 - f0)
-        f0, f1 = f1, close_legs(t1)
-    raise ConvergenceError("home theta3 secant", 50, abs(f1), tol)
-
-
-def home_actuators(params: Params | None = None, *, dm: DpraModel | None = None) -> np.ndarray:
-    """Actuators ``(L1, .., L5, theta6)`` of the home configuration (m, rad).
-
-    Args:
-        params: Design parameters (``None``: defaults); ignored when ``dm`` is given.
-        dm: A loaded model, to avoid building one.
-    """
-    dm = dm if dm is not None else load(params)
-    return dm.actuators(home_configuration(dm).q)
 
 
 def demo_trajectory(

@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from dpra_pin import BrowserNotFoundError
+from dpra_pin.home import home_actuators
 from dpra_pin.model import load
-from dpra_pin.viewer import home_actuators, show
+from dpra_pin.viewer import show
 
 
 def main(out_dir: Path) -> None:

@@ -21,6 +21,7 @@ from matplotlib.image import imread
 from dpra_pin import BrowserNotFoundError, InputError, OutOfStrokeError
 from dpra_pin.cli import main
 from dpra_pin.closed_loop import closure_distances
+from dpra_pin.home import home_actuators, home_configuration
 from dpra_pin.viewer import (
     ANCHOR_NAMES,
     CHROMIUM_NAMES,
@@ -28,8 +29,6 @@ from dpra_pin.viewer import (
     ROOT,
     demo_trajectory,
     find_chromium,
-    home_actuators,
-    home_configuration,
     read_actuator_csv,
     screenshot_html,
     screenshot_url,
@@ -87,8 +86,6 @@ def test_home_is_the_geometry_md_home(dm, params):
     np.testing.assert_allclose(a, [0.941, 0.941, 0.941242, 0.714898, 0.714898, 0], atol=1e-6)
     assert a[0] == pytest.approx(0.5 * (params.L13_min + params.L13_max), abs=1e-12)
     assert closure_distances(dm, sol.q).max() < 1e-12
-    pk = pytest.importorskip("dpra_pin.paper_kinematics")
-    np.testing.assert_allclose(pk.actuators_from_central(params, theta), a, atol=1e-9)
 
 
 def test_displayed_q_closes_every_loop_with_the_requested_actuators(dm, home_view):

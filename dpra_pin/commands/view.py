@@ -114,8 +114,9 @@ def _trajectory(args: argparse.Namespace, params, home):
 
 def run(args: argparse.Namespace) -> int:
     """Show the robot; write ``--html`` / ``--screenshot``; serve unless told not to."""
+    from ..home import home_configuration
     from ..model import load
-    from ..viewer import find_chromium, home_configuration, show
+    from ..viewer import find_chromium, show
 
     params = params_from_args(args)
     if args.size[0] <= 0 or args.size[1] <= 0:
