@@ -546,11 +546,11 @@ class Section:
     label: str = "DPRA"
 
 
-def _section_curves(x, y, lengths, low, high) -> dict:
+def _section_curves(x, y, lengths, low, high, first: int = 1) -> dict:
     curves = {}
     for i in range(lengths.shape[0]):
-        curves[(i + 1, "min")] = _contours(x, y, lengths[i], low)
-        curves[(i + 1, "max")] = _contours(x, y, lengths[i], high)
+        curves[(i + first, "min")] = _contours(x, y, lengths[i], low)
+        curves[(i + first, "max")] = _contours(x, y, lengths[i], high)
     return curves
 
 
@@ -624,7 +624,8 @@ class OrientationalWorkspace:
         half_square: Half width of the largest centred square ``[-h, h]^2`` inside (rad),
             to within one step.
         lengths: Leg lengths over the grid, (n_legs, nb, na), NaN where undefined.
-        curves: ``{(leg, "min" | "max"): [curve (M, 2)]}`` in (a, b) coordinates.
+        curves: ``{(leg, "min" | "max"): [curve (M, 2)]}`` in (a, b) coordinates (legs 4,
+            5 for the DPRA, 1..6 for the SP).
         at: Where it was computed (theta1..3 for the DPRA, the platform centre for the SP).
         label: Which mechanism.
     """
@@ -653,14 +654,14 @@ def _half_square(A: np.ndarray, Bm: np.ndarray, mask: np.ndarray, step: float) -
     return float(max(outside.min() - 0.5 * step, 0.0))
 
 
-def _orientational_result(names, step, a, b, mask, lengths, low, high, at, label):
+def _orientational_result(names, step, a, b, mask, lengths, low, high, at, label, first=1):
     A, Bm = np.meshgrid(a, b)
     if mask.any():
         a_range = (float(A[mask].min()), float(A[mask].max()))
         b_range = (float(Bm[mask].min()), float(Bm[mask].max()))
     else:
         a_range = b_range = (math.nan, math.nan)
-    curves = _section_curves(a, b, lengths, low, high)
+    curves = _section_curves(a, b, lengths, low, high, first)
     return OrientationalWorkspace(
         names,
         step,
@@ -742,6 +743,7 @@ def orientational_workspace(
         params.L45_max,
         t123,
         "DPRA",
+        first=4,
     )
 
 
