@@ -60,15 +60,21 @@ __all__ = [
     "PaperJacobian",
     "SimplifiedJacobian",
     "central_jacobian",
+    "central_jacobian_inverse",
     "check_jacobians",
     "closed_loop_jacobians",
     "condition_numbers",
     "configuration_from_actuators",
     "fd_inverse_jacobian",
+    "matrix_A",
+    "matrix_A_s",
+    "matrix_B",
+    "matrix_B_s",
     "paper_jacobian",
     "pose_closed_loop",
     "simplified_jacobian",
     "to_motor_order",
+    "velocity_jacobian",
 ]
 
 #: Largest condition number accepted before a matrix counts as singular.
@@ -158,15 +164,36 @@ def _cond2(M: np.ndarray) -> float:
 class _Consts:
     """Plain-float anchors of one :class:`Params` (cached per instance)."""
 
-    __slots__ = ("B123", "b45", "cp", "d6", "h2", "l2", "p45", "p123", "params")
+    __slots__ = (
+        "B123",
+        "b45",
+        "cp",
+        "d6",
+        "h2",
+        "l2",
+        "leg45",
+        "leg123",
+        "p45",
+        "p123",
+        "params",
+        "rho0",
+    )
 
     def __init__(self, p: Params) -> None:
         self.params = p
         self.cp, self.h2, self.l2, self.d6 = float(p.cp), float(p.h2), float(p.l2), float(p.d6)
+        self.rho0 = self.h2 + self.l2
         self.B123 = tuple(tuple(r) for r in p.base1_anchors.tolist())
         self.p123 = tuple(tuple(r) for r in p.platform1_anchors.tolist())
         self.b45 = tuple(tuple(r) for r in p.base2_anchors.tolist())
         self.p45 = tuple(tuple(r) for r in p.platform2_anchors.tolist())
+        # the anchors lie in the z = 0 planes of their frames (geometry.md)
+        self.leg123 = tuple(
+            (p_[0], p_[1], B[0], B[1]) for p_, B in zip(self.p123, self.B123, strict=True)
+        )
+        self.leg45 = tuple(
+            (b[0], b[1], q[0], q[1]) for b, q in zip(self.b45, self.p45, strict=True)
+        )
 
 
 _CONSTS: dict[int, _Consts] = {}
@@ -295,19 +322,6 @@ class _Geometry:
             self.n45.append(n)
             self.A45.append(A)
             self.tip45.append((A[0] + L * n[0], A[1] + L * n[1], A[2] + L * n[2]))
-
-
-def _central_columns(g: _Geometry) -> list:
-    """The six motor vectors of ``J_c`` as (v, w) columns (Eq. 20-21)."""
-    O6 = g.O6
-    return [
-        (0.0, -O6[2], O6[1], 1.0, 0.0, 0.0),  # theta1: x0 through O0
-        (*_cross(g.a2, _sub(O6, g.A1)), *g.a2),  # theta2
-        (*g.a3, 0.0, 0.0, 0.0),  # theta3: prismatic along z3
-        (*_cross(g.a2, _sub(O6, g.O4)), *g.a2),  # theta4: y3 (parallel to y1) through O4
-        (*_cross(g.a5, _sub(O6, g.O5)), *g.a5),  # theta5
-        (0.0, 0.0, 0.0, *g.a6),  # theta6: O6 lies on the roll axis
-    ]
 
 
 def _iJc_first(g: _Geometry) -> list:
@@ -481,7 +495,7 @@ class PaperJacobian:
 def _theta_list(theta: object) -> list:
     if type(theta) is np.ndarray and theta.dtype == np.float64 and theta.shape == (6,):
         t = theta.tolist()
-        if _isfinite(sum(t)):
+        if _isfinite(t[0] + t[1] + t[2] + t[3] + t[4] + t[5]):
             return t
     return _theta(theta).tolist()
 
@@ -494,14 +508,281 @@ def _legs_list(legs: object) -> list:
     return _legs(legs).tolist()
 
 
+# ------------------------------------------------------------------------------------
+# J_c and its inverse in closed form (step 4 of Table 1)
+# ------------------------------------------------------------------------------------
+
+
+def _central(k: _Consts, t: list) -> tuple:
+    """Scalars of the central axis in the frame {1} = Rx(t1) of the theta1 joint.
+
+    In {1} the whole chain up to O5 lies in the x-z plane:
+    ``O5' = (rho s2 + cp s_b, 0, cp + rho c2 + cp c_b)`` with ``rho = t3 + h2 + l2`` and
+    ``b = t2 + t4``; the axes are ``x0``, ``y`` (theta2 and theta4), ``z3 = (s2, 0, c2)``,
+    ``x4 = (c_b, 0, -s_b)`` (theta5) and ``z5 = (c5 s_b, -s5, c5 c_b)`` (theta6).
+    """
+    t1, t2, t3, t4, t5 = t[0], t[1], t[2], t[3], t[4]
+    b = t2 + t4
+    c2, s2, cb, sb = _cos(t2), _sin(t2), _cos(b), _sin(b)
+    rho = t3 + k.rho0
+    cp = k.cp
+    return (
+        _cos(t1),
+        _sin(t1),
+        c2,
+        s2,
+        cb,
+        sb,
+        _cos(t5),
+        _sin(t5),
+        rho,
+        rho * s2 + cp * sb,
+        cp + rho * c2 + cp * cb,
+    )
+
+
+def _jc_inverse_rows(k: _Consts, q: tuple) -> tuple | None:
+    """The six rows of ``J_c^-1`` (functionals of the twist ``(v_O6, w)``), closed form.
+
+    With primes for {1} components: ``v5 = v - d6 w x z5`` is the velocity of O5, on the
+    theta5 and theta6 axes. In {1} the joint twists give
+
+    * ``v5'_y = -O5'_z th1'`` (only theta1 moves O5 out of the x-z plane of {1}),
+    * ``w'_x = th1' + c_b th5' + c5 s_b th6'``, ``w'_z = -s_b th5' + c5 c_b th6'``,
+      ``w'_y = sigma - s5 th6'`` with ``sigma = th2' + th4'``,
+    * ``(v5'_x, v5'_z) = rho (c2, -s2) th2' + (s2, c2) th3' + cp (c_b, -s_b) sigma``,
+
+    a triangular system: ``th1'``, then ``(th5', th6')`` (determinant ``c5``), ``sigma``,
+    ``(th2', th3')`` (determinant ``rho``), ``th4' = sigma - th2'``. It is singular only at
+    ``O5'_z = 0``, ``c5 = 0`` (theta5 = +-90 deg) or ``rho = 0``; ``None`` there.
+    """
+    c1, s1, c2, s2, cb, sb, c5, s5, rho, _, wz = q
+    if wz == 0.0 or c5 == 0.0 or rho == 0.0:
+        return None
+    cp, d6 = k.cp, k.d6
+    zx, zy, zz = c5 * sb, -s5, c5 * cb
+    iw = 1.0 / wz
+    f = d6 * iw
+    g = zx * f
+    # th1' = -v5'_y / O5'_z; entry 0 (v_x) of X1, X5, X6, sigma is zero
+    a1, a2, a3, a4, a5 = -c1 * iw, -s1 * iw, -zz * f, -g * s1, g * c1
+    # u = w'_x - th1'
+    u1, u2, u3, u4, u5 = -a1, -a2, 1.0 - a3, -a4, -a5
+    # th5' = c_b u - s_b w'_z, th6' = (s_b u + c_b w'_z) / c5, w'_z = (0, 0, 0, 0, -s1, c1)
+    e1, e2, e3, e4, e5 = cb * u1, cb * u2, cb * u3, cb * u4 + sb * s1, cb * u5 - sb * c1
+    i5 = 1.0 / c5
+    f1, f2, f3 = sb * u1 * i5, sb * u2 * i5, sb * u3 * i5
+    f4, f5 = (sb * u4 - cb * s1) * i5, (sb * u5 + cb * c1) * i5
+    # sigma = w'_y + s5 th6', w'_y = (0, 0, 0, 0, c1, s1)
+    g1, g2, g3, g4, g5 = s5 * f1, s5 * f2, s5 * f3, c1 + s5 * f4, s1 + s5 * f5
+    # x = v5'_x - cp c_b sigma, z = v5'_z + cp s_b sigma
+    kc, ks, dz = cp * cb, cp * sb, d6 * zx
+    h1, h2, h3 = -kc * g1, -kc * g2, -kc * g3
+    h4 = -d6 * (zz * c1 + zy * s1) - kc * g4
+    h5 = d6 * (zy * c1 - zz * s1) - kc * g5
+    m1, m2, m3 = ks * g1 - s1, c1 + ks * g2, ks * g3 - d6 * zy
+    m4, m5 = dz * c1 + ks * g4, dz * s1 + ks * g5
+    # th2' = (c2 x - s2 z) / rho, th3' = s2 x + c2 z (entry 0: x = 1, z = 0)
+    ir = 1.0 / rho
+    X2 = (
+        c2 * ir,
+        (c2 * h1 - s2 * m1) * ir,
+        (c2 * h2 - s2 * m2) * ir,
+        (c2 * h3 - s2 * m3) * ir,
+        (c2 * h4 - s2 * m4) * ir,
+        (c2 * h5 - s2 * m5) * ir,
+    )
+    X3 = (s2, s2 * h1 + c2 * m1, s2 * h2 + c2 * m2, s2 * h3 + c2 * m3, s2 * h4 + c2 * m4)
+    X3 = (*X3, s2 * h5 + c2 * m5)
+    X4 = (-X2[0], g1 - X2[1], g2 - X2[2], g3 - X2[3], g4 - X2[4], g5 - X2[5])
+    return (
+        (0.0, a1, a2, a3, a4, a5),
+        X2,
+        X3,
+        X4,
+        (0.0, e1, e2, e3, e4, e5),
+        (0.0, f1, f2, f3, f4, f5),
+    )
+
+
+def _jc_columns(k: _Consts, q: tuple) -> tuple:
+    """The six columns ``(v_O6, w)`` of ``J_c`` (world axes) from the {1} quantities."""
+    c1, s1, c2, s2, cb, sb, c5, s5, rho, wx, wz = q
+    cp, d6 = k.cp, k.d6
+    zx, zy, zz = c5 * sb, -s5, c5 * cb
+    Ox, Oy, Oz = wx + d6 * zx, d6 * zy, wz + d6 * zz  # O6 in {1}
+    ex = rho * s2 - Ox  # (O4 - O6)_x in {1}
+    vx, vy, vz = -d6 * sb * s5, -d6 * c5, -d6 * cb * s5  # x4 x (O6 - O5) in {1}
+    return (
+        (0.0, -c1 * Oz - s1 * Oy, c1 * Oy - s1 * Oz, 1.0, 0.0, 0.0),
+        (Oz - cp, s1 * Ox, -c1 * Ox, 0.0, c1, s1),
+        (s2, -s1 * c2, c1 * c2, 0.0, 0.0, 0.0),
+        (Oz - cp - rho * c2, -s1 * ex, c1 * ex, 0.0, c1, s1),
+        (vx, c1 * vy - s1 * vz, s1 * vy + c1 * vz, cb, s1 * sb, -c1 * sb),
+        (0.0, 0.0, 0.0, zx, c1 * zy - s1 * zz, s1 * zy + c1 * zz),
+    )
+
+
+def _cond1_jc(cols: tuple, rows: tuple) -> float:
+    """1-norm condition number of ``J_c`` from its columns and the rows of its inverse."""
+    n = 0.0
+    for a, b, c, d, e, f in cols:
+        s = abs(a) + abs(b) + abs(c) + abs(d) + abs(e) + abs(f)
+        if s > n:
+            n = s
+    X1, X2, X3, X4, X5, X6 = rows
+    m = abs(X2[0]) + abs(X3[0]) + abs(X4[0])  # X1, X5, X6 do not depend on v_x
+    for j in range(1, 6):
+        s = abs(X1[j]) + abs(X2[j]) + abs(X3[j]) + abs(X4[j]) + abs(X5[j]) + abs(X6[j])
+        if s > m:
+            m = s
+    return n * m if _isfinite(m) else math.inf
+
+
+def _central_inverse(k: _Consts, t: list, threshold: float) -> tuple:
+    """``(q, columns of J_c, rows of J_c^-1)``; raises SingularityError("J_c")."""
+    q = _central(k, t)
+    rows = _jc_inverse_rows(k, q)
+    cols = _jc_columns(k, q)
+    c = math.inf if rows is None else _cond1_jc(cols, rows)
+    if not c <= threshold:  # also NaN
+        raise SingularityError("J_c", c if _isfinite(c) else math.inf, threshold)
+    return q, cols, rows
+
+
 def central_jacobian(params: Params, theta: object) -> np.ndarray:
     """``J_c`` (6x6): tool twist ``(v_O6, w)`` (world axes) for unit central-joint rates.
 
     Raises:
         InputError: ``theta`` is not 6 finite numbers.
     """
-    g = _Geometry(_consts(params), _theta_list(theta), None)
-    return np.array(_central_columns(g)).T
+    k = _consts(params)
+    return np.array(_jc_columns(k, _central(k, _theta_list(theta)))).T
+
+
+def central_jacobian_inverse(
+    params: Params, theta: object, *, threshold: float = DEFAULT_THRESHOLD
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(J_c, J_c^-1)``: step 4 of the paper's Table 1 (Eq. 21), in closed form.
+
+    The columns of ``J_c`` are the motor vectors of the six central joints (twists
+    ``(v_O6, w)`` in world axes, linear first). ``J_c^-1`` is not computed by a general
+    6x6 inversion: the chain is planar in the frame {1} = Rx(theta1) up to O5, and the
+    velocity of O5 (on the theta5 and theta6 axes) splits the system into a triangular
+    sequence of 1x1 and 2x2 solves (see :func:`_jc_inverse_rows`). Agrees with
+    ``numpy.linalg.inv(J_c)`` to rounding (the tests check 1e-12).
+
+    Args:
+        params: Design parameters.
+        theta: Central joints theta1..theta6, shape (6,).
+        threshold: Largest accepted 1-norm condition number of ``J_c``.
+
+    Returns:
+        ``J_c`` and ``J_c^-1``, both (6, 6).
+
+    Raises:
+        InputError: ``theta`` is not 6 finite numbers.
+        SingularityError: ``J_c`` is singular (theta5 = +-90 deg, ...) or its condition
+            number exceeds ``threshold``.
+    """
+    k = _consts(params)
+    _, cols, rows = _central_inverse(k, _theta_list(theta), threshold)
+    return np.array(cols).T, np.array(rows)
+
+
+# ------------------------------------------------------------------------------------
+# the paper's full Jacobian: A (step 5), B (step 6), A B J_c^-1 (step 7)
+# ------------------------------------------------------------------------------------
+
+
+def _matrix_A(g: _Geometry, threshold: float) -> tuple:
+    """``A`` (6x22) with the leg Jacobians ``iJ_i`` and their inverses (Eq. 23, 25, 26)."""
+    # legs 1-3: 3x3 leg Jacobians, inverted in closed form (adjugate); iS_3 = third row
+    legs1 = _leg_columns_first(g)
+    inv1 = []
+    for i, cols in enumerate(legs1):
+        rows, _det = _inv3(*cols)
+        c = math.inf if rows is None else _cond1_3(cols, rows)
+        if not c <= threshold:
+            raise SingularityError(_LEG_NAMES[1 + i], c, threshold)
+        inv1.append(rows)
+    # legs 4-5: 6x6 leg Jacobians, one batched inversion
+    flat = []
+    for cols in _leg_columns_second(g):
+        for col in cols:
+            flat.extend(col)
+    stack = np.array(flat).reshape(2, 6, 6).transpose(0, 2, 1)
+    try:
+        inv = np.linalg.inv(stack)
+    except np.linalg.LinAlgError:
+        conds = np.full(2, math.inf)
+    else:
+        conds = np.abs(stack).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)
+    _raise_if_bad(_LEG_NAMES[4:], conds, threshold)
+    A = np.zeros(132)
+    A[_A_IDX[:9]] = [*inv1[0][2], *inv1[1][2], *inv1[2][2]]
+    A[_A_IDX[9:21]] = inv[:, 2].ravel()
+    A[131] = 1.0
+    l1 = np.array(legs1).transpose(0, 2, 1)
+    l1_inv = np.array(inv1)
+    legs_J = (l1[0], l1[1], l1[2], stack[0], stack[1])
+    legs_inv = (l1_inv[0], l1_inv[1], l1_inv[2], inv[0], inv[1])
+    return A.reshape(6, 22), legs_J, legs_inv
+
+
+def _matrix_B(g: _Geometry) -> np.ndarray:
+    """``B`` (22x6): the ``iJ_c`` blocks (Eq. 24, 27)."""
+    vals = []
+    for cols in _iJc_first(g):
+        for col in cols:
+            vals.extend(col)
+    for cols in _iJc_second(g):
+        for col in cols:
+            vals.extend(col)
+    vals.append(1.0)
+    B = np.zeros(132)
+    B[_B_IDX] = vals
+    return B.reshape(22, 6)
+
+
+def matrix_A(
+    params: Params, theta: object, legs: object, *, threshold: float = DEFAULT_THRESHOLD
+) -> np.ndarray:
+    """``A`` (6x22) of Eq. 27: step 5 of Table 1.
+
+    Builds the leg Jacobians ``iJ_i`` (Eq. 23: three 3x3, two 6x6), inverts them (the
+    3x3 ones by their adjugate, the 6x6 ones by one batched ``numpy.linalg.inv``) and
+    places their prismatic rows ``iS_3`` (Eq. 25-26) on the block diagonal, with a 1 for
+    theta6.
+
+    Args:
+        params: Design parameters.
+        theta: Central joints theta1..theta6, shape (6,).
+        legs: Leg joints ``(u1, u2, L)`` per leg, shape (5, 3) (a closed configuration
+            with ``theta``; not checked).
+        threshold: Largest accepted 1-norm condition number of each leg Jacobian.
+
+    Raises:
+        InputError: Wrong shapes or non-finite values.
+        SingularityError: A leg Jacobian is singular or too ill-conditioned.
+    """
+    k = _consts(params)
+    g = _Geometry(k, _theta_list(theta), _legs_list(legs))
+    return _matrix_A(g, threshold)[0]
+
+
+def matrix_B(params: Params, theta: object) -> np.ndarray:
+    """``B`` (22x6) of Eq. 27: step 6 of Table 1.
+
+    Rows 0-8: the 3x3 ``iJ_c`` of legs 1-3 (linear velocity of ``P_i`` for unit
+    theta1..theta3, Eq. 24a); rows 9-20: the 6x2 ``iJ_c`` of legs 4-5 (twist of Platform-2
+    relative to Base-2 at ``P_i`` for unit theta4, theta5, Eq. 24b); row 21: theta6.
+
+    Raises:
+        InputError: ``theta`` is not 6 finite numbers.
+    """
+    k = _consts(params)
+    return _matrix_B(_Geometry(k, _theta_list(theta), None))
 
 
 def paper_jacobian(
@@ -509,9 +790,12 @@ def paper_jacobian(
 ) -> PaperJacobian:
     """The paper's full Jacobian ``J = A B J_c^-1`` built from motor vectors (Eq. 19-28).
 
-    ``J_c`` and the 6x6 leg Jacobians of legs 4-5 are inverted together (one batched
-    ``numpy.linalg.inv``), the 3x3 leg Jacobians of legs 1-3 in closed form (adjugate);
-    nothing else is inverted.
+    The steps of Table 1: ``J_c`` and ``J_c^-1`` (:func:`central_jacobian_inverse`,
+    closed form), ``A`` (:func:`matrix_A`: the leg Jacobians, the 3x3 ones inverted by
+    their adjugate, the two 6x6 ones by one batched ``numpy.linalg.inv``), ``B``
+    (:func:`matrix_B`), and the product ``(A B) J_c^-1``. The pieces share one evaluation
+    of the geometry; nothing else is inverted. For the control loop
+    :func:`velocity_jacobian` gives the same ``J`` without the intermediate matrices.
 
     Args:
         params: Design parameters.
@@ -530,61 +814,14 @@ def paper_jacobian(
         SingularityError: ``J_c`` or a leg Jacobian is singular or too ill-conditioned.
     """
     k = _consts(params)
-    g = _Geometry(k, _theta_list(theta), _legs_list(legs))
-    # legs 1-3: 3x3 leg Jacobians, inverted in closed form; iS_3 = third row
-    legs1 = _leg_columns_first(g)
-    inv1 = []
-    for i, cols in enumerate(legs1):
-        rows, _det = _inv3(*cols)
-        c = math.inf if rows is None else _cond1_3(cols, rows)
-        if not c <= threshold:
-            raise SingularityError(_LEG_NAMES[1 + i], c, threshold)
-        inv1.append(rows)
-    # J_c and the 6x6 leg Jacobians of legs 4-5: one batched inversion
-    flat = [x for col in _central_columns(g) for x in col]
-    for cols in _leg_columns_second(g):
-        for col in cols:
-            flat.extend(col)
-    stack = np.array(flat).reshape(3, 6, 6).transpose(0, 2, 1)
-    try:
-        inv = np.linalg.inv(stack)
-    except np.linalg.LinAlgError:
-        conds = np.full(3, math.inf)
-    else:
-        conds = np.abs(stack).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)
-    _raise_if_bad(("J_c", "4J_4", "5J_5"), conds, threshold)
-    # B (Eq. 27): iJ_c blocks
-    vals = []
-    for cols in _iJc_first(g):
-        for col in cols:
-            vals.extend(col)
-    for cols in _iJc_second(g):
-        for col in cols:
-            vals.extend(col)
-    vals.append(1.0)
-    B = np.zeros(132)
-    B[_B_IDX] = vals
-    B = B.reshape(22, 6)
-    # A (Eq. 27): the rows iS_3
-    A = np.zeros(132)
-    A[_A_IDX[:9]] = [*inv1[0][2], *inv1[1][2], *inv1[2][2]]
-    A[_A_IDX[9:21]] = inv[1:, 2].ravel()
-    A[131] = 1.0
-    A = A.reshape(6, 22)
-    J_c, J_c_inv = stack[0], inv[0]
-    J = (A @ B) @ J_c_inv
-    l1 = np.array([x for cols in legs1 for col in cols for x in col]).reshape(3, 3, 3)
-    l1 = l1.transpose(0, 2, 1)
-    l1_inv = np.array([x for rows in inv1 for row in rows for x in row]).reshape(3, 3, 3)
-    return PaperJacobian(
-        J_c,
-        J_c_inv,
-        B,
-        A,
-        J,
-        (l1[0], l1[1], l1[2], stack[1], stack[2]),
-        (l1_inv[0], l1_inv[1], l1_inv[2], inv[1], inv[2]),
-    )
+    t = _theta_list(theta)
+    g = _Geometry(k, t, _legs_list(legs))
+    _, cols, rows = _central_inverse(k, t, threshold)  # step 4
+    A, legs_J, legs_inv = _matrix_A(g, threshold)  # step 5
+    B = _matrix_B(g)  # step 6
+    J_c_inv = np.array(rows)
+    J = (A @ B) @ J_c_inv  # step 7
+    return PaperJacobian(np.array(cols).T, J_c_inv, B, A, J, legs_J, legs_inv)
 
 
 # ------------------------------------------------------------------------------------
@@ -614,35 +851,23 @@ class SimplifiedJacobian:
     directions: np.ndarray
 
 
-def simplified_jacobian(
-    params: Params, theta: object, legs: object = None, *, threshold: float = DEFAULT_THRESHOLD
-) -> SimplifiedJacobian:
-    """The simplified Jacobian of Eq. 29-30, which neglects the offsets ``cp``.
-
-    ``iS_s3`` projects the linear velocity of ``P_i`` (relative to Base-2 for legs 4-5)
-    on the unit leg vector from ``B_i`` to ``P_i``; no leg Jacobian is inverted. ``legs``
-    is accepted for symmetry with :func:`paper_jacobian` and validated when given, but
-    only the central joints are used (the anchor points follow from them).
-
-    Raises:
-        InputError: Wrong shapes or non-finite values.
-        SingularityError: ``J_c`` is singular or too ill-conditioned.
-    """
-    k = _consts(params)
-    g = _Geometry(k, _theta_list(theta), None)
-    if legs is not None:
-        _legs_list(legs)
-    J_c = np.array(_central_columns(g)).T
-    try:
-        J_c_inv = np.linalg.inv(J_c)
-    except np.linalg.LinAlgError:
-        raise SingularityError("J_c", math.inf, threshold) from None
-    _raise_if_bad(("J_c",), _cond1(J_c, J_c_inv)[None], threshold)
+def _directions(g: _Geometry) -> list:
+    """The unit leg vectors ``iS_s3`` from ``B_i`` to ``P_i`` (Eq. 29), world axes."""
     dirs = []
-    for P, B in zip(g.P123 + g.P45, list(k.B123) + g.B45, strict=True):
+    for P, B in zip(g.P123 + g.P45, list(g.k.B123) + g.B45, strict=True):
         d = _sub(P, B)
         f = 1.0 / math.sqrt(_dot(d, d))
         dirs.append((d[0] * f, d[1] * f, d[2] * f))
+    return dirs
+
+
+def _matrix_A_s(dirs: list) -> np.ndarray:
+    A_s = np.zeros(96)
+    A_s[_AS_IDX] = [x for d in dirs for x in d] + [1.0]
+    return A_s.reshape(6, 16)
+
+
+def _matrix_B_s(g: _Geometry) -> np.ndarray:
     vals = []
     for cols in _iJc_first(g):
         for col in cols:
@@ -653,12 +878,187 @@ def simplified_jacobian(
     vals.append(1.0)
     B_s = np.zeros(96)
     B_s[_BS_IDX] = vals
-    B_s = B_s.reshape(16, 6)
-    A_s = np.zeros(96)
-    A_s[_AS_IDX] = [x for d in dirs for x in d] + [1.0]
-    A_s = A_s.reshape(6, 16)
+    return B_s.reshape(16, 6)
+
+
+def matrix_A_s(params: Params, theta: object) -> np.ndarray:
+    """``A_s`` (6x16): step 5 of the simplified Jacobian (Eq. 29, 28').
+
+    The unit leg vectors ``iS_s3 = (P_i - B_i) / |P_i - B_i|`` on the block diagonal and a
+    1 for theta6; no leg Jacobian is inverted.
+
+    Raises:
+        InputError: ``theta`` is not 6 finite numbers.
+    """
+    k = _consts(params)
+    return _matrix_A_s(_directions(_Geometry(k, _theta_list(theta), None)))
+
+
+def matrix_B_s(params: Params, theta: object) -> np.ndarray:
+    """``B_s`` (16x6): step 6 of the simplified Jacobian (Eq. 30).
+
+    Linear velocities of P1..P3 for unit theta1..theta3, linear velocities of P4, P5
+    relative to Base-2 for unit theta4, theta5 (the 3x2 ``iJ_sc``), and theta6.
+
+    Raises:
+        InputError: ``theta`` is not 6 finite numbers.
+    """
+    k = _consts(params)
+    return _matrix_B_s(_Geometry(k, _theta_list(theta), None))
+
+
+def simplified_jacobian(
+    params: Params, theta: object, legs: object = None, *, threshold: float = DEFAULT_THRESHOLD
+) -> SimplifiedJacobian:
+    """The simplified Jacobian of Eq. 29-30, which neglects the offsets ``cp``.
+
+    ``iS_s3`` projects the linear velocity of ``P_i`` (relative to Base-2 for legs 4-5)
+    on the unit leg vector from ``B_i`` to ``P_i``; no leg Jacobian is inverted. ``legs``
+    is accepted for symmetry with :func:`paper_jacobian` and validated when given, but
+    only the central joints are used (the anchor points follow from them). Composed of
+    :func:`central_jacobian_inverse`, :func:`matrix_A_s`, :func:`matrix_B_s` (sharing one
+    evaluation of the geometry) and the product ``(A_s B_s) J_c^-1``.
+
+    Raises:
+        InputError: Wrong shapes or non-finite values.
+        SingularityError: ``J_c`` is singular or too ill-conditioned.
+    """
+    k = _consts(params)
+    t = _theta_list(theta)
+    if legs is not None:
+        _legs_list(legs)
+    _, cols, rows = _central_inverse(k, t, threshold)
+    g = _Geometry(k, t, None)
+    dirs = _directions(g)
+    A_s = _matrix_A_s(dirs)
+    B_s = _matrix_B_s(g)
+    J_c_inv = np.array(rows)
     J = (A_s @ B_s) @ J_c_inv
-    return SimplifiedJacobian(J_c, A_s, B_s, J, np.array(dirs))
+    return SimplifiedJacobian(np.array(cols).T, A_s, B_s, J, np.array(dirs))
+
+
+# ------------------------------------------------------------------------------------
+# the control-loop path: J = M J_c^-1 in closed form
+# ------------------------------------------------------------------------------------
+
+_KINDS = ("full", "simplified")
+
+
+def velocity_jacobian(
+    params: Params,
+    theta: object,
+    kind: str = "full",
+    *,
+    threshold: float = DEFAULT_THRESHOLD,
+) -> np.ndarray:
+    """The paper's ``J`` (``kind="full"``) or ``J_s`` (``"simplified"``), fast (6x6).
+
+    Maps the tool twist ``(v_O6, w)`` (world axes, linear first) to ``da/dt``; equal to
+    ``paper_jacobian(...).J`` / ``simplified_jacobian(...).J`` to rounding, but built
+    for the control loop: ``J = M J_c^-1`` with ``M = A B`` (6x6, the rates of
+    ``a`` per unit central-joint rates) in closed form, ``J_c^-1`` in closed form (see
+    :func:`central_jacobian_inverse`), and nothing inverted numerically. Only the central
+    joints are needed: the legs follow from them.
+
+    The rows of ``M`` are ``iS_3 . iJ_c`` (Eq. 26, 24) with the closed forms of ``iS_3``
+    that the tests verify for :func:`paper_jacobian`:
+
+    * legs 1-3: ``iS_3`` is the unit prismatic axis ``n_i``; with ``d = P_i - B_i``,
+      ``r = |(d_y, d_z)|``, ``e = r - cp`` and ``L = |(d_x, e)|``,
+      ``n_i = (d_x, e d_y / r, e d_z / r) / L`` (the cos/sin of ``u1`` are ``d_z / r``,
+      ``-d_y / r``; no trigonometry). The row is ``n_i . (x0 x P_i, y1 x (P_i - A1), z3)``.
+    * legs 4-5: ``iS_3`` is the unit force along the prismatic axis through ``B_i``; its
+      power with the unit twist of joint j (axis ``a_j`` through ``O_j``) is the moment
+      ``n_i . ((B_i - O_j) x a_j)`` (``n_i`` from the U-joint towards ``B_i``, built from
+      ``d = B_i - P_i`` in {5} as for legs 1-3).
+
+    ``kind="simplified"`` uses the unit leg vectors of Eq. 29 instead of ``n_i``
+    (``cp`` neglected in ``iS_3``, not in the geometry), as :func:`simplified_jacobian`.
+
+    Args:
+        params: Design parameters.
+        theta: Central joints theta1..theta6 (rad, rad, m, rad, rad, rad), shape (6,).
+        kind: ``"full"`` (Eq. 28) or ``"simplified"`` (Eq. 28').
+        threshold: Largest accepted 1-norm condition number of ``J_c``.
+
+    Returns:
+        ``J``, shape (6, 6): ``da/dt = J (v, w)``.
+
+    Raises:
+        InputError: Wrong shapes, non-finite values or an unknown ``kind``.
+        SingularityError: ``J_c`` is singular or too ill-conditioned.
+    """
+    if kind not in _KINDS:
+        raise InputError("kind", kind, "must be 'full' or 'simplified'")
+    k = _consts(params)
+    t = _theta_list(theta)
+    q, _, X = _central_inverse(k, t, threshold)
+    c1, s1, c2, s2, _, _, c5, s5, _, _, _ = q
+    X1, X2, X3, X4, X5, X6 = X
+    cp, l2, t3 = k.cp, k.l2, t[2]
+    full = kind == "full"
+    sqrt = math.sqrt
+    out: list = []
+    add = out.extend
+    # legs 1-3, in {1}: P_i' = (vx, p_y, vz), d' = P_i' - Rx(t1)^T B_i
+    for px, py, Bx, By in k.leg123:
+        vx = t3 * s2 + c2 * px
+        vz = cp + t3 * c2 - s2 * px
+        dx, dy, dz = vx - Bx, py - c1 * By, vz + s1 * By
+        if full:
+            r = sqrt(dy * dy + dz * dz)
+            e = r - cp
+            iL = 1.0 / sqrt(dx * dx + e * e)
+            h = e * iL / r
+            nx, ny, nz = dx * iL, dy * h, dz * h
+        else:
+            iL = 1.0 / sqrt(dx * dx + dy * dy + dz * dz)
+            nx, ny, nz = dx * iL, dy * iL, dz * iL
+        m1 = nz * py - ny * vz  # n . (x0 x P)
+        m2 = nx * (vz - cp) - nz * vx  # n . (y1 x (P - A1))
+        m3 = nx * s2 + nz * c2  # n . z3
+        add(
+            (
+                m2 * X2[0] + m3 * X3[0],
+                m1 * X1[1] + m2 * X2[1] + m3 * X3[1],
+                m1 * X1[2] + m2 * X2[2] + m3 * X3[2],
+                m1 * X1[3] + m2 * X2[3] + m3 * X3[3],
+                m1 * X1[4] + m2 * X2[4] + m3 * X3[4],
+                m1 * X1[5] + m2 * X2[5] + m3 * X3[5],
+            )
+        )
+    # legs 4-5, in {2}: u = Ry(t4)^T (b_i - O5), d = Rx(t5)^T u - p_i (in {5})
+    t4 = t[3]
+    c4, s4 = _cos(t4), _sin(t4)
+    for bx, by, px, py in k.leg45:
+        ux = c4 * bx + l2 * s4
+        uz = s4 * bx - cp - l2 * c4
+        if full:
+            dx, dy, dz = ux - px, c5 * by + s5 * uz - py, c5 * uz - s5 * by
+            r = sqrt(dy * dy + dz * dz)
+            e = r - cp
+            iL = 1.0 / sqrt(dx * dx + e * e)
+            h = e * iL / r
+            ny, nz = dy * h, dz * h
+            mx, my, mz = dx * iL, c5 * ny - s5 * nz, s5 * ny + c5 * nz  # Rx(t5) n
+        else:  # Rx(t5) d = u - Rx(t5) p_i
+            mx, my, mz = ux - px, by - c5 * py, uz - s5 * py
+            iL = 1.0 / sqrt(mx * mx + my * my + mz * mz)
+            mx, my, mz = mx * iL, my * iL, mz * iL
+        m4 = mx * (l2 * c4 - s4 * bx) + mz * ux  # n . ((B - O4) x y2)
+        m5 = uz * my - by * mz  # n . ((B - O5) x x4)
+        add(
+            (
+                m4 * X4[0],
+                m4 * X4[1] + m5 * X5[1],
+                m4 * X4[2] + m5 * X5[2],
+                m4 * X4[3] + m5 * X5[3],
+                m4 * X4[4] + m5 * X5[4],
+                m4 * X4[5] + m5 * X5[5],
+            )
+        )
+    add(X6)
+    return np.array(out).reshape(6, 6)
 
 
 # ------------------------------------------------------------------------------------

@@ -15,12 +15,18 @@ from dpra_pin.closed_loop import closure_residual, constraint_jacobian
 from dpra_pin.errors import InputError, SingularityError
 from dpra_pin.jacobians import (
     central_jacobian,
+    central_jacobian_inverse,
     check_jacobians,
     closed_loop_jacobians,
     condition_numbers,
+    matrix_A,
+    matrix_A_s,
+    matrix_B,
+    matrix_B_s,
     paper_jacobian,
     simplified_jacobian,
     to_motor_order,
+    velocity_jacobian,
 )
 
 
@@ -222,6 +228,107 @@ def test_simplified_pieces(params, rng):
     assert sj.A_s.shape == (6, 16) and sj.B_s.shape == (16, 6)
     np.testing.assert_allclose(np.linalg.norm(sj.directions, axis=1), 1.0)
     np.testing.assert_allclose(sj.A_s @ sj.B_s @ np.linalg.inv(sj.J_c), sj.J, atol=1e-12)
+
+
+# ------------------------------------------------------------------------------------
+# the steps of Table 1 and the closed-form control-loop path
+# ------------------------------------------------------------------------------------
+
+
+def test_step_functions_are_the_pieces_of_paper_and_simplified_jacobians(params, rng):
+    for th, legs in _configs(params, rng, 30):
+        pj = paper_jacobian(params, th, legs)
+        sj = simplified_jacobian(params, th, legs)
+        J_c, J_c_inv = central_jacobian_inverse(params, th)
+        np.testing.assert_array_equal(J_c, pj.J_c)
+        np.testing.assert_array_equal(J_c_inv, pj.J_c_inv)
+        np.testing.assert_array_equal(J_c, sj.J_c)
+        np.testing.assert_array_equal(matrix_A(params, th, legs), pj.A)
+        np.testing.assert_array_equal(matrix_B(params, th), pj.B)
+        np.testing.assert_array_equal(matrix_A_s(params, th), sj.A_s)
+        np.testing.assert_array_equal(matrix_B_s(params, th), sj.B_s)
+        assert matrix_A(params, th, legs).shape == (6, 22) and matrix_B(params, th).shape == (22, 6)
+        assert matrix_A_s(params, th).shape == (6, 16) and matrix_B_s(params, th).shape == (16, 6)
+
+
+def test_closed_form_central_inverse_is_the_inverse(dm, params, rng):
+    data = dm.model.createData()
+    worst = 0.0
+    for th in random_feasible_theta(params, rng, 300):
+        J_c, J_c_inv = central_jacobian_inverse(params, th)
+        ref = np.linalg.inv(J_c)
+        worst = max(worst, np.abs(J_c_inv - ref).max() / np.abs(ref).max())
+        np.testing.assert_allclose(J_c_inv @ J_c, np.eye(6), atol=1e-12)
+    q = dm.configuration(th, leg_joint_angles(params, th))
+    pin.computeJointJacobians(dm.model, data, q)
+    pin.updateFramePlacements(dm.model, data)
+    Jt = pin.getFrameJacobian(dm.model, data, dm.tool_frame, pin.LOCAL_WORLD_ALIGNED)
+    np.testing.assert_allclose(J_c, Jt[:, dm.central_idx], atol=1e-12)
+    print(f"closed-form J_c^-1 vs numpy.linalg.inv: {worst:.3g}")
+    assert worst < 1e-12
+
+
+def test_velocity_jacobian_equals_paper_and_simplified_jacobians(params, rng):
+    worst_full = worst_simp = 0.0
+    for th, legs in _configs(params, rng, 300):
+        J = paper_jacobian(params, th, legs).J
+        J_s = simplified_jacobian(params, th, legs).J
+        V = velocity_jacobian(params, th)
+        V_s = velocity_jacobian(params, th, kind="simplified")
+        assert V.shape == (6, 6) and V.flags.c_contiguous
+        worst_full = max(worst_full, _rel(V, J))
+        worst_simp = max(worst_simp, _rel(V_s, J_s))
+        np.testing.assert_array_equal(V[5], V_s[5])
+        np.testing.assert_allclose(V[5], J[5], rtol=1e-13, atol=1e-15)
+    print(f"velocity_jacobian vs paper J {worst_full:.3g}, vs simplified J {worst_simp:.3g}")
+    assert worst_full < 1e-12 and worst_simp < 1e-12
+    # without offsets the two kinds coincide (Eq. 29 is then exact)
+    p0 = params.replace(cp=0.0)
+    for th in random_feasible_theta(params, rng, 10):
+        np.testing.assert_allclose(
+            velocity_jacobian(p0, th, "simplified"), velocity_jacobian(p0, th), atol=1e-12
+        )
+        np.testing.assert_allclose(
+            velocity_jacobian(p0, th),
+            paper_jacobian(p0, th, leg_joint_angles(p0, th)).J,
+            atol=1e-12,
+        )
+
+
+def test_velocity_jacobian_needs_only_the_central_joints(dm, params, rng):
+    """It maps the tool twist to da/dt: J_closed (Pinocchio, da/dt -> twist) inverts it."""
+    data, cdatas = dm.create_data()
+    for th, legs in _configs(params, rng, 10):
+        cl = closed_loop_jacobians(dm, dm.configuration(th, legs), data, cdatas)
+        np.testing.assert_allclose(
+            velocity_jacobian(params, th) @ cl.J_closed, np.eye(6), atol=1e-9
+        )
+        assert isinstance(velocity_jacobian(params, list(th)), np.ndarray)
+
+
+def test_velocity_jacobian_errors(params, rng):
+    th = _singular_configurations(params)["J_c"]
+    for kind in ("full", "simplified"):
+        with pytest.raises(SingularityError) as exc:
+            velocity_jacobian(params, th, kind)
+        assert exc.value.matrix == "J_c"
+    with pytest.raises(SingularityError):
+        central_jacobian_inverse(params, th)
+    good = random_feasible_theta(params, rng, 1)[0]
+    with pytest.raises(SingularityError) as exc:
+        velocity_jacobian(params, good, threshold=1.0)
+    assert exc.value.threshold == 1.0
+    with pytest.raises(InputError) as exc:
+        velocity_jacobian(params, good, kind="bogus")
+    assert exc.value.what == "kind"
+    for bad in (np.zeros(5), [0, 0, 0.9, 0, 0, float("nan")], "abcdef"):
+        with pytest.raises(InputError) as exc:
+            velocity_jacobian(params, bad)
+        assert exc.value.what == "theta"
+    with pytest.raises(InputError):
+        velocity_jacobian({"cp": 0.02}, good)
+    with pytest.raises(InputError):
+        matrix_A(params, good, np.ones((5, 2)))
 
 
 # ------------------------------------------------------------------------------------
