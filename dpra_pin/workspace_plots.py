@@ -147,7 +147,9 @@ def plot_positional_cloud(params: Params, stem: str | Path, step: float = 0.025)
     pts = np.stack([X[shell], Y[shell], Z[shell]], axis=1) * 1e3
     fig = plt.figure(figsize=(13.0, 5.6))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
-    sc = ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], c=pts[:, 2], s=2, cmap="viridis")
+    sc = ax.scatter(
+        pts[:, 0], pts[:, 1], pts[:, 2], c=pts[:, 2], s=2, cmap="viridis", rasterized=True
+    )
     B = params.base1_anchors * 1e3
     ax.scatter(B[:, 0], B[:, 1], B[:, 2], c="k", marker="^", s=30)
     ax.set_xlabel("x (mm)")
