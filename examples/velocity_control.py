@@ -1,0 +1,24 @@
+"""The paper's velocity-control experiment (Fig. 13, 14): full vs simplified Jacobian.
+
+Usage: python examples/velocity_control.py [OUTPUT_DIR]
+"""
+
+import sys
+import tempfile
+from pathlib import Path
+
+import dpra_pin
+from dpra_pin.simulation import PAPER_PERIODS, plot_simulation, simulate, write_csv
+
+out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp())
+params = dpra_pin.load_params()
+for kind, period in PAPER_PERIODS.items():  # each Jacobian at the paper's cycle time
+    result = simulate(params, jacobian=kind, period=period)
+    s = result.summary()
+    print(
+        f"{kind:<10} T = {period * 1e3:.2f} ms: path deviation max {s['max_deviation_mm']:.3f} mm,"
+        f" RMS {s['rms_deviation_mm']:.3f} mm"
+    )
+    plot_simulation(result, out)
+write_csv(simulate(params), out / "trajectory.csv")  # full Jacobian, 1 ms
+print(f"plots and trajectory.csv in {out}; play it with: dpra view --animate {out}/trajectory.csv")
