@@ -371,6 +371,8 @@ def plot_simulation(result: SimulationResult, directory: str | Path) -> list[Pat
     x = result.positions * 1e3
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
     axes[0].plot(x[:, 0], x[:, 1])
+    span = max(0.01, 1.2 * float(np.abs(x[:, 1] - result.path.start[1] * 1e3).max()))
+    axes[0].set_ylim(result.path.start[1] * 1e3 - span, result.path.start[1] * 1e3 + span)
     axes[0].set_ylabel("y (mm)")
     axes[0].set_title("Position profiles (Fig. 14): x-y and x-z paths, deviation")
     axes[1].plot(x[:, 0], x[:, 2])
