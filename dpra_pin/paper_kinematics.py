@@ -27,8 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from functools import cached_property
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
@@ -80,6 +79,7 @@ DEFAULT_MAX_ITER = 50
 #: Names of the solver paths in the results.
 METHOD_CONSTANT = "constant-jacobian"
 METHOD_FALLBACK = "newton-line-search"
+METHOD_WARM = "constant-jacobian (warm)"
 
 _HALF_PI = 0.5 * math.pi
 _BLOCK = 8192  # samples per block of the batch solver (keeps the temporaries in cache)
@@ -112,6 +112,8 @@ class _Consts:
         "low",
         "params",
         "rho0",
+        "sym1",
+        "sym2",
     )
 
     def __init__(self, params: Params) -> None:
@@ -152,6 +154,48 @@ class _Consts:
         )
         self.low = tuple(float(v) for v in params.stroke_low)
         self.high = tuple(float(v) for v in params.stroke_high)
+        self.sym1 = _mirror_first(self.leg123)
+        self.sym2 = _mirror_second(self.leg45)
+
+
+def _mirror_first(leg123: tuple) -> tuple | None:
+    """Constants of the hot loop of the first mechanism, exploiting its symmetry.
+
+    geometry.md places legs 1 and 2 at phi = 120 and 240 deg, mirror images in the x-z
+    plane, and leg 3 at phi = 0 on the x axis: ``p_2 = (p_1x, -p_1y)``,
+    ``B_2 = (B_1x, -B_1y)``, ``p_3y = B_3y = 0`` (exactly, up to the rounding of
+    cos/sin of 120 and 240 deg, ~1e-17 m, which is averaged out). Then legs 1 and 2
+    share ``v_z`` and ``d_x``, and leg 3 needs no square root (its ``r = |v_z|``): see
+    :func:`_const1s`. Returns ``(p_x, B_x, p_y, B_y, K, G, H, p3_x, B3_x)`` (leg 1's) with
+    ``K = p_y^2 + B_y^2``, ``G = 2 p_y B_y``, ``H = 2 B_y``, or ``None`` if the anchors
+    are not mirrored (then the generic loop :func:`_const1` is used).
+    """
+    (p1x, p1y, b1x, b1y), (p2x, p2y, b2x, b2y), (p3x, p3y, b3x, b3y) = leg123
+    scale = max(abs(v) for leg in leg123 for v in leg)
+    eps = 1e-14 * scale
+    if not (
+        abs(p1x - p2x) <= eps
+        and abs(b1x - b2x) <= eps
+        and abs(p1y + p2y) <= eps
+        and abs(b1y + b2y) <= eps
+        and p3y == 0.0
+        and b3y == 0.0
+    ):
+        return None
+    px, bx = 0.5 * (p1x + p2x), 0.5 * (b1x + b2x)
+    py, by = 0.5 * (p1y - p2y), 0.5 * (b1y - b2y)
+    return (px, bx, py, by, py * py + by * by, 2.0 * py * by, 2.0 * by, p3x, b3x)
+
+
+def _mirror_second(leg45: tuple) -> tuple | None:
+    """Constants of the hot loop of the second mechanism: legs 4 and 5 are mirror images
+    (``+-zeta1``, ``+-zeta2``, geometry.md), so they share ``u_z`` and ``d_x``
+    (:func:`_const2s`). Returns ``(b_x, p_x, b_y, p_y, K, G, H)`` with ``K = b_y^2 + p_y^2``,
+    ``G = 2 p_y b_y``, ``H = 2 p_y`` (leg 4's), or ``None`` if not mirrored."""
+    (b4x, b4y, p4x, p4y), (b5x, b5y, p5x, p5y) = leg45
+    if not (b4x == b5x and p4x == p5x and b4y == -b5y and p4y == -p5y):
+        return None
+    return (b4x, p4x, b4y, p4y, b4y * b4y + p4y * p4y, 2.0 * p4y * b4y, 2.0 * p4y)
 
 
 _CONSTS: dict[int, _Consts] = {}
@@ -804,6 +848,175 @@ def _const2(k, x, Lsq, tol, ftol, max_iter):
     return None
 
 
+def _const1s(k, x, Lsq, tol, ftol, max_iter):
+    """:func:`_const1` for mirrored anchors (``k.sym1``, see :func:`_mirror_first`).
+
+    The same iteration (Eq. 18 with the Jacobian of :func:`_fj1` at ``x``, same stopping
+    rule) with fewer operations per step: with ``u = K + v_z^2 - G c1`` and
+    ``w = H s1 v_z``, ``d_y^2 + d_z^2`` is ``u + w`` for leg 1 and ``u - w`` for leg 2
+    (shared ``v_z``, ``d_x``), and ``v_z^2`` for leg 3. ``F(x)`` and ``J0`` are evaluated
+    together (the first step uses that ``F``), and ``J0`` is inverted inline.
+    """
+    t1, t2, t3 = x
+    cp = k.cp
+    px, bx, py, by, K, G, H, p3x, b3x = k.sym1
+    q1, q2, q3 = Lsq
+    sin, cos, sqrt = _sin, _cos, _sqrt
+    s1, c1, s2, c2 = sin(t1), cos(t1), sin(t2), cos(t2)
+    # F and J0 = dF/dX1 at x (the formulas of _fj1, legs 1 and 2 mirrored)
+    a = t3 * s2
+    b = cp + t3 * c2
+    tc = t3 * c2
+    vx = a + c2 * px
+    vz = b - s2 * px
+    dx = vx - bx
+    A2 = 2.0 * dx * (tc - s2 * px)
+    A3 = 2.0 * dx * s2
+    c1py, s1py, s1by = c1 * py, s1 * py, s1 * by
+    dy = c1py - s1 * vz - by
+    dz = s1py + c1 * vz
+    r = sqrt(dy * dy + dz * dz)
+    e = r - cp
+    f1 = dx * dx + e * e - q1
+    g = 2.0 * e / r
+    w = vz + s1by
+    j11, j12, j13 = g * dz * by, A2 - g * vx * w, A3 + g * c2 * w
+    dy = -c1py - s1 * vz + by
+    dz = c1 * vz - s1py
+    r = sqrt(dy * dy + dz * dz)
+    e = r - cp
+    f2 = dx * dx + e * e - q2
+    g = 2.0 * e / r
+    w = vz - s1by
+    j21, j22, j23 = -g * dz * by, A2 - g * vx * w, A3 + g * c2 * w
+    vx = a + c2 * p3x
+    vz = b - s2 * p3x
+    dx = vx - b3x
+    r = abs(vz)
+    e = r - cp
+    f3 = dx * dx + e * e - q3
+    g = 2.0 * e / r
+    j31, j32, j33 = 0.0, 2.0 * dx * (tc - s2 * p3x) - g * vx * vz, 2.0 * dx * s2 + g * c2 * vz
+    inv = _inv3(((j11, j12, j13), (j21, j22, j23), (j31, j32, j33)))
+    if inv is None:
+        return None
+    m11, m12, m13, m21, m22, m23, m31, m32, m33 = inv
+    prev = math.inf
+    it = 1
+    while True:
+        d1 = m11 * f1 + m12 * f2 + m13 * f3
+        d2 = m21 * f1 + m22 * f2 + m23 * f3
+        d3 = m31 * f1 + m32 * f2 + m33 * f3
+        t1 -= d1
+        t2 -= d2
+        t3 -= d3
+        last = abs(d1)
+        v = abs(d2)
+        if v > last:
+            last = v
+        v = abs(d3)
+        if v > last:
+            last = v
+        if last <= tol or last * last <= tol * (prev - last):
+            fm = max(abs(f1), abs(f2), abs(f3))
+            if fm <= ftol and _isfinite(t1 + t2 + t3):
+                return (t1, t2, t3), it, fm
+        elif not last < _MAX_STEP:  # divergent, or NaN
+            return None
+        if it == max_iter:
+            return None
+        it += 1
+        prev = last
+        s1, c1, s2, c2 = sin(t1), cos(t1), sin(t2), cos(t2)
+        a = t3 * s2
+        b = cp + t3 * c2
+        vz = b - s2 * px
+        dx = a + c2 * px - bx
+        u = K + vz * vz - G * c1
+        w = H * s1 * vz
+        dd = dx * dx
+        e = sqrt(u + w) - cp
+        f1 = dd + e * e - q1
+        e = sqrt(u - w) - cp
+        f2 = dd + e * e - q2
+        vz = b - s2 * p3x
+        dx = a + c2 * p3x - b3x
+        e = abs(vz) - cp
+        f3 = dx * dx + e * e - q3
+
+
+def _const2s(k, x, Lsq, tol, ftol, max_iter):
+    """:func:`_const2` for mirrored legs 4-5 (``k.sym2``, see :func:`_mirror_second`).
+
+    With ``u = K + u_z^2 - G c5`` and ``w = H s5 u_z``, ``d_y^2 + d_z^2`` is ``u - w`` for
+    leg 4 and ``u + w`` for leg 5 (shared ``u_z``, ``d_x``); ``F(x)`` and ``J0`` (the
+    formulas of :func:`_fj2`) are evaluated together, ``J0`` inverted inline.
+    """
+    t4, t5 = x
+    l2, cp = k.l2, k.cp
+    bx, px, by, py, K, G, H = k.sym2
+    q4, q5 = Lsq
+    sin, cos, sqrt = _sin, _cos, _sqrt
+    s4, c4, s5, c5 = sin(t4), cos(t4), sin(t5), cos(t5)
+    ux = c4 * bx + l2 * s4
+    uz = s4 * bx - (cp + l2 * c4)
+    dx = ux - px
+    A1 = 2.0 * dx * (l2 * c4 - s4 * bx)
+    c5by, s5by, s5py = c5 * by, s5 * by, s5 * py
+    c5uz, s5uz = c5 * uz, s5 * uz
+    dy = c5by + s5uz - py
+    dz = c5uz - s5by
+    r = sqrt(dy * dy + dz * dz)
+    e = r - cp
+    f4 = dx * dx + e * e - q4
+    g = 2.0 * e / r
+    j11, j12 = A1 + g * ux * (uz - s5py), -g * dz * py
+    dy = s5uz - c5by + py
+    dz = c5uz + s5by
+    r = sqrt(dy * dy + dz * dz)
+    e = r - cp
+    f5 = dx * dx + e * e - q5
+    g = 2.0 * e / r
+    j21, j22 = A1 + g * ux * (uz + s5py), g * dz * py
+    det = j11 * j22 - j12 * j21
+    scale = max(abs(j11), abs(j12), abs(j21), abs(j22))
+    if not (_isfinite(det) and abs(det) > 1e-14 * scale**2):
+        return None
+    ri = 1.0 / det
+    m11, m12, m21, m22 = j22 * ri, -j12 * ri, -j21 * ri, j11 * ri
+    prev = math.inf
+    it = 1
+    while True:
+        d4 = m11 * f4 + m12 * f5
+        d5 = m21 * f4 + m22 * f5
+        t4 -= d4
+        t5 -= d5
+        last = abs(d4)
+        v = abs(d5)
+        if v > last:
+            last = v
+        if last <= tol or last * last <= tol * (prev - last):
+            fm = max(abs(f4), abs(f5))
+            if fm <= ftol and _isfinite(t4 + t5):
+                return (t4, t5), it, fm
+        elif not last < _MAX_STEP:
+            return None
+        if it == max_iter:
+            return None
+        it += 1
+        prev = last
+        s4, c4, s5, c5 = sin(t4), cos(t4), sin(t5), cos(t5)
+        uz = s4 * bx - (cp + l2 * c4)
+        dx = c4 * bx + l2 * s4 - px
+        u = K + uz * uz - G * c5
+        w = H * s5 * uz
+        dd = dx * dx
+        e = sqrt(u - w) - cp
+        f4 = dd + e * e - q4
+        e = sqrt(u + w) - cp
+        f5 = dd + e * e - q5
+
+
 def _line_search(fj, f, inv, x, Lsq, tol, ftol, max_iter):
     """Full Newton with a backtracking (Armijo) line search on 0.5 |F|^2.
 
@@ -840,11 +1053,26 @@ def _line_search(fj, f, inv, x, Lsq, tol, ftol, max_iter):
     return None, max_iter, fm  # pragma: no cover
 
 
-def _solve1(k, L, tol, ftol, max_iter):
-    """First mechanism: ``(x, iterations, residual, method)``; raises NoAssemblyError."""
+def _warm_ok1(x) -> bool:
+    t1, t2, t3 = x
+    return -_HALF_PI < t1 < _HALF_PI and -_HALF_PI < t2 < _HALF_PI and t3 > 0.0
+
+
+def _solve1(k, L, tol, ftol, max_iter, warm=None):
+    """First mechanism: ``(x, iterations, residual, method)``; raises NoAssemblyError.
+
+    ``warm``: a previous ``(t1, t2, t3)`` to start the constant-Jacobian iteration from
+    (its Jacobian is then evaluated there); if that fails, or ends outside
+    ``|t1|, |t2| < 90 deg``, ``t3 > 0``, the cold start follows.
+    """
     Lsq = (L[0] * L[0], L[1] * L[1], L[2] * L[2])
+    const = _const1 if k.sym1 is None else _const1s
+    if warm is not None:
+        res = const(k, warm, Lsq, tol, ftol, max_iter)
+        if res is not None and _warm_ok1(res[0]):
+            return (*res, METHOD_WARM)
     x0 = _init1(k, L[0], L[1], L[2])
-    res = _const1(k, x0, Lsq, tol, ftol, max_iter)
+    res = const(k, x0, Lsq, tol, ftol, max_iter)
     if res is not None:
         return (*res, METHOD_CONSTANT)
     x, it, fm = _line_search(
@@ -862,11 +1090,24 @@ def _solve1(k, L, tol, ftol, max_iter):
     return x, it, fm, METHOD_FALLBACK
 
 
-def _solve2(k, L, tol, ftol, max_iter):
-    """Second mechanism: ``(x, iterations, residual, method)``; raises NoAssemblyError."""
+def _solve2(k, L, tol, ftol, max_iter, warm=None):
+    """Second mechanism: ``(x, iterations, residual, method)``; raises NoAssemblyError.
+
+    ``warm``: a previous ``(t4, t5)``, as in :func:`_solve1` (kept if ``|t4|, |t5| < 90
+    deg``).
+    """
     Lsq = (L[3] * L[3], L[4] * L[4])
+    const = _const2 if k.sym2 is None else _const2s
+    if warm is not None:
+        res = const(k, warm, Lsq, tol, ftol, max_iter)
+        if (
+            res is not None
+            and -_HALF_PI < res[0][0] < _HALF_PI
+            and -_HALF_PI < res[0][1] < _HALF_PI
+        ):
+            return (*res, METHOD_WARM)
     x0 = _init2(k, L[3], L[4])
-    res = _const2(k, x0, Lsq, tol, ftol, max_iter)
+    res = const(k, x0, Lsq, tol, ftol, max_iter)
     if res is not None:
         return (*res, METHOD_CONSTANT)
     x, it, fm = _line_search(
@@ -923,9 +1164,8 @@ def _tool(k: _Consts, t1, t2, t3, t4, t5, t6):
     return R, O
 
 
-@dataclass(frozen=True, eq=False)
 class DirectKinematicsResult:
-    """Result of :func:`direct_kinematics`.
+    """Result of :func:`direct_kinematics` (read-only).
 
     Attributes:
         pose: The tool frame {6} in {0} (``pin.SE3``; translation m).
@@ -933,37 +1173,138 @@ class DirectKinematicsResult:
         actuators: The input ``a = (L1..L5, theta6)``, shape (6,).
         iterations: Newton iterations of the first and of the second mechanism.
         residual: ``max |cf_i|`` over the five GC equations at the solution (m^2).
-        methods: Solver path of each mechanism, ``"constant-jacobian"`` (Eq. 18) or
-            ``"newton-line-search"`` (the fallback).
+        methods: Solver path of each mechanism: ``"constant-jacobian"`` (Eq. 18 from the
+            simplified-DPRA initial value), ``"constant-jacobian (warm)"`` (Eq. 18 from the
+            ``initial`` joints) or ``"newton-line-search"`` (the fallback).
         params: The design parameters used (for :attr:`leg_joints`).
+
+    The arrays and the ``pin.SE3`` are built on first access (the control loop often
+    needs only :attr:`central_joints`), then cached; they are the same objects on every
+    access, as attributes of a frozen dataclass would be.
     """
 
-    pose: pin.SE3
-    central_joints: np.ndarray
-    actuators: np.ndarray
-    iterations: tuple[int, int]
-    residual: float
-    methods: tuple[str, str]
-    params: Params = field(repr=False)
+    __slots__ = (
+        "_O",
+        "_R",
+        "_a",
+        "_actuators",
+        "_central",
+        "_iterations",
+        "_legs",
+        "_methods",
+        "_params",
+        "_pose",
+        "_residual",
+        "_t",
+    )
+
+    def __init__(
+        self,
+        pose: pin.SE3,
+        central_joints: np.ndarray,
+        actuators: np.ndarray,
+        iterations: tuple[int, int],
+        residual: float,
+        methods: tuple[str, str],
+        params: Params,
+    ) -> None:
+        self._R = self._O = self._t = self._a = self._legs = None
+        self._pose = pose
+        self._central = central_joints
+        self._actuators = actuators
+        self._iterations = iterations
+        self._residual = residual
+        self._methods = methods
+        self._params = params
+
+    @property
+    def pose(self) -> pin.SE3:
+        p = self._pose
+        if p is None:
+            p = self._pose = pin.SE3(np.array(self._R).reshape(3, 3), np.array(self._O))
+        return p
+
+    @property
+    def central_joints(self) -> np.ndarray:
+        c = self._central
+        if c is None:
+            c = self._central = np.array(self._t)
+        return c
+
+    @property
+    def actuators(self) -> np.ndarray:
+        c = self._actuators
+        if c is None:
+            c = self._actuators = np.array(self._a)
+        return c
+
+    @property
+    def iterations(self) -> tuple[int, int]:
+        return self._iterations
+
+    @property
+    def residual(self) -> float:
+        return self._residual
+
+    @property
+    def methods(self) -> tuple[str, str]:
+        return self._methods
+
+    @property
+    def params(self) -> Params:
+        return self._params
 
     @property
     def method(self) -> str:
-        """The worse of the two solver paths."""
-        return METHOD_FALLBACK if METHOD_FALLBACK in self.methods else METHOD_CONSTANT
+        """The worse of the two solver paths (fallback, then cold, then warm)."""
+        m = self._methods
+        if METHOD_FALLBACK in m:
+            return METHOD_FALLBACK
+        return METHOD_CONSTANT if METHOD_CONSTANT in m else METHOD_WARM
 
-    @cached_property
+    @property
     def leg_joints(self) -> np.ndarray:
         """Passive leg joints ``(u1, u2, L)`` per leg, shape (5, 3) (see :func:`leg_joints`).
 
         Together with :attr:`central_joints` this is the full 21-joint configuration.
         """
-        return leg_joints(self.params, self.central_joints)
+        q = self._legs
+        if q is None:
+            q = self._legs = leg_joints(self._params, self.central_joints)
+        return q
+
+    def __repr__(self) -> str:
+        return (
+            f"DirectKinematicsResult(pose={self.pose!r}, central_joints={self.central_joints!r}, "
+            f"actuators={self.actuators!r}, iterations={self._iterations!r}, "
+            f"residual={self._residual!r}, methods={self._methods!r})"
+        )
+
+
+_new_result = DirectKinematicsResult.__new__
+
+
+def _initial(initial: object) -> list:
+    """``(t1..t5)`` from a 5- or 6-vector of central joints (``t6`` is ignored)."""
+    if type(initial) is np.ndarray and initial.dtype == np.float64 and initial.ndim == 1:
+        x = initial.tolist()
+    else:
+        try:
+            x = np.asarray(initial, dtype=float).tolist()
+        except (TypeError, ValueError):
+            raise InputError("initial", initial, "must be 5 or 6 central joints") from None
+    if type(x) is not list or len(x) not in (5, 6) or type(x[0]) is list:
+        raise InputError("initial", initial, "must have shape (5,) or (6,): theta1..theta5(6)")
+    if not _isfinite(x[0] + x[1] + x[2] + x[3] + x[4]):
+        raise InputError("initial", initial, "must be finite")
+    return x
 
 
 def direct_kinematics(
     params: Params,
     a: Sequence[float] | np.ndarray,
     *,
+    initial: Sequence[float] | np.ndarray | None = None,
     tol: float = DEFAULT_TOL,
     ftol: float = DEFAULT_FTOL,
     max_iter: int = DEFAULT_MAX_ITER,
@@ -981,9 +1322,22 @@ def direct_kinematics(
        initial value (up to ``max(2 max_iter, 100)`` iterations).
     4. ``Kin_center(t1..t6)`` (Eq. 1) gives the tool pose.
 
+    Warm start (tracking in a control loop): with ``initial`` = the previous cycle's
+    central joints, step 2 starts from ``X^0 = initial`` instead (the constant Jacobian is
+    evaluated there: still Eq. 18, with a better initial value, so fewer iterations). If
+    that fails for a mechanism, or ends outside ``|t1|, |t2|, |t4|, |t5| < 90 deg``,
+    ``t3 > 0``, that mechanism is solved cold (steps 1-3). The methods then read
+    ``"constant-jacobian (warm)"``.
+
+    The hot loops use the mirror symmetry of the anchors (legs 1-2 and 4-5,
+    geometry.md) to share terms between legs; the iteration, its Jacobian and its
+    stopping rule are unchanged. The ``pose`` and the arrays of the result are built
+    lazily.
+
     Args:
         params: Design parameters.
         a: Actuator coordinates ``(L1, L2, L3, L4, L5, theta6)`` (m, rad), shape (6,).
+        initial: Optional warm start: ``(t1..t5)`` or ``(t1..t6)`` (``t6`` is ignored).
         tol: Step tolerance (inf-norm; m for ``t3``, rad otherwise).
         ftol: Residual tolerance on ``max |cf_i|`` (m^2).
         max_iter: Iteration bound of the constant-Jacobian phase.
@@ -992,7 +1346,7 @@ def direct_kinematics(
         The pose, the central joints, iteration counts, residual and solver paths.
 
     Raises:
-        InputError: ``a`` is not 6 finite numbers.
+        InputError: ``a`` is not 6 finite numbers, or ``initial`` is malformed.
         OutOfStrokeError: An actuator is outside its stroke (each one is listed).
         NoAssemblyError: Even the line-search fallback did not converge (e.g. leg
             lengths that no configuration of the mechanism realises).
@@ -1002,27 +1356,37 @@ def direct_kinematics(
         av = a.tolist()
     else:
         av = _vector(a, 6, "a").tolist()
+    a0, a1, a2, a3, a4, t6 = av
     low, high = k.low, k.high
-    for j in range(6):
-        v = av[j]
-        if not low[j] <= v <= high[j]:
-            if not _isfinite(v):
-                raise InputError("a", a, "must be finite")
-            raise OutOfStrokeError(_stroke_violations(k, av))
-    x1, it1, r1, m1 = _solve1(k, av, tol, ftol, max_iter)
-    x2, it2, r2, m2 = _solve2(k, av, tol, ftol, max_iter)
-    t6 = av[5]
-    R, O = _tool(k, x1[0], x1[1], x1[2], x2[0], x2[1], t6)
-    pose = pin.SE3(np.array(R).reshape(3, 3), np.array(O))
-    return DirectKinematicsResult(
-        pose,
-        np.array([x1[0], x1[1], x1[2], x2[0], x2[1], t6]),
-        np.array(av),
-        (it1, it2),
-        max(r1, r2),
-        (m1, m2),
-        params,
-    )
+    if not (
+        low[0] <= a0 <= high[0]
+        and low[1] <= a1 <= high[1]
+        and low[2] <= a2 <= high[2]
+        and low[3] <= a3 <= high[3]
+        and low[4] <= a4 <= high[4]
+        and low[5] <= t6 <= high[5]
+    ):
+        if not _isfinite(a0 + a1 + a2 + a3 + a4 + t6):
+            raise InputError("a", a, "must be finite")
+        raise OutOfStrokeError(_stroke_violations(k, av))
+    if initial is None:
+        w1 = w2 = None
+    else:
+        x = _initial(initial)
+        w1, w2 = x[0:3], x[3:5]
+    x1, it1, r1, m1 = _solve1(k, av, tol, ftol, max_iter, w1)
+    x2, it2, r2, m2 = _solve2(k, av, tol, ftol, max_iter, w2)
+    t = [x1[0], x1[1], x1[2], x2[0], x2[1], t6]
+    res = _new_result(DirectKinematicsResult)
+    res._R, res._O = _tool(k, t[0], t[1], t[2], t[3], t[4], t6)
+    res._t = t
+    res._a = av
+    res._pose = res._central = res._actuators = res._legs = None
+    res._iterations = (it1, it2)
+    res._residual = r1 if r1 > r2 else r2
+    res._methods = (m1, m2)
+    res._params = params
+    return res
 
 
 # ------------------------------------------------------------------------------------

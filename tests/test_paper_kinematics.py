@@ -312,6 +312,96 @@ def test_dk_fallback_and_failure(params):
         pk.direct_kinematics(params, [0.754, 0.754, 1.128, 0.7, 0.7, 0.0])
 
 
+def test_dk_warm_start_tracks_a_trajectory(params, samples):
+    """initial = the previous cycle's joints: same solution, fewer iterations."""
+    rng = np.random.default_rng(8)
+    cold_it = warm_it = 0
+    for th in samples[:200]:
+        step = rng.normal(size=6) * 2e-4  # one 1 ms cycle at ~0.2 m/s
+        nxt = th + step
+        a = np.r_[ref_lengths(params, nxt), nxt[5]]
+        if not (np.all(a >= params.stroke_low) and np.all(a <= params.stroke_high)):
+            continue
+        cold = pk.direct_kinematics(params, a)
+        for initial in (th, th[:5], list(th)):
+            warm = pk.direct_kinematics(params, a, initial=initial)
+            assert warm.methods == ("constant-jacobian (warm)",) * 2
+            assert warm.method == "constant-jacobian (warm)"
+            np.testing.assert_allclose(warm.central_joints, cold.central_joints, atol=1e-12)
+            np.testing.assert_allclose(warm.central_joints, nxt, atol=1e-10)
+            np.testing.assert_allclose(warm.pose.translation, cold.pose.translation, atol=1e-12)
+            np.testing.assert_allclose(warm.pose.rotation, cold.pose.rotation, atol=1e-12)
+            assert warm.residual <= pk.DEFAULT_FTOL
+        cold_it += sum(cold.iterations)
+        warm_it += sum(warm.iterations)
+        assert max(warm.iterations) <= 6
+    print(f"iterations per solve: cold {cold_it / 200:.2f}, warm {warm_it / 200:.2f}")
+    assert warm_it < 0.7 * cold_it
+
+
+def test_dk_warm_start_falls_back_to_the_cold_start(params, samples):
+    th = samples[1]
+    a = np.r_[ref_lengths(params, th), th[5]]
+    cold = pk.direct_kinematics(params, a)
+    # a useless initial value: the warm iteration diverges or leaves the joint ranges
+    for bad in ([1.5, -1.5, 5.0, 1.5, -1.5], [0.0, 0.0, -1.0, 3.0, 3.0, 0.0]):
+        res = pk.direct_kinematics(params, a, initial=bad)
+        assert "constant-jacobian (warm)" not in res.methods
+        np.testing.assert_allclose(res.central_joints, cold.central_joints, atol=1e-12)
+    # one mechanism warm, the other cold: the result names the worse path
+    mixed = np.r_[th[:3], 3.0, 3.0]
+    res = pk.direct_kinematics(params, a, initial=mixed)
+    assert res.methods == ("constant-jacobian (warm)", "constant-jacobian")
+    assert res.method == "constant-jacobian"
+    np.testing.assert_allclose(res.central_joints, th, atol=1e-10)
+    assert pk.direct_kinematics(params, a, initial=th).iterations == (1, 1)  # exact already
+    res = pk.direct_kinematics(params, a, initial=th + 1e-3, max_iter=1)
+    assert res.method == "newton-line-search"
+    np.testing.assert_allclose(res.central_joints, th, atol=1e-10)
+    for bad in ([0.0] * 4, [0.0] * 7, [[0.0] * 6], "abcdef", [0, 0, 0.9, float("nan"), 0]):
+        with pytest.raises(InputError) as exc:
+            pk.direct_kinematics(params, a, initial=bad)
+        assert exc.value.what == "initial"
+
+
+def test_dk_result_is_lazy_and_read_only(params, samples):
+    th = samples[2]
+    a = np.r_[ref_lengths(params, th), th[5]]
+    res = pk.direct_kinematics(params, a)
+    assert res.central_joints is res.central_joints  # cached
+    assert res.pose is res.pose and isinstance(res.pose, pin.SE3)
+    assert res.actuators is res.actuators and res.leg_joints is res.leg_joints
+    assert res.params is params and isinstance(res.residual, float)
+    assert isinstance(res.iterations, tuple) and len(res.methods) == 2
+    for name in ("pose", "central_joints", "actuators", "iterations", "residual", "methods"):
+        with pytest.raises(AttributeError):
+            setattr(res, name, None)
+    text = repr(res)
+    assert text.startswith("DirectKinematicsResult(pose=") and "methods=" in text
+    # the public constructor still takes the former dataclass fields
+    other = pk.DirectKinematicsResult(
+        res.pose, res.central_joints, res.actuators, (1, 1), 0.0, ("constant-jacobian",) * 2, params
+    )
+    assert other.pose is res.pose and other.method == "constant-jacobian"
+    np.testing.assert_array_equal(other.leg_joints, res.leg_joints)
+
+
+def test_dk_generic_and_mirrored_loops_agree(params, samples, monkeypatch):
+    """The hot loops exploit the mirrored anchors; the generic loops give the same."""
+    k = pk._consts(params)
+    assert k.sym1 is not None and k.sym2 is not None
+    A = [np.r_[ref_lengths(params, th), th[5]] for th in samples[:200]]
+    fast = [pk.direct_kinematics(params, a) for a in A]
+    monkeypatch.setattr(k, "sym1", None)
+    monkeypatch.setattr(k, "sym2", None)
+    same = 0
+    for a, f in zip(A, fast, strict=True):
+        g = pk.direct_kinematics(params, a)
+        np.testing.assert_allclose(g.central_joints, f.central_joints, atol=1e-12)
+        same += g.iterations == f.iterations
+    assert same >= 0.95 * len(A)
+
+
 # --- inverse kinematics ------------------------------------------------------------------
 
 
