@@ -26,7 +26,9 @@ The anchors ``B_i``, ``p_i``, ``b_i`` of :class:`~dpra_pin.params.Params` all li
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,7 +84,8 @@ METHOD_FALLBACK = "newton-line-search"
 METHOD_WARM = "constant-jacobian (warm)"
 
 _HALF_PI = 0.5 * math.pi
-_BLOCK = 8192  # samples per block of the batch solver (keeps the temporaries in cache)
+_BLOCK = 16384  # samples per block of the batch solver (one block per thread at a time)
+_WORKERS = min(2, os.cpu_count() or 1)  # threads of the batch solver
 _FALLBACK_MIN_ITER = 100  # iteration budget of the line-search fallback, at least
 _MAX_STEP = 1.0  # a constant-Jacobian step larger than this (m or rad) is divergence
 _sin, _cos, _sqrt, _atan2, _hypot = math.sin, math.cos, math.sqrt, math.atan2, math.hypot
@@ -1778,6 +1781,237 @@ def _const_batch(k, fbatch, inv_batch, X0, Lsq, tol, ftol, max_iter):
     return X_out, it_out, res_out, ok_out
 
 
+#: Below this step (rad) the batch loops update sin/cos incrementally (see _rotate).
+_SMALL_STEP = 1e-2
+
+
+def _rotate(s, c, d, t1, t2, t3):
+    """``(sin, cos)(t - d)`` in place from ``(s, c) = (sin, cos)(t)``, for ``|d| < 1e-2``.
+
+    Angle addition with ``cos d = 1 - d^2/2 + d^4/24 - d^6/720`` and
+    ``sin d = d - d^3/6 + d^5/120`` (truncation below ``d^8/40320 < 3e-21`` and
+    ``d^7/5040 < 2e-18``): 18 flops instead of ``np.sin`` and ``np.cos`` (~5 ns per
+    element each here). ``t1..t3`` are scratch.
+    """
+    d2 = np.multiply(d, d, out=t1)
+    cd = np.multiply(d2, 1.0 / 720.0, out=t2)
+    np.subtract(1.0 / 24.0, cd, out=cd)
+    cd *= d2
+    np.subtract(0.5, cd, out=cd)
+    cd *= d2
+    np.subtract(1.0, cd, out=cd)
+    sd = np.multiply(d2, 1.0 / 120.0, out=t3)
+    np.subtract(1.0 / 6.0, sd, out=sd)
+    sd *= d2
+    np.subtract(1.0, sd, out=sd)
+    sd *= d
+    tmp = np.multiply(c, sd, out=t1)
+    sd *= s
+    s *= cd  # s' = s cd - c sd
+    s -= tmp
+    c *= cd  # c' = c cd + s sd
+    c += sd
+
+
+def _resid1_batch(k, S, X, Q, F, T):
+    """cf_1..cf_3 into ``F``: the mirrored formulas of :func:`_const1s` (``T`` scratch)."""
+    s1, c1, s2, c2 = S
+    t3 = X[2]
+    q1, q2, q3 = Q
+    f1, f2, f3 = F
+    a, b, vz, dx, u, w = T[:6]
+    px, bx, _, _, K, G, H, p3x, b3x = k.sym1
+    cp = k.cp
+    mul, sub = np.multiply, np.subtract
+    mul(t3, s2, out=a)
+    mul(t3, c2, out=b)
+    b += cp
+    mul(s2, px, out=vz)
+    sub(b, vz, out=vz)
+    mul(c2, px, out=dx)
+    dx += a
+    dx -= bx
+    mul(vz, vz, out=u)
+    u += K
+    mul(c1, G, out=w)
+    u -= w
+    mul(s1, H, out=w)
+    w *= vz
+    dx *= dx
+    np.add(u, w, out=f1)
+    np.sqrt(f1, out=f1)
+    f1 -= cp
+    f1 *= f1
+    f1 += dx
+    f1 -= q1
+    sub(u, w, out=f2)
+    np.sqrt(f2, out=f2)
+    f2 -= cp
+    f2 *= f2
+    f2 += dx
+    f2 -= q2
+    mul(s2, p3x, out=vz)
+    sub(b, vz, out=vz)
+    np.abs(vz, out=vz)
+    vz -= cp
+    vz *= vz
+    mul(c2, p3x, out=f3)
+    f3 += a
+    f3 -= b3x
+    f3 *= f3
+    f3 += vz
+    f3 -= q3
+
+
+def _resid2_batch(k, S, X, Q, F, T):
+    """cf_4, cf_5 into ``F``: the mirrored formulas of :func:`_const2s` (``T`` scratch)."""
+    s4, c4, s5, c5 = S
+    q4, q5 = Q
+    f4, f5 = F
+    uz, dx, u, w = T[:4]
+    bx, px, _, _, K, G, H = k.sym2
+    l2, cp = k.l2, k.cp
+    mul, sub = np.multiply, np.subtract
+    mul(c4, l2, out=uz)
+    uz += cp
+    mul(s4, bx, out=w)
+    sub(w, uz, out=uz)
+    mul(c4, bx, out=dx)
+    mul(s4, l2, out=w)
+    dx += w
+    dx -= px
+    mul(uz, uz, out=u)
+    u += K
+    mul(c5, G, out=w)
+    u -= w
+    mul(s5, H, out=w)
+    w *= uz
+    dx *= dx
+    sub(u, w, out=f4)
+    np.sqrt(f4, out=f4)
+    f4 -= cp
+    f4 *= f4
+    f4 += dx
+    f4 -= q4
+    np.add(u, w, out=f5)
+    np.sqrt(f5, out=f5)
+    f5 -= cp
+    f5 *= f5
+    f5 += dx
+    f5 -= q5
+
+
+def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter):
+    """Constant-Jacobian Newton (Eq. 18) on N samples at once: the rule of :func:`_const1s`.
+
+    ``X0`` the initial values (the first two entries are angles), ``F0`` the residuals
+    there, ``M`` the inverted constant Jacobians (row-major, n*n arrays), ``ok0`` where
+    they exist, ``Q`` the squared leg lengths. Returns
+    ``(X (n, N), iterations (N,), residual (N,), ok (N,))``.
+
+    The working set is one 2-D array (X, sin/cos, M, Q, step, F, previous step size per
+    sample) with preallocated scratch rows, so that the loop allocates nothing. A sample
+    is recorded at the iteration where the scalar solver stops; recorded and divergent
+    samples are compressed out (one indexing call) once they are a quarter of the set
+    (until then they keep iterating, harmlessly). Once every step of the set is below
+    1e-2, sin and cos are updated from the step (:func:`_rotate`) instead of recomputed.
+    """
+    n = len(X0)
+    N = X0[0].shape[0]
+    iS = n
+    iM = iS + 4
+    iQ = iM + n * n
+    iD = iQ + n
+    iF = iD + n
+    iP = iF + n
+    W = np.empty((iP + 1, N))
+    W[:n] = X0
+    W[iM:iQ] = M
+    W[iQ:iD] = Q
+    W[iF:iP] = F0
+    W[iP] = np.inf
+    T = np.empty((8, N))
+    B = np.empty((4, N), dtype=bool)
+    X_out = np.full((n, N), np.nan)
+    it_out = np.full(N, -1, dtype=np.int64)
+    res_out = np.full(N, np.nan)
+    ok_out = np.zeros(N, dtype=bool)
+    idx = np.arange(N)
+    if not ok0.all():
+        idx = idx[ok0]
+        W[:, : idx.size] = W[:, ok0]
+    na = idx.size
+    B[2, :na] = False  # recorded
+    have_trig = False
+    for it in range(1, max_iter + 1):
+        if na == 0:
+            break
+        V = W[:, :na]
+        Tv = T[:, :na]
+        Bv = B[:, :na]
+        X = [V[r] for r in range(n)]
+        F = [V[iF + r] for r in range(n)]
+        D = [V[iD + r] for r in range(n)]
+        tmp, last, fm = Tv[0], Tv[1], Tv[2]
+        small, conv, rec, keep = Bv[0], Bv[1], Bv[2], Bv[3]
+        for r in range(n):
+            d = D[r]
+            np.multiply(V[iM + r * n], F[0], out=d)
+            for c in range(1, n):
+                d += np.multiply(V[iM + r * n + c], F[c], out=tmp)
+            X[r] -= d
+        np.abs(D[0], out=last)
+        np.abs(F[0], out=fm)
+        for r in range(1, n):
+            np.maximum(last, np.abs(D[r], out=tmp), out=last)
+            np.maximum(fm, np.abs(F[r], out=tmp), out=fm)
+        prev = V[iP]
+        np.less_equal(last, tol, out=small)
+        np.subtract(prev, last, out=prev)  # prev - last (inf - x = inf)
+        prev *= tol
+        np.multiply(last, last, out=tmp)
+        small |= np.less_equal(tmp, prev, out=keep)
+        np.less_equal(fm, ftol, out=conv)
+        conv &= small
+        np.greater(conv, rec, out=conv)  # and not yet recorded
+        np.copyto(prev, last)  # the step size, for the next estimate
+        if conv.any():
+            sel = idx[conv]
+            X_out[:, sel] = V[:n, conv]
+            it_out[sel] = it
+            res_out[sel] = fm[conv]
+            ok_out[sel] = True
+            rec |= conv
+        if it == max_iter:
+            break
+        np.less(last, _MAX_STEP, out=keep)  # not divergent (also not NaN) ...
+        keep |= small
+        bad = not keep.all()
+        np.greater(keep, rec, out=keep)  # ... and not recorded
+        nkeep = int(np.count_nonzero(keep))
+        if nkeep == 0:
+            break
+        if bad or (na - nkeep) * 4 > na:
+            idx = idx[keep]
+            W[:, :nkeep] = V[:, keep]
+            na = nkeep
+            V = W[:, :na]
+            B[2, :na] = False
+            Tv = T[:, :na]
+            X = [V[r] for r in range(n)]
+        S = [V[iS + j] for j in range(4)]
+        if have_trig and float(V[iP].max()) < _SMALL_STEP:
+            for j in range(2):
+                _rotate(S[2 * j], S[2 * j + 1], V[iD + j], Tv[0], Tv[1], Tv[2])
+        else:
+            for j in range(2):
+                np.sin(X[j], out=S[2 * j])
+                np.cos(X[j], out=S[2 * j + 1])
+            have_trig = True
+        resid(k, S, X, [V[iQ + r] for r in range(n)], [V[iF + r] for r in range(n)], Tv)
+    return X_out, it_out, res_out, ok_out
+
+
 @dataclass(frozen=True, eq=False)
 class BatchDirectKinematics:
     """Result of :func:`direct_kinematics_batch` (N samples).
@@ -1849,39 +2083,64 @@ def direct_kinematics_batch(
     it2 = np.empty(N, dtype=np.int64)
     r1, r2 = np.empty(N), np.empty(N)
     ok1, ok2 = np.empty(N, dtype=bool), np.empty(N, dtype=bool)
-    for lo in range(0, N, _BLOCK):  # blocks that stay in cache; vectorised inside
-        sl = slice(lo, min(N, lo + _BLOCK))
+
+    def block(sl: slice) -> None:
         L = [A[sl, j] for j in range(5)]
         Lsq = [v * v for v in L]
         X1_0 = _init1_batch(k, L[0], L[1], L[2])
         X2_0 = _init2_batch(k, L[3], L[4])
-        X1[:, sl], it1[sl], r1[sl], ok1[sl] = _const_batch(
-            k, _f1_batch, _inv3_batch, X1_0, Lsq[:3], tol, ftol, max_iter
-        )
-        X2[:, sl], it2[sl], r2[sl], ok2[sl] = _const_batch(
-            k, _f2_batch, _inv2_batch, X2_0, Lsq[3:], tol, ftol, max_iter
-        )
-    fallback = ~(ok1 & ok2)
-    converged = np.ones(N, dtype=bool)
-    for i in np.nonzero(fallback)[0].tolist():
-        av = A[i].tolist()
-        try:
-            if not ok1[i]:
-                x, it, fm, _ = _solve1(k, av, tol, ftol, max_iter)
-                X1[:, i] = x
-                it1[i], r1[i] = it, fm
-            if not ok2[i]:
-                x, it, fm, _ = _solve2(k, av, tol, ftol, max_iter)
-                X2[:, i] = x
-                it2[i], r2[i] = it, fm
-        except ConvergenceError:
-            converged[i] = False
-            X1[:, i] = np.nan
-            X2[:, i] = np.nan
-    t1, t2, t3 = X1
-    t4, t5 = X2
-    t6 = A[:, 5]
-    positions, rotations = _tool_batch(k, t1, t2, t3, t4, t5, t6)
+        if k.sym1 is None:
+            out1 = _const_batch(k, _f1_batch, _inv3_batch, X1_0, Lsq[:3], tol, ftol, max_iter)
+        else:
+            F0, J0 = _f1_batch(k, *X1_0, Lsq[:3], want_j=True)
+            inv, ok = _inv3_batch(J0)
+            out1 = _chord_batch(k, _resid1_batch, X1_0, F0, inv, ok, Lsq[:3], tol, ftol, max_iter)
+        if k.sym2 is None:
+            out2 = _const_batch(k, _f2_batch, _inv2_batch, X2_0, Lsq[3:], tol, ftol, max_iter)
+        else:
+            F0, J0 = _f2_batch(k, *X2_0, Lsq[3:], want_j=True)
+            inv, ok = _inv2_batch(J0)
+            out2 = _chord_batch(k, _resid2_batch, X2_0, F0, inv, ok, Lsq[3:], tol, ftol, max_iter)
+        X1[:, sl], it1[sl], r1[sl], ok1[sl] = out1
+        X2[:, sl], it2[sl], r2[sl], ok2[sl] = out2
+
+    blocks = [slice(lo, min(N, lo + _BLOCK)) for lo in range(0, N, _BLOCK)]
+    workers = min(_WORKERS, len(blocks))
+    pool = ThreadPoolExecutor(workers) if workers > 1 else None
+    try:
+        _map(pool, block, blocks)
+        fallback = ~(ok1 & ok2)
+        converged = np.ones(N, dtype=bool)
+        for i in np.nonzero(fallback)[0].tolist():
+            av = A[i].tolist()
+            try:
+                if not ok1[i]:
+                    x, it, fm, _ = _solve1(k, av, tol, ftol, max_iter)
+                    X1[:, i] = x
+                    it1[i], r1[i] = it, fm
+                if not ok2[i]:
+                    x, it, fm, _ = _solve2(k, av, tol, ftol, max_iter)
+                    X2[:, i] = x
+                    it2[i], r2[i] = it, fm
+            except ConvergenceError:
+                converged[i] = False
+                X1[:, i] = np.nan
+                X2[:, i] = np.nan
+        t1, t2, t3 = X1
+        t4, t5 = X2
+        t6 = A[:, 5]
+        positions = np.empty((N, 3))
+        rotations = np.empty((N, 3, 3))
+
+        def tool(sl: slice) -> None:
+            positions[sl], rotations[sl] = _tool_batch(
+                k, t1[sl], t2[sl], t3[sl], t4[sl], t5[sl], t6[sl]
+            )
+
+        _map(pool, tool, blocks)
+    finally:
+        if pool is not None:
+            pool.shutdown()
     return BatchDirectKinematics(
         positions,
         rotations,
@@ -1891,6 +2150,17 @@ def direct_kinematics_batch(
         fallback,
         converged,
     )
+
+
+def _map(pool, fn, items) -> None:
+    """``fn`` over ``items``, in the thread pool if there is one (numpy releases the GIL
+    inside its loops, so blocks run in parallel)."""
+    if pool is None:
+        for x in items:
+            fn(x)
+    else:
+        for _ in pool.map(fn, items):
+            pass
 
 
 def _tool_batch(k, t1, t2, t3, t4, t5, t6):

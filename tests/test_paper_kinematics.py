@@ -464,6 +464,42 @@ def test_batch_dk_equals_scalar(params, samples):
     np.testing.assert_allclose(batch.central_joints, th, atol=1e-10)
 
 
+def test_batch_dk_blocks_threads_and_generic_path_equal_scalar(params, samples, monkeypatch):
+    """Several blocks in the thread pool, with a fallback sample and a failing one."""
+    th = samples[:400]
+    A = np.column_stack([np.array([ref_lengths(params, t) for t in th]), th[:, 5]])
+    A[7] = [0.754, 0.754, 1.128, 0.7, 0.7, 0.0]  # no assembly
+    monkeypatch.setattr(pk, "_BLOCK", 64)
+    monkeypatch.setattr(pk, "_WORKERS", 2)
+    batch = pk.direct_kinematics_batch(params, A, max_iter=9)
+    assert not batch.converged[7] and np.isnan(batch.central_joints[7, :5]).all()
+    assert batch.fallback.sum() > 1  # max_iter=9 sends the slow samples to the fallback
+    for i in range(len(A)):
+        if i == 7:
+            continue
+        s = pk.direct_kinematics(params, A[i], max_iter=9)
+        np.testing.assert_allclose(batch.central_joints[i], s.central_joints, atol=1e-12)
+        np.testing.assert_allclose(batch.positions[i], s.pose.translation, atol=1e-12)
+        assert batch.fallback[i] == (s.method != "constant-jacobian")
+    # the generic (non-mirrored) batch loops give the same
+    k = pk._consts(params)
+    monkeypatch.setattr(k, "sym1", None)
+    monkeypatch.setattr(k, "sym2", None)
+    generic = pk.direct_kinematics_batch(params, A, max_iter=9)
+    ok = batch.converged
+    np.testing.assert_allclose(generic.central_joints[ok], batch.central_joints[ok], atol=1e-12)
+
+
+def test_incremental_sin_cos_is_exact_to_rounding():
+    rng = np.random.default_rng(4)
+    t = rng.uniform(-1.5, 1.5, 10000)
+    d = rng.uniform(-pk._SMALL_STEP, pk._SMALL_STEP, 10000)
+    s, c = np.sin(t), np.cos(t)
+    pk._rotate(s, c, d, *(np.empty(10000) for _ in range(3)))
+    np.testing.assert_allclose(s, np.sin(t - d), rtol=0, atol=5e-16)
+    np.testing.assert_allclose(c, np.cos(t - d), rtol=0, atol=5e-16)
+
+
 def test_batch_ik_equals_scalar(params, samples):
     th = samples[:300]
     frames = [ref_chain(params, t) for t in th]
