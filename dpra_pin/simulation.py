@@ -22,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import InputError, OutOfStrokeError
-from .jacobians import paper_jacobian, simplified_jacobian
+from .jacobians import velocity_jacobian
 from .paper_kinematics import direct_kinematics, inverse_kinematics
 from .params import ACTUATOR_NAMES, Params
 
@@ -209,11 +209,11 @@ class SimulationResult:
 
 
 def _jacobian_function(kind: str):
-    if kind == "full":
-        return lambda p, dk: paper_jacobian(p, dk.central_joints, dk.leg_joints).J
-    if kind == "simplified":
-        return lambda p, dk: simplified_jacobian(p, dk.central_joints, dk.leg_joints).J
-    raise InputError("jacobian", kind, "must be 'full' or 'simplified'")
+    """The control-loop Jacobian: :func:`velocity_jacobian` (equal to the paper's
+    ``A B J_c^-1``, Eq. 28, or ``A_s B_s J_c^-1``, Eq. 28', to 1e-12)."""
+    if kind not in ("full", "simplified"):
+        raise InputError("jacobian", kind, "must be 'full' or 'simplified'")
+    return lambda p, dk: velocity_jacobian(p, dk.central_joints, kind)
 
 
 def simulate(
