@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import sample_actuators
 from .jacobians import paper_jacobian, simplified_jacobian, velocity_jacobian
 from .paper_kinematics import direct_kinematics, inverse_kinematics
 from .params import Params
+from .sampling import sample_actuators
 
 __all__ = [
     "PAPER_TABLE_MS",

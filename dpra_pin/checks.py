@@ -24,11 +24,10 @@ from .paper_kinematics import (
     direct_kinematics_batch,
     inverse_kinematics,
     kin_center,
-    leg_lengths_batch,
 )
-from .params import Params
+from .sampling import sample_actuators
 
-__all__ = ["CheckReport", "CheckRow", "run_checks", "sample_actuators"]
+__all__ = ["CheckReport", "CheckRow", "format_report", "run_checks"]
 
 
 @dataclass(frozen=True)
@@ -92,47 +91,6 @@ class CheckReport:
             ],
             "stats": self.stats,
         }
-
-
-def sample_actuators(params: Params, n: int, rng: np.random.Generator) -> np.ndarray:
-    """``n`` feasible actuator vectors spread across the workspace, shape (n, 6).
-
-    Not every vector of the stroke box is an assembly (two legs at their minimum and one
-    at its maximum cannot meet Platform-1), so the samples are drawn in joint space:
-    central joints uniform within their limits (params), kept when all five leg lengths
-    (the inverse kinematics of each leg) fall inside the strokes.
-    """
-    p = params
-    low = np.array(
-        [
-            -p.theta12_limit,
-            -p.theta12_limit,
-            p.theta3_min,
-            -p.theta45_limit,
-            -p.theta45_limit,
-            p.theta6_min,
-        ]
-    )
-    high = np.array(
-        [
-            p.theta12_limit,
-            p.theta12_limit,
-            p.theta3_max,
-            p.theta45_limit,
-            p.theta45_limit,
-            p.theta6_max,
-        ]
-    )
-    out: list[np.ndarray] = []
-    count = 0
-    while count < n:
-        theta = rng.uniform(low, high, size=(max(4 * n, 1000), 6))
-        lengths = leg_lengths_batch(p, theta)
-        ok = np.all((lengths >= p.stroke_low[:5]) & (lengths <= p.stroke_high[:5]), axis=1)
-        block = np.column_stack([lengths[ok], theta[ok, 5]])
-        out.append(block)
-        count += len(block)
-    return np.concatenate(out)[:n]
 
 
 def _rotation_error(Ra: np.ndarray, Rb: np.ndarray) -> float:
@@ -339,7 +297,8 @@ def run_checks(
 
     Args:
         dm: The model.
-        samples: Random feasible actuator vectors (:func:`sample_actuators`).
+        samples: Random feasible actuator vectors
+            (:func:`dpra_pin.sampling.sample_actuators`).
         seed: Seed of ``numpy.random.default_rng``.
         cond_threshold: Configurations whose Jacobian ``J`` has a larger 2-norm
             condition number are counted as (near-)singular and fail the check.

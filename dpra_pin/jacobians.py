@@ -51,7 +51,9 @@ import pinocchio as pin
 from .closed_loop import constraint_jacobian
 from .errors import InputError, SingularityError
 from .model import DpraModel
+from .paper_kinematics import direct_kinematics, inverse_kinematics, leg_joints
 from .params import Params
+from .sampling import sample_central_joints
 
 __all__ = [
     "DEFAULT_THRESHOLD",
@@ -1262,74 +1264,46 @@ def pose_closed_loop(
     raise ConvergenceError("Pinocchio tool-pose Newton", max_iter, err, tol)
 
 
-def _paper_kinematics():
-    """The paper's kinematics module, or ``None`` if it is not available."""
-    try:
-        from . import paper_kinematics
-    except ImportError:  # pragma: no cover - the module is part of the package
-        return None
-    return paper_kinematics
-
-
 def configuration_from_actuators(dm: DpraModel, a: object) -> tuple[np.ndarray, np.ndarray]:
-    """Central joints (6,) and leg joints (5, 3) for actuators ``a``.
-
-    Uses the paper's direct kinematics (:mod:`dpra_pin.paper_kinematics`) when available,
-    otherwise Pinocchio's closed-loop solve.
+    """Central joints (6,) and leg joints (5, 3) for actuators ``a``, by the paper's
+    direct kinematics.
 
     Raises:
-        InputError, OutOfStrokeError, ConvergenceError: As the direct kinematics.
+        InputError, OutOfStrokeError, NoAssemblyError: As the direct kinematics.
     """
-    pk = _paper_kinematics()
-    if pk is not None:
-        res = pk.direct_kinematics(dm.params, a)
-        theta = np.asarray(res.central_joints, dtype=float)
-        return theta, np.asarray(pk.leg_joints(dm.params, theta), dtype=float)
-    from .closed_loop import solve_closed_loop
-
-    q = solve_closed_loop(dm, a).q
-    return q[dm.central_idx].copy(), q[dm.leg_idx].copy()
+    res = direct_kinematics(dm.params, a)
+    return np.asarray(res.central_joints, dtype=float), np.asarray(res.leg_joints, dtype=float)
 
 
 def _random_configurations(dm: DpraModel, rng: np.random.Generator, n: int):
-    """``n`` feasible configurations (theta, legs): central joints drawn uniformly in a
-    box, kept when every leg length is inside its stroke."""
-    p = dm.params
-    pk = _paper_kinematics()
-    lo, hi = p.stroke_low[:5], p.stroke_high[:5]
-    out = []
-    tries = 0
-    while len(out) < n:
-        tries += 1
-        if tries > 200 * n + 1000:
-            raise RuntimeError("could not sample feasible configurations")
-        th = rng.uniform([-0.5, -0.5, 0.7, -0.6, -0.6, -3.0], [0.5, 0.5, 1.15, 0.6, 0.6, 3.0])
-        if pk is not None:
-            legs = np.asarray(pk.leg_joints(p, th), dtype=float)
-        else:  # pragma: no cover
-            a = rng.uniform(p.stroke_low, p.stroke_high)
-            th, legs = configuration_from_actuators(dm, a)
-        if np.all((legs[:, 2] > lo) & (legs[:, 2] < hi)):
-            out.append((th, legs))
-    return out
+    """``n`` feasible configurations ``(theta, legs)`` (:mod:`dpra_pin.sampling`)."""
+    thetas = sample_central_joints(dm.params, n, rng)
+    return [(th, leg_joints(dm.params, th)) for th in thetas]
 
 
-def _ik_actuators(dm: DpraModel, pose: pin.SE3, q0: np.ndarray, data, cdatas) -> np.ndarray:
-    pk = _paper_kinematics()
-    if pk is not None:
-        return np.asarray(pk.inverse_kinematics(dm.params, pose, check_strokes=False).actuators)
+def _ik_actuators(
+    dm: DpraModel, pose: pin.SE3, q0: np.ndarray, data, cdatas, ik: str
+) -> np.ndarray:
+    if ik == "paper":
+        return np.asarray(inverse_kinematics(dm.params, pose, check_strokes=False).actuators)
     return pose_closed_loop(dm, pose, q0, data=data, cdatas=cdatas)[dm.actuated_idx]
 
 
 def fd_inverse_jacobian(
-    dm: DpraModel, q: np.ndarray, *, h: float = 1e-6, data=None, cdatas=None
+    dm: DpraModel,
+    q: np.ndarray,
+    *,
+    h: float = 1e-6,
+    ik: str = "paper",
+    data=None,
+    cdatas=None,
 ) -> np.ndarray:
     """Central finite differences of the inverse kinematics: twist -> ``da/dt`` (6x6).
 
     Column j: the tool pose is moved by ``+-h`` along unit twist j (position of O6, and
     rotation ``exp3(h w) R`` in world axes), the actuators are recomputed by an inverse
-    kinematics independent of the Jacobians (the paper's closed form, or Pinocchio's
-    tool-pose Newton), and differenced.
+    kinematics independent of the Jacobians (``ik="paper"``: the paper's closed form;
+    ``ik="pinocchio"``: Pinocchio's tool-pose Newton), and differenced.
     """
     if data is None or cdatas is None:
         data, cdatas = dm.create_data()
@@ -1342,7 +1316,7 @@ def fd_inverse_jacobian(
             xi = np.zeros(6)
             xi[j] = sgn * h
             target = pin.SE3(pin.exp3(xi[3:]) @ M.rotation, M.translation + xi[:3])
-            cols.append(_ik_actuators(dm, target, q, data, cdatas))
+            cols.append(_ik_actuators(dm, target, q, data, cdatas, ik))
         d = cols[0] - cols[1]
         d[5] = math.remainder(d[5], 2 * math.pi)
         out[:, j] = d / (2 * h)
