@@ -200,3 +200,13 @@ def test_cli_statics_errors_are_one_line(argv, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "error" in err and "Traceback" not in err
+
+
+def test_cli_no_gravity_refuses_a_payload(capsys):
+    from dpra_pin.cli import main
+
+    argv = ["statics", "0.95", "0.9", "1.0", "0.7", "0.74", "0.3", "--no-gravity"]
+    assert main([*argv, "--payload", "50"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--payload" in err
+    assert main([*argv, "--json"]) == 0

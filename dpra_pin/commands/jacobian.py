@@ -10,6 +10,7 @@ import numpy as np
 
 from ..cli import add_params_options, emit_json, params_from_args
 from ..closed_loop import check_actuators
+from ..errors import InputError
 from ..jacobians import (
     closed_loop_jacobians,
     configuration_from_actuators,
@@ -33,7 +34,7 @@ _TWIST_NOTE = (
 _STATICS_NOTE = (
     "Sign convention: the force and moment are applied BY THE ENVIRONMENT ON THE TOOL at "
     "the tool point O6, world axes (N, N m). The payload is a point mass at O6 weighing "
-    "payload*g (always counted). A positive actuator force PUSHES THE LEG LONGER; the roll "
+    "payload*g. A positive actuator force PUSHES THE LEG LONGER; the roll "
     "torque is about +z5. Motor torques: ball screws F*lead/(2*pi*eta_screw), roll "
     "tau/(worm_ratio*eta_worm), with the sign of the load."
 )
@@ -104,7 +105,7 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--no-gravity",
         action="store_true",
-        help="ignore the weight of the robot's own links (the payload still weighs)",
+        help="no gravity: map the tool wrench alone (no link weights, no --payload)",
     )
     parser.add_argument("--json", action="store_true", help="JSON output")
     add_params_options(parser)
@@ -153,6 +154,13 @@ def run_jacobian(args: argparse.Namespace) -> int:
 
 def run_statics(args: argparse.Namespace) -> int:
     """Print the actuator forces and motor torques."""
+    if args.no_gravity and args.payload != 0.0:
+        raise InputError(
+            "--payload",
+            args.payload,
+            "--no-gravity maps the tool wrench alone: a payload weighs nothing without "
+            "gravity (give the payload's weight as --force instead)",
+        )
     dm, a, theta, legs = _configuration(args)
     res = static_forces(
         dm,
