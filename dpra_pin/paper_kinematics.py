@@ -1783,6 +1783,28 @@ def _const_batch(k, fbatch, inv_batch, X0, Lsq, tol, ftol, max_iter):
 
 #: Below this step (rad) the batch loops update sin/cos incrementally (see _rotate).
 _SMALL_STEP = 1e-2
+#: Below this step (rad) the shorter series of :func:`_rotate_tiny` suffices.
+_TINY_STEP = 1e-4
+#: The batch working set is compressed once more than 1/_COMPRESS of it is recorded.
+_COMPRESS = 4
+
+
+def _rotate_tiny(s, c, d, t1, t2, t3):
+    """:func:`_rotate` for ``|d| < 1e-4``: ``cos d = 1 - d^2/2`` (next term
+    ``d^4/24 < 5e-18``) and ``sin d = d - d^3/6`` (next term ``d^5/120 < 1e-22``):
+    12 flops instead of 18."""
+    h = np.multiply(d, d, out=t1)
+    sd = np.multiply(h, -1.0 / 6.0, out=t2)
+    sd += 1.0
+    sd *= d  # sin d
+    np.multiply(h, -0.5, out=h)
+    h += 1.0  # cos d
+    tmp = np.multiply(c, sd, out=t3)
+    sd *= s
+    s *= h  # s' = s cd - c sd
+    s -= tmp
+    c *= h  # c' = c cd + s sd
+    c += sd
 
 
 def _rotate(s, c, d, t1, t2, t3):
@@ -1909,29 +1931,33 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter):
     they exist, ``Q`` the squared leg lengths. Returns
     ``(X (n, N), iterations (N,), residual (N,), ok (N,))``.
 
-    The working set is one 2-D array (X, sin/cos, M, Q, step, F, previous step size per
+    The working set is one 2-D array (X, sin/cos, M, Q, previous step size, step, F per
     sample) with preallocated scratch rows, so that the loop allocates nothing. A sample
     is recorded at the iteration where the scalar solver stops; recorded and divergent
-    samples are compressed out (one indexing call) once they are a quarter of the set
-    (until then they keep iterating, harmlessly). Once every step of the set is below
-    1e-2, sin and cos are updated from the step (:func:`_rotate`) instead of recomputed.
+    samples are compressed out (one indexing call, of the rows still needed) once they
+    are a quarter of the set (until then they keep iterating, harmlessly). The residual
+    test runs only in iterations where some step passed the step test, the divergence
+    test only when the largest step is not below ``_MAX_STEP``. Once every step of the
+    set is below 1e-2, sin and cos are updated from the step (:func:`_rotate`, below
+    ``_TINY_STEP`` :func:`_rotate_tiny`) instead of recomputed.
     """
     n = len(X0)
     N = X0[0].shape[0]
     iS = n
     iM = iS + 4
     iQ = iM + n * n
-    iD = iQ + n
+    iP = iQ + n
+    iD = iP + 1
     iF = iD + n
-    iP = iF + n
-    W = np.empty((iP + 1, N))
+    ncopy = iD + 2  # rows that survive a compression: X, S, M, Q, P and the angle steps
+    W = np.empty((iF + n, N))
     W[:n] = X0
     W[iM:iQ] = M
-    W[iQ:iD] = Q
-    W[iF:iP] = F0
+    W[iQ:iP] = Q
+    W[iF : iF + n] = F0
     W[iP] = np.inf
-    T = np.empty((8, N))
-    B = np.empty((4, N), dtype=bool)
+    T = np.empty((max(6, n + 3), N))
+    B = np.empty((3, N), dtype=bool)
     X_out = np.full((n, N), np.nan)
     it_out = np.full(N, -1, dtype=np.int64)
     res_out = np.full(N, np.nan)
@@ -1941,8 +1967,11 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter):
         idx = idx[ok0]
         W[:, : idx.size] = W[:, ok0]
     na = idx.size
+    nrec = 0  # recorded samples in the working set
     B[2, :na] = False  # recorded
     have_trig = False
+    lmax = math.inf
+    mul, absolute = np.multiply, np.abs
     for it in range(1, max_iter + 1):
         if na == 0:
             break
@@ -1950,59 +1979,72 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter):
         Tv = T[:, :na]
         Bv = B[:, :na]
         X = [V[r] for r in range(n)]
-        F = [V[iF + r] for r in range(n)]
-        D = [V[iD + r] for r in range(n)]
-        tmp, last, fm = Tv[0], Tv[1], Tv[2]
-        small, conv, rec, keep = Bv[0], Bv[1], Bv[2], Bv[3]
+        F = V[iF : iF + n]
+        D = V[iD : iD + n]
+        tmp, last = Tv[0], Tv[1]
+        small, conv, rec = Bv[0], Bv[1], Bv[2]
         for r in range(n):
             d = D[r]
-            np.multiply(V[iM + r * n], F[0], out=d)
+            mul(V[iM + r * n], F[0], out=d)
             for c in range(1, n):
-                d += np.multiply(V[iM + r * n + c], F[c], out=tmp)
+                d += mul(V[iM + r * n + c], F[c], out=tmp)
             X[r] -= d
-        np.abs(D[0], out=last)
-        np.abs(F[0], out=fm)
-        for r in range(1, n):
-            np.maximum(last, np.abs(D[r], out=tmp), out=last)
-            np.maximum(fm, np.abs(F[r], out=tmp), out=fm)
+        A3 = Tv[3 : 3 + n]
+        np.max(absolute(D, out=A3), axis=0, out=last)
         prev = V[iP]
         np.less_equal(last, tol, out=small)
         np.subtract(prev, last, out=prev)  # prev - last (inf - x = inf)
         prev *= tol
-        np.multiply(last, last, out=tmp)
-        small |= np.less_equal(tmp, prev, out=keep)
-        np.less_equal(fm, ftol, out=conv)
-        conv &= small
-        np.greater(conv, rec, out=conv)  # and not yet recorded
+        mul(last, last, out=tmp)
+        small |= np.less_equal(tmp, prev, out=conv)
         np.copyto(prev, last)  # the step size, for the next estimate
-        if conv.any():
-            sel = idx[conv]
-            X_out[:, sel] = V[:n, conv]
-            it_out[sel] = it
-            res_out[sel] = fm[conv]
-            ok_out[sel] = True
-            rec |= conv
+        lmax = float(last.max())
+        if small.any():
+            fm = Tv[2]
+            np.max(absolute(F, out=A3), axis=0, out=fm)
+            np.less_equal(fm, ftol, out=conv)
+            conv &= small
+            np.greater(conv, rec, out=conv)  # and not yet recorded
+            ci = np.flatnonzero(conv)
+            if ci.size:
+                sel = idx[ci]
+                X_out[:, sel] = V[:n, ci]
+                it_out[sel] = it
+                res_out[sel] = fm[ci]
+                ok_out[sel] = True
+                rec[ci] = True
+                nrec += ci.size
         if it == max_iter:
             break
-        np.less(last, _MAX_STEP, out=keep)  # not divergent (also not NaN) ...
-        keep |= small
-        bad = not keep.all()
-        np.greater(keep, rec, out=keep)  # ... and not recorded
-        nkeep = int(np.count_nonzero(keep))
-        if nkeep == 0:
-            break
-        if bad or (na - nkeep) * 4 > na:
+        bad = not lmax < _MAX_STEP  # some step divergent, or NaN
+        if bad or nrec * _COMPRESS > na:
+            keep = conv
+            if bad:
+                np.less(last, _MAX_STEP, out=keep)  # not divergent (also not NaN) ...
+                keep |= small
+                np.greater(keep, rec, out=keep)  # ... and not recorded
+            else:
+                np.logical_not(rec, out=keep)
+            nkeep = int(np.count_nonzero(keep))
+            if nkeep == 0:
+                break
             idx = idx[keep]
-            W[:, :nkeep] = V[:, keep]
+            W[:ncopy, :nkeep] = V[:ncopy, keep]
             na = nkeep
+            nrec = 0
             V = W[:, :na]
             B[2, :na] = False
             Tv = T[:, :na]
             X = [V[r] for r in range(n)]
+            lmax = float(V[iP].max())
         S = [V[iS + j] for j in range(4)]
-        if have_trig and float(V[iP].max()) < _SMALL_STEP:
-            for j in range(2):
-                _rotate(S[2 * j], S[2 * j + 1], V[iD + j], Tv[0], Tv[1], Tv[2])
+        if have_trig and lmax < _SMALL_STEP:
+            if lmax < _TINY_STEP:
+                for j in range(2):
+                    _rotate_tiny(S[2 * j], S[2 * j + 1], V[iD + j], Tv[0], Tv[1], Tv[2])
+            else:
+                for j in range(2):
+                    _rotate(S[2 * j], S[2 * j + 1], V[iD + j], Tv[0], Tv[1], Tv[2])
         else:
             for j in range(2):
                 np.sin(X[j], out=S[2 * j])

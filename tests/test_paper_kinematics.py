@@ -498,6 +498,11 @@ def test_incremental_sin_cos_is_exact_to_rounding():
     pk._rotate(s, c, d, *(np.empty(10000) for _ in range(3)))
     np.testing.assert_allclose(s, np.sin(t - d), rtol=0, atol=5e-16)
     np.testing.assert_allclose(c, np.cos(t - d), rtol=0, atol=5e-16)
+    d = rng.uniform(-pk._TINY_STEP, pk._TINY_STEP, 10000)
+    s, c = np.sin(t), np.cos(t)
+    pk._rotate_tiny(s, c, d, *(np.empty(10000) for _ in range(3)))
+    np.testing.assert_allclose(s, np.sin(t - d), rtol=0, atol=5e-16)
+    np.testing.assert_allclose(c, np.cos(t - d), rtol=0, atol=5e-16)
 
 
 def test_batch_ik_equals_scalar(params, samples):
