@@ -26,7 +26,6 @@ The anchors ``B_i``, ``p_i``, ``b_i`` of :class:`~dpra_pin.params.Params` all li
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -85,7 +84,10 @@ METHOD_WARM = "constant-jacobian (warm)"
 
 _HALF_PI = 0.5 * math.pi
 _BLOCK = 16384  # samples per block of the batch solver (one block per thread at a time)
-_WORKERS = min(2, os.cpu_count() or 1)  # threads of the batch solver
+# Threads of the batch solver. 1: numpy releases the GIL inside each ufunc, but the
+# calls here are short (~4 us on a block), and the GIL hand-offs between two threads cost
+# more than they gain (measured 0.58 vs 0.69 M solves/s on 2 cores).
+_WORKERS = 1
 _FALLBACK_MIN_ITER = 100  # iteration budget of the line-search fallback, at least
 _MAX_STEP = 1.0  # a constant-Jacobian step larger than this (m or rad) is divergence
 _sin, _cos, _sqrt, _atan2, _hypot = math.sin, math.cos, math.sqrt, math.atan2, math.hypot
@@ -1659,7 +1661,7 @@ def _f2_batch(k, t4, t5, Lsq, want_j=False):
     return F, J
 
 
-def _init1_batch(k, L1, L2, L3):
+def _init1_batch(k, L1, L2, L3, trig=False):
     s1, s2, s3 = L1 * L1, L2 * L2, L3 * L3
     r1 = s1 - s3 - k.bb[0]
     r2 = s2 - s3 - k.bb[1]
@@ -1670,10 +1672,15 @@ def _init1_batch(k, L1, L2, L3):
     z2 = s3 - ex * ex - ey * ey
     z = np.where(z2 > 1e-12, np.sqrt(np.maximum(z2, 1e-12)), 1e-6)
     t3 = np.sqrt(x * x + y * y + z * z)
-    return np.arctan2(-y, z), np.arcsin(x / t3), t3
+    if not trig:
+        return np.arctan2(-y, z), np.arcsin(x / t3), t3
+    # (sin, cos) of t1 = atan2(-y, z) and t2 = asin(x / t3), without np.sin / np.cos
+    n = np.sqrt(y * y + z * z)
+    s2 = x / t3
+    return (np.arctan2(-y, z), np.arcsin(s2), t3), (-y / n, z / n, s2, n / t3)
 
 
-def _init2_batch(k, L4, L5):
+def _init2_batch(k, L4, L5, trig=False):
     c0, c1, cz, sz = k.init2
     A = (L4 * L4 - c0) / c1
     Bv = (L5 * L5 - c0) / c1
@@ -1682,7 +1689,9 @@ def _init2_batch(k, L4, L5):
     ok = c4 > 1e-12
     s5 = np.where(ok, (A - Bv) / (2.0 * sz * np.where(ok, c4, 1.0)), 0.0)
     s5 = np.clip(s5, -1.0, 1.0)
-    return np.arcsin(s4), np.arcsin(s5)
+    if not trig:
+        return np.arcsin(s4), np.arcsin(s5)
+    return (np.arcsin(s4), np.arcsin(s5)), (s4, c4, s5, np.sqrt(1.0 - s5 * s5))
 
 
 def _inv3_batch(J):
@@ -1715,6 +1724,124 @@ def _inv2_batch(J):
     ok = np.isfinite(det) & (np.abs(det) > 1e-14 * scale**2)
     r = 1.0 / np.where(ok, det, 1.0)
     return (d * r, -b * r, -c * r, a * r), ok
+
+
+def _scale_ok(det, entries, power):
+    """``isfinite(det) & (|det| > 1e-14 max|entries|^power)`` (the test of :func:`_inv3`)
+    without stacking the entries."""
+    scale = np.abs(entries[0])
+    for v in entries[1:]:
+        np.maximum(scale, np.abs(v), out=scale)
+    scale **= power
+    scale *= 1e-14
+    return np.isfinite(det) & (np.abs(det) > scale)
+
+
+def _fj1s_batch(k, t1, t2, t3, Lsq, S=None):
+    """``F`` and the inverse of ``J0 = dF/dX1`` at ``X1`` for mirrored anchors (``k.sym1``):
+    the formulas of :func:`_const1s` on arrays. ``S``: ``(s1, c1, s2, c2)`` if known.
+    Returns ``(F, inv, ok)``."""
+    px, bx, py, by, _, _, _, p3x, b3x = k.sym1
+    cp = k.cp
+    q1, q2, q3 = Lsq
+    if S is None:
+        S = np.sin(t1), np.cos(t1), np.sin(t2), np.cos(t2)
+    s1, c1, s2, c2 = S
+    a = t3 * s2
+    tc = t3 * c2
+    b = tc + cp
+    vx = a + c2 * px
+    vz = b - s2 * px
+    dx = vx - bx
+    dd = dx * dx
+    A2 = 2.0 * dx * (tc - s2 * px)
+    A3 = 2.0 * dx * s2
+    c1py, s1py, s1by = c1 * py, s1 * py, s1 * by
+    s1vz, c1vz = s1 * vz, c1 * vz
+    # leg 1
+    dy = c1py - s1vz - by
+    dz = s1py + c1vz
+    r = np.sqrt(dy * dy + dz * dz)
+    e = r - cp
+    f1 = dd + e * e - q1
+    g = 2.0 * e / r
+    w = g * (vz + s1by)
+    j11, j12, j13 = g * dz * by, A2 - vx * w, A3 + c2 * w
+    # leg 2 (mirrored)
+    dy = by - c1py - s1vz
+    dz = c1vz - s1py
+    r = np.sqrt(dy * dy + dz * dz)
+    e = r - cp
+    f2 = dd + e * e - q2
+    g = 2.0 * e / r
+    w = g * (vz - s1by)
+    j21, j22, j23 = -g * dz * by, A2 - vx * w, A3 + c2 * w
+    # leg 3 (on the x axis: r = |v_z|, d cf / d t1 = 0)
+    vx = a + c2 * p3x
+    vz = b - s2 * p3x
+    dx = vx - b3x
+    r = np.abs(vz)
+    e = r - cp
+    f3 = dx * dx + e * e - q3
+    w = (2.0 * e / r) * vz
+    j32 = 2.0 * dx * (tc - s2 * p3x) - vx * w
+    j33 = 2.0 * dx * s2 + c2 * w
+    # inverse (j31 = 0)
+    A = j22 * j33 - j23 * j32
+    B = -(j21 * j33)
+    C = j21 * j32
+    det = j11 * A + j12 * B + j13 * C
+    ok = _scale_ok(det, (j11, j12, j13, j21, j22, j23, j32, j33), 3)
+    r = 1.0 / np.where(ok, det, 1.0)
+    inv = (
+        A * r,
+        (j13 * j32 - j12 * j33) * r,
+        (j12 * j23 - j13 * j22) * r,
+        B * r,
+        (j11 * j33) * r,
+        (j13 * j21 - j11 * j23) * r,
+        C * r,
+        (-j11 * j32) * r,
+        (j11 * j22 - j12 * j21) * r,
+    )
+    return [f1, f2, f3], inv, ok
+
+
+def _fj2s_batch(k, t4, t5, Lsq, S=None):
+    """``F`` and the inverse of ``J0 = dF/dX2`` for mirrored legs 4-5 (``k.sym2``): the
+    formulas of :func:`_const2s` on arrays (``S``: ``(s4, c4, s5, c5)`` if known).
+    Returns ``(F, inv, ok)``."""
+    bx, px, by, py, _, _, _ = k.sym2
+    l2, cp = k.l2, k.cp
+    q4, q5 = Lsq
+    if S is None:
+        S = np.sin(t4), np.cos(t4), np.sin(t5), np.cos(t5)
+    s4, c4, s5, c5 = S
+    ux = c4 * bx + l2 * s4
+    uz = s4 * bx - (cp + l2 * c4)
+    dx = ux - px
+    dd = dx * dx
+    A1 = 2.0 * dx * (l2 * c4 - s4 * bx)
+    c5by, s5by, s5py = c5 * by, s5 * by, s5 * py
+    c5uz, s5uz = c5 * uz, s5 * uz
+    dy = c5by + s5uz - py
+    dz = c5uz - s5by
+    r = np.sqrt(dy * dy + dz * dz)
+    e = r - cp
+    f4 = dd + e * e - q4
+    g = 2.0 * e / r
+    j11, j12 = A1 + g * ux * (uz - s5py), -g * dz * py
+    dy = s5uz - c5by + py
+    dz = c5uz + s5by
+    r = np.sqrt(dy * dy + dz * dz)
+    e = r - cp
+    f5 = dd + e * e - q5
+    g = 2.0 * e / r
+    j21, j22 = A1 + g * ux * (uz + s5py), g * dz * py
+    det = j11 * j22 - j12 * j21
+    ok = _scale_ok(det, (j11, j12, j21, j22), 2)
+    ri = 1.0 / np.where(ok, det, 1.0)
+    return [f4, f5], (j22 * ri, -j12 * ri, -j21 * ri, j11 * ri), ok
 
 
 def _const_batch(k, fbatch, inv_batch, X0, Lsq, tol, ftol, max_iter):
@@ -2129,19 +2256,17 @@ def direct_kinematics_batch(
     def block(sl: slice) -> None:
         L = [A[sl, j] for j in range(5)]
         Lsq = [v * v for v in L]
-        X1_0 = _init1_batch(k, L[0], L[1], L[2])
-        X2_0 = _init2_batch(k, L[3], L[4])
+        X1_0, S1 = _init1_batch(k, L[0], L[1], L[2], trig=True)
+        X2_0, S2 = _init2_batch(k, L[3], L[4], trig=True)
         if k.sym1 is None:
             out1 = _const_batch(k, _f1_batch, _inv3_batch, X1_0, Lsq[:3], tol, ftol, max_iter)
         else:
-            F0, J0 = _f1_batch(k, *X1_0, Lsq[:3], want_j=True)
-            inv, ok = _inv3_batch(J0)
+            F0, inv, ok = _fj1s_batch(k, *X1_0, Lsq[:3], S1)
             out1 = _chord_batch(k, _resid1_batch, X1_0, F0, inv, ok, Lsq[:3], tol, ftol, max_iter)
         if k.sym2 is None:
             out2 = _const_batch(k, _f2_batch, _inv2_batch, X2_0, Lsq[3:], tol, ftol, max_iter)
         else:
-            F0, J0 = _f2_batch(k, *X2_0, Lsq[3:], want_j=True)
-            inv, ok = _inv2_batch(J0)
+            F0, inv, ok = _fj2s_batch(k, *X2_0, Lsq[3:], S2)
             out2 = _chord_batch(k, _resid2_batch, X2_0, F0, inv, ok, Lsq[3:], tol, ftol, max_iter)
         X1[:, sl], it1[sl], r1[sl], ok1[sl] = out1
         X2[:, sl], it2[sl], r2[sl], ok2[sl] = out2
@@ -2175,8 +2300,8 @@ def direct_kinematics_batch(
         rotations = np.empty((N, 3, 3))
 
         def tool(sl: slice) -> None:
-            positions[sl], rotations[sl] = _tool_batch(
-                k, t1[sl], t2[sl], t3[sl], t4[sl], t5[sl], t6[sl]
+            _tool_batch(
+                k, t1[sl], t2[sl], t3[sl], t4[sl], t5[sl], t6[sl], positions[sl], rotations[sl]
             )
 
         _map(pool, tool, blocks)
@@ -2205,37 +2330,80 @@ def _map(pool, fn, items) -> None:
             pass
 
 
-def _tool_batch(k, t1, t2, t3, t4, t5, t6):
-    al = t2 + t4
-    sa, ca = np.sin(al), np.cos(al)
-    sb, cb = np.sin(t5), np.cos(t5)
-    sg, cg = np.sin(t6), np.cos(t6)
-    s1, c1 = np.sin(t1), np.cos(t1)
-    s2, c2 = np.sin(t2), np.cos(t2)
-    sasb, casb = sa * sb, ca * sb
+def _tool_batch(k, t1, t2, t3, t4, t5, t6, P=None, R=None):
+    """Tool points (N, 3) and R6 (N, 3, 3) by the closed form of :func:`_tool`, into
+    ``P``, ``R`` if given; the entries are computed as rows of contiguous buffers and
+    transposed once at the end."""
     N = t1.shape[0]
-    R = np.empty((N, 3, 3))
-    m10, m11, m12 = cb * sg, cb * cg, -sb
-    m20 = casb * sg - sa * cg
-    m21 = sa * sg + casb * cg
-    m22 = ca * cb
-    R[:, 0, 0] = ca * cg + sasb * sg
-    R[:, 0, 1] = sasb * cg - ca * sg
-    R[:, 0, 2] = sa * cb
-    R[:, 1, 0] = c1 * m10 - s1 * m20
-    R[:, 1, 1] = c1 * m11 - s1 * m21
-    R[:, 1, 2] = c1 * m12 - s1 * m22
-    R[:, 2, 0] = s1 * m10 + c1 * m20
-    R[:, 2, 1] = s1 * m11 + c1 * m21
-    R[:, 2, 2] = s1 * m12 + c1 * m22
+    T = np.empty((16, N))
+    sa, ca, sb, cb, sg, cg, s1, c1, s2, c2, u, v, w = T[:13]
+    al = np.add(t2, t4, out=u)
+    np.sin(al, out=sa)
+    np.cos(al, out=ca)
+    np.sin(t5, out=sb)
+    np.cos(t5, out=cb)
+    np.sin(t6, out=sg)
+    np.cos(t6, out=cg)
+    np.sin(t1, out=s1)
+    np.cos(t1, out=c1)
+    np.sin(t2, out=s2)
+    np.cos(t2, out=c2)
+    mul = np.multiply
+    Rb = np.empty((9, N))
+    sasb = mul(sa, sb, out=u)
+    casb = mul(ca, sb, out=v)
+    # M = Ry(a) Rx(t5) Rz(t6), first row, and R6 = Rx(t1) M
+    r = Rb[0]
+    mul(ca, cg, out=r)
+    r += mul(sasb, sg, out=w)
+    r = Rb[1]
+    mul(sasb, cg, out=r)
+    r -= mul(ca, sg, out=w)
+    mul(sa, cb, out=Rb[2])
+    # the rest of M (u = sa sb and v = ca sb are dead after m21)
+    m20 = mul(casb, sg, out=T[13])
+    m20 -= mul(sa, cg, out=w)
+    m21 = mul(casb, cg, out=T[14])
+    m21 += mul(sa, sg, out=w)
+    m22 = mul(ca, cb, out=T[15])
+    m10 = mul(cb, sg, out=u)
+    m11 = mul(cb, cg, out=v)
+    # row 1: c1 m1j - s1 m2j, row 2: s1 m1j + c1 m2j (m12 = -sb)
+    for j, (a, b) in enumerate(((m10, m20), (m11, m21))):
+        r = Rb[3 + j]
+        mul(c1, a, out=r)
+        r -= mul(s1, b, out=w)
+        r = Rb[6 + j]
+        mul(s1, a, out=r)
+        r += mul(c1, b, out=w)
+    r = Rb[5]
+    mul(c1, sb, out=r)
+    np.negative(r, out=r)
+    r -= mul(s1, m22, out=w)
+    r = Rb[8]
+    mul(c1, m22, out=r)
+    r -= mul(s1, sb, out=w)
     cp, d6 = k.cp, k.d6
-    rho = t3 + k.rho0
-    wx = rho * s2 + cp * sa
-    wz = cp + rho * c2 + cp * ca
-    P = np.empty((N, 3))
-    P[:, 0] = wx + d6 * R[:, 0, 2]
-    P[:, 1] = -s1 * wz + d6 * R[:, 1, 2]
-    P[:, 2] = c1 * wz + d6 * R[:, 2, 2]
+    rho = np.add(t3, k.rho0, out=u)
+    wx = mul(rho, s2, out=v)
+    wx += mul(sa, cp, out=w)
+    wz = mul(rho, c2, out=sa)
+    wz += cp
+    wz += mul(ca, cp, out=w)
+    Pb = np.empty((3, N))
+    p = Pb[0]
+    mul(Rb[2], d6, out=p)
+    p += wx
+    p = Pb[1]
+    mul(Rb[5], d6, out=p)
+    p -= mul(s1, wz, out=w)
+    p = Pb[2]
+    mul(Rb[8], d6, out=p)
+    p += mul(c1, wz, out=w)
+    if P is None:
+        P, R = np.empty((N, 3)), np.empty((N, 3, 3))
+    np.copyto(P, Pb.T)
+    np.copyto(R.reshape(N, 9), Rb.T)
     return P, R
 
 
