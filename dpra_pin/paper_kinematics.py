@@ -860,14 +860,18 @@ def _const1s(k, x, Lsq, tol, ftol, max_iter):
     rule) with fewer operations per step: with ``u = K + v_z^2 - G c1`` and
     ``w = H s1 v_z``, ``d_y^2 + d_z^2`` is ``u + w`` for leg 1 and ``u - w`` for leg 2
     (shared ``v_z``, ``d_x``), and ``v_z^2`` for leg 3. ``F(x)`` and ``J0`` are evaluated
-    together (the first step uses that ``F``), and ``J0`` is inverted inline.
+    together (the first step uses that ``F``), and ``J0`` (whose ``d cf_3 / d t1`` is 0)
+    is inverted inline, as :func:`_inv3` does.
     """
     t1, t2, t3 = x
     cp = k.cp
     px, bx, py, by, K, G, H, p3x, b3x = k.sym1
     q1, q2, q3 = Lsq
     sin, cos, sqrt = _sin, _cos, _sqrt
-    s1, c1, s2, c2 = sin(t1), cos(t1), sin(t2), cos(t2)
+    s1 = sin(t1)
+    c1 = cos(t1)
+    s2 = sin(t2)
+    c2 = cos(t2)
     # F and J0 = dF/dX1 at x (the formulas of _fj1, legs 1 and 2 mirrored)
     a = t3 * s2
     b = cp + t3 * c2
@@ -901,38 +905,52 @@ def _const1s(k, x, Lsq, tol, ftol, max_iter):
     e = r - cp
     f3 = dx * dx + e * e - q3
     g = 2.0 * e / r
-    j31, j32, j33 = 0.0, 2.0 * dx * (tc - s2 * p3x) - g * vx * vz, 2.0 * dx * s2 + g * c2 * vz
-    inv = _inv3(((j11, j12, j13), (j21, j22, j23), (j31, j32, j33)))
-    if inv is None:
+    j32, j33 = 2.0 * dx * (tc - s2 * p3x) - g * vx * vz, 2.0 * dx * s2 + g * c2 * vz
+    # inverse of J0 (j31 = 0): the adjugate of _inv3
+    A = j22 * j33 - j23 * j32
+    B = -(j21 * j33)
+    C = j21 * j32
+    det = j11 * A + j12 * B + j13 * C
+    scale = max(abs(j11), abs(j12), abs(j13), abs(j21), abs(j22), abs(j23), abs(j32), abs(j33))
+    if not (_isfinite(det) and abs(det) > 1e-14 * scale**3):
         return None
-    m11, m12, m13, m21, m22, m23, m31, m32, m33 = inv
+    ri = 1.0 / det
+    m11 = A * ri
+    m12 = (j13 * j32 - j12 * j33) * ri
+    m13 = (j12 * j23 - j13 * j22) * ri
+    m21 = B * ri
+    m22 = (j11 * j33) * ri
+    m23 = (j13 * j21 - j11 * j23) * ri
+    m31 = C * ri
+    m32 = -(j11 * j32) * ri
+    m33 = (j11 * j22 - j12 * j21) * ri
+    maxstep = _MAX_STEP
     prev = math.inf
-    it = 1
-    while True:
+    for it in range(1, max_iter + 1):
         d1 = m11 * f1 + m12 * f2 + m13 * f3
         d2 = m21 * f1 + m22 * f2 + m23 * f3
         d3 = m31 * f1 + m32 * f2 + m33 * f3
         t1 -= d1
         t2 -= d2
         t3 -= d3
-        last = abs(d1)
-        v = abs(d2)
+        last = d1 if d1 > 0.0 else -d1
+        v = d2 if d2 > 0.0 else -d2
         if v > last:
             last = v
-        v = abs(d3)
+        v = d3 if d3 > 0.0 else -d3
         if v > last:
             last = v
         if last <= tol or last * last <= tol * (prev - last):
             fm = max(abs(f1), abs(f2), abs(f3))
             if fm <= ftol and _isfinite(t1 + t2 + t3):
                 return (t1, t2, t3), it, fm
-        elif not last < _MAX_STEP:  # divergent, or NaN
+        elif not last < maxstep:  # divergent, or NaN
             return None
-        if it == max_iter:
-            return None
-        it += 1
         prev = last
-        s1, c1, s2, c2 = sin(t1), cos(t1), sin(t2), cos(t2)
+        s1 = sin(t1)
+        c1 = cos(t1)
+        s2 = sin(t2)
+        c2 = cos(t2)
         a = t3 * s2
         b = cp + t3 * c2
         vz = b - s2 * px
@@ -946,8 +964,9 @@ def _const1s(k, x, Lsq, tol, ftol, max_iter):
         f2 = dd + e * e - q2
         vz = b - s2 * p3x
         dx = a + c2 * p3x - b3x
-        e = abs(vz) - cp
+        e = (vz if vz > 0.0 else -vz) - cp
         f3 = dx * dx + e * e - q3
+    return None
 
 
 def _const2s(k, x, Lsq, tol, ftol, max_iter):
@@ -962,7 +981,10 @@ def _const2s(k, x, Lsq, tol, ftol, max_iter):
     bx, px, by, py, K, G, H = k.sym2
     q4, q5 = Lsq
     sin, cos, sqrt = _sin, _cos, _sqrt
-    s4, c4, s5, c5 = sin(t4), cos(t4), sin(t5), cos(t5)
+    s4 = sin(t4)
+    c4 = cos(t4)
+    s5 = sin(t5)
+    c5 = cos(t5)
     ux = c4 * bx + l2 * s4
     uz = s4 * bx - (cp + l2 * c4)
     dx = ux - px
@@ -989,29 +1011,30 @@ def _const2s(k, x, Lsq, tol, ftol, max_iter):
         return None
     ri = 1.0 / det
     m11, m12, m21, m22 = j22 * ri, -j12 * ri, -j21 * ri, j11 * ri
+    maxstep = _MAX_STEP
     prev = math.inf
-    it = 1
-    while True:
+    for it in range(1, max_iter + 1):
         d4 = m11 * f4 + m12 * f5
         d5 = m21 * f4 + m22 * f5
         t4 -= d4
         t5 -= d5
-        last = abs(d4)
-        v = abs(d5)
+        last = d4 if d4 > 0.0 else -d4
+        v = d5 if d5 > 0.0 else -d5
         if v > last:
             last = v
         if last <= tol or last * last <= tol * (prev - last):
             fm = max(abs(f4), abs(f5))
             if fm <= ftol and _isfinite(t4 + t5):
                 return (t4, t5), it, fm
-        elif not last < _MAX_STEP:
+        elif not last < maxstep:
             return None
-        if it == max_iter:
-            return None
-        it += 1
         prev = last
-        s4, c4, s5, c5 = sin(t4), cos(t4), sin(t5), cos(t5)
-        uz = s4 * bx - (cp + l2 * c4)
+        s4 = sin(t4)
+        c4 = cos(t4)
+        s5 = sin(t5)
+        c5 = cos(t5)
+        lc = cp + l2 * c4
+        uz = s4 * bx - lc
         dx = c4 * bx + l2 * s4 - px
         u = K + uz * uz - G * c5
         w = H * s5 * uz
@@ -1020,6 +1043,7 @@ def _const2s(k, x, Lsq, tol, ftol, max_iter):
         f4 = dd + e * e - q4
         e = sqrt(u + w) - cp
         f5 = dd + e * e - q5
+    return None
 
 
 def _line_search(fj, f, inv, x, Lsq, tol, ftol, max_iter):
