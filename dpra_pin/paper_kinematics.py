@@ -91,6 +91,7 @@ _WORKERS = 1
 _FALLBACK_MIN_ITER = 100  # iteration budget of the line-search fallback, at least
 _MAX_STEP = 1.0  # a constant-Jacobian step larger than this (m or rad) is divergence
 _sin, _cos, _sqrt, _atan2, _hypot = math.sin, math.cos, math.sqrt, math.atan2, math.hypot
+_asin = math.asin
 _isfinite = math.isfinite
 
 
@@ -635,7 +636,7 @@ def _init1(k: _Consts, L1: float, L2: float, L3: float) -> tuple[float, float, f
     z2 = s3 - ex * ex - ey * ey
     z = _sqrt(z2) if z2 > 1e-12 else 1e-6  # spheres do not meet above the base
     t3 = _sqrt(x * x + y * y + z * z)
-    return _atan2(-y, z), math.asin(x / t3), t3
+    return _atan2(-y, z), _asin(x / t3), t3
 
 
 def _init2(k: _Consts, L4: float, L5: float) -> tuple[float, float]:
@@ -643,11 +644,11 @@ def _init2(k: _Consts, L4: float, L5: float) -> tuple[float, float]:
     A = (L4 * L4 - c0) / c1
     Bv = (L5 * L5 - c0) / c1
     s4 = -(A + Bv) / (2.0 * cz)
-    s4 = min(1.0, max(-1.0, s4))
+    s4 = (s4 if s4 < 1.0 else 1.0) if s4 > -1.0 else -1.0  # min(1, max(-1, s4))
     c4 = _sqrt(1.0 - s4 * s4)
     s5 = (A - Bv) / (2.0 * sz * c4) if c4 > 1e-12 else 0.0
-    s5 = min(1.0, max(-1.0, s5))
-    return math.asin(s4), math.asin(s5)
+    s5 = (s5 if s5 < 1.0 else 1.0) if s5 > -1.0 else -1.0
+    return _asin(s4), _asin(s5)
 
 
 def initial_first(params: Params, L123: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -1380,7 +1381,9 @@ def direct_kinematics(
         NoAssemblyError: Even the line-search fallback did not converge (e.g. leg
             lengths that no configuration of the mechanism realises).
     """
-    k = _consts(params)
+    k = _CONSTS.get(id(params))
+    if k is None or k.params is not params:
+        k = _consts(params)
     if type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (6,):
         av = a.tolist()
     else:
@@ -1398,13 +1401,28 @@ def direct_kinematics(
         if not _isfinite(a0 + a1 + a2 + a3 + a4 + t6):
             raise InputError("a", a, "must be finite")
         raise OutOfStrokeError(_stroke_violations(k, av))
-    if initial is None:
-        w1 = w2 = None
+    if initial is None and k.sym1 is not None and k.sym2 is not None:
+        # the cold path of _solve1 / _solve2, inline (no result tuples to repack)
+        res = _const1s(k, _init1(k, a0, a1, a2), (a0 * a0, a1 * a1, a2 * a2), tol, ftol, max_iter)
+        if res is None:
+            x1, it1, r1, m1 = _solve1(k, av, tol, ftol, max_iter)
+        else:
+            x1, it1, r1 = res
+            m1 = METHOD_CONSTANT
+        res = _const2s(k, _init2(k, a3, a4), (a3 * a3, a4 * a4), tol, ftol, max_iter)
+        if res is None:
+            x2, it2, r2, m2 = _solve2(k, av, tol, ftol, max_iter)
+        else:
+            x2, it2, r2 = res
+            m2 = METHOD_CONSTANT
     else:
-        x = _initial(initial)
-        w1, w2 = x[0:3], x[3:5]
-    x1, it1, r1, m1 = _solve1(k, av, tol, ftol, max_iter, w1)
-    x2, it2, r2, m2 = _solve2(k, av, tol, ftol, max_iter, w2)
+        if initial is None:
+            w1 = w2 = None
+        else:
+            x = _initial(initial)
+            w1, w2 = x[0:3], x[3:5]
+        x1, it1, r1, m1 = _solve1(k, av, tol, ftol, max_iter, w1)
+        x2, it2, r2, m2 = _solve2(k, av, tol, ftol, max_iter, w2)
     t = [x1[0], x1[1], x1[2], x2[0], x2[1], t6]
     res = _new_result(DirectKinematicsResult)
     res._R, res._O = _tool(k, t[0], t[1], t[2], t[3], t[4], t6)
