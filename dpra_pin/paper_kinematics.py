@@ -1955,7 +1955,7 @@ _SMALL_STEP = 1e-2
 #: Below this step (rad) the shorter series of :func:`_rotate_tiny` suffices.
 _TINY_STEP = 1e-4
 #: The batch working set is compressed once more than 1/_COMPRESS of it is recorded.
-_COMPRESS = 4
+_COMPRESS = 2
 
 
 def _rotate_tiny(s, c, d, t1, t2, t3):
@@ -2054,23 +2054,38 @@ def _resid1_batch(k, S, X, Q, F, T):
     f3 -= q3
 
 
+def _trig2_batch(k, S, X, T):
+    """The rows ``S`` of the second mechanism's loop at ``X = (t4, t5)``:
+    ``(Y, Z, s5, c5)`` with ``(Z, Y) = (c4 b_x + l2 s4, s4 b_x - l2 c4)``, the vector
+    ``(b_x, -l2)`` rotated by ``t4``. Its update for a step in ``t4`` is the angle-addition
+    update of ``(sin, cos)`` (:func:`_rotate` applies as is), and it gives
+    ``u_z = Y - cp`` and ``d_x = Z - p_x`` directly (:func:`_resid2_batch`)."""
+    bx = k.sym2[0]
+    l2 = k.l2
+    mul = np.multiply
+    s4, c4 = T[0], T[1]
+    np.sin(X[0], out=s4)
+    np.cos(X[0], out=c4)
+    mul(s4, bx, out=S[0])
+    S[0] -= mul(c4, l2, out=T[2])
+    mul(c4, bx, out=S[1])
+    S[1] += mul(s4, l2, out=T[2])
+    np.sin(X[1], out=S[2])
+    np.cos(X[1], out=S[3])
+
+
 def _resid2_batch(k, S, X, Q, F, T):
-    """cf_4, cf_5 into ``F``: the mirrored formulas of :func:`_const2s` (``T`` scratch)."""
-    s4, c4, s5, c5 = S
+    """cf_4, cf_5 into ``F``: the mirrored formulas of :func:`_const2s` (``T`` scratch),
+    from the rows ``S = (Y, Z, s5, c5)`` of :func:`_trig2_batch`."""
+    Y, Z, s5, c5 = S
     q4, q5 = Q
     f4, f5 = F
     uz, dx, u, w = T[:4]
-    bx, px, _, _, K, G, H = k.sym2
-    l2, cp = k.l2, k.cp
+    _, px, _, _, K, G, H = k.sym2
+    cp = k.cp
     mul, sub = np.multiply, np.subtract
-    mul(c4, l2, out=uz)
-    uz += cp
-    mul(s4, bx, out=w)
-    sub(w, uz, out=uz)
-    mul(c4, bx, out=dx)
-    mul(s4, l2, out=w)
-    dx += w
-    dx -= px
+    sub(Y, cp, out=uz)
+    sub(Z, px, out=dx)
     mul(uz, uz, out=u)
     u += K
     mul(c5, G, out=w)
@@ -2092,7 +2107,7 @@ def _resid2_batch(k, S, X, Q, F, T):
     f5 -= q5
 
 
-def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter):
+def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter, trig=None):
     """Constant-Jacobian Newton (Eq. 18) on N samples at once: the rule of :func:`_const1s`.
 
     ``X0`` the initial values (the first two entries are angles), ``F0`` the residuals
@@ -2161,14 +2176,19 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter):
         A3 = Tv[3 : 3 + n]
         np.max(absolute(D, out=A3), axis=0, out=last)
         prev = V[iP]
-        np.less_equal(last, tol, out=small)
-        np.subtract(prev, last, out=prev)  # prev - last (inf - x = inf)
-        prev *= tol
-        mul(last, last, out=tmp)
-        small |= np.less_equal(tmp, prev, out=conv)
-        np.copyto(prev, last)  # the step size, for the next estimate
+        lmin = float(last.min())
+        # no sample can pass the step test while min(last)^2 > tol max(prev) (>= tol
+        # (prev - last) for every sample) and min(last) > tol: then skip it
+        hopeless = lmin > tol and lmin * lmin > tol * lmax
         lmax = float(last.max())
-        if small.any():
+        if not hopeless:
+            np.less_equal(last, tol, out=small)
+            np.subtract(prev, last, out=prev)  # prev - last (inf - x = inf)
+            prev *= tol
+            mul(last, last, out=tmp)
+            small |= np.less_equal(tmp, prev, out=conv)
+        np.copyto(prev, last)  # the step size, for the next estimate
+        if not hopeless and small.any():
             fm = Tv[2]
             np.max(absolute(F, out=A3), axis=0, out=fm)
             np.less_equal(fm, ftol, out=conv)
@@ -2190,7 +2210,8 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter):
             keep = conv
             if bad:
                 np.less(last, _MAX_STEP, out=keep)  # not divergent (also not NaN) ...
-                keep |= small
+                if not hopeless:
+                    keep |= small
                 np.greater(keep, rec, out=keep)  # ... and not recorded
             else:
                 np.logical_not(rec, out=keep)
@@ -2214,10 +2235,13 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter):
             else:
                 for j in range(2):
                     _rotate(S[2 * j], S[2 * j + 1], V[iD + j], Tv[0], Tv[1], Tv[2])
-        else:
+        elif trig is None:
             for j in range(2):
                 np.sin(X[j], out=S[2 * j])
                 np.cos(X[j], out=S[2 * j + 1])
+            have_trig = True
+        else:
+            trig(k, S, X, Tv)
             have_trig = True
         resid(k, S, X, [V[iQ + r] for r in range(n)], [V[iF + r] for r in range(n)], Tv)
     return X_out, it_out, res_out, ok_out
@@ -2309,7 +2333,9 @@ def direct_kinematics_batch(
             out2 = _const_batch(k, _f2_batch, _inv2_batch, X2_0, Lsq[3:], tol, ftol, max_iter)
         else:
             F0, inv, ok = _fj2s_batch(k, *X2_0, Lsq[3:], S2)
-            out2 = _chord_batch(k, _resid2_batch, X2_0, F0, inv, ok, Lsq[3:], tol, ftol, max_iter)
+            out2 = _chord_batch(
+                k, _resid2_batch, X2_0, F0, inv, ok, Lsq[3:], tol, ftol, max_iter, _trig2_batch
+            )
         X1[:, sl], it1[sl], r1[sl], ok1[sl] = out1
         X2[:, sl], it2[sl], r2[sl], ok2[sl] = out2
 
