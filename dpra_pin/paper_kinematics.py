@@ -2167,12 +2167,8 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter, trig=None):
         D = V[iD : iD + n]
         tmp, last = Tv[0], Tv[1]
         small, conv, rec = Bv[0], Bv[1], Bv[2]
-        for r in range(n):
-            d = D[r]
-            mul(V[iM + r * n], F[0], out=d)
-            for c in range(1, n):
-                d += mul(V[iM + r * n + c], F[c], out=tmp)
-            X[r] -= d
+        np.einsum("rcs,cs->rs", V[iM:iQ].reshape(n, n, na), F, out=D)  # D = M F
+        V[:n] -= D
         A3 = Tv[3 : 3 + n]
         np.max(absolute(D, out=A3), axis=0, out=last)
         prev = V[iP]
