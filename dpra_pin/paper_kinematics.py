@@ -1401,20 +1401,36 @@ def direct_kinematics(
         if not _isfinite(a0 + a1 + a2 + a3 + a4 + t6):
             raise InputError("a", a, "must be finite")
         raise OutOfStrokeError(_stroke_violations(k, av))
-    if initial is None and k.sym1 is not None and k.sym2 is not None:
-        # the cold path of _solve1 / _solve2, inline (no result tuples to repack)
-        res = _const1s(k, _init1(k, a0, a1, a2), (a0 * a0, a1 * a1, a2 * a2), tol, ftol, max_iter)
-        if res is None:
+    if k.sym1 is not None and k.sym2 is not None:
+        # _solve1 / _solve2 inline for mirrored anchors (no result tuples to repack)
+        Lsq1 = (a0 * a0, a1 * a1, a2 * a2)
+        Lsq2 = (a3 * a3, a4 * a4)
+        res1 = res2 = None
+        if initial is not None:
+            x = _initial(initial)
+            res1 = _const1s(k, x[0:3], Lsq1, tol, ftol, max_iter)
+            if res1 is not None and not _warm_ok1(res1[0]):
+                res1 = None
+            res2 = _const2s(k, x[3:5], Lsq2, tol, ftol, max_iter)
+            if res2 is not None and not (
+                -_HALF_PI < res2[0][0] < _HALF_PI and -_HALF_PI < res2[0][1] < _HALF_PI
+            ):
+                res2 = None
+        m1 = m2 = METHOD_WARM
+        if res1 is None:
+            m1 = METHOD_CONSTANT
+            res1 = _const1s(k, _init1(k, a0, a1, a2), Lsq1, tol, ftol, max_iter)
+        if res1 is None:
             x1, it1, r1, m1 = _solve1(k, av, tol, ftol, max_iter)
         else:
-            x1, it1, r1 = res
-            m1 = METHOD_CONSTANT
-        res = _const2s(k, _init2(k, a3, a4), (a3 * a3, a4 * a4), tol, ftol, max_iter)
-        if res is None:
+            x1, it1, r1 = res1
+        if res2 is None:
+            m2 = METHOD_CONSTANT
+            res2 = _const2s(k, _init2(k, a3, a4), Lsq2, tol, ftol, max_iter)
+        if res2 is None:
             x2, it2, r2, m2 = _solve2(k, av, tol, ftol, max_iter)
         else:
-            x2, it2, r2 = res
-            m2 = METHOD_CONSTANT
+            x2, it2, r2 = res2
     else:
         if initial is None:
             w1 = w2 = None
