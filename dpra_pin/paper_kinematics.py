@@ -2128,18 +2128,22 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter, trig=None):
 
     ``X0`` the initial values (the first two entries are angles), ``F0`` the residuals
     there, ``M`` the inverted constant Jacobians (row-major, n*n arrays), ``ok0`` where
-    they exist, ``Q`` the squared leg lengths. Returns
-    ``(X (n, N), iterations (N,), residual (N,), ok (N,))``.
+    they exist, ``Q`` the squared leg lengths; ``trig(k, S, X, T)`` fills the four rows
+    ``S`` that ``resid`` reads from ``X`` (default: sin and cos of the two angles).
+    Returns ``(X (n, N), iterations (N,), residual (N,), ok (N,))``.
 
-    The working set is one 2-D array (X, sin/cos, M, Q, previous step size, step, F per
-    sample) with preallocated scratch rows, so that the loop allocates nothing. A sample
-    is recorded at the iteration where the scalar solver stops; recorded and divergent
-    samples are compressed out (one indexing call, of the rows still needed) once they
-    are a quarter of the set (until then they keep iterating, harmlessly). The residual
-    test runs only in iterations where some step passed the step test, the divergence
-    test only when the largest step is not below ``_MAX_STEP``. Once every step of the
-    set is below 1e-2, sin and cos are updated from the step (:func:`_rotate`, below
-    ``_TINY_STEP`` :func:`_rotate_tiny`) instead of recomputed.
+    The working set is one 2-D array (X, S, M, Q, previous step size, step, F per
+    sample) with preallocated scratch rows, so that the loop allocates nothing; the step
+    ``M F`` is one ``einsum``. A sample is recorded at the iteration where the scalar
+    solver stops; recorded and divergent samples are compressed out (one indexing call,
+    of the rows still needed) once they are more than ``1/_COMPRESS`` of the set (until
+    then they keep iterating, harmlessly). The step test is skipped while no sample can
+    pass it (``min(step)^2 > tol max(previous step)``), the residual test runs only in
+    iterations where some step passed the step test, the divergence test only when the
+    largest step is not below ``_MAX_STEP``. Once every step of the set is below 1e-2,
+    the rows ``S`` (pairs ``(sin, cos)`` or vectors rotated by an angle) are updated from
+    the step by angle addition (:func:`_rotate`, below ``_TINY_STEP``
+    :func:`_rotate_tiny`) instead of recomputed.
     """
     n = len(X0)
     N = X0[0].shape[0]
