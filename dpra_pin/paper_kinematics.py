@@ -2175,7 +2175,7 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter, trig=None):
     B[2, :na] = False  # recorded
     have_trig = False
     lmax = math.inf
-    mul, absolute = np.multiply, np.abs
+    mul, absolute, maximum = np.multiply, np.abs, np.maximum
     for it in range(1, max_iter + 1):
         if na == 0:
             break
@@ -2190,7 +2190,10 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter, trig=None):
         np.einsum("rcs,cs->rs", V[iM:iQ].reshape(n, n, na), F, out=D)  # D = M F
         V[:n] -= D
         A3 = Tv[3 : 3 + n]
-        np.max(absolute(D, out=A3), axis=0, out=last)
+        absolute(D, out=A3)
+        maximum(A3[0], A3[1], out=last)
+        for r in range(2, n):
+            maximum(last, A3[r], out=last)
         prev = V[iP]
         lmin = float(last.min())
         # no sample can pass the step test while min(last)^2 > tol max(prev) (>= tol
@@ -2206,7 +2209,10 @@ def _chord_batch(k, resid, X0, F0, M, ok0, Q, tol, ftol, max_iter, trig=None):
         np.copyto(prev, last)  # the step size, for the next estimate
         if not hopeless and small.any():
             fm = Tv[2]
-            np.max(absolute(F, out=A3), axis=0, out=fm)
+            absolute(F, out=A3)
+            maximum(A3[0], A3[1], out=fm)
+            for r in range(2, n):
+                maximum(fm, A3[r], out=fm)
             np.less_equal(fm, ftol, out=conv)
             conv &= small
             np.greater(conv, rec, out=conv)  # and not yet recorded
