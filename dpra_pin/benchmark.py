@@ -222,6 +222,9 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
 
     k = pk._consts(params)
     tol, ftol, it = pk.DEFAULT_TOL, pk.DEFAULT_FTOL, pk.DEFAULT_MAX_ITER
+    # the loops the scalar DK runs: the mirrored-anchor ones when the anchors allow
+    newton1 = pk._const1s if k.sym1 is not None else pk._const1
+    newton2 = pk._const2s if k.sym2 is not None else pk._const2
     dks = [direct_kinematics(params, a) for a in A]
     steps: dict[str, list[Callable[[], object]]] = {name: [] for name in PAPER_TABLE_MS}
     j0_fns: list[Callable[[], object]] = []
@@ -241,8 +244,8 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
             pk._inv2(pk._fj2(k, *y2, Lsq2)[1])
 
         def newton(x1=x1, x2=x2, Lsq1=Lsq1, Lsq2=Lsq2):
-            pk._const1(k, x1, Lsq1, tol, ftol, it)
-            pk._const2(k, x2, Lsq2, tol, ftol, it)
+            newton1(k, x1, Lsq1, tol, ftol, it)
+            newton2(k, x2, Lsq2, tol, ftol, it)
 
         def jacobian0(x1=x1, x2=x2, Lsq1=Lsq1, Lsq2=Lsq2):
             pk._inv3(pk._fj1(k, *x1, Lsq1)[1])
@@ -271,7 +274,8 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
             continue
         us = _median_us(fns, reps)
         if name.startswith("2 "):
-            # the Newton function evaluates J_p^0 first: that is step 1's, take it out
+            # the Newton function evaluates J_p^0 (and F(X^0)) first: that is step 1's,
+            # take it out, so that steps 1 + 2 are exactly what the DK spends
             us -= _median_us(j0_fns, reps)
         rows.append({"name": name, "median_us": us, "paper_ms": PAPER_TABLE_MS[name]})
     times = {r["name"]: r["median_us"] for r in rows}
