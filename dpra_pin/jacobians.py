@@ -52,7 +52,7 @@ from .closed_loop import constraint_jacobian
 from .errors import InputError, SingularityError
 from .model import DpraModel
 from .paper_kinematics import direct_kinematics, inverse_kinematics, leg_joints
-from .params import Params
+from .params import Params, per_params_cache
 from .sampling import sample_central_joints
 
 __all__ = [
@@ -198,20 +198,7 @@ class _Consts:
         )
 
 
-_CONSTS: dict[int, _Consts] = {}
-
-
-def _consts(params: object) -> _Consts:
-    k = _CONSTS.get(id(params))
-    if k is not None and k.params is params:
-        return k
-    if not isinstance(params, Params):
-        raise InputError("params", params, "must be a dpra_pin.params.Params")
-    if len(_CONSTS) > 64:
-        _CONSTS.clear()
-    k = _Consts(params)
-    _CONSTS[id(params)] = k
-    return k
+_consts = per_params_cache(_Consts)
 
 
 def _cross(a, b):

@@ -40,7 +40,7 @@ from .errors import (
     OutOfStrokeError,
     UnreachablePoseError,
 )
-from .params import ACTUATOR_NAMES, Params
+from .params import ACTUATOR_NAMES, Params, per_params_cache
 
 __all__ = [
     "DEFAULT_FTOL",
@@ -204,20 +204,8 @@ def _mirror_second(leg45: tuple) -> tuple | None:
     return (b4x, p4x, b4y, p4y, b4y * b4y + p4y * p4y, 2.0 * p4y * b4y, 2.0 * p4y)
 
 
-_CONSTS: dict[int, _Consts] = {}
-
-
-def _consts(params: Params) -> _Consts:
-    k = _CONSTS.get(id(params))
-    if k is not None and k.params is params:
-        return k
-    if not isinstance(params, Params):
-        raise InputError("params", params, "must be a dpra_pin.params.Params")
-    if len(_CONSTS) > 64:
-        _CONSTS.clear()
-    k = _Consts(params)
-    _CONSTS[id(params)] = k
-    return k
+_consts = per_params_cache(_Consts)
+_CONSTS = _consts.store
 
 
 # ------------------------------------------------------------------------------------
