@@ -48,6 +48,7 @@ from pinocchio.visualize import MeshcatVisualizer
 from .closed_loop import (
     ClosedLoopSolution,
     check_actuators,
+    closure_distances,
     solve_closed_loop,
 )
 from .errors import BrowserNotFoundError, DpraError, InputError, OutOfStrokeError
@@ -685,6 +686,11 @@ def show(
         q = np.asarray(q, dtype=float)
         if q.shape != (dm.model.nq,) or not np.all(np.isfinite(q)):
             raise InputError("q", q, f"expected {dm.model.nq} finite numbers")
+        gap = float(closure_distances(dm, q).max())
+        if gap > 1e-6:
+            raise InputError(
+                "q", q, f"does not close the loops (a leg tip is {gap:.3g} m from its anchor)"
+            )
     elif actuators is not None:
         q = solve_closed_loop(dm, actuators).q
     else:

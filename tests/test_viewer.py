@@ -108,6 +108,8 @@ def test_show_rejects_bad_input(dm):
         show(dm, actuators=[2.0, 0.9, 0.9, 0.7, 0.7, 0.0])
     with pytest.raises(InputError):
         show(dm, actuators=[0.9] * 5)
+    with pytest.raises(InputError, match="does not close the loops"):
+        show(dm, q=np.zeros(dm.model.nq))  # an open tree, legs flopping
 
 
 def test_server_listens_on_loopback_free_ports_and_stops(home_view):
