@@ -52,6 +52,7 @@ def central_chain(p, th):
     return {
         "platform_1": (R3, O3),
         "base_2": (R3, O2),
+        "post_top": (R3, O4),
         "platform_2": (R5, O5),
         "tool": (R6, O6),
     }

@@ -1,7 +1,7 @@
 """Tests of dpra_pin.paper_kinematics against independent computations.
 
-The reference chain below is written out from geometry.md with explicit elementary
-rotation matrices; it shares no code with the module under test.
+The reference chain (tests/reference.py) is written out from geometry.md with explicit
+elementary rotation matrices; it shares no code with the module under test.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from reference import EZ, Rx, Ry, Rz, anchors, central_chain, leg_length, leg_vectors
 
 from dpra_pin import paper_kinematics as pk
 from dpra_pin.errors import (
@@ -21,64 +22,31 @@ from dpra_pin.errors import (
 )
 from dpra_pin.params import load_params
 
-EZ = np.array([0.0, 0.0, 1.0])
+# --- independent reference (geometry.md, tests/reference.py) -------------------------
 
-
-# --- independent reference (geometry.md) ---------------------------------------------
-
-
-def rot_x(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def rot_y(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def rot_z(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+rot_x, rot_y, rot_z = Rx, Ry, Rz
 
 
 def ref_chain(p, th):
-    t1, t2, t3, t4, t5, t6 = th
-    R3 = rot_x(t1) @ rot_y(t2)
-    O3 = rot_x(t1) @ (p.cp * EZ + rot_y(t2) @ (t3 * EZ))
-    O2 = O3 + R3 @ (p.h2 * EZ)
-    O4 = O2 + R3 @ (p.l2 * EZ)
-    R5 = R3 @ rot_y(t4) @ rot_x(t5)
-    O5 = O4 + R3 @ rot_y(t4) @ (p.cp * EZ)
-    R6 = R5 @ rot_z(t6)
-    O6 = O5 + R6 @ (p.d6 * EZ)
-    return {"O2": O2, "O3": O3, "O4": O4, "O5": O5, "O6": O6, "R3": R3, "R5": R5, "R6": R6}
+    f = central_chain(p, th)
+    return {
+        "O2": f["base_2"][1],
+        "O3": f["platform_1"][1],
+        "O4": f["post_top"][1],
+        "O5": f["platform_2"][1],
+        "O6": f["tool"][1],
+        "R3": f["platform_1"][0],
+        "R5": f["platform_2"][0],
+        "R6": f["tool"][0],
+    }
 
 
-def ref_anchors(p):
-    phi = [math.radians(120.0), math.radians(240.0), 0.0]
-    B = [p.rB1 * np.array([math.cos(f), math.sin(f), 0.0]) for f in phi]
-    P1 = [p.rP1 * np.array([math.cos(f), math.sin(f), 0.0]) for f in phi]
-    b = [p.rB2 * np.array([math.cos(p.zeta1), s * math.sin(p.zeta1), 0.0]) for s in (1, -1)]
-    P2 = [p.rP2 * np.array([math.cos(p.zeta2), s * math.sin(p.zeta2), 0.0]) for s in (1, -1)]
-    return B, P1, b, P2
-
-
-def ref_leg_vectors(p, th):
-    f = ref_chain(p, th)
-    B, P1, b, P2 = ref_anchors(p)
-    d = [f["O3"] + f["R3"] @ P1[i] - B[i] for i in range(3)]
-    d += [f["R5"].T @ (f["O2"] + f["R3"] @ b[j] - f["O5"]) - P2[j] for j in range(2)]
-    return d
+ref_anchors = anchors
+ref_leg_vectors = leg_vectors
 
 
 def ref_lengths(p, th):
-    return np.array(
-        [
-            math.sqrt(d[0] ** 2 + (math.hypot(d[1], d[2]) - p.cp) ** 2)
-            for d in ref_leg_vectors(p, th)
-        ]
-    )
+    return np.array([leg_length(p, d) for d in leg_vectors(p, th)])
 
 
 def random_theta(p, rng, n, spread=1.0):
