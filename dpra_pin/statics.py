@@ -43,9 +43,9 @@ from .errors import InputError, SingularityError
 from .jacobians import (
     DEFAULT_THRESHOLD,
     closed_loop_jacobians,
-    pose_closed_loop,
 )
 from .model import DpraModel
+from .paper_kinematics import inverse_kinematics, leg_joints
 
 __all__ = [
     "LoadCaseResult",
@@ -237,20 +237,10 @@ class LoadCaseResult:
         return np.abs(self.nominal_motor_torques).max(axis=0)
 
 
-def _path_configuration(dm: DpraModel, pose: pin.SE3, q_prev: np.ndarray | None, data, cdatas):
-    try:
-        from . import paper_kinematics as pk
-    except ImportError:  # pragma: no cover
-        pk = None
-    if pk is not None:
-        ik = pk.inverse_kinematics(dm.params, pose)
-        theta = np.asarray(ik.central_joints, dtype=float)
-        return dm.configuration(theta, pk.leg_joints(dm.params, theta))
-    from .closed_loop import solve_closed_loop  # pragma: no cover
-
-    if q_prev is None:  # pragma: no cover
-        q_prev = solve_closed_loop(dm, [0.941, 0.941, 0.941, 0.715, 0.715, 0.0]).q
-    return pose_closed_loop(dm, pose, q_prev, data=data, cdatas=cdatas)  # pragma: no cover
+def _path_configuration(dm: DpraModel, pose: pin.SE3) -> np.ndarray:
+    """The closed configuration ``q`` at a tool pose, by the closed-form inverse kinematics."""
+    theta = inverse_kinematics(dm.params, pose).central_joints
+    return dm.configuration(theta, leg_joints(dm.params, theta))
 
 
 def load_case_along_path(
@@ -303,9 +293,8 @@ def load_case_along_path(
     ez = np.array([0.0, 0.0, 1.0])
     pos = np.linspace(p0, p1, n_points)
     acts, base, worst, nominal = [], [], [], []
-    q = None
     for x in pos:
-        q = _path_configuration(dm, pin.SE3(R, x), q, data, cdatas)
+        q = _path_configuration(dm, pin.SE3(R, x))
         s0 = static_forces(dm, q, payload=payload, gravity=gravity, data=data, cdatas=cdatas)
         Jc = s0.J_closed
         worst.append(
