@@ -3,7 +3,7 @@
 * Positional workspace (Fig. 7, 11): the set of Platform-1 centres ``O3`` that legs 1-3
   reach with ``L1..L3`` inside their strokes. ``O3 -> (theta1, theta2, theta3)`` is closed
   form (:func:`central_from_platform1_batch`); the leg lengths are those of
-  :func:`~dpra_pin.paper_kinematics.leg_lengths_batch`. Its volume is counted on voxels
+  :func:`~dpra_pin.kinematics.leg_lengths_batch`. Its volume is counted on voxels
   (:func:`voxel_count`, generic in the predicate), its sections at a height ``z`` on
   pixels (:func:`positional_section`), with the curves ``S_i min`` / ``S_i max`` where
   ``L_i`` equals a stroke end.
@@ -18,7 +18,7 @@ Definitions (also in ``docs/workspace.md``):
 * A point ``O3`` is *inside* the DPRA's positional workspace when ``O3_z > 0`` (so
   ``|theta1| < 90 deg``), ``sqrt(O3_y^2 + O3_z^2) > cp`` (``|theta2| < 90 deg``), every leg
   1-3 has its second universal-joint angle inside ``(-90, 90) deg`` (the positive root of
-  ``L(d)``, as in :func:`~dpra_pin.paper_kinematics.inverse_kinematics`) and
+  ``L(d)``, as in :func:`~dpra_pin.kinematics.inverse_kinematics`) and
   ``L13_min <= L_i <= L13_max``. With ``limits=True`` the passive joint limits of
   :class:`~dpra_pin.params.Params` are required as well: ``|theta1|, |theta2| <=
   theta12_limit``, ``theta3_min <= theta3 <= theta3_max``, ``|leg{i}_u1|, |leg{i}_u2| <=
@@ -44,7 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import InputError
-from .paper_kinematics import _consts, _legs45_batch, _legs123_batch, leg_lengths_batch
+from .kinematics import leg_lengths_batch, leg_vectors_batch
 from .params import Params
 
 __all__ = [
@@ -428,7 +428,8 @@ def positional_mask(
     ok = np.all((params.L13_min <= L) & (params.L13_max >= L), axis=1)
     idx, theta3 = idx[ok], theta3[ok]
     t1, t2, t3 = theta3.T
-    k = _consts(params)
+    theta = np.zeros((idx.size, 6))
+    theta[:, :3] = theta3
     cp = params.cp
     ulim = params.leg_u_limit
     ok = np.ones(idx.size, dtype=bool)
@@ -438,7 +439,7 @@ def positional_mask(
         & (t3 >= params.theta3_min)
         & (t3 <= params.theta3_max)
     )
-    for dx, dy, dz in _legs123_batch(k, t1, t2, t3):
+    for dx, dy, dz in leg_vectors_batch(params, theta)[:, :3].transpose(1, 2, 0):
         e = np.hypot(dy, dz) - cp
         ok &= e > 0.0  # second U-joint angle inside (-90, 90) deg: the positive root
         lim &= (np.abs(np.arctan2(-dy, dz)) <= ulim) & (np.abs(np.arctan2(dx, e)) <= ulim)
@@ -696,7 +697,7 @@ def orientational_workspace(
 ) -> OrientationalWorkspace:
     """The ``(theta4, theta5)`` region of the DPRA (Fig. 8) with Platform-1 at ``theta123``.
 
-    The leg lengths are :func:`~dpra_pin.paper_kinematics.leg_lengths_batch` of the full
+    The leg lengths are :func:`~dpra_pin.kinematics.leg_lengths_batch` of the full
     central joints ``(theta1, theta2, theta3, theta4, theta5, 0)``.
 
     Args:
@@ -720,10 +721,9 @@ def orientational_workspace(
     theta[:, 3] = t4
     theta[:, 4] = t5
     L = leg_lengths_batch(params, theta)[:, 3:].T
-    k = _consts(params)
     ok = np.all((params.L45_min <= L) & (params.L45_max >= L), axis=0)
     lim = (np.abs(t4) <= params.theta45_limit) & (np.abs(t5) <= params.theta45_limit)
-    for j, (dx, dy, dz) in enumerate(_legs45_batch(k, t4, t5)):
+    for j, (dx, dy, dz) in enumerate(leg_vectors_batch(params, theta)[:, 3:].transpose(1, 2, 0)):
         e = np.hypot(dy, dz) - params.cp
         ok &= e > 0.0
         L[j, ~(e > 0.0)] = np.nan

@@ -13,7 +13,7 @@ import pinocchio as pin
 import pytest
 from reference import EZ, Rx, Ry, Rz, anchors, central_chain, leg_length, leg_vectors
 
-from dpra_pin import paper_kinematics as pk
+from dpra_pin import kinematics as pk
 from dpra_pin.errors import (
     ConvergenceError,
     InputError,
@@ -354,22 +354,6 @@ def test_dk_result_is_lazy_and_read_only(params, samples):
     np.testing.assert_array_equal(other.leg_joints, res.leg_joints)
 
 
-def test_dk_generic_and_mirrored_loops_agree(params, samples, monkeypatch):
-    """The hot loops exploit the mirrored anchors; the generic loops give the same."""
-    k = pk._consts(params)
-    assert k.sym1 is not None and k.sym2 is not None
-    A = [np.r_[ref_lengths(params, th), th[5]] for th in samples[:200]]
-    fast = [pk.direct_kinematics(params, a) for a in A]
-    monkeypatch.setattr(k, "sym1", None)
-    monkeypatch.setattr(k, "sym2", None)
-    same = 0
-    for a, f in zip(A, fast, strict=True):
-        g = pk.direct_kinematics(params, a)
-        np.testing.assert_allclose(g.central_joints, f.central_joints, atol=1e-12)
-        same += g.iterations == f.iterations
-    assert same >= 0.95 * len(A)
-
-
 # --- inverse kinematics ------------------------------------------------------------------
 
 
@@ -416,7 +400,7 @@ def test_pose_from_xyzrpy(params):
 def test_batch_dk_equals_scalar(params, samples):
     th = samples[:300]
     A = np.column_stack([np.array([ref_lengths(params, t) for t in th]), th[:, 5]])
-    batch = pk.direct_kinematics_batch(params, A)
+    batch = pk.direct_kinematics_batch(params, A, method="paper")
     assert batch.positions.shape == (300, 3) and batch.rotations.shape == (300, 3, 3)
     assert batch.converged.all()
     same_iters = 0
@@ -432,45 +416,96 @@ def test_batch_dk_equals_scalar(params, samples):
     np.testing.assert_allclose(batch.central_joints, th, atol=1e-10)
 
 
-def test_batch_dk_blocks_threads_and_generic_path_equal_scalar(params, samples, monkeypatch):
-    """Several blocks in the thread pool, with a fallback sample and a failing one."""
+def test_batch_dk_with_fallback_and_failure_equals_scalar(params, samples):
+    """Several blocks, samples sent to the fallback (few iterations allowed) and one with
+    no assembly: each method's batch equals its scalar solve."""
     th = samples[:400]
     A = np.column_stack([np.array([ref_lengths(params, t) for t in th]), th[:, 5]])
     A[7] = [0.754, 0.754, 1.128, 0.7, 0.7, 0.0]  # no assembly
-    monkeypatch.setattr(pk, "_BLOCK", 64)
-    monkeypatch.setattr(pk, "_WORKERS", 2)
-    batch = pk.direct_kinematics_batch(params, A, max_iter=9)
-    assert not batch.converged[7] and np.isnan(batch.central_joints[7, :5]).all()
-    assert batch.fallback.sum() > 1  # max_iter=9 sends the slow samples to the fallback
-    for i in range(len(A)):
-        if i == 7:
-            continue
-        s = pk.direct_kinematics(params, A[i], max_iter=9)
-        np.testing.assert_allclose(batch.central_joints[i], s.central_joints, atol=1e-12)
-        np.testing.assert_allclose(batch.positions[i], s.pose.translation, atol=1e-12)
-        assert batch.fallback[i] == (s.method != "constant-jacobian")
-    # the generic (non-mirrored) batch loops give the same
-    k = pk._consts(params)
-    monkeypatch.setattr(k, "sym1", None)
-    monkeypatch.setattr(k, "sym2", None)
-    generic = pk.direct_kinematics_batch(params, A, max_iter=9)
-    ok = batch.converged
-    np.testing.assert_allclose(generic.central_joints[ok], batch.central_joints[ok], atol=1e-12)
+    for method, max_iter in (("paper", 9), ("newton", 3)):
+        batch = pk.direct_kinematics_batch(params, A, max_iter=max_iter, method=method)
+        assert batch.method == method
+        assert not batch.converged[7] and np.isnan(batch.central_joints[7, :5]).all()
+        assert batch.fallback.sum() > 1  # the slow samples went to the fallback
+        for i in range(len(A)):
+            if i == 7:
+                continue
+            s = pk.direct_kinematics(params, A[i], max_iter=max_iter, method=method)
+            np.testing.assert_allclose(batch.central_joints[i], s.central_joints, atol=1e-12)
+            np.testing.assert_allclose(batch.positions[i], s.pose.translation, atol=1e-12)
+            assert batch.fallback[i] == (s.method == "newton-line-search")
+    with pytest.raises(InputError):
+        pk.direct_kinematics_batch(params, A, method="chord")
 
 
-def test_incremental_sin_cos_is_exact_to_rounding():
-    rng = np.random.default_rng(4)
-    t = rng.uniform(-1.5, 1.5, 10000)
-    d = rng.uniform(-pk._SMALL_STEP, pk._SMALL_STEP, 10000)
-    s, c = np.sin(t), np.cos(t)
-    pk._rotate(s, c, d, *(np.empty(10000) for _ in range(3)))
-    np.testing.assert_allclose(s, np.sin(t - d), rtol=0, atol=5e-16)
-    np.testing.assert_allclose(c, np.cos(t - d), rtol=0, atol=5e-16)
-    d = rng.uniform(-pk._TINY_STEP, pk._TINY_STEP, 10000)
-    s, c = np.sin(t), np.cos(t)
-    pk._rotate_tiny(s, c, d, *(np.empty(10000) for _ in range(3)))
-    np.testing.assert_allclose(s, np.sin(t - d), rtol=0, atol=5e-16)
-    np.testing.assert_allclose(c, np.cos(t - d), rtol=0, atol=5e-16)
+# --- full Newton (method="newton") ----------------------------------------------------
+
+
+def test_newton_agrees_with_the_paper_method_and_the_reference(params, samples):
+    its_paper, its_newton = [], []
+    for th in samples[:500]:
+        a = np.r_[ref_lengths(params, th), th[5]]
+        paper = pk.direct_kinematics(params, a)
+        newton = pk.direct_kinematics(params, a, method="newton")
+        assert newton.methods == ("newton", "newton") and newton.method == "newton"
+        np.testing.assert_allclose(newton.central_joints, paper.central_joints, atol=1e-12)
+        np.testing.assert_allclose(newton.central_joints, th, atol=1e-10)
+        np.testing.assert_allclose(newton.pose.rotation, ref_chain(params, th)["R6"], atol=1e-10)
+        assert newton.residual <= pk.DEFAULT_FTOL
+        its_paper.append(paper.iterations)
+        its_newton.append(newton.iterations)
+    its_paper, its_newton = np.array(its_paper), np.array(its_newton)
+    # quadratic convergence: fewer iterations, both mechanisms
+    assert np.all(its_newton <= its_paper)
+    assert np.all(np.median(its_newton, axis=0) < 0.7 * np.median(its_paper, axis=0))
+    assert its_newton.max() <= 8
+
+
+def test_gc_jacobians_give_quadratic_convergence(params, samples):
+    """Plain Newton steps on the public GC equations, from the simplified initial value:
+    the error obeys e_(k+1) <= C e_k^2, which needs the analytic Jacobians exact."""
+    for th in samples[:50]:
+        L = ref_lengths(params, th)
+        for gc, x, truth, legs in (
+            (pk.gc_first, pk.initial_first(params, L[:3]), th[:3], L[:3]),
+            (pk.gc_second, pk.initial_second(params, L[3:]), th[3:5], L[3:]),
+        ):
+            errors = []
+            for _ in range(6):
+                F, J = gc(params, x, legs)
+                x = x - np.linalg.solve(J, F)
+                errors.append(np.abs(x - truth).max())
+            assert errors[-1] < 1e-13
+            e = [v for v in errors if v > 1e-11]
+            for e0, e1 in zip(e, e[1:], strict=False):
+                assert e1 <= 20.0 * e0**2
+
+
+def test_newton_agrees_with_pinocchio(dm, params):
+    from dpra_pin.closed_loop import solve_closed_loop
+    from dpra_pin.sampling import sample_actuators
+
+    data, cdatas = dm.create_data()
+    for a in sample_actuators(params, 30, np.random.default_rng(12)):
+        res = pk.direct_kinematics(params, a, method="newton")
+        sol = solve_closed_loop(dm, a, data=data, cdatas=cdatas)
+        pin.framesForwardKinematics(dm.model, data, sol.q)
+        tool = data.oMf[dm.tool_frame]
+        np.testing.assert_allclose(res.pose.translation, tool.translation, atol=1e-10)
+        np.testing.assert_allclose(res.pose.rotation, tool.rotation, atol=1e-10)
+        np.testing.assert_allclose(res.central_joints, sol.q[dm.central_idx], atol=1e-10)
+
+
+def test_newton_warm_start_and_bad_method(params, samples):
+    th = samples[3]
+    a = np.r_[ref_lengths(params, th), th[5]]
+    warm = pk.direct_kinematics(params, a, initial=th + 1e-4, method="newton")
+    assert warm.methods == ("newton (warm)",) * 2 and warm.method == "newton (warm)"
+    np.testing.assert_allclose(warm.central_joints, th, atol=1e-10)
+    assert max(warm.iterations) <= 3
+    with pytest.raises(InputError) as exc:
+        pk.direct_kinematics(params, a, method="chord")
+    assert exc.value.what == "method"
 
 
 def test_batch_ik_equals_scalar(params, samples):

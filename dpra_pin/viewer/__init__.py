@@ -45,16 +45,16 @@ import numpy as np
 import pinocchio as pin
 from pinocchio.visualize import MeshcatVisualizer
 
-from .closed_loop import (
+from ..closed_loop import (
     ClosedLoopSolution,
     check_actuators,
     closure_distances,
     solve_closed_loop,
 )
-from .errors import BrowserNotFoundError, DpraError, InputError, OutOfStrokeError
-from .home import home_configuration
-from .model import DpraModel, load
-from .params import ACTUATOR_NAMES, Params
+from ..errors import BrowserNotFoundError, DpraError, InputError, OutOfStrokeError
+from ..home import home_configuration
+from ..model import DpraModel, load
+from ..params import ACTUATOR_NAMES, Params
 
 __all__ = [
     "ANCHOR_NAMES",

@@ -48,12 +48,12 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 
-from .closed_loop import constraint_jacobian
-from .errors import InputError, SingularityError
-from .model import DpraModel
-from .paper_kinematics import direct_kinematics, inverse_kinematics, leg_joints
-from .params import Params, per_params_cache
-from .sampling import sample_central_joints
+from ..closed_loop import constraint_jacobian
+from ..errors import InputError, SingularityError
+from ..model import DpraModel
+from ..paper_kinematics import direct_kinematics, inverse_kinematics, leg_joints
+from ..params import Params, per_params_cache
+from ..sampling import sample_central_joints
 
 __all__ = [
     "DEFAULT_THRESHOLD",
@@ -1231,7 +1231,7 @@ def pose_closed_loop(
     Raises:
         ConvergenceError: No solution within ``max_iter`` Newton steps.
     """
-    from .errors import ConvergenceError
+    from ..errors import ConvergenceError
 
     if data is None or cdatas is None:
         data, cdatas = dm.create_data()

@@ -1,0 +1,254 @@
+"""The geometric-constraint (GC) equations of the two parallel mechanisms, their
+Jacobians, and the initial values from the simplified DPRA (paper section 3).
+
+For each leg the GC equation is ``cf_i = L(d_i)^2 - L_i^2`` (m^2) with ``d_i`` the leg
+vector of :func:`~dpra_pin.kinematics.geometry.leg_vectors` and
+``L(d)^2 = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2`` (Eq. 12-13 and 17, in the form of
+geometry.md). The two mechanisms are written out with the mirror symmetry of their
+anchors (legs 1 and 2 are mirror images in the x-z plane and leg 3 lies on the x axis;
+legs 4 and 5 are mirror images), so that legs of a pair share their terms; their
+Jacobians are analytic. Each function takes the namespace ``xp`` of :mod:`.xp` and
+serves floats and arrays alike.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..params import Params
+from .geometry import KinematicConstants, constants
+from .inputs import as_vector
+from .xp import SCALAR
+
+__all__ = [
+    "first_initial",
+    "first_residual",
+    "gc_first",
+    "gc_second",
+    "initial_first",
+    "initial_second",
+    "second_initial",
+    "second_residual",
+]
+
+
+def first_residual(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, jacobian: bool):
+    """``cf_1, cf_2, cf_3`` at ``X1 = (t1, t2, t3)`` and, with ``jacobian``, ``dF/dX1``.
+
+    With ``v = (t3 s2 + c2 p_x, p_y, cp + t3 c2 - s2 p_x)`` the anchor ``P_i`` in {1}
+    (so ``d = Rx(t1) v - B_i``), ``|(d_y, d_z)|^2 = K + v_z^2 - G c1 +- H s1 v_z`` for
+    legs 1 and 2 (shared ``v_z``, ``d_x``; ``K, G, H`` of
+    :class:`~dpra_pin.kinematics.geometry.KinematicConstants`) and ``v_z^2`` for leg 3.
+    With ``r = |(d_y, d_z)|``, ``e = r - cp``, ``g = 2 e / r`` and ``w = v_z + s1 B_y``:
+    ``d cf / d t1 = g d_z B_y``, ``d cf / d t2 = 2 d_x (t3 c2 - s2 p_x) - g v_x w``,
+    ``d cf / d t3 = 2 d_x s2 + g c2 w``.
+
+    Args:
+        xp: Function namespace.
+        k: The constants of the parameters.
+        x: ``(t1, t2, t3)`` (rad, rad, m).
+        Lsq: The squared leg lengths ``L1^2, L2^2, L3^2`` (m^2).
+        jacobian: Also return the Jacobian.
+
+    Returns:
+        ``F`` (3-tuple, m^2) or ``(F, J)`` with ``J`` row-major (9-tuple; m^2/rad, m).
+    """
+    t1, t2, t3 = x
+    cp, px, Bx, py, By, K, G, H, p3x, B3x = k.first
+    s1, c1, s2, c2 = xp.sin(t1), xp.cos(t1), xp.sin(t2), xp.cos(t2)
+    a = t3 * s2
+    tc = t3 * c2
+    b = cp + tc
+    vx = a + c2 * px
+    vz = b - s2 * px
+    dx = vx - Bx
+    u = K + vz * vz - G * c1
+    w = H * s1 * vz
+    vx3 = a + c2 * p3x
+    vz3 = b - s2 * p3x
+    dx3 = vx3 - B3x
+    r1 = xp.sqrt(u + w)
+    r2 = xp.sqrt(u - w)
+    r3 = abs(vz3)
+    e1, e2, e3 = r1 - cp, r2 - cp, r3 - cp
+    dd = dx * dx
+    F = (dd + e1 * e1 - Lsq[0], dd + e2 * e2 - Lsq[1], dx3 * dx3 + e3 * e3 - Lsq[2])
+    if not jacobian:
+        return F
+    A2, A3 = 2.0 * dx * (tc - s2 * px), 2.0 * dx * s2
+    g1, g2, g3 = 2.0 * e1 / r1, 2.0 * e2 / r2, 2.0 * e3 / r3
+    s1By, s1py, c1vz = s1 * By, s1 * py, c1 * vz
+    w1, w2, w3 = g1 * (vz + s1By), g2 * (vz - s1By), g3 * vz3
+    J = (
+        g1 * (s1py + c1vz) * By,
+        A2 - vx * w1,
+        A3 + c2 * w1,
+        g2 * (s1py - c1vz) * By,
+        A2 - vx * w2,
+        A3 + c2 * w2,
+        0.0 * s1,
+        2.0 * dx3 * (tc - s2 * p3x) - vx3 * w3,
+        2.0 * dx3 * s2 + c2 * w3,
+    )
+    return F, J
+
+
+def second_residual(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, jacobian: bool):
+    """``cf_4, cf_5`` at ``X2 = (t4, t5)`` and, with ``jacobian``, ``dF/dX2``.
+
+    Everything is in {2}, so neither ``t1..t3`` nor ``h2`` enters: with
+    ``u = Ry(t4)^T (b_i - O5) = (c4 b_x + l2 s4, b_y, s4 b_x - cp - l2 c4)`` and
+    ``d = Rx(t5)^T u - p_i`` (Eq. 14-16), ``|(d_y, d_z)|^2 = K + u_z^2 - G c5 -+ H s5 u_z``
+    for legs 4 and 5 (shared ``u_z``, ``d_x``). With ``g = 2 (r - cp) / r``:
+    ``d cf / d t4 = 2 d_x (l2 c4 - s4 b_x) + g u_x (u_z -+ s5 p_y)``,
+    ``d cf / d t5 = -+ g d_z p_y``.
+
+    Returns:
+        ``F`` (2-tuple, m^2) or ``(F, J)`` with ``J`` row-major (4-tuple, m^2/rad).
+    """
+    t4, t5 = x
+    l2, cp, bx, by, px, py, K, G, H = k.second
+    s4, c4, s5, c5 = xp.sin(t4), xp.cos(t4), xp.sin(t5), xp.cos(t5)
+    ux = c4 * bx + l2 * s4
+    uz = s4 * bx - (cp + l2 * c4)
+    dx = ux - px
+    u = K + uz * uz - G * c5
+    w = H * s5 * uz
+    r4 = xp.sqrt(u - w)
+    r5 = xp.sqrt(u + w)
+    e4, e5 = r4 - cp, r5 - cp
+    dd = dx * dx
+    F = (dd + e4 * e4 - Lsq[0], dd + e5 * e5 - Lsq[1])
+    if not jacobian:
+        return F
+    A1 = 2.0 * dx * (l2 * c4 - s4 * bx)
+    g4, g5 = 2.0 * e4 / r4, 2.0 * e5 / r5
+    c5uz, s5by, s5py = c5 * uz, s5 * by, s5 * py
+    J = (
+        A1 + g4 * ux * (uz - s5py),
+        -g4 * (c5uz - s5by) * py,
+        A1 + g5 * ux * (uz + s5py),
+        g5 * (c5uz + s5by) * py,
+    )
+    return F, J
+
+
+def first_initial(xp, k: KinematicConstants, L1, L2, L3) -> tuple:
+    """``X1^0 = (t1, t2, t3)`` from the simplified DPRA (``cp = rP1 = 0``, Eq. 13').
+
+    All three legs then meet at ``O3 = t3 (s2, -s1 c2, c1 c2)`` and the GC equations are
+    three spheres ``|O3 - B_i| = L_i`` centred in the plane ``z = 0``. Subtracting sphere 3
+    from spheres 1 and 2 leaves the 2x2 linear system
+    ``2 (B_3 - B_i) . (x, y) = L_i^2 - L_3^2 - |B_i|^2 + |B_3|^2`` (its inverse is a
+    constant); then ``z = +sqrt(L_3^2 - |(x, y) - B_3|^2)`` (1 micrometre if the spheres
+    do not meet above the base), ``t3 = |O3|``, ``t2 = asin(x / t3)``,
+    ``t1 = atan2(-y, z)``.
+    """
+    i11, i12, i21, i22, bb1, bb2, B3x, B3y = k.init1
+    q3 = L3 * L3
+    r1 = L1 * L1 - q3 - bb1
+    r2 = L2 * L2 - q3 - bb2
+    x = i11 * r1 + i12 * r2
+    y = i21 * r1 + i22 * r2
+    ex, ey = x - B3x, y - B3y
+    z2 = q3 - ex * ex - ey * ey
+    z = xp.where(z2 > 1e-12, xp.sqrt(xp.maximum(z2, 1e-12)), 1e-6)
+    t3 = xp.sqrt(x * x + y * y + z * z)
+    return xp.atan2(-y, z), xp.asin(x / t3), t3
+
+
+def second_initial(xp, k: KinematicConstants, L4, L5) -> tuple:
+    """``X2^0 = (t4, t5)`` from the simplified DPRA (``cp = rB2 = 0``, Eq. 17').
+
+    Legs 4-5 then end at ``O2`` and ``L_i^2 = l2^2 + rP2^2 + 2 l2 rP2 (-s4 c(zeta2) +-
+    c4 s5 s(zeta2))``, ``+`` for leg 4: with ``A_i = (L_i^2 - l2^2 - rP2^2) / (2 l2 rP2)``,
+    ``s4 = -(A_4 + A_5) / (2 c(zeta2))`` and ``c4 s5 = (A_4 - A_5) / (2 s(zeta2))``; the
+    sines are clipped to [-1, 1] and ``|t4|, |t5| < 90 deg``.
+    """
+    c0, c1, cz, sz = k.init2
+    A4 = (L4 * L4 - c0) / c1
+    A5 = (L5 * L5 - c0) / c1
+    s4 = xp.clip(-(A4 + A5) / (2.0 * cz), -1.0, 1.0)
+    c4 = xp.sqrt(1.0 - s4 * s4)
+    ok = c4 > 1e-12
+    s5 = xp.where(ok, (A4 - A5) / (2.0 * sz * xp.where(ok, c4, 1.0)), 0.0)
+    return xp.asin(s4), xp.asin(xp.clip(s5, -1.0, 1.0))
+
+
+def gc_first(
+    params: Params, x1: Sequence[float] | np.ndarray, L123: Sequence[float] | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """GC equations of the first parallel mechanism and their Jacobian (Eq. 9-13).
+
+    ``cf_i = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2 - L_i^2`` for ``i = 1, 2, 3`` with
+    ``d = P_i - B_i`` in {0} (Eq. 12-13: ``sb_i = d_x``, ``cb_i = sqrt(ss_i^2 + cc_i^2) -
+    cp``, the positive root); see :func:`first_residual`.
+
+    Args:
+        params: Design parameters.
+        x1: ``X1 = (t1, t2, t3)`` (rad, rad, m).
+        L123: Leg lengths ``L1, L2, L3`` (m).
+
+    Returns:
+        ``F`` shape (3,) (m^2) and ``J = dF/dX1`` shape (3, 3) (m^2/rad, m).
+
+    Raises:
+        InputError: Wrong shape or non-finite input.
+    """
+    x = as_vector(x1, 3, "x1").tolist()
+    L = as_vector(L123, 3, "L123")
+    F, J = first_residual(SCALAR, constants(params), x, (L * L).tolist(), True)
+    return np.array(F), np.array(J).reshape(3, 3)
+
+
+def gc_second(
+    params: Params, x2: Sequence[float] | np.ndarray, L45: Sequence[float] | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """GC equations of the second parallel mechanism and their Jacobian (Eq. 14-17).
+
+    Written in {2}, so they depend neither on ``t1..t3`` nor on ``h2``: ``O5 = l2 ez +
+    Ry(t4) cp ez``, ``R_2^5 = Ry(t4) Rx(t5)`` (Eq. 14) and ``d = R_2^5^T (b_i - O5) -
+    p_i`` (Eq. 16); see :func:`second_residual`.
+
+    Returns:
+        ``F`` shape (2,) (m^2) and ``J = dF/dX2`` shape (2, 2) (m^2/rad).
+
+    Raises:
+        InputError: Wrong shape or non-finite input.
+    """
+    x = as_vector(x2, 2, "x2").tolist()
+    L = as_vector(L45, 2, "L45")
+    F, J = second_residual(SCALAR, constants(params), x, (L * L).tolist(), True)
+    return np.array(F), np.array(J).reshape(2, 2)
+
+
+def initial_first(params: Params, L123: Sequence[float] | np.ndarray) -> np.ndarray:
+    """Initial value of ``X1 = (t1, t2, t3)`` from the simplified DPRA (Eq. 13').
+
+    See :func:`first_initial`; ``cp``, ``rP1`` and ``rB2`` are ignored.
+
+    Returns:
+        ``(t1, t2, t3)``, shape (3,) (rad, rad, m).
+
+    Raises:
+        InputError: Wrong shape or non-finite input.
+    """
+    L = as_vector(L123, 3, "L123").tolist()
+    return np.array(first_initial(SCALAR, constants(params), *L))
+
+
+def initial_second(params: Params, L45: Sequence[float] | np.ndarray) -> np.ndarray:
+    """Initial value of ``X2 = (t4, t5)`` from the simplified DPRA (Eq. 17').
+
+    See :func:`second_initial`; ``cp`` and ``rB2`` are ignored.
+
+    Returns:
+        ``(t4, t5)``, shape (2,) (rad).
+
+    Raises:
+        InputError: Wrong shape or non-finite input.
+    """
+    L = as_vector(L45, 2, "L45").tolist()
+    return np.array(second_initial(SCALAR, constants(params), *L))

@@ -1,0 +1,435 @@
+"""The direct kinematics of the DPRA by the paper's method (section 3, Eq. 18), or by
+full Newton from the same initial value, for one actuator vector or N at once.
+
+1. Initial values ``X1^0``, ``X2^0`` from the simplified DPRA (Eq. 13', 17').
+2. Newton's method on each mechanism's GC equations (:mod:`.newton`): the paper's
+   constant Jacobian (``method="paper"``) or the Jacobian at every step
+   (``method="newton"``, quadratic convergence: fewer, dearer iterations).
+3. Where that fails (divergence, NaN, a singular Jacobian, ``max_iter`` reached), full
+   Newton with a backtracking line search restarts from the initial value.
+4. ``Kin_center(t1..t6)`` (Eq. 1) gives the tool pose.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import ConvergenceError, InputError, NoAssemblyError, OutOfStrokeError
+from ..params import Params
+from .geometry import KinematicConstants, constants, leg_joints, tool_pose
+from .inputs import as_matrix, as_vector, raise_out_of_stroke, stroke_violations
+from .newton import (
+    DEFAULT_FTOL,
+    DEFAULT_MAX_ITER,
+    DEFAULT_TOL,
+    FALLBACK_MIN_ITER,
+    FIRST,
+    SECOND,
+    Mechanism,
+    line_search,
+    newton_batch,
+    newton_scalar,
+)
+from .xp import ARRAY, SCALAR
+
+__all__ = [
+    "BATCH_BLOCK",
+    "DEFAULT_BATCH_METHOD",
+    "METHODS",
+    "METHOD_CONSTANT",
+    "METHOD_FALLBACK",
+    "METHOD_NEWTON",
+    "METHOD_WARM",
+    "BatchDirectKinematics",
+    "DirectKinematicsResult",
+    "direct_kinematics",
+    "direct_kinematics_batch",
+    "solve_mechanism",
+]
+
+#: The ``method`` arguments: the paper's constant-Jacobian Newton, or full Newton.
+METHODS = ("paper", "newton")
+#: Names of the solver paths in the results.
+METHOD_CONSTANT = "constant-jacobian"
+METHOD_WARM = "constant-jacobian (warm)"
+METHOD_NEWTON = "newton"
+METHOD_NEWTON_WARM = "newton (warm)"
+METHOD_FALLBACK = "newton-line-search"
+_PATHS = {
+    "paper": (METHOD_CONSTANT, METHOD_WARM),
+    "newton": (METHOD_NEWTON, METHOD_NEWTON_WARM),
+}
+#: The batch default: full Newton, the faster of the two on arrays (docs/benchmark.md).
+DEFAULT_BATCH_METHOD = "newton"
+#: Samples per block of the batch solver (its arrays stay in the cache).
+BATCH_BLOCK = 16384
+
+
+def _method(method: object) -> bool:
+    if method not in METHODS:
+        raise InputError("method", method, "must be 'paper' or 'newton'")
+    return method == "newton"
+
+
+def solve_mechanism(
+    mech: Mechanism,
+    k: KinematicConstants,
+    L: Sequence[float],
+    newton: bool,
+    tol: float,
+    ftol: float,
+    max_iter: int,
+    warm: Sequence[float] | None = None,
+) -> tuple:
+    """Steps 1-3 for one mechanism: ``(x, iterations, max|F|, path)``.
+
+    ``warm``: a previous solution to start from (the Jacobian is then evaluated there);
+    if that fails, or ends outside :meth:`Mechanism.valid`, the cold start follows.
+
+    Raises:
+        NoAssemblyError: Even the line-search fallback did not converge.
+    """
+    Lsq = [v * v for v in L]
+    cold, warm_path = _PATHS["newton" if newton else "paper"]
+    if warm is not None:
+        res = newton_scalar(mech, k, warm, Lsq, newton, tol, ftol, max_iter)
+        if res is not None and mech.valid(res[0]):
+            return (*res, warm_path)
+    x0 = mech.initial(SCALAR, k, *L)
+    res = newton_scalar(mech, k, x0, Lsq, newton, tol, ftol, max_iter)
+    if res is not None:
+        return (*res, cold)
+    x, it, fm = line_search(mech, k, x0, Lsq, tol, ftol, max(2 * max_iter, FALLBACK_MIN_ITER))
+    if x is None:
+        raise NoAssemblyError(mech.name, L, it, fm, ftol)
+    return x, it, fm, METHOD_FALLBACK
+
+
+class DirectKinematicsResult:
+    """Result of :func:`direct_kinematics` (read-only).
+
+    Attributes:
+        pose: The tool frame {6} in {0} (``pin.SE3``; translation m).
+        central_joints: ``(t1..t6)`` (rad, rad, m, rad, rad, rad), shape (6,).
+        actuators: The input ``a = (L1..L5, theta6)``, shape (6,).
+        iterations: Newton iterations of the first and of the second mechanism.
+        residual: ``max |cf_i|`` over the five GC equations at the solution (m^2).
+        methods: Solver path of each mechanism: ``"constant-jacobian"`` (Eq. 18 from the
+            simplified-DPRA initial value), ``"constant-jacobian (warm)"`` (from the
+            ``initial`` joints), ``"newton"`` / ``"newton (warm)"`` (``method="newton"``)
+            or ``"newton-line-search"`` (the fallback).
+        params: The design parameters used (for :attr:`leg_joints`).
+
+    The arrays and the ``pin.SE3`` are built on first access (the control loop often
+    needs only :attr:`central_joints`), then cached.
+    """
+
+    __slots__ = (
+        "_O",
+        "_R",
+        "_a",
+        "_actuators",
+        "_central",
+        "_iterations",
+        "_legs",
+        "_methods",
+        "_params",
+        "_pose",
+        "_residual",
+        "_t",
+    )
+
+    def __init__(
+        self,
+        pose: pin.SE3,
+        central_joints: np.ndarray,
+        actuators: np.ndarray,
+        iterations: tuple[int, int],
+        residual: float,
+        methods: tuple[str, str],
+        params: Params,
+    ) -> None:
+        self._R = self._O = self._t = self._a = self._legs = None
+        self._pose = pose
+        self._central = central_joints
+        self._actuators = actuators
+        self._iterations = iterations
+        self._residual = residual
+        self._methods = methods
+        self._params = params
+
+    @classmethod
+    def _lazy(cls, R, O, t, a, iterations, residual, methods, params):
+        """The result from the plain floats of the solver (arrays built on access)."""
+        res = cls.__new__(cls)
+        res._R, res._O, res._t, res._a = R, O, t, a
+        res._pose = res._central = res._actuators = res._legs = None
+        res._iterations, res._residual = iterations, residual
+        res._methods, res._params = methods, params
+        return res
+
+    @property
+    def pose(self) -> pin.SE3:
+        p = self._pose
+        if p is None:
+            p = self._pose = pin.SE3(np.array(self._R).reshape(3, 3), np.array(self._O))
+        return p
+
+    @property
+    def central_joints(self) -> np.ndarray:
+        c = self._central
+        if c is None:
+            c = self._central = np.array(self._t)
+        return c
+
+    @property
+    def actuators(self) -> np.ndarray:
+        c = self._actuators
+        if c is None:
+            c = self._actuators = np.array(self._a)
+        return c
+
+    @property
+    def iterations(self) -> tuple[int, int]:
+        return self._iterations
+
+    @property
+    def residual(self) -> float:
+        return self._residual
+
+    @property
+    def methods(self) -> tuple[str, str]:
+        return self._methods
+
+    @property
+    def params(self) -> Params:
+        return self._params
+
+    @property
+    def method(self) -> str:
+        """The worse of the two solver paths (fallback, then cold, then warm)."""
+        m = self._methods
+        if METHOD_FALLBACK in m:
+            return METHOD_FALLBACK
+        return m[0] if m[0] in (METHOD_CONSTANT, METHOD_NEWTON) else m[1]
+
+    @property
+    def leg_joints(self) -> np.ndarray:
+        """Passive leg joints ``(u1, u2, L)`` per leg, shape (5, 3) (see :func:`leg_joints`).
+
+        Together with :attr:`central_joints` this is the full 21-joint configuration.
+        """
+        q = self._legs
+        if q is None:
+            q = self._legs = leg_joints(self._params, self.central_joints)
+        return q
+
+    def __repr__(self) -> str:
+        return (
+            f"DirectKinematicsResult(pose={self.pose!r}, central_joints={self.central_joints!r}, "
+            f"actuators={self.actuators!r}, iterations={self._iterations!r}, "
+            f"residual={self._residual!r}, methods={self._methods!r})"
+        )
+
+
+def _initial(initial: object) -> list:
+    """``(t1..t5)`` from a 5- or 6-vector of central joints (``t6`` is ignored)."""
+    try:
+        x = np.asarray(initial, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("initial", initial, "must be 5 or 6 central joints") from None
+    if x.shape not in ((5,), (6,)):
+        raise InputError("initial", initial, "must have shape (5,) or (6,): theta1..theta5(6)")
+    x = x.tolist()
+    if not math.isfinite(x[0] + x[1] + x[2] + x[3] + x[4]):
+        raise InputError("initial", initial, "must be finite")
+    return x
+
+
+def direct_kinematics(
+    params: Params,
+    a: Sequence[float] | np.ndarray,
+    *,
+    initial: Sequence[float] | np.ndarray | None = None,
+    tol: float = DEFAULT_TOL,
+    ftol: float = DEFAULT_FTOL,
+    max_iter: int = DEFAULT_MAX_ITER,
+    method: str = "paper",
+) -> DirectKinematicsResult:
+    """Direct kinematics of the DPRA (section 3, Eq. 18): actuators to tool pose.
+
+    Steps 1-4 of the module docstring. ``method="paper"`` inverts the Jacobian of the
+    full GC equations once, at the initial value, and repeats ``X <- X - J0^-1 F(X)``
+    until the stopping rule of :mod:`.newton` holds (``max |step| <= tol`` or its
+    remaining-error estimate, with ``max |F| <= ftol``); ``method="newton"`` uses the
+    Jacobian at each iterate instead.
+
+    Warm start (tracking in a control loop): with ``initial`` = the previous cycle's
+    central joints, the iteration starts from ``X^0 = initial`` (its Jacobian is
+    evaluated there). If that fails for a mechanism, or ends outside ``|t1|, |t2|, |t4|,
+    |t5| < 90 deg``, ``t3 > 0``, that mechanism is solved cold. The methods then read
+    ``"... (warm)"``.
+
+    Args:
+        params: Design parameters.
+        a: Actuator coordinates ``(L1, L2, L3, L4, L5, theta6)`` (m, rad), shape (6,).
+        initial: Optional warm start: ``(t1..t5)`` or ``(t1..t6)`` (``t6`` is ignored).
+        tol: Step tolerance (inf-norm; m for ``t3``, rad otherwise).
+        ftol: Residual tolerance on ``max |cf_i|`` (m^2).
+        max_iter: Iteration bound of the Newton phase.
+        method: ``"paper"`` (constant Jacobian, the default) or ``"newton"``.
+
+    Returns:
+        The pose, the central joints, iteration counts, residual and solver paths.
+
+    Raises:
+        InputError: ``a`` is not 6 finite numbers, ``initial`` is malformed or
+            ``method`` unknown.
+        OutOfStrokeError: An actuator is outside its stroke (each one is listed).
+        NoAssemblyError: Even the line-search fallback did not converge (e.g. leg
+            lengths that no configuration of the mechanism realises).
+    """
+    k = constants(params)
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (6,):
+        av = a.tolist()
+    else:
+        av = as_vector(a, 6, "a").tolist()
+    low, high = k.low, k.high
+    if not (
+        low[0] <= av[0] <= high[0]
+        and low[1] <= av[1] <= high[1]
+        and low[2] <= av[2] <= high[2]
+        and low[3] <= av[3] <= high[3]
+        and low[4] <= av[4] <= high[4]
+        and low[5] <= av[5] <= high[5]
+    ):
+        raise_out_of_stroke(low, high, av)
+    newton = method == "newton" or _method(method)
+    w1 = w2 = None
+    if initial is not None:
+        x = _initial(initial)
+        w1, w2 = x[0:3], x[3:5]
+    x1, it1, r1, m1 = solve_mechanism(FIRST, k, av[0:3], newton, tol, ftol, max_iter, w1)
+    x2, it2, r2, m2 = solve_mechanism(SECOND, k, av[3:5], newton, tol, ftol, max_iter, w2)
+    t = [x1[0], x1[1], x1[2], x2[0], x2[1], av[5]]
+    R, O = tool_pose(SCALAR, k, *t)
+    return DirectKinematicsResult._lazy(
+        R, O, t, av, (it1, it2), r1 if r1 > r2 else r2, (m1, m2), params
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class BatchDirectKinematics:
+    """Result of :func:`direct_kinematics_batch` (N samples).
+
+    Attributes:
+        positions: Tool points O6 in {0}, shape (N, 3) (m).
+        rotations: Tool orientations R6, shape (N, 3, 3).
+        central_joints: ``(t1..t6)`` per sample, shape (N, 6).
+        iterations: Newton iterations of the first and second mechanism, shape (N, 2).
+        residual: ``max |cf_i|`` per sample (m^2), shape (N,).
+        fallback: True where either mechanism needed the line-search fallback, (N,).
+        converged: False where even the fallback failed (those rows are NaN), (N,).
+        method: The method used, ``"paper"`` or ``"newton"``.
+    """
+
+    positions: np.ndarray
+    rotations: np.ndarray
+    central_joints: np.ndarray
+    iterations: np.ndarray
+    residual: np.ndarray
+    fallback: np.ndarray
+    converged: np.ndarray
+    method: str = DEFAULT_BATCH_METHOD
+
+
+def direct_kinematics_batch(
+    params: Params,
+    A: np.ndarray,
+    *,
+    tol: float = DEFAULT_TOL,
+    ftol: float = DEFAULT_FTOL,
+    max_iter: int = DEFAULT_MAX_ITER,
+    check_strokes: bool = True,
+    method: str = DEFAULT_BATCH_METHOD,
+) -> BatchDirectKinematics:
+    """Vectorised :func:`direct_kinematics`: the same algorithm on N inputs at once.
+
+    The Newton iteration runs on a block of samples together (a loop over the
+    iterations, not over the samples); samples where it fails are finished one by one by
+    the line-search fallback. A sample where even that fails is reported with
+    ``converged = False`` and NaN rows instead of raising. The default ``method`` is
+    full Newton, which is the faster of the two here; ``method="paper"`` gives the
+    paper's iteration (and iteration counts) exactly.
+
+    Args:
+        params: Design parameters.
+        A: Actuator coordinates, shape (N, 6) (m, rad).
+        tol: Step tolerance, as in :func:`direct_kinematics`.
+        ftol: Residual tolerance (m^2).
+        max_iter: Iteration bound of the Newton phase.
+        check_strokes: Raise :class:`OutOfStrokeError` if any sample is out of stroke.
+        method: ``"newton"`` (default) or ``"paper"``.
+
+    Returns:
+        Poses, central joints, iterations, residuals and masks.
+
+    Raises:
+        InputError: ``A`` is not an (N, 6) finite array, or ``method`` is unknown.
+        OutOfStrokeError: With ``check_strokes``, the violations of the first offending
+            sample (its row index is the exception's ``sample`` attribute).
+    """
+    newton = _method(method)
+    k = constants(params)
+    A = as_matrix(A, 6, "A")
+    N = A.shape[0]
+    if check_strokes:
+        out = (params.stroke_low > A) | (params.stroke_high < A)
+        if out.any():
+            row = int(np.nonzero(out.any(axis=1))[0][0])
+            exc = OutOfStrokeError(stroke_violations(k.low, k.high, A[row].tolist()))
+            exc.sample = row
+            raise exc
+    X = np.empty((5, N))
+    its = np.empty((2, N), dtype=np.int64)
+    res = np.empty((2, N))
+    ok = np.empty((2, N), dtype=bool)
+    for lo in range(0, N, BATCH_BLOCK):
+        sl = slice(lo, min(N, lo + BATCH_BLOCK))
+        for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
+            L = [A[sl, j] for j in range(mech.legs.start, mech.legs.stop)]
+            X0 = mech.initial(ARRAY, k, *L)
+            X[rows, sl], its[m, sl], res[m, sl], ok[m, sl] = newton_batch(
+                mech, k, X0, [v * v for v in L], newton, tol, ftol, max_iter
+            )
+    fallback = ~(ok[0] & ok[1])
+    converged = np.ones(N, dtype=bool)
+    for i in np.flatnonzero(fallback).tolist():
+        av = A[i].tolist()
+        try:
+            for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
+                if not ok[m, i]:
+                    x, its[m, i], res[m, i], _ = solve_mechanism(
+                        mech, k, av[mech.legs], newton, tol, ftol, max_iter
+                    )
+                    X[rows, i] = x
+        except ConvergenceError:
+            converged[i] = False
+            X[:, i] = np.nan
+    theta = np.concatenate([X, A[:, 5:6].T]).T
+    R, O = tool_pose(ARRAY, k, *X, A[:, 5])
+    return BatchDirectKinematics(
+        np.stack(O, axis=1),
+        np.stack(R, axis=1).reshape(N, 3, 3),
+        theta,
+        its.T.copy(),
+        np.maximum(res[0], res[1]),
+        fallback,
+        converged,
+        method,
+    )

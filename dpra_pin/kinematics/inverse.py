@@ -1,0 +1,236 @@
+"""The exact closed-form inverse kinematics of the DPRA, for one pose or N at once.
+
+Derivation (geometry.md): ``O5 = O6 - R6 d6 ez``. By the chain,
+``O5 = Rx(t1) [cp ez + (t3 + h2 + l2) Ry(t2) ez + cp Ry(t2 + t4) ez]`` and the bracket
+has a zero y component, so ``t1 = atan2(-O5_y, O5_z)`` (this needs ``O5_z > 0``, i.e.
+``|t1| < 90 deg``). Next ``M = Rx(t1)^T R6 = Ry(alpha) Rx(t5) Rz(t6)`` with
+``alpha = t2 + t4``, whose third column is ``(c5 s_alpha, -s5, c5 c_alpha)`` and second
+row ``(c5 s6, c5 c6, -s5)``: with ``c5 > 0``, ``alpha = atan2(M_02, M_22)``,
+``t5 = atan2(-M_12, hypot(M_02, M_22))`` and ``t6 = atan2(M_10, M_11)``. Then
+``v = Rx(t1)^T O5 - cp ez - cp Ry(alpha) ez = rho (s2, 0, c2)`` with
+``rho = t3 + h2 + l2``: ``t2 = atan2(v_x, v_z)``, ``t3 = |v| - h2 - l2``,
+``t4 = alpha - t2`` (wrapped to ``(-pi, pi]``). The actuators are the leg lengths of
+:func:`~dpra_pin.kinematics.geometry.leg_terms` and ``theta6 = t6``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import InputError, OutOfStrokeError, UnreachablePoseError
+from ..params import Params
+from .geometry import KinematicConstants, constants, leg_terms, leg_vectors
+from .inputs import as_matrix, as_vector, stroke_violations
+from .xp import ARRAY, SCALAR
+
+__all__ = [
+    "BatchInverseKinematics",
+    "InverseKinematicsResult",
+    "central_from_pose",
+    "inverse_kinematics",
+    "inverse_kinematics_batch",
+    "pose_from_xyzrpy",
+]
+
+_HALF_PI = 0.5 * math.pi
+_TWO_PI = 2.0 * math.pi
+
+
+def central_from_pose(xp, k: KinematicConstants, p, R) -> tuple:
+    """The central joints of a tool pose and the quantities that decide reachability.
+
+    Args:
+        xp: Function namespace.
+        k: Constants of the parameters.
+        p: ``O6`` as ``(x, y, z)``.
+        R: ``R6`` row-major (9 entries).
+
+    Returns:
+        ``(theta, checks)``: ``theta = (t1..t6)`` and ``checks`` the pairs
+        ``(reason, value)`` of :func:`inverse_kinematics`, in order, each with the value
+        whose sign (``> 0``) makes the pose reachable (``O5_z``, ``c5 - 1e-9``, ``v_z``,
+        ``t3``, ``90 deg - |t4|``; then ``e`` of each leg, see
+        :func:`~dpra_pin.kinematics.geometry.leg_terms`), and the leg lengths.
+    """
+    d6, cp = k.d6, k.cp
+    o5x, o5y, o5z = p[0] - d6 * R[2], p[1] - d6 * R[5], p[2] - d6 * R[8]
+    t1 = xp.atan2(-o5y, o5z)
+    s1, c1 = xp.sin(t1), xp.cos(t1)
+    # M = Rx(t1)^T R6
+    m02, m10, m11 = R[2], c1 * R[3] + s1 * R[6], c1 * R[4] + s1 * R[7]
+    m12, m22 = c1 * R[5] + s1 * R[8], c1 * R[8] - s1 * R[5]
+    cb = xp.hypot(m02, m22)
+    alpha = xp.atan2(m02, m22)
+    t5 = xp.atan2(-m12, cb)
+    t6 = xp.atan2(m10, m11)
+    vx = o5x - cp * xp.sin(alpha)
+    vz = xp.hypot(o5y, o5z) - cp - cp * xp.cos(alpha)
+    t2 = xp.atan2(vx, vz)
+    t3 = xp.hypot(vx, vz) - k.rho0
+    t4 = (alpha - t2 + math.pi) % _TWO_PI - math.pi
+    legs = [
+        leg_terms(xp, cp, d, i < 3) for i, d in enumerate(leg_vectors(xp, k, t1, t2, t3, t4, t5))
+    ]
+    checks = [
+        ("O5_z <= 0: theta1 would be beyond +-90 deg", o5z, o5z),
+        ("theta5 = +-90 deg (gimbal lock of the central post joint)", cb - 1e-9, -m12),
+        ("theta2 would be beyond +-90 deg", vz, t2),
+        ("theta3 <= 0 (the tool is too close to the base)", t3, t3),
+        ("theta4 would be beyond +-90 deg", _HALF_PI - abs(t4), t4),
+    ]
+    for i, leg in enumerate(legs):
+        reason = f"leg {i + 1}: its second U-joint angle would be beyond +-90 deg"
+        checks.append((reason, leg[3], leg[3]))
+    return (t1, t2, t3, t4, t5, t6), checks, [leg[2] for leg in legs]
+
+
+def _pose_parts(pose: object) -> tuple[np.ndarray, np.ndarray]:
+    if isinstance(pose, pin.SE3):
+        p, R = np.array(pose.translation, dtype=float), np.array(pose.rotation, dtype=float)
+    else:
+        try:
+            p_in, R_in = pose  # type: ignore[misc]
+        except (TypeError, ValueError):
+            raise InputError(
+                "pose", pose, "must be a pin.SE3 or a (position (3,), rotation (3, 3)) pair"
+            ) from None
+        p = as_vector(p_in, 3, "pose position")
+        try:
+            R = np.asarray(R_in, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError("pose rotation", R_in, "must be a 3x3 matrix") from None
+        if R.shape != (3, 3):
+            raise InputError("pose rotation", R_in, f"must have shape (3, 3), got {R.shape}")
+    if not (np.all(np.isfinite(p)) and np.all(np.isfinite(R))):
+        raise InputError("pose", pose, "must be finite")
+    if np.max(np.abs(R.T @ R - np.eye(3))) > 1e-9 or np.linalg.det(R) < 0:
+        raise InputError("pose rotation", R, "must be a rotation matrix (orthonormal, det +1)")
+    return p, R
+
+
+def pose_from_xyzrpy(x: float, y: float, z: float, roll: float, pitch: float, yaw: float):
+    """A tool pose from a position and roll-pitch-yaw angles.
+
+    Args:
+        x, y, z: Position of the tool point O6 in {0} (m).
+        roll, pitch, yaw: ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (rad), via
+            ``pin.rpy.rpyToMatrix``.
+
+    Returns:
+        ``pin.SE3``.
+
+    Raises:
+        InputError: A non-finite value.
+    """
+    v = as_vector([x, y, z, roll, pitch, yaw], 6, "xyzrpy")
+    return pin.SE3(pin.rpy.rpyToMatrix(float(v[3]), float(v[4]), float(v[5])), v[:3].copy())
+
+
+@dataclass(frozen=True, eq=False)
+class InverseKinematicsResult:
+    """Result of :func:`inverse_kinematics`.
+
+    Attributes:
+        actuators: ``a = (L1..L5, theta6)`` (m, rad), shape (6,).
+        central_joints: ``(t1..t6)`` (rad, rad, m, rad, rad, rad), shape (6,).
+    """
+
+    actuators: np.ndarray
+    central_joints: np.ndarray
+
+
+def inverse_kinematics(
+    params: Params, pose: object, *, check_strokes: bool = True
+) -> InverseKinematicsResult:
+    """Exact closed-form inverse kinematics of the DPRA (module docstring).
+
+    Args:
+        params: Design parameters.
+        pose: The tool frame {6}: a ``pin.SE3`` or a ``(position (3,), rotation (3, 3))``
+            pair (m).
+        check_strokes: Raise :class:`OutOfStrokeError` if an actuator is out of stroke.
+
+    Returns:
+        Actuators and central joints.
+
+    Raises:
+        InputError: A malformed pose or a rotation that is not orthonormal.
+        UnreachablePoseError: ``O5_z <= 0``, ``t5 = +-90 deg``, ``|t2|`` or ``|t4|`` at or
+            beyond 90 deg, ``t3 <= 0``, or a leg whose second U-joint angle would be
+            beyond 90 deg (``sqrt(d_y^2 + d_z^2) <= cp``).
+        OutOfStrokeError: With ``check_strokes``, one entry per actuator out of stroke.
+    """
+    k = constants(params)
+    p, R = _pose_parts(pose)
+    theta, checks, lengths = central_from_pose(SCALAR, k, p.tolist(), R.ravel().tolist())
+    for reason, margin, value in checks:
+        if not margin > 0.0:
+            raise UnreachablePoseError(reason, value)
+    a = [*lengths, theta[5]]
+    if check_strokes:
+        viol = stroke_violations(k.low, k.high, a)
+        if viol:
+            raise OutOfStrokeError(viol)
+    return InverseKinematicsResult(np.array(a), np.array(theta))
+
+
+@dataclass(frozen=True, eq=False)
+class BatchInverseKinematics:
+    """Result of :func:`inverse_kinematics_batch` (N samples).
+
+    Attributes:
+        actuators: ``a`` per sample, shape (N, 6); NaN rows where unreachable.
+        central_joints: ``(t1..t6)`` per sample, shape (N, 6); NaN where unreachable.
+        reachable: The closed form has a valid solution (the conditions of
+            :func:`inverse_kinematics`), shape (N,).
+        in_stroke: Reachable and every actuator inside its stroke, shape (N,).
+    """
+
+    actuators: np.ndarray
+    central_joints: np.ndarray
+    reachable: np.ndarray
+    in_stroke: np.ndarray
+
+
+def inverse_kinematics_batch(
+    params: Params, positions: np.ndarray, rotations: np.ndarray
+) -> BatchInverseKinematics:
+    """Vectorised :func:`inverse_kinematics`; no exception per sample, masks instead.
+
+    Args:
+        params: Design parameters.
+        positions: Tool points O6 in {0}, shape (N, 3) (m).
+        rotations: Tool orientations R6, shape (N, 3, 3) (assumed orthonormal).
+
+    Returns:
+        Actuators, central joints and the ``reachable`` / ``in_stroke`` masks.
+
+    Raises:
+        InputError: Wrong shapes or non-finite values.
+    """
+    P = as_matrix(positions, 3, "positions")
+    try:
+        R = np.asarray(rotations, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("rotations", rotations, "must be an (N, 3, 3) array") from None
+    if R.shape != (P.shape[0], 3, 3):
+        raise InputError("rotations", rotations, f"must have shape ({P.shape[0]}, 3, 3)")
+    if not np.all(np.isfinite(R)):
+        raise InputError("rotations", rotations, "must be finite")
+    with np.errstate(invalid="ignore"):
+        theta, checks, lengths = central_from_pose(
+            ARRAY, constants(params), P.T, R.reshape(-1, 9).T
+        )
+        reach = np.ones(P.shape[0], dtype=bool)
+        for _, margin, _ in checks:
+            reach &= margin > 0.0
+        th = np.stack(theta, axis=1)
+        act = np.stack([*lengths, theta[5]], axis=1)
+        th[~reach] = np.nan
+        act[~reach] = np.nan
+        in_stroke = reach & np.all((act >= params.stroke_low) & (act <= params.stroke_high), 1)
+    return BatchInverseKinematics(act, th, reach, in_stroke)
