@@ -7,8 +7,11 @@ vector of :func:`~dpra_pin.kinematics.geometry.leg_vectors` and
 geometry.md). The two mechanisms are written out with the mirror symmetry of their
 anchors (legs 1 and 2 are mirror images in the x-z plane and leg 3 lies on the x axis;
 legs 4 and 5 are mirror images), so that legs of a pair share their terms; their
-Jacobians are analytic. Each function takes the namespace ``xp`` of :mod:`.xp` and
-serves floats and arrays alike.
+Jacobians are analytic. :func:`first_step` and :func:`second_step` evaluate them and
+take one step of Newton's method (Eq. 18), with the paper's constant matrix or with the
+Jacobian at the iterate: the one place where each mechanism's equations are written,
+used by the scalar and the batch solvers alike. Each function takes the namespace ``xp``
+of :mod:`.xp` and serves floats and arrays.
 """
 
 from __future__ import annotations
@@ -20,22 +23,24 @@ import numpy as np
 from ..params import Params
 from .geometry import KinematicConstants, constants
 from .inputs import as_vector
+from .linalg import inverse2, inverse3
 from .xp import SCALAR
 
 __all__ = [
     "first_initial",
-    "first_residual",
+    "first_step",
     "gc_first",
     "gc_second",
     "initial_first",
     "initial_second",
     "second_initial",
-    "second_residual",
+    "second_step",
 ]
 
 
-def first_residual(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, jacobian: bool):
-    """``cf_1, cf_2, cf_3`` at ``X1 = (t1, t2, t3)`` and, with ``jacobian``, ``dF/dX1``.
+def first_step(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, M=None) -> tuple:
+    """One step of Eq. 18 on the first mechanism: ``cf_1..cf_3`` at ``X1 = (t1, t2, t3)``
+    and ``X1 - M F``; without ``M``, full Newton: ``M = J^-1`` with ``J = dF/dX1`` here.
 
     With ``v = (t3 s2 + c2 p_x, p_y, cp + t3 c2 - s2 p_x)`` the anchor ``P_i`` in {1}
     (so ``d = Rx(t1) v - B_i``), ``|(d_y, d_z)|^2 = K + v_z^2 - G c1 +- H s1 v_z`` for
@@ -50,10 +55,13 @@ def first_residual(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, jacobi
         k: The constants of the parameters.
         x: ``(t1, t2, t3)`` (rad, rad, m).
         Lsq: The squared leg lengths ``L1^2, L2^2, L3^2`` (m^2).
-        jacobian: Also return the Jacobian.
+        M: A constant matrix (row-major 9-tuple), e.g. ``J(X1^0)^-1`` (the paper's method),
+            or ``None`` (full Newton).
 
     Returns:
-        ``F`` (3-tuple, m^2) or ``(F, J)`` with ``J`` row-major (9-tuple; m^2/rad, m).
+        ``(x_next, |M F|, F, J, M, ok)``: the next iterate, the Euclidean norm of the
+        step, ``F`` (m^2), ``J`` (row-major, m^2/rad and m; ``None`` when ``M`` is
+        given), ``M`` and whether it exists (:func:`~dpra_pin.kinematics.linalg.inverse3`).
     """
     t1, t2, t3 = x
     cp, px, Bx, py, By, K, G, H, p3x, B3x = k.first
@@ -74,29 +82,37 @@ def first_residual(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, jacobi
     r3 = abs(vz3)
     e1, e2, e3 = r1 - cp, r2 - cp, r3 - cp
     dd = dx * dx
-    F = (dd + e1 * e1 - Lsq[0], dd + e2 * e2 - Lsq[1], dx3 * dx3 + e3 * e3 - Lsq[2])
-    if not jacobian:
-        return F
-    A2, A3 = 2.0 * dx * (tc - s2 * px), 2.0 * dx * s2
-    g1, g2, g3 = 2.0 * e1 / r1, 2.0 * e2 / r2, 2.0 * e3 / r3
-    s1By, s1py, c1vz = s1 * By, s1 * py, c1 * vz
-    w1, w2, w3 = g1 * (vz + s1By), g2 * (vz - s1By), g3 * vz3
-    J = (
-        g1 * (s1py + c1vz) * By,
-        A2 - vx * w1,
-        A3 + c2 * w1,
-        g2 * (s1py - c1vz) * By,
-        A2 - vx * w2,
-        A3 + c2 * w2,
-        0.0 * s1,
-        2.0 * dx3 * (tc - s2 * p3x) - vx3 * w3,
-        2.0 * dx3 * s2 + c2 * w3,
-    )
-    return F, J
+    f1, f2, f3 = dd + e1 * e1 - Lsq[0], dd + e2 * e2 - Lsq[1], dx3 * dx3 + e3 * e3 - Lsq[2]
+    J = None
+    ok = True
+    if M is None:
+        A2, A3 = 2.0 * dx * (tc - s2 * px), 2.0 * dx * s2
+        g1, g2, g3 = 2.0 * e1 / r1, 2.0 * e2 / r2, 2.0 * e3 / r3
+        s1By, s1py, c1vz = s1 * By, s1 * py, c1 * vz
+        w1, w2, w3 = g1 * (vz + s1By), g2 * (vz - s1By), g3 * vz3
+        J = (
+            g1 * (s1py + c1vz) * By,
+            A2 - vx * w1,
+            A3 + c2 * w1,
+            g2 * (s1py - c1vz) * By,
+            A2 - vx * w2,
+            A3 + c2 * w2,
+            0.0 * s1,
+            2.0 * dx3 * (tc - s2 * p3x) - vx3 * w3,
+            2.0 * dx3 * s2 + c2 * w3,
+        )
+        M, ok = inverse3(xp, J)
+    m11, m12, m13, m21, m22, m23, m31, m32, m33 = M
+    d1 = m11 * f1 + m12 * f2 + m13 * f3
+    d2 = m21 * f1 + m22 * f2 + m23 * f3
+    d3 = m31 * f1 + m32 * f2 + m33 * f3
+    x_next = (t1 - d1, t2 - d2, t3 - d3)
+    return x_next, xp.sqrt(d1 * d1 + d2 * d2 + d3 * d3), (f1, f2, f3), J, M, ok
 
 
-def second_residual(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, jacobian: bool):
-    """``cf_4, cf_5`` at ``X2 = (t4, t5)`` and, with ``jacobian``, ``dF/dX2``.
+def second_step(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, M=None) -> tuple:
+    """One step of Eq. 18 on the second mechanism: ``cf_4, cf_5`` at ``X2 = (t4, t5)`` and
+    ``X2 - M F``; without ``M``, full Newton (``M = J^-1``, ``J = dF/dX2`` here).
 
     Everything is in {2}, so neither ``t1..t3`` nor ``h2`` enters: with
     ``u = Ry(t4)^T (b_i - O5) = (c4 b_x + l2 s4, b_y, s4 b_x - cp - l2 c4)`` and
@@ -106,7 +122,7 @@ def second_residual(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, jacob
     ``d cf / d t5 = -+ g d_z p_y``.
 
     Returns:
-        ``F`` (2-tuple, m^2) or ``(F, J)`` with ``J`` row-major (4-tuple, m^2/rad).
+        ``(x_next, |M F|, F, J, M, ok)`` as :func:`first_step` (2x2 ``J`` in m^2/rad).
     """
     t4, t5 = x
     l2, cp, bx, by, px, py, K, G, H = k.second
@@ -120,19 +136,24 @@ def second_residual(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, jacob
     r5 = xp.sqrt(u + w)
     e4, e5 = r4 - cp, r5 - cp
     dd = dx * dx
-    F = (dd + e4 * e4 - Lsq[0], dd + e5 * e5 - Lsq[1])
-    if not jacobian:
-        return F
-    A1 = 2.0 * dx * (l2 * c4 - s4 * bx)
-    g4, g5 = 2.0 * e4 / r4, 2.0 * e5 / r5
-    c5uz, s5by, s5py = c5 * uz, s5 * by, s5 * py
-    J = (
-        A1 + g4 * ux * (uz - s5py),
-        -g4 * (c5uz - s5by) * py,
-        A1 + g5 * ux * (uz + s5py),
-        g5 * (c5uz + s5by) * py,
-    )
-    return F, J
+    f4, f5 = dd + e4 * e4 - Lsq[0], dd + e5 * e5 - Lsq[1]
+    J = None
+    ok = True
+    if M is None:
+        A1 = 2.0 * dx * (l2 * c4 - s4 * bx)
+        g4, g5 = 2.0 * e4 / r4, 2.0 * e5 / r5
+        c5uz, s5by, s5py = c5 * uz, s5 * by, s5 * py
+        J = (
+            A1 + g4 * ux * (uz - s5py),
+            -g4 * (c5uz - s5by) * py,
+            A1 + g5 * ux * (uz + s5py),
+            g5 * (c5uz + s5by) * py,
+        )
+        M, ok = inverse2(xp, J)
+    m11, m12, m21, m22 = M
+    d4 = m11 * f4 + m12 * f5
+    d5 = m21 * f4 + m22 * f5
+    return (t4 - d4, t5 - d5), xp.sqrt(d4 * d4 + d5 * d5), (f4, f5), J, M, ok
 
 
 def first_initial(xp, k: KinematicConstants, L1, L2, L3) -> tuple:
@@ -184,7 +205,7 @@ def gc_first(
 
     ``cf_i = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2 - L_i^2`` for ``i = 1, 2, 3`` with
     ``d = P_i - B_i`` in {0} (Eq. 12-13: ``sb_i = d_x``, ``cb_i = sqrt(ss_i^2 + cc_i^2) -
-    cp``, the positive root); see :func:`first_residual`.
+    cp``, the positive root); see :func:`first_step`.
 
     Args:
         params: Design parameters.
@@ -199,7 +220,7 @@ def gc_first(
     """
     x = as_vector(x1, 3, "x1").tolist()
     L = as_vector(L123, 3, "L123")
-    F, J = first_residual(SCALAR, constants(params), x, (L * L).tolist(), True)
+    F, J = first_step(SCALAR, constants(params), x, (L * L).tolist())[2:4]
     return np.array(F), np.array(J).reshape(3, 3)
 
 
@@ -210,7 +231,7 @@ def gc_second(
 
     Written in {2}, so they depend neither on ``t1..t3`` nor on ``h2``: ``O5 = l2 ez +
     Ry(t4) cp ez``, ``R_2^5 = Ry(t4) Rx(t5)`` (Eq. 14) and ``d = R_2^5^T (b_i - O5) -
-    p_i`` (Eq. 16); see :func:`second_residual`.
+    p_i`` (Eq. 16); see :func:`second_step`.
 
     Returns:
         ``F`` shape (2,) (m^2) and ``J = dF/dX2`` shape (2, 2) (m^2/rad).
@@ -220,7 +241,7 @@ def gc_second(
     """
     x = as_vector(x2, 2, "x2").tolist()
     L = as_vector(L45, 2, "L45")
-    F, J = second_residual(SCALAR, constants(params), x, (L * L).tolist(), True)
+    F, J = second_step(SCALAR, constants(params), x, (L * L).tolist())[2:4]
     return np.array(F), np.array(J).reshape(2, 2)
 
 

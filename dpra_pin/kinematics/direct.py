@@ -279,7 +279,7 @@ def direct_kinematics(
         params: Design parameters.
         a: Actuator coordinates ``(L1, L2, L3, L4, L5, theta6)`` (m, rad), shape (6,).
         initial: Optional warm start: ``(t1..t5)`` or ``(t1..t6)`` (``t6`` is ignored).
-        tol: Step tolerance (inf-norm; m for ``t3``, rad otherwise).
+        tol: Step tolerance (Euclidean norm of the step; m for ``t3``, rad otherwise).
         ftol: Residual tolerance on ``max |cf_i|`` (m^2).
         max_iter: Iteration bound of the Newton phase.
         method: ``"paper"`` (constant Jacobian, the default) or ``"newton"``.

@@ -1,0 +1,30 @@
+"""The function namespace of numpy arrays (see :mod:`.xp`): numpy's ufuncs, elementwise."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy import arcsin as asin
+from numpy import arctan2 as atan2
+from numpy import clip, cos, hypot, isfinite, maximum, sin, sqrt, where
+
+__all__ = [
+    "absmax",
+    "asin",
+    "atan2",
+    "clip",
+    "cos",
+    "hypot",
+    "isfinite",
+    "maximum",
+    "sin",
+    "sqrt",
+    "where",
+]
+
+
+def absmax(values) -> np.ndarray:
+    """The elementwise largest absolute value of a sequence of arrays."""
+    out = np.abs(values[0])
+    for v in values[1:]:
+        np.maximum(out, np.abs(v), out=out)
+    return out

@@ -1,0 +1,37 @@
+"""The function namespace of Python floats (see :mod:`.xp`): ``math`` plus numpy's
+``clip``, ``maximum``, ``where`` and ``absmax`` for one number at a time."""
+
+from __future__ import annotations
+
+from math import asin, atan2, cos, hypot, isfinite, sin, sqrt
+
+__all__ = [
+    "absmax",
+    "asin",
+    "atan2",
+    "clip",
+    "cos",
+    "hypot",
+    "isfinite",
+    "maximum",
+    "sin",
+    "sqrt",
+    "where",
+]
+
+maximum = max
+
+
+def clip(x: float, lo: float, hi: float) -> float:
+    """``x`` limited to ``[lo, hi]``."""
+    return lo if x < lo else hi if x > hi else x
+
+
+def where(condition: bool, a: float, b: float) -> float:
+    """``a`` if ``condition`` else ``b``."""
+    return a if condition else b
+
+
+def absmax(values) -> float:
+    """The largest absolute value of a sequence of numbers."""
+    return max(max(values), -min(values))
