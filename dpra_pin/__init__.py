@@ -26,8 +26,7 @@ from .jacobians import (
     simplified_jacobian,
     velocity_jacobian,
 )
-from .model import DpraModel, load
-from .paper_kinematics import (
+from .kinematics import (
     DirectKinematicsResult,
     InverseKinematicsResult,
     direct_kinematics,
@@ -37,6 +36,7 @@ from .paper_kinematics import (
     kin_center,
     pose_from_xyzrpy,
 )
+from .model import DpraModel, load
 from .params import ACTUATOR_NAMES, Params, load_params
 from .simulation import LinePath, simulate
 from .statics import static_forces

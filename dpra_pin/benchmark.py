@@ -10,12 +10,12 @@ from __future__ import annotations
 import platform
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .jacobians import paper_jacobian, simplified_jacobian, velocity_jacobian
-from .paper_kinematics import direct_kinematics, inverse_kinematics
+from .kinematics import direct_kinematics, inverse_kinematics
 from .params import Params
 from .sampling import sample_actuators
 
@@ -176,9 +176,12 @@ class BenchmarkReport:
         pinocchio: Baselines (us): closed-loop solve warm and cold, closed-loop
             Jacobian.
         ratios: Ratios of the baselines to the paper's method.
-        batch_solves_per_s: Batch direct kinematics throughput.
+        batch_solves_per_s: Batch direct kinematics throughput (its default method).
         batch_n: Size of the batch.
         machine: :func:`machine_info`.
+        methods: The two direct-kinematics methods side by side: per method
+            (``"paper"``, ``"newton"``) the scalar time cold and warm (us), the
+            iterations per mechanism (median, p99, max) and the batch throughput.
     """
 
     rows: list[dict]
@@ -190,6 +193,7 @@ class BenchmarkReport:
     batch_solves_per_s: float
     batch_n: int
     machine: dict
+    methods: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """JSON-ready form (the keys of ``dpra bench --json``)."""
@@ -205,6 +209,7 @@ class BenchmarkReport:
             "batch_solves_per_s": self.batch_solves_per_s,
             "batch_n": self.batch_n,
             "machine": self.machine,
+            "methods": self.methods,
         }
 
 
@@ -218,45 +223,50 @@ def _median_us(fns: list[Callable[[], object]], reps: int) -> float:
 def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
     """Time the steps of Table 1 at each configuration of ``A``."""
     from . import jacobians as jm
-    from . import paper_kinematics as pk
+    from .kinematics.geometry import constants, leg_joints, tool_pose
+    from .kinematics.newton import (
+        DEFAULT_FTOL,
+        DEFAULT_MAX_ITER,
+        DEFAULT_TOL,
+        FIRST,
+        SECOND,
+        newton_scalar,
+    )
+    from .kinematics.xp import SCALAR
 
-    k = pk._consts(params)
-    tol, ftol, it = pk.DEFAULT_TOL, pk.DEFAULT_FTOL, pk.DEFAULT_MAX_ITER
-    # the loops the scalar DK runs: the mirrored-anchor ones when the anchors allow
-    newton1 = pk._const1s if k.sym1 is not None else pk._const1
-    newton2 = pk._const2s if k.sym2 is not None else pk._const2
+    k = constants(params)
+    tol, ftol, it = DEFAULT_TOL, DEFAULT_FTOL, DEFAULT_MAX_ITER
     dks = [direct_kinematics(params, a) for a in A]
     steps: dict[str, list[Callable[[], object]]] = {name: [] for name in PAPER_TABLE_MS}
     j0_fns: list[Callable[[], object]] = []
     for a, dk in zip(A, dks, strict=True):
         L = a.tolist()
-        Lsq1 = (L[0] ** 2, L[1] ** 2, L[2] ** 2)
-        Lsq2 = (L[3] ** 2, L[4] ** 2)
-        x1 = pk._init1(k, *L[:3])
-        x2 = pk._init2(k, *L[3:5])
+        Lsq1 = [v * v for v in L[:3]]
+        Lsq2 = [v * v for v in L[3:5]]
+        x1 = FIRST.initial(SCALAR, k, *L[:3])
+        x2 = SECOND.initial(SCALAR, k, *L[3:5])
         th = dk.central_joints
         legs = dk.leg_joints
 
         def initial(L=L, Lsq1=Lsq1, Lsq2=Lsq2):
-            y1 = pk._init1(k, L[0], L[1], L[2])
-            y2 = pk._init2(k, L[3], L[4])
-            pk._inv3(pk._fj1(k, *y1, Lsq1)[1])
-            pk._inv2(pk._fj2(k, *y2, Lsq2)[1])
+            # X^0 and J^0 (its inverse, and with them the first step)
+            FIRST.step(SCALAR, k, FIRST.initial(SCALAR, k, *L[:3]), Lsq1)
+            SECOND.step(SCALAR, k, SECOND.initial(SCALAR, k, *L[3:5]), Lsq2)
 
         def newton(x1=x1, x2=x2, Lsq1=Lsq1, Lsq2=Lsq2):
-            newton1(k, x1, Lsq1, tol, ftol, it)
-            newton2(k, x2, Lsq2, tol, ftol, it)
+            newton_scalar(FIRST, k, x1, Lsq1, False, tol, ftol, it)
+            newton_scalar(SECOND, k, x2, Lsq2, False, tol, ftol, it)
 
         def jacobian0(x1=x1, x2=x2, Lsq1=Lsq1, Lsq2=Lsq2):
-            pk._inv3(pk._fj1(k, *x1, Lsq1)[1])
-            pk._inv2(pk._fj2(k, *x2, Lsq2)[1])
+            FIRST.step(SCALAR, k, x1, Lsq1)
+            SECOND.step(SCALAR, k, x2, Lsq2)
 
         steps["1 initial value X_p^0, J_p^0"].append(initial)
         steps["2 Newton's iterations"].append(newton)
         j0_fns.append(jacobian0)
         t = th.tolist()
         steps["3 Kin_center"].append(
-            lambda t=t, th=th: (pk._tool(k, *t), pk.leg_joints(params, th))
+            lambda t=t, th=th: (tool_pose(SCALAR, k, *t), leg_joints(params, th))
         )
         steps["4 J_c^-1"].append(lambda th=th: jm.central_jacobian_inverse(params, th))
         steps["5 A"].append(lambda th=th, legs=legs: jm.matrix_A(params, th, legs))
@@ -274,8 +284,8 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
             continue
         us = _median_us(fns, reps)
         if name.startswith("2 "):
-            # the Newton function evaluates J_p^0 (and F(X^0)) first: that is step 1's,
-            # take it out, so that steps 1 + 2 are exactly what the DK spends
+            # the Newton function evaluates J_p^0 (and F(X^0), the first step) first:
+            # that is step 1's, take it out, so that steps 1 + 2 are what the DK spends
             us -= _median_us(j0_fns, reps)
         rows.append({"name": name, "median_us": us, "paper_ms": PAPER_TABLE_MS[name]})
     times = {r["name"]: r["median_us"] for r in rows}
@@ -315,8 +325,8 @@ def run_benchmark(
     """
     from .closed_loop import solve_closed_loop
     from .jacobians import closed_loop_jacobians
+    from .kinematics import direct_kinematics_batch
     from .model import load
-    from .paper_kinematics import direct_kinematics_batch
 
     dm = load(params)
     p = dm.params
@@ -341,13 +351,14 @@ def run_benchmark(
 
     # Pinocchio baselines: warm start from the previous control cycle's solution
     data, cdatas = dm.create_data()
-    dk_fns, dk_warm_fns, warm_fns, cold_fns, jac_fns = [], [], [], [], []
+    dk_fns, dk_warm_fns, warm_fns, cold_fns, jac_fns, warm_cases = [], [], [], [], [], []
     step = np.array([1.0, -1.0, 0.5, 0.3, -0.2, 0.1]) * 2e-4  # one 1 ms cycle at 0.2 m/s
     for a in A:
         q_prev = solve_closed_loop(dm, a, data=data, cdatas=cdatas).q
         a2 = np.clip(a + step, p.stroke_low, p.stroke_high)
         q2 = solve_closed_loop(dm, a2, q_prev, data=data, cdatas=cdatas).q
         th_prev = q_prev[dm.central_idx]
+        warm_cases.append((a2, th_prev))
         dk_fns.append(lambda a2=a2: direct_kinematics(p, a2))
         dk_warm_fns.append(lambda a2=a2, th=th_prev: direct_kinematics(p, a2, initial=th))
         warm_fns.append(
@@ -381,9 +392,34 @@ def run_benchmark(
         ),
     }
 
-    # batch throughput
+    # the two methods side by side: scalar cold and warm, iterations, batch
     Ab = sample_actuators(p, n_batch, np.random.default_rng(seed + 2))
-    direct_kinematics_batch(p, Ab[:1000])
+    methods = {}
+    for method in ("paper", "newton"):
+        direct_kinematics_batch(p, Ab[:1000], method=method)
+        t0 = time.perf_counter()
+        out = direct_kinematics_batch(p, Ab, method=method)
+        its = out.iterations
+        methods[method] = {
+            "dk_us": _median_us(
+                [
+                    lambda a2=a2, m=method: direct_kinematics(p, a2, method=m)
+                    for a2, _ in warm_cases
+                ],
+                reps,
+            ),
+            "dk_warm_us": _median_us(
+                [
+                    lambda a2=a2, th=th, m=method: direct_kinematics(p, a2, initial=th, method=m)
+                    for a2, th in warm_cases
+                ],
+                reps,
+            ),
+            "batch_solves_per_s": n_batch / (time.perf_counter() - t0),
+            "iterations_median": np.median(its, axis=0).tolist(),
+            "iterations_p99": np.percentile(its, 99, axis=0).tolist(),
+            "iterations_max": its.max(axis=0).tolist(),
+        }
     t0 = time.perf_counter()
     direct_kinematics_batch(p, Ab)
     batch = n_batch / (time.perf_counter() - t0)
@@ -397,6 +433,7 @@ def run_benchmark(
         batch_solves_per_s=batch,
         batch_n=n_batch,
         machine=machine_info(),
+        methods=methods,
     )
 
 
@@ -439,6 +476,20 @@ def format_report(report: BenchmarkReport) -> str:
     lines.append(
         f"batch direct kinematics: {report.batch_solves_per_s:,.0f} solves/s (N = {report.batch_n})"
     )
+    if report.methods:
+        lines.append("")
+        lines.append("direct kinematics by method (iterations per mechanism: median / p99 / max):")
+        for name, m in report.methods.items():
+            its = " ".join(
+                f"{a:g}/{b:g}/{c:g}"
+                for a, b, c in zip(
+                    m["iterations_median"], m["iterations_p99"], m["iterations_max"], strict=True
+                )
+            )
+            lines.append(
+                f"  {name:<7} cold {m['dk_us']:7.2f} us  warm {m['dk_warm_us']:7.2f} us  "
+                f"batch {m['batch_solves_per_s']:>11,.0f} solves/s  iterations {its}"
+            )
     m = report.machine
     lines.append(
         f"machine: {m['processor']}, {m['cpus']} CPUs, Python {m['python']}, "

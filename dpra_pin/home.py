@@ -13,8 +13,8 @@ import math
 import numpy as np
 
 from .closed_loop import ClosedLoopSolution, closure_distances
+from .kinematics import leg_joints
 from .model import DpraModel, load
-from .paper_kinematics import leg_joints
 from .params import Params, load_params
 
 __all__ = ["home_actuators", "home_central_joints", "home_configuration"]

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .paper_kinematics import leg_lengths_batch
+from .kinematics import leg_lengths_batch
 from .params import Params
 
 __all__ = ["sample_actuators", "sample_central_joints"]

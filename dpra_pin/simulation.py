@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from .errors import InputError, OutOfStrokeError
 from .jacobians import velocity_jacobian
-from .paper_kinematics import direct_kinematics, inverse_kinematics
+from .kinematics import direct_kinematics, inverse_kinematics
 from .params import ACTUATOR_NAMES, Params
 
 __all__ = [

@@ -44,8 +44,8 @@ from .jacobians import (
     DEFAULT_THRESHOLD,
     closed_loop_jacobians,
 )
+from .kinematics import inverse_kinematics, leg_joints
 from .model import DpraModel
-from .paper_kinematics import inverse_kinematics, leg_joints
 
 __all__ = [
     "LoadCaseResult",

@@ -9,14 +9,14 @@ import pinocchio as pin
 import pytest
 from reference import EZ, Rx, Ry, central_chain, leg_joint_angles, random_feasible_theta
 
-from dpra_pin import paper_kinematics as pk
+from dpra_pin import kinematics as pk
+from dpra_pin.checks import check_jacobians
 from dpra_pin.cli import main
 from dpra_pin.closed_loop import closure_residual, constraint_jacobian
 from dpra_pin.errors import InputError, SingularityError
 from dpra_pin.jacobians import (
     central_jacobian,
     central_jacobian_inverse,
-    check_jacobians,
     closed_loop_jacobians,
     condition_numbers,
     matrix_A,

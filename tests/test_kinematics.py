@@ -1,4 +1,4 @@
-"""Tests of dpra_pin.paper_kinematics against independent computations.
+"""Tests of dpra_pin.kinematics against independent computations.
 
 The reference chain (tests/reference.py) is written out from geometry.md with explicit
 elementary rotation matrices; it shares no code with the module under test.
@@ -6,6 +6,7 @@ elementary rotation matrices; it shares no code with the module under test.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -477,7 +478,7 @@ def test_gc_jacobians_give_quadratic_convergence(params, samples):
                 errors.append(np.abs(x - truth).max())
             assert errors[-1] < 1e-13
             e = [v for v in errors if v > 1e-11]
-            for e0, e1 in zip(e, e[1:], strict=False):
+            for e0, e1 in itertools.pairwise(e):
                 assert e1 <= 20.0 * e0**2
 
 

@@ -9,7 +9,7 @@ import pytest
 from dpra_pin.cli import main
 from dpra_pin.errors import InputError
 from dpra_pin.jacobians import paper_jacobian
-from dpra_pin.paper_kinematics import direct_kinematics, inverse_kinematics
+from dpra_pin.kinematics import direct_kinematics, inverse_kinematics
 from dpra_pin.simulation import LinePath, WorkspaceExitError, simulate, write_csv
 
 

@@ -114,7 +114,7 @@ def test_load_case_along_the_path(dm, params):
     np.testing.assert_allclose(r.positions[-1], [0.6, 0, 1.7])
     assert np.all(r.worst_forces >= np.abs(r.nominal_forces) - 1e-9)
     # the worst case is attained: rebuild the worst wrench of leg 3 at the first point
-    from dpra_pin import paper_kinematics as pk
+    from dpra_pin import kinematics as pk
 
     ik = pk.inverse_kinematics(params, pin.SE3(np.eye(3), r.positions[0]))
     q = dm.configuration(ik.central_joints, pk.leg_joints(params, ik.central_joints))

@@ -247,7 +247,7 @@ def test_cli_view_writes_html_and_prints_the_url(tmp_path, capsys):
 
 
 def test_cli_view_pose_and_demo_animation(tmp_path, capsys):
-    pytest.importorskip("dpra_pin.paper_kinematics")
+    pytest.importorskip("dpra_pin.kinematics")
     out = tmp_path / "pose.html"
     argv = ["view", "--pose", "0.05", "0.02", "1.7", "0.1", "0.2", "0.3", "--html", str(out)]
     assert main(argv) == 0

@@ -14,7 +14,7 @@ from reference import Ry, Rz, central_chain, leg_joint_angles, leg_length, leg_v
 from dpra_pin import workspace as ws
 from dpra_pin.cli import main
 from dpra_pin.errors import InputError, OutOfStrokeError
-from dpra_pin.paper_kinematics import inverse_kinematics, leg_lengths_batch
+from dpra_pin.kinematics import inverse_kinematics, leg_lengths_batch
 
 
 def _reference_inside(p, O3, theta123, limits=False):

@@ -46,7 +46,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def solve_dk(dm, a: np.ndarray, method: str) -> dict:
     """The JSON-ready direct kinematics by either method."""
     from ..closed_loop import solve_closed_loop
-    from ..paper_kinematics import direct_kinematics, leg_lengths
+    from ..kinematics import direct_kinematics, leg_lengths
 
     if method == "paper":
         res = direct_kinematics(dm.params, a)
@@ -117,7 +117,7 @@ def run_dk(args: argparse.Namespace) -> int:
 def run_ik(args: argparse.Namespace) -> int:
     """Print the actuators for the tool pose."""
     from ..errors import InputError
-    from ..paper_kinematics import inverse_kinematics, pose_from_xyzrpy
+    from ..kinematics import inverse_kinematics, pose_from_xyzrpy
 
     pose = get_numbers(args, POSE_NAMES)
     if not np.all(np.isfinite(pose)):

@@ -80,7 +80,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _pose_configuration(dm, pose_values):
     """The closed configuration of a tool pose (inverse kinematics, then Pinocchio)."""
     from ..closed_loop import solve_closed_loop
-    from ..paper_kinematics import inverse_kinematics, leg_joints, pose_from_xyzrpy
+    from ..kinematics import inverse_kinematics, leg_joints, pose_from_xyzrpy
 
     ik = inverse_kinematics(dm.params, pose_from_xyzrpy(*pose_values), check_strokes=True)
     q0 = dm.configuration(ik.central_joints, leg_joints(dm.params, ik.central_joints))

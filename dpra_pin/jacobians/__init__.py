@@ -33,9 +33,11 @@ The paper's construction (section 4), built piece by piece in :func:`paper_jacob
 * ``iS_3`` = the prismatic row of ``iJ_i^-1`` (Eq. 26), ``A`` (6x22) and ``B`` (22x6)
   (Eq. 27), ``J = A B J_c^-1`` (Eq. 28).
 
-Cross-checks used by the tests: ``iS_3`` of legs 1-3 equals the unit vector of the
-prismatic axis, and ``iS_3`` of legs 4-5 is the unit force along the prismatic axis
-through the spherical centre ``B_i`` (the screw reciprocal to the five passive joints).
+The verification of these Jacobians against Pinocchio and finite differences is in
+:mod:`dpra_pin.checks`. Cross-checks used by the tests: ``iS_3`` of legs 1-3 equals the
+unit vector of the prismatic axis, and ``iS_3`` of legs 4-5 is the unit force along the
+prismatic axis through the spherical centre ``B_i`` (the screw reciprocal to the five
+passive joints).
 """
 
 from __future__ import annotations
@@ -50,10 +52,10 @@ import pinocchio as pin
 
 from ..closed_loop import constraint_jacobian
 from ..errors import InputError, SingularityError
+from ..kinematics import direct_kinematics
+from ..kinematics.geometry import KinematicConstants, constants
 from ..model import DpraModel
-from ..paper_kinematics import direct_kinematics, inverse_kinematics, leg_joints
-from ..params import Params, per_params_cache
-from ..sampling import sample_central_joints
+from ..params import Params
 
 __all__ = [
     "DEFAULT_THRESHOLD",
@@ -63,17 +65,14 @@ __all__ = [
     "SimplifiedJacobian",
     "central_jacobian",
     "central_jacobian_inverse",
-    "check_jacobians",
     "closed_loop_jacobians",
     "condition_numbers",
     "configuration_from_actuators",
-    "fd_inverse_jacobian",
     "matrix_A",
     "matrix_A_s",
     "matrix_B",
     "matrix_B_s",
     "paper_jacobian",
-    "pose_closed_loop",
     "simplified_jacobian",
     "to_motor_order",
     "velocity_jacobian",
@@ -133,12 +132,6 @@ def _legs(legs: object) -> np.ndarray:
     return legs
 
 
-def _check_params(params: object) -> Params:
-    if not isinstance(params, Params):
-        raise InputError("params", params, "must be a dpra_pin.params.Params")
-    return params
-
-
 def _cond1(M: np.ndarray, Minv: np.ndarray) -> np.ndarray:
     """1-norm condition numbers of (stacked) matrices from their inverses."""
     return np.abs(M).sum(axis=-2).max(axis=-1) * np.abs(Minv).sum(axis=-2).max(axis=-1)
@@ -161,44 +154,6 @@ def _cond2(M: np.ndarray) -> float:
 # ------------------------------------------------------------------------------------
 # geometry of one configuration (plain floats: this is the per-cycle hot path)
 # ------------------------------------------------------------------------------------
-
-
-class _Consts:
-    """Plain-float anchors of one :class:`Params` (cached per instance)."""
-
-    __slots__ = (
-        "B123",
-        "b45",
-        "cp",
-        "d6",
-        "h2",
-        "l2",
-        "leg45",
-        "leg123",
-        "p45",
-        "p123",
-        "params",
-        "rho0",
-    )
-
-    def __init__(self, p: Params) -> None:
-        self.params = p
-        self.cp, self.h2, self.l2, self.d6 = float(p.cp), float(p.h2), float(p.l2), float(p.d6)
-        self.rho0 = self.h2 + self.l2
-        self.B123 = tuple(tuple(r) for r in p.base1_anchors.tolist())
-        self.p123 = tuple(tuple(r) for r in p.platform1_anchors.tolist())
-        self.b45 = tuple(tuple(r) for r in p.base2_anchors.tolist())
-        self.p45 = tuple(tuple(r) for r in p.platform2_anchors.tolist())
-        # the anchors lie in the z = 0 planes of their frames (geometry.md)
-        self.leg123 = tuple(
-            (p_[0], p_[1], B[0], B[1]) for p_, B in zip(self.p123, self.B123, strict=True)
-        )
-        self.leg45 = tuple(
-            (b[0], b[1], q[0], q[1]) for b, q in zip(self.b45, self.p45, strict=True)
-        )
-
-
-_consts = per_params_cache(_Consts)
 
 
 def _cross(a, b):
@@ -259,7 +214,7 @@ class _Geometry:
         "tip123",
     )
 
-    def __init__(self, k: _Consts, theta: list, legs: list | None) -> None:
+    def __init__(self, k: KinematicConstants, theta: list, legs: list | None) -> None:
         t1, t2, t3, t4, t5, _ = theta
         cp = k.cp
         c1, s1, c2, s2 = _cos(t1), _sin(t1), _cos(t2), _sin(t2)
@@ -502,7 +457,7 @@ def _legs_list(legs: object) -> list:
 # ------------------------------------------------------------------------------------
 
 
-def _central(k: _Consts, t: list) -> tuple:
+def _central(k: KinematicConstants, t: list) -> tuple:
     """Scalars of the central axis in the frame {1} = Rx(t1) of the theta1 joint.
 
     In {1} the whole chain up to O5 lies in the x-z plane:
@@ -530,7 +485,7 @@ def _central(k: _Consts, t: list) -> tuple:
     )
 
 
-def _jc_inverse_rows(k: _Consts, q: tuple) -> tuple | None:
+def _jc_inverse_rows(k: KinematicConstants, q: tuple) -> tuple | None:
     """The six rows of ``J_c^-1`` (functionals of the twist ``(v_O6, w)``), closed form.
 
     With primes for {1} components: ``v5 = v - d6 w x z5`` is the velocity of O5, on the
@@ -594,7 +549,7 @@ def _jc_inverse_rows(k: _Consts, q: tuple) -> tuple | None:
     )
 
 
-def _jc_columns(k: _Consts, q: tuple) -> tuple:
+def _jc_columns(k: KinematicConstants, q: tuple) -> tuple:
     """The six columns ``(v_O6, w)`` of ``J_c`` (world axes) from the {1} quantities."""
     c1, s1, c2, s2, cb, sb, c5, s5, rho, wx, wz = q
     cp, d6 = k.cp, k.d6
@@ -628,7 +583,7 @@ def _cond1_jc(cols: tuple, rows: tuple) -> float:
     return n * m if _isfinite(m) else math.inf
 
 
-def _central_inverse(k: _Consts, t: list, threshold: float) -> tuple:
+def _central_inverse(k: KinematicConstants, t: list, threshold: float) -> tuple:
     """``(q, columns of J_c, rows of J_c^-1)``; raises SingularityError("J_c")."""
     q = _central(k, t)
     rows = _jc_inverse_rows(k, q)
@@ -645,7 +600,7 @@ def central_jacobian(params: Params, theta: object) -> np.ndarray:
     Raises:
         InputError: ``theta`` is not 6 finite numbers.
     """
-    k = _consts(params)
+    k = constants(params)
     return np.array(_jc_columns(k, _central(k, _theta_list(theta)))).T
 
 
@@ -674,7 +629,7 @@ def central_jacobian_inverse(
         SingularityError: ``J_c`` is singular (theta5 = +-90 deg, ...) or its condition
             number exceeds ``threshold``.
     """
-    k = _consts(params)
+    k = constants(params)
     _, cols, rows = _central_inverse(k, _theta_list(theta), threshold)
     return np.array(cols).T, np.array(rows)
 
@@ -755,7 +710,7 @@ def matrix_A(
         InputError: Wrong shapes or non-finite values.
         SingularityError: A leg Jacobian is singular or too ill-conditioned.
     """
-    k = _consts(params)
+    k = constants(params)
     g = _Geometry(k, _theta_list(theta), _legs_list(legs))
     return _matrix_A(g, threshold)[0]
 
@@ -770,7 +725,7 @@ def matrix_B(params: Params, theta: object) -> np.ndarray:
     Raises:
         InputError: ``theta`` is not 6 finite numbers.
     """
-    k = _consts(params)
+    k = constants(params)
     return _matrix_B(_Geometry(k, _theta_list(theta), None))
 
 
@@ -802,7 +757,7 @@ def paper_jacobian(
         InputError: Wrong shapes or non-finite values.
         SingularityError: ``J_c`` or a leg Jacobian is singular or too ill-conditioned.
     """
-    k = _consts(params)
+    k = constants(params)
     t = _theta_list(theta)
     g = _Geometry(k, t, _legs_list(legs))
     _, cols, rows = _central_inverse(k, t, threshold)  # step 4
@@ -879,7 +834,7 @@ def matrix_A_s(params: Params, theta: object) -> np.ndarray:
     Raises:
         InputError: ``theta`` is not 6 finite numbers.
     """
-    k = _consts(params)
+    k = constants(params)
     return _matrix_A_s(_directions(_Geometry(k, _theta_list(theta), None)))
 
 
@@ -892,7 +847,7 @@ def matrix_B_s(params: Params, theta: object) -> np.ndarray:
     Raises:
         InputError: ``theta`` is not 6 finite numbers.
     """
-    k = _consts(params)
+    k = constants(params)
     return _matrix_B_s(_Geometry(k, _theta_list(theta), None))
 
 
@@ -912,7 +867,7 @@ def simplified_jacobian(
         InputError: Wrong shapes or non-finite values.
         SingularityError: ``J_c`` is singular or too ill-conditioned.
     """
-    k = _consts(params)
+    k = constants(params)
     t = _theta_list(theta)
     if legs is not None:
         _legs_list(legs)
@@ -979,7 +934,7 @@ def velocity_jacobian(
     """
     if kind not in _KINDS:
         raise InputError("kind", kind, "must be 'full' or 'simplified'")
-    k = _consts(params)
+    k = constants(params)
     t = _theta_list(theta)
     q, _, X = _central_inverse(k, t, threshold)
     c1, s1, c2, s2, _, _, c5, s5, _, _, _ = q
@@ -990,7 +945,7 @@ def velocity_jacobian(
     out: list = []
     add = out.extend
     # legs 1-3, in {1}: P_i' = (vx, p_y, vz), d' = P_i' - Rx(t1)^T B_i
-    for px, py, Bx, By in k.leg123:
+    for px, py, Bx, By in k.legs123:
         vx = t3 * s2 + c2 * px
         vz = cp + t3 * c2 - s2 * px
         dx, dy, dz = vx - Bx, py - c1 * By, vz + s1 * By
@@ -1019,7 +974,7 @@ def velocity_jacobian(
     # legs 4-5, in {2}: u = Ry(t4)^T (b_i - O5), d = Rx(t5)^T u - p_i (in {5})
     t4 = t[3]
     c4, s4 = _cos(t4), _sin(t4)
-    for bx, by, px, py in k.leg45:
+    for bx, by, px, py in k.legs45:
         ux = c4 * bx + l2 * s4
         uz = s4 * bx - cp - l2 * c4
         if full:
@@ -1212,45 +1167,6 @@ def condition_numbers(
 # ------------------------------------------------------------------------------------
 
 
-def pose_closed_loop(
-    dm: DpraModel,
-    pose: pin.SE3,
-    q0: np.ndarray,
-    *,
-    tol: float = 1e-13,
-    max_iter: int = 30,
-    data: pin.Data | None = None,
-    cdatas: list | None = None,
-) -> np.ndarray:
-    """Closed configuration whose tool frame is ``pose``, by Newton with Pinocchio only.
-
-    Solves the 15 loop closures and the 6 tool-pose equations (position of O6 and
-    ``log3(R R_target^T)``, world axes) for all 21 joints, starting from ``q0``
-    (a nearby closed configuration). Independent of the paper's kinematics.
-
-    Raises:
-        ConvergenceError: No solution within ``max_iter`` Newton steps.
-    """
-    from ..errors import ConvergenceError
-
-    if data is None or cdatas is None:
-        data, cdatas = dm.create_data()
-    q = np.array(q0, dtype=float)
-    Rt = pose.rotation
-    err = math.inf
-    for _ in range(max_iter):
-        r, K = constraint_jacobian(dm, data, cdatas, q)
-        pin.updateFramePlacements(dm.model, data)
-        M = data.oMf[dm.tool_frame]
-        e = np.concatenate((r, M.translation - pose.translation, pin.log3(M.rotation @ Rt.T)))
-        err = float(np.abs(e).max())
-        if err <= tol:
-            return q
-        Jt = pin.getFrameJacobian(dm.model, data, dm.tool_frame, pin.LOCAL_WORLD_ALIGNED)
-        q = q - np.linalg.solve(np.vstack((K, Jt)), e)
-    raise ConvergenceError("Pinocchio tool-pose Newton", max_iter, err, tol)
-
-
 def configuration_from_actuators(dm: DpraModel, a: object) -> tuple[np.ndarray, np.ndarray]:
     """Central joints (6,) and leg joints (5, 3) for actuators ``a``, by the paper's
     direct kinematics.
@@ -1260,108 +1176,3 @@ def configuration_from_actuators(dm: DpraModel, a: object) -> tuple[np.ndarray, 
     """
     res = direct_kinematics(dm.params, a)
     return np.asarray(res.central_joints, dtype=float), np.asarray(res.leg_joints, dtype=float)
-
-
-def _random_configurations(dm: DpraModel, rng: np.random.Generator, n: int):
-    """``n`` feasible configurations ``(theta, legs)`` (:mod:`dpra_pin.sampling`)."""
-    thetas = sample_central_joints(dm.params, n, rng)
-    return [(th, leg_joints(dm.params, th)) for th in thetas]
-
-
-def _ik_actuators(
-    dm: DpraModel, pose: pin.SE3, q0: np.ndarray, data, cdatas, ik: str
-) -> np.ndarray:
-    if ik == "paper":
-        return np.asarray(inverse_kinematics(dm.params, pose, check_strokes=False).actuators)
-    return pose_closed_loop(dm, pose, q0, data=data, cdatas=cdatas)[dm.actuated_idx]
-
-
-def fd_inverse_jacobian(
-    dm: DpraModel,
-    q: np.ndarray,
-    *,
-    h: float = 1e-6,
-    ik: str = "paper",
-    data=None,
-    cdatas=None,
-) -> np.ndarray:
-    """Central finite differences of the inverse kinematics: twist -> ``da/dt`` (6x6).
-
-    Column j: the tool pose is moved by ``+-h`` along unit twist j (position of O6, and
-    rotation ``exp3(h w) R`` in world axes), the actuators are recomputed by an inverse
-    kinematics independent of the Jacobians (``ik="paper"``: the paper's closed form;
-    ``ik="pinocchio"``: Pinocchio's tool-pose Newton), and differenced.
-    """
-    if data is None or cdatas is None:
-        data, cdatas = dm.create_data()
-    pin.framesForwardKinematics(dm.model, data, q)
-    M = data.oMf[dm.tool_frame].copy()
-    out = np.empty((6, 6))
-    for j in range(6):
-        cols = []
-        for sgn in (1.0, -1.0):
-            xi = np.zeros(6)
-            xi[j] = sgn * h
-            target = pin.SE3(pin.exp3(xi[3:]) @ M.rotation, M.translation + xi[:3])
-            cols.append(_ik_actuators(dm, target, q, data, cdatas, ik))
-        d = cols[0] - cols[1]
-        d[5] = math.remainder(d[5], 2 * math.pi)
-        out[:, j] = d / (2 * h)
-    return out
-
-
-def check_jacobians(dm: DpraModel, n_samples: int, rng: np.random.Generator) -> dict:
-    """Worst-case agreement of the Jacobians over random feasible configurations.
-
-    Returns a dict (for ``dpra check``):
-
-    * ``paper_vs_pinocchio``: max relative Frobenius error of the paper's ``J`` against
-      Pinocchio's ``J_closed^-1``;
-    * ``paper_vs_fd``: max relative error of ``J`` against finite differences of the
-      inverse kinematics (on at most 20 of the samples);
-    * ``Jc_vs_frame_jacobian``: max abs difference of ``J_c`` and the central-joint
-      columns of Pinocchio's open-tree ``tool`` Jacobian;
-    * ``simplified_median``, ``simplified_max``: relative error of the actuator rates
-      predicted by ``J_s`` for unit twists (``|J_s x - J x| / |J x|``, over the 6 unit
-      linear and angular twists; theta6 excluded, as it is exact);
-    * ``cond_min``, ``cond_max``: range of the 2-norm condition number of ``J``;
-    * ``n_samples``.
-    """
-    data, cdatas = dm.create_data()
-    worst_pin = worst_fd = worst_jc = 0.0
-    simp = []
-    conds = []
-    for s, (th, legs) in enumerate(_random_configurations(dm, rng, n_samples)):
-        q = dm.configuration(th, legs)
-        pj = paper_jacobian(dm.params, th, legs)
-        cl = closed_loop_jacobians(dm, q, data, cdatas)
-        worst_pin = max(worst_pin, _rel(pj.J, cl.J_inverse))
-        worst_jc = max(worst_jc, float(np.abs(pj.J_c - cl.J_tool[:, dm.central_idx]).max()))
-        if s < 20:
-            worst_fd = max(
-                worst_fd, _rel(pj.J, fd_inverse_jacobian(dm, q, data=data, cdatas=cdatas))
-            )
-        sj = simplified_jacobian(dm.params, th, legs)
-        simp.extend(_simplified_errors(pj.J, sj.J))
-        conds.append(_cond2(pj.J))
-    return {
-        "paper_vs_pinocchio": worst_pin,
-        "paper_vs_fd": worst_fd,
-        "Jc_vs_frame_jacobian": worst_jc,
-        "simplified_median": float(np.median(simp)),
-        "simplified_max": float(np.max(simp)),
-        "cond_min": float(np.min(conds)),
-        "cond_max": float(np.max(conds)),
-        "n_samples": n_samples,
-    }
-
-
-def _rel(X: np.ndarray, Y: np.ndarray) -> float:
-    return float(np.linalg.norm(X - Y) / np.linalg.norm(Y))
-
-
-def _simplified_errors(J: np.ndarray, J_s: np.ndarray) -> list[float]:
-    """Relative errors ``|J_s e_j - J e_j| / |J e_j|`` of the leg rates (rows 0-4)."""
-    num = np.linalg.norm(J_s[:5] - J[:5], axis=0)
-    den = np.linalg.norm(J[:5], axis=0)
-    return (num / den).tolist()

@@ -59,6 +59,7 @@ class KinematicConstants:
         cp, h2, l2, d6: As in :class:`Params` (m); ``rho0 = h2 + l2``.
         legs123: ``(p_x, p_y, B_x, B_y)`` of legs 1-3: ``p_i`` in {3}, ``B_i`` in {0}.
         legs45: ``(b_x, b_y, p_x, p_y)`` of legs 4-5: ``b_i`` in {2}, ``p_i`` in {5}.
+        B123, p123, b45, p45: The same anchors as 3-tuples (``z = 0``).
         first: ``(cp, p_x, B_x, p_y, B_y, K, G, H, p3_x, B3_x)``, leg 1's anchors (leg 2 is
             its mirror image in the x-z plane, leg 3 lies on the x axis: geometry.md's
             phi = 120, 240, 0 deg) with ``K = p_y^2 + B_y^2``, ``G = 2 p_y B_y``,
@@ -73,6 +74,8 @@ class KinematicConstants:
     """
 
     __slots__ = (
+        "B123",
+        "b45",
         "cp",
         "d6",
         "first",
@@ -84,6 +87,8 @@ class KinematicConstants:
         "legs45",
         "legs123",
         "low",
+        "p45",
+        "p123",
         "params",
         "rho0",
         "second",
@@ -102,6 +107,8 @@ class KinematicConstants:
         b, q = params.base2_anchors.tolist(), params.platform2_anchors.tolist()
         self.legs123 = tuple((p[i][0], p[i][1], B[i][0], B[i][1]) for i in range(3))
         self.legs45 = tuple((b[k][0], b[k][1], q[k][0], q[k][1]) for k in range(2))
+        self.B123, self.p123 = tuple(map(tuple, B)), tuple(map(tuple, p))
+        self.b45, self.p45 = tuple(map(tuple, b)), tuple(map(tuple, q))
         # legs 1 and 2 are mirror images up to the rounding of cos/sin(120, 240 deg)
         # (1e-17 m): average the pair
         px, Bx = 0.5 * (p[0][0] + p[1][0]), 0.5 * (B[0][0] + B[1][0])

@@ -3,10 +3,10 @@ iteration and full Newton, for one configuration (floats) or N at once (arrays).
 
 ``X <- X - M F(X)``: the paper evaluates the Jacobian once, at the initial value, and
 keeps ``M = J(X^0)^-1`` (after Merlet); full Newton (``newton=True``) re-evaluates and
-inverts it at every step. Both share the residuals of :mod:`.constraints`, the small
-inverses of :mod:`.linalg` and one stopping rule (:func:`step_converged`): the constant-Jacobian
-iteration converges linearly, so with ``s_k`` the step sizes (Euclidean norms) the error left after a step
-is ``s_k rho / (1 - rho)`` with the observed rate ``rho = s_k / s_(k-1)``, i.e.
+inverts it at every step. Both run the step functions of :mod:`.constraints` and share
+one stopping rule (:func:`step_converged`): the constant-Jacobian iteration converges
+linearly, so with ``s_k`` the step sizes (Euclidean norms) the error left after a step is
+``s_k rho / (1 - rho)`` with the observed rate ``rho = s_k / s_(k-1)``, i.e.
 ``s_k^2 / (s_(k-1) - s_k)``; a step counts as converged when that (or ``s_k`` itself) is
 at most ``tol`` and it was taken from a point with ``max |F| <= ftol``. For full Newton
 the estimate is conservative (its convergence is quadratic). A step larger than

@@ -11,7 +11,7 @@ sequence); the arithmetic operators and the builtin ``abs`` serve both.
 
 from __future__ import annotations
 
-from . import xp_array as ARRAY
-from . import xp_float as SCALAR
+from . import xp_array as ARRAY  # noqa: N812
+from . import xp_float as SCALAR  # noqa: N812
 
 __all__ = ["ARRAY", "SCALAR"]
