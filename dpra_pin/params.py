@@ -79,10 +79,18 @@ class Params:
     theta3_max: float = field(metadata=_positive())
     theta45_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
     leg_u_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
+    sph13_cone_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
+    sph45_cone_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
     screw_lead: float = field(metadata=_positive())
     screw_efficiency: float = field(metadata=_spec("halfopen", 0.0, 1.0))
     worm_ratio: float = field(metadata=_positive())
     worm_efficiency: float = field(metadata=_spec("halfopen", 0.0, 1.0))
+    leg_motor_rated_torque: float = field(metadata=_positive())
+    leg_motor_rated_speed: float = field(metadata=_positive())
+    leg_motor_rotor_inertia: float = field(metadata=_nonnegative())
+    roll_motor_rated_torque: float = field(metadata=_positive())
+    roll_motor_rated_speed: float = field(metadata=_positive())
+    roll_motor_rotor_inertia: float = field(metadata=_nonnegative())
     mass_base_1: float = field(metadata=_nonnegative())
     mass_central_u: float = field(metadata=_nonnegative())
     mass_platform_1: float = field(metadata=_nonnegative())
@@ -97,6 +105,9 @@ class Params:
     visual_post_radius: float = field(metadata=_positive())
     visual_disc_thickness: float = field(metadata=_positive())
     visual_cylinder_length: float = field(metadata=_positive())
+    spherical_housing_radius: float = field(metadata=_positive())
+    central_guide_length: float = field(metadata=_positive())
+    central_rod_length: float = field(metadata=_positive())
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -113,6 +124,38 @@ class Params:
                 raise ParameterError(low, lo, f"must be less than {high} = {hi!r}")
         if self.cp >= self.L45_min:
             raise ParameterError("cp", self.cp, f"must be less than L45_min = {self.L45_min!r}")
+        top = self.theta3_min - self.visual_disc_thickness / 2
+        if self.central_guide_length > top:
+            raise ParameterError(
+                "central_guide_length",
+                self.central_guide_length,
+                f"must be at most theta3_min - visual_disc_thickness / 2 = {top:.6g} m "
+                "(the guide stays below Platform-1)",
+            )
+        if self.central_rod_length > self.theta3_min:
+            raise ParameterError(
+                "central_rod_length",
+                self.central_rod_length,
+                f"must be at most theta3_min = {self.theta3_min!r} m (the sliding rod would "
+                "pass through the central universal joint)",
+            )
+        engaged = self.theta3_max - self.central_guide_length
+        if self.central_rod_length <= engaged:
+            raise ParameterError(
+                "central_rod_length",
+                self.central_rod_length,
+                f"must exceed theta3_max - central_guide_length = {engaged:.6g} m (the "
+                "sliding rod must stay in its guide over the whole travel of theta3)",
+            )
+        for name, lmin in (("L13_min", self.L13_min), ("L45_min", self.L45_min)):
+            shortest = self.visual_leg_radius + self.visual_rod_radius
+            if lmin <= shortest:
+                raise ParameterError(
+                    name,
+                    lmin,
+                    f"must exceed visual_leg_radius + visual_rod_radius = {shortest:.6g} m "
+                    "(the length of the leg rods)",
+                )
 
     # --- derived quantities (the anchor points of geometry.md) -------------------------
 
@@ -152,6 +195,30 @@ class Params:
         """``p_i`` in {5}, i = 4, 5, shape (2, 3); leg 4 takes +zeta2, leg 5 -zeta2."""
         c, s = math.cos(self.zeta2), math.sin(self.zeta2)
         return self.rP2 * np.array([[c, s, 0.0], [c, -s, 0.0]])
+
+    # --- drives (the paper's lead and worm ratio, the assumed motor ratings) ---------
+
+    @cached_property
+    def drive_ratios(self) -> np.ndarray:
+        """Actuator load per motor torque (6,): ``2 pi eta / lead`` (N per N m) for the
+        five ball screws, ``worm_ratio eta_worm`` (N m per N m) for the roll."""
+        screw = 2.0 * math.pi * self.screw_efficiency / self.screw_lead
+        return np.array([screw] * 5 + [self.worm_ratio * self.worm_efficiency])
+
+    @cached_property
+    def actuator_force_limits(self) -> np.ndarray:
+        """Largest actuator loads (6,) at the motors' rated torque: N for legs 1-5, N m
+        for the roll (the URDF's ``effort``)."""
+        rated = [self.leg_motor_rated_torque] * 5 + [self.roll_motor_rated_torque]
+        return self.drive_ratios * np.array(rated)
+
+    @cached_property
+    def actuator_speed_limits(self) -> np.ndarray:
+        """Largest actuator speeds (6,) at the motors' rated speed: m/s for legs 1-5
+        (``w lead / (2 pi)``), rad/s for the roll (``w / worm_ratio``) (the URDF's
+        ``velocity``)."""
+        leg = self.leg_motor_rated_speed * self.screw_lead / (2.0 * math.pi)
+        return np.array([leg] * 5 + [self.roll_motor_rated_speed / self.worm_ratio])
 
     # --- conversions -------------------------------------------------------------------
 

@@ -115,7 +115,8 @@ def test_home_configuration(params):
     assert L[2] == pytest.approx(0.941242, abs=5e-7)
     np.testing.assert_allclose(L[3:], 0.714898, atol=5e-7)
     O6 = pk.kin_center(params, th).O6
-    np.testing.assert_allclose(O6, [0.0, 0.0, 1.775763], atol=5e-7)
+    # geometry.md gives O6_z = 1775.763 mm for h2 = 0; Base-2 lifts the tool by h2
+    np.testing.assert_allclose(O6, [0.0, 0.0, 1.775763 + params.h2], atol=5e-7)
     # the DK of the home actuators returns home
     res = pk.direct_kinematics(params, [0.941, 0.941, L[2], L[3], L[4], 0.0])
     np.testing.assert_allclose(res.central_joints, th, atol=1e-12)

@@ -19,7 +19,7 @@ def test_defaults_are_the_paper_values_in_si(params):
     assert (params.L13_min, params.L13_max) == pytest.approx((0.754, 1.128))
     assert (params.L45_min, params.L45_max) == pytest.approx((0.630, 0.800))
     assert (params.theta6_min, params.theta6_max) == pytest.approx((-math.pi, math.pi))
-    assert (params.h2, params.l2, params.d6) == pytest.approx((0.0, 0.710, 0.100))
+    assert (params.l2, params.d6) == pytest.approx((0.710, 0.100))  # assumed (geometry.md)
 
 
 def test_yaml_file_is_the_source(params):

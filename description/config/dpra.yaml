@@ -21,23 +21,33 @@ L45_max: 0.800
 theta6_min: -3.141592653589793   # paper: roll actuator, -180 deg
 theta6_max: 3.141592653589793    # paper: +180 deg
 
-# --- central axis (assumed, geometry.md) ---
-h2: 0.0               # assumed: Base-2 origin O2 above Platform-1 origin O3, along z3
+# --- central axis (assumed, docs/geometry.md) ---
+h2: 0.050             # assumed: Base-2 plate 50 mm above Platform-1 (clearance of the joint housings)
 l2: 0.710             # assumed: central post O2 -> O4 along z2
 d6: 0.100             # assumed: tool point O6 beyond O5, along z6
 
 # --- passive joint limits (assumed; used by the URDF and the workspace flag) ---
 theta12_limit: 1.0471975511965976   # assumed: 60 deg, |theta1|, |theta2| of the central U-joint
-theta3_min: 0.500                   # assumed: travel of the central prismatic joint
-theta3_max: 1.300
+theta3_min: 0.700                   # assumed: travel of the central prismatic joint (reachable 0.735-1.115)
+theta3_max: 1.150
 theta45_limit: 1.3089969389957472   # assumed: 75 deg, |theta4|, |theta5| of the central post U-joint
 leg_u_limit: 1.0471975511965976     # assumed: 60 deg, |leg{i}_u1|, |leg{i}_u2|
+sph13_cone_limit: 0.5235987755982988  # assumed: 30 deg, leg 1-3 axis to the normal z3 of Platform-1
+sph45_cone_limit: 0.5235987755982988  # assumed: 30 deg, leg 4-5 axis to the normal z2 of Base-2
 
-# --- drives (paper: lead and ratio; assumed: efficiencies) ---
+# --- drives (paper: lead and ratio; assumed: efficiencies and the motors) ---
+# Drive limits follow: leg force 2 pi eta T / lead, leg speed w lead / (2 pi),
+# roll torque T ratio eta, roll speed w / ratio (the URDF's effort and velocity).
 screw_lead: 0.005     # paper: ball-screw lead of actuators 1-5 (m/rev)
 screw_efficiency: 0.9 # assumed
 worm_ratio: 90.0      # paper: worm gear 1/90 on theta6
 worm_efficiency: 0.5  # assumed
+leg_motor_rated_torque: 2.39          # assumed: 750 W AC servo (N m); paper: loads < 1.6 N m
+leg_motor_rated_speed: 314.1592653589793   # assumed: 3000 rpm (rad/s)
+leg_motor_rotor_inertia: 1.5e-4       # assumed: rotor and screw (kg m^2)
+roll_motor_rated_torque: 2.39         # assumed: the same 750 W servo (N m)
+roll_motor_rated_speed: 314.1592653589793  # assumed: 3000 rpm (rad/s)
+roll_motor_rotor_inertia: 1.5e-4      # assumed: rotor and worm (kg m^2)
 
 # --- masses (assumed; the paper gives 150 kg for the whole robot) ---
 mass_base_1: 40.0     # assumed (fixed, carries no load in statics)
@@ -50,9 +60,12 @@ mass_leg_cross: 0.5   # assumed: each leg universal-joint cross
 mass_leg_cylinder: 5.0 # assumed: each leg cylinder (motor, screw housing)
 mass_leg_rod: 2.0     # assumed: each leg rod
 
-# --- visual geometry (assumed; also sets the inertias of simple solids) ---
-visual_leg_radius: 0.030
-visual_rod_radius: 0.018
-visual_post_radius: 0.040
-visual_disc_thickness: 0.020
+# --- link geometry (assumed): visual and collision shapes, inertias of simple solids ---
+visual_leg_radius: 0.030        # leg cylinders (capsules) and the leg U-joint crosses
+visual_rod_radius: 0.018        # leg rods (capsules), Platform-1's sliding rod
+visual_post_radius: 0.040       # central guide, central post, central U-joint crosses
+visual_disc_thickness: 0.020    # Base-1, Platform-1, Base-2 and Platform-2 plates
 visual_cylinder_length: 0.500   # length of each leg cylinder, from its universal joint
+spherical_housing_radius: 0.025 # housing of each spherical joint, at its anchor
+central_guide_length: 0.650     # guide of the central prismatic joint, from U1 up
+central_rod_length: 0.600       # Platform-1's sliding rod, from O3 down into the guide

@@ -1,9 +1,10 @@
 <?xml version="1.0"?>
 <!-- Double Parallel Robot Arm (Lee and Park, 1998): open-tree description.
-     Frames, axes and names follow geometry.md. The five spherical joints are cut open:
+     Frames, axes and names follow docs/geometry.md. The five spherical joints are cut open:
      each leg ends at leg{i}_tip, which the loop closures of ../config/closures.yaml
      attach to platform_1_anchor_{1,2,3} or base_2_anchor_{4,5}.
-     Parameters come from ../config/dpra.yaml, or from the file given as params:=FILE. -->
+     Parameters come from ../config/dpra.yaml, or from the file given as params:=FILE.
+     Allowed contacts (jointed neighbours) are listed in ../srdf/dpra.srdf. -->
 <robot name="dpra" xmlns:xacro="http://www.ros.org/wiki/xacro">
 
   <xacro:arg name="params" default=""/>
@@ -28,6 +29,15 @@
 
   <xacro:property name="t" value="${p.visual_disc_thickness}"/>
   <xacro:property name="r_leg" value="${p.visual_leg_radius}"/>
+  <xacro:property name="r_post" value="${p.visual_post_radius}"/>
+  <xacro:property name="r_rod" value="${p.visual_rod_radius}"/>
+  <xacro:property name="r_sph" value="${p.spherical_housing_radius}"/>
+
+  <!-- MuJoCo: keep the massless frame links (leg tips, anchors, tool) as bodies; other
+       URDF readers ignore this element. -->
+  <mujoco>
+    <compiler fusestatic="false" discardvisual="false" balanceinertia="true"/>
+  </mujoco>
 
   <!-- Base-1, the world frame {0}: origin O0, z up. -->
   <link name="base_1">
@@ -38,7 +48,8 @@
   </link>
 
   <!-- Central axis, first part: universal joint U1 (theta1 about x0, offset cp,
-       theta2 about the moving y) and the prismatic joint theta3 to O3 (Eq. 7). -->
+       theta2 about the moving y) and the prismatic joint theta3 to O3 (Eq. 7). The
+       guide rises from U1; Platform-1's sliding rod stays in it over all of theta3. -->
   <joint name="theta1" type="revolute">
     <parent link="base_1"/>
     <child link="central_u1_cross"/>
@@ -47,11 +58,8 @@
     <limit lower="${-p.theta12_limit}" upper="${p.theta12_limit}" effort="0" velocity="10"/>
   </joint>
   <link name="central_u1_cross">
-    <xacro:sphere_inertial mass="${p.mass_central_u}" radius="${p.visual_post_radius}"/>
-    <visual>
-      <geometry><sphere radius="${p.visual_post_radius}"/></geometry>
-      <material name="joint_grey"/>
-    </visual>
+    <xacro:sphere_inertial mass="${p.mass_central_u}" radius="${r_post}"/>
+    <xacro:sphere_shape radius="${r_post}" material="joint_grey"/>
   </link>
   <joint name="theta2" type="revolute">
     <parent link="central_u1_cross"/>
@@ -61,10 +69,10 @@
     <limit lower="${-p.theta12_limit}" upper="${p.theta12_limit}" effort="0" velocity="10"/>
   </joint>
   <link name="central_guide">
-    <xacro:cylinder_inertial mass="${p.mass_central_u}" radius="${p.visual_post_radius}"
-        length="${p.theta3_min}" z="${p.theta3_min / 2}"/>
-    <xacro:cylinder_shape radius="${p.visual_post_radius}" length="${p.theta3_min}"
-        z="${p.theta3_min / 2}" material="joint_grey"/>
+    <xacro:cylinder_inertial mass="${p.mass_central_u}" radius="${r_post}"
+        length="${p.central_guide_length}" z="${p.central_guide_length / 2}"/>
+    <xacro:capsule_shape radius="${r_post}" z0="0" z1="${p.central_guide_length}"
+        material="joint_grey"/>
   </link>
   <joint name="theta3" type="prismatic">
     <parent link="central_guide"/>
@@ -74,17 +82,20 @@
     <limit lower="${p.theta3_min}" upper="${p.theta3_max}" effort="0" velocity="1"/>
   </joint>
 
-  <!-- Platform-1, frame {3} at O3, with the sliding rod of the central prismatic. -->
+  <!-- Platform-1, frame {3} at O3: a plate, the sliding rod of the central prismatic
+       joint and the housings of the spherical joints of legs 1-3. -->
   <link name="platform_1">
     <xacro:cylinder_inertial mass="${p.mass_platform_1}" radius="${p.rP1 + r_leg}" length="${t}"
         z="0"/>
     <xacro:cylinder_shape radius="${p.rP1 + r_leg}" length="${t}" z="0"
         material="platform_1_blue"/>
-    <visual>
-      <origin xyz="0 0 ${-p.theta3_min / 2}" rpy="0 0 0"/>
-      <geometry><cylinder radius="${p.visual_rod_radius}" length="${p.theta3_min}"/></geometry>
-      <material name="rod_silver"/>
-    </visual>
+    <xacro:capsule_shape radius="${r_rod}" z0="${-p.central_rod_length}" z1="0"
+        material="rod_silver"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${p.rP1 * cos(radians(120))}"
+        y="${p.rP1 * sin(radians(120))}" material="joint_grey"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${p.rP1 * cos(radians(240))}"
+        y="${p.rP1 * sin(radians(240))}" material="joint_grey"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${p.rP1}" material="joint_grey"/>
   </link>
   <xacro:fixed_frame name="platform_1_anchor_1" parent="platform_1"
       xyz="${p.rP1 * cos(radians(120))} ${p.rP1 * sin(radians(120))} 0"/>
@@ -92,23 +103,25 @@
       xyz="${p.rP1 * cos(radians(240))} ${p.rP1 * sin(radians(240))} 0"/>
   <xacro:fixed_frame name="platform_1_anchor_3" parent="platform_1" xyz="${p.rP1} 0 0"/>
 
-  <!-- Base-2, frame {2} at O2 = O3 + h2 z3, rigid with Platform-1, with the central
-       post of length l2 to O4. -->
+  <!-- Base-2, frame {2} at O2 = O3 + h2 z3, rigid with Platform-1: a plate with the
+       housings of the spherical joints of legs 4-5, and the central post to O4 (it ends
+       one cross radius below O4). -->
   <joint name="base_2_joint" type="fixed">
     <parent link="platform_1"/>
     <child link="base_2"/>
     <origin xyz="0 0 ${p.h2}" rpy="0 0 0"/>
   </joint>
   <link name="base_2">
-    <xacro:cylinder_inertial mass="${p.mass_base_2}" radius="${p.visual_post_radius}"
+    <xacro:cylinder_inertial mass="${p.mass_base_2}" radius="${r_post}"
         length="${p.l2}" z="${p.l2 / 2}"/>
-    <xacro:cylinder_shape radius="${p.visual_post_radius}" length="${p.l2}" z="${p.l2 / 2}"
+    <xacro:cylinder_shape radius="${p.rB2 + r_leg}" length="${t}" z="0"
         material="base_2_cyan"/>
-    <visual>
-      <origin xyz="0 0 ${t}" rpy="0 0 0"/>
-      <geometry><cylinder radius="${p.rB2 + r_leg}" length="${t}"/></geometry>
-      <material name="base_2_cyan"/>
-    </visual>
+    <xacro:capsule_shape radius="${r_post}" z0="0" z1="${p.l2 - 2 * r_post}"
+        material="base_2_cyan"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${p.rB2 * cos(p.zeta1)}"
+        y="${p.rB2 * sin(p.zeta1)}" material="joint_grey"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${p.rB2 * cos(p.zeta1)}"
+        y="${-p.rB2 * sin(p.zeta1)}" material="joint_grey"/>
   </link>
   <xacro:fixed_frame name="base_2_anchor_4" parent="base_2"
       xyz="${p.rB2 * cos(p.zeta1)} ${p.rB2 * sin(p.zeta1)} 0"/>
@@ -116,7 +129,8 @@
       xyz="${p.rB2 * cos(p.zeta1)} ${-p.rB2 * sin(p.zeta1)} 0"/>
 
   <!-- Central axis, second part: universal joint U3 at O4 (theta4 about y2, offset cp,
-       theta5 about the moving x) to Platform-2 {5} (Eq. 14), then the roll theta6. -->
+       theta5 about the moving x) to Platform-2 {5} (Eq. 14), then the roll theta6, whose
+       effort and velocity are the drive limits (T ratio eta, w / ratio). -->
   <joint name="theta4" type="revolute">
     <parent link="base_2"/>
     <child link="central_u3_cross"/>
@@ -125,11 +139,8 @@
     <limit lower="${-p.theta45_limit}" upper="${p.theta45_limit}" effort="0" velocity="10"/>
   </joint>
   <link name="central_u3_cross">
-    <xacro:sphere_inertial mass="${p.mass_central_u}" radius="${p.visual_post_radius}"/>
-    <visual>
-      <geometry><sphere radius="${p.visual_post_radius}"/></geometry>
-      <material name="joint_grey"/>
-    </visual>
+    <xacro:sphere_inertial mass="${p.mass_central_u}" radius="${r_post}"/>
+    <xacro:sphere_shape radius="${r_post}" material="joint_grey"/>
   </link>
   <joint name="theta5" type="revolute">
     <parent link="central_u3_cross"/>
@@ -149,16 +160,16 @@
     <child link="tool_flange"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="${p.theta6_min}" upper="${p.theta6_max}" effort="200" velocity="3"/>
+    <limit lower="${p.theta6_min}" upper="${p.theta6_max}"
+        effort="${p.roll_motor_rated_torque * p.worm_ratio * p.worm_efficiency}"
+        velocity="${p.roll_motor_rated_speed / p.worm_ratio}"/>
   </joint>
+  <!-- The roll drive and tool holder, from the top face of Platform-2 to the tool point. -->
   <link name="tool_flange">
-    <xacro:cylinder_inertial mass="${p.mass_tool}" radius="${p.visual_rod_radius * 2}"
+    <xacro:cylinder_inertial mass="${p.mass_tool}" radius="${r_rod * 2}"
         length="${p.d6 + t}" z="${p.d6 / 2}"/>
-    <visual>
-      <origin xyz="0 0 ${p.d6 / 2}" rpy="0 0 0"/>
-      <geometry><cylinder radius="${p.visual_rod_radius * 2}" length="${p.d6 + t}"/></geometry>
-      <material name="tool_red"/>
-    </visual>
+    <xacro:cylinder_shape radius="${r_rod * 2}" length="${p.d6 - t / 2}"
+        z="${(p.d6 + t / 2) / 2}" material="tool_red"/>
     <visual>
       <origin xyz="${p.rP2 / 2} 0 ${t}" rpy="0 0 0"/>
       <geometry><box size="${p.rP2} ${t} ${t}"/></geometry>
