@@ -17,6 +17,7 @@ __all__ = [
     "NoAssemblyError",
     "OutOfStrokeError",
     "ParameterError",
+    "SamplingError",
     "SingularityError",
     "UnreachablePoseError",
 ]
@@ -142,6 +143,26 @@ class NoAssemblyError(ConvergenceError):
             f"each inside their strokes but no configuration of the {mechanism} mechanism "
             f"realises them (Newton with line search stalls at residual {residual:.3g} m^2 "
             f"after {iterations} iterations)",
+        )
+
+
+class SamplingError(DpraError, RuntimeError):
+    """Too few configurations within the limits to sample the workspace.
+
+    Attributes:
+        requested: Samples asked for.
+        found: Feasible samples found.
+        drawn: Candidates drawn.
+    """
+
+    def __init__(self, requested: int, found: int, drawn: int) -> None:
+        self.requested = requested
+        self.found = found
+        self.drawn = drawn
+        super().__init__(
+            f"only {found} of {drawn} random configurations are within the joint limits "
+            f"({requested} wanted): the design leaves (almost) no workspace; check the "
+            "strokes and the joint limits"
         )
 
 

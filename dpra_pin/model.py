@@ -1,9 +1,10 @@
 """The Pinocchio model of the DPRA: open tree, geometry and loop-closure constraints.
 
-:func:`load` builds everything from the generated URDF and the closures sidecar:
-the kinematic :class:`pinocchio.Model` (21 one-dof joints, ``nq = nv = 21``), the visual
-and collision :class:`pinocchio.GeometryModel`, and one 3D
-:class:`pinocchio.PointAnchorConstraintModel` per cut spherical joint.
+:func:`load` builds everything from the generated URDF, the closures sidecar and the
+SRDF: the kinematic :class:`pinocchio.Model` (21 one-dof joints, ``nq = nv = 21``), the
+visual and collision :class:`pinocchio.GeometryModel` (the collision model holds every
+pair of geometries on different links except the allowed contacts of the SRDF), and one
+3D :class:`pinocchio.PointAnchorConstraintModel` per cut spherical joint.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from .description import ClosureSpec, load_closures, urdf_string
+from .description import ClosureSpec, load_closures, srdf_string, urdf_string
 from .errors import InputError
 from .params import Params, load_params
 
@@ -36,7 +37,9 @@ class DpraModel:
         urdf: The generated open-tree URDF.
         model: The kinematic tree (21 one-dof joints rooted at ``base_1``).
         visual_model: Visual geometry (for meshcat).
-        collision_model: Collision geometry.
+        collision_model: Collision geometry, with its collision pairs: every pair of
+            geometries on two different links, less the allowed contacts of
+            ``description/srdf/dpra.srdf``.
         constraint_models: One 3D point-anchor constraint per closure, in the order of
             ``closures.closures``: the point ``leg{i}_tip`` (joint 1) and its anchor
             (joint 2) must coincide.
@@ -74,15 +77,20 @@ class DpraModel:
         return self.model.createData(), [cm.createData() for cm in self.constraint_models]
 
     def configuration(self, central: np.ndarray, legs: np.ndarray) -> np.ndarray:
-        """Assemble the 21-vector ``q`` from the central joints and the leg joints.
+        """Assemble ``q`` from the central joints and the leg joints.
 
         Args:
-            central: ``theta1..theta6`` (rad, m for theta3), shape (6,).
-            legs: ``(u1, u2, L)`` per leg (rad, rad, m), shape (5, 3).
+            central: ``theta1..theta6`` (rad, m for theta3), shape (6,) or (N, 6).
+            legs: ``(u1, u2, L)`` per leg (rad, rad, m), shape (5, 3) or (N, 5, 3).
+
+        Returns:
+            The configuration, shape (21,), or (N, 21) for batches.
         """
-        q = np.empty(self.model.nq)
-        q[self.central_idx] = central
-        q[self.leg_idx.ravel()] = np.asarray(legs, dtype=float).ravel()
+        central = np.asarray(central, dtype=float)
+        legs = np.asarray(legs, dtype=float)
+        q = np.empty((*central.shape[:-1], self.model.nq))
+        q[..., self.central_idx] = central
+        q[..., self.leg_idx.ravel()] = legs.reshape(*legs.shape[:-2], 15)
         return q
 
     def actuators(self, q: np.ndarray) -> np.ndarray:
@@ -113,6 +121,8 @@ def load(params: Params | None = None) -> DpraModel:
     model = pin.buildModelFromXML(urdf)
     visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
     collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)
+    collision.addAllCollisionPairs()
+    pin.removeCollisionPairsFromXML(model, collision, srdf_string(), False)
     spec = load_closures()
     frame_ids = {f.name: i for i, f in enumerate(model.frames)}
 

@@ -40,6 +40,7 @@ from .errors import (
     OutOfStrokeError,
     UnreachablePoseError,
 )
+from .limits import check_limits
 from .params import ACTUATOR_NAMES, Params, per_params_cache
 
 __all__ = [
@@ -62,6 +63,7 @@ __all__ = [
     "inverse_kinematics_batch",
     "kin_center",
     "leg_joints",
+    "leg_joints_batch",
     "leg_lengths",
     "leg_lengths_batch",
     "pose_from_xyzrpy",
@@ -1195,6 +1197,10 @@ class DirectKinematicsResult:
             simplified-DPRA initial value), ``"constant-jacobian (warm)"`` (Eq. 18 from the
             ``initial`` joints) or ``"newton-line-search"`` (the fallback).
         params: The design parameters used (for :attr:`leg_joints`).
+        within_limits: Whether the solution respects every joint limit
+            (:mod:`dpra_pin.limits`: strokes, central and leg U-joints, spherical cones).
+            Outside them the Newton iteration may have landed on another assembly mode.
+        limits: The full :class:`~dpra_pin.limits.LimitReport` (margins per joint).
 
     The arrays and the ``pin.SE3`` are built on first access (the control loop often
     needs only :attr:`central_joints`), then cached; they are the same objects on every
@@ -1209,6 +1215,7 @@ class DirectKinematicsResult:
         "_central",
         "_iterations",
         "_legs",
+        "_limits",
         "_methods",
         "_params",
         "_pose",
@@ -1226,7 +1233,7 @@ class DirectKinematicsResult:
         methods: tuple[str, str],
         params: Params,
     ) -> None:
-        self._R = self._O = self._t = self._a = self._legs = None
+        self._R = self._O = self._t = self._a = self._legs = self._limits = None
         self._pose = pose
         self._central = central_joints
         self._actuators = actuators
@@ -1290,6 +1297,19 @@ class DirectKinematicsResult:
         if q is None:
             q = self._legs = leg_joints(self._params, self.central_joints)
         return q
+
+    @property
+    def limits(self):
+        """The :class:`~dpra_pin.limits.LimitReport` of the solution (built on access)."""
+        r = self._limits
+        if r is None:
+            r = self._limits = check_limits(self._params, self.central_joints, self.leg_joints)
+        return r
+
+    @property
+    def within_limits(self) -> bool:
+        """Whether the solution respects every joint limit (see :attr:`limits`)."""
+        return self.limits.within_limits
 
     def __repr__(self) -> str:
         return (
@@ -1432,7 +1452,7 @@ def direct_kinematics(
     res._R, res._O = _tool(k, t[0], t[1], t[2], t[3], t[4], t6)
     res._t = t
     res._a = av
-    res._pose = res._central = res._actuators = res._legs = None
+    res._pose = res._central = res._actuators = res._legs = res._limits = None
     res._iterations = (it1, it2)
     res._residual = r1 if r1 > r2 else r2
     res._methods = (m1, m2)
@@ -1650,6 +1670,32 @@ def leg_lengths_batch(params: Params, theta: np.ndarray) -> np.ndarray:
     k = _consts(params)
     th = _matrix(theta, 6, "theta")
     return _lengths_batch(k, *th[:, :5].T)
+
+
+def leg_joints_batch(params: Params, theta: np.ndarray) -> np.ndarray:
+    """Vectorised :func:`leg_joints`.
+
+    Args:
+        params: Design parameters.
+        theta: Central joints, shape (N, 6).
+
+    Returns:
+        Shape (N, 5, 3): ``(leg{i}_u1, leg{i}_u2, L_i)`` per sample and leg.
+
+    Raises:
+        InputError: Wrong shape or non-finite input.
+    """
+    k = _consts(params)
+    th = _matrix(theta, 6, "theta")
+    cp = k.cp
+    out = np.empty((th.shape[0], 5, 3))
+    legs = _legs123_batch(k, *th[:, :3].T) + _legs45_batch(k, *th[:, 3:5].T)
+    for i, (dx, dy, dz) in enumerate(legs):
+        e = np.hypot(dy, dz) - cp
+        out[:, i, 0] = np.arctan2(-dy, dz) if i < 3 else np.arctan2(dy, -dz)
+        out[:, i, 1] = np.arctan2(dx, e) if i < 3 else np.arctan2(-dx, e)
+        out[:, i, 2] = np.hypot(dx, e)
+    return out
 
 
 def _f1_batch(k, t1, t2, t3, Lsq, want_j=False):
