@@ -91,12 +91,8 @@ def spherical_cone_angles(params: Params, central: object, legs: object) -> np.n
     u1, u2 = g[..., 0], g[..., 1]
     su2, cu2 = np.sin(u2), np.cos(u2)
     cos = np.empty(u1.shape)
-    cos[..., :3] = np.sin(t2) * su2[..., :3] + np.cos(t2) * cu2[..., :3] * np.cos(
-        t1 - u1[..., :3]
-    )
-    cos[..., 3:] = -np.sin(t4) * su2[..., 3:] + np.cos(t4) * cu2[..., 3:] * np.cos(
-        t5 + u1[..., 3:]
-    )
+    cos[..., :3] = np.sin(t2) * su2[..., :3] + np.cos(t2) * cu2[..., :3] * np.cos(t1 - u1[..., :3])
+    cos[..., 3:] = -np.sin(t4) * su2[..., 3:] + np.cos(t4) * cu2[..., 3:] * np.cos(t5 + u1[..., 3:])
     return np.arccos(np.clip(cos, -1.0, 1.0))
 
 
