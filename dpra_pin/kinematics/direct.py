@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ConvergenceError, InputError, NoAssemblyError, OutOfStrokeError
+from ..limits import LimitReport, check_limits
 from ..params import Params
 from .geometry import KinematicConstants, constants, leg_joints, tool_pose
 from .inputs import as_matrix, as_vector, raise_out_of_stroke, stroke_violations
@@ -124,6 +125,10 @@ class DirectKinematicsResult:
             ``initial`` joints), ``"newton"`` / ``"newton (warm)"`` (``method="newton"``)
             or ``"newton-line-search"`` (the fallback).
         params: The design parameters used (for :attr:`leg_joints`).
+        within_limits: Whether the solution respects every joint limit
+            (:mod:`dpra_pin.limits`: strokes, central and leg U-joints, spherical cones).
+            Outside them the Newton iteration may have landed on another assembly mode.
+        limits: The full :class:`~dpra_pin.limits.LimitReport` (margins per joint).
 
     The arrays and the ``pin.SE3`` are built on first access (the control loop often
     needs only :attr:`central_joints`), then cached.
@@ -137,6 +142,7 @@ class DirectKinematicsResult:
         "_central",
         "_iterations",
         "_legs",
+        "_limits",
         "_methods",
         "_params",
         "_pose",
@@ -154,7 +160,7 @@ class DirectKinematicsResult:
         methods: tuple[str, str],
         params: Params,
     ) -> None:
-        self._R = self._O = self._t = self._a = self._legs = None
+        self._R = self._O = self._t = self._a = self._legs = self._limits = None
         self._pose = pose
         self._central = central_joints
         self._actuators = actuators
@@ -168,7 +174,7 @@ class DirectKinematicsResult:
         """The result from the plain floats of the solver (arrays built on access)."""
         res = cls.__new__(cls)
         res._R, res._O, res._t, res._a = R, O, t, a
-        res._pose = res._central = res._actuators = res._legs = None
+        res._pose = res._central = res._actuators = res._legs = res._limits = None
         res._iterations, res._residual = iterations, residual
         res._methods, res._params = methods, params
         return res
@@ -228,6 +234,19 @@ class DirectKinematicsResult:
         if q is None:
             q = self._legs = leg_joints(self._params, self.central_joints)
         return q
+
+    @property
+    def limits(self) -> LimitReport:
+        """The :class:`~dpra_pin.limits.LimitReport` of the solution (built on access)."""
+        r = self._limits
+        if r is None:
+            r = self._limits = check_limits(self._params, self.central_joints, self.leg_joints)
+        return r
+
+    @property
+    def within_limits(self) -> bool:
+        """Whether the solution respects every joint limit (see :attr:`limits`)."""
+        return self.limits.within_limits
 
     def __repr__(self) -> str:
         return (
