@@ -20,6 +20,7 @@ __all__ = [
     "SamplingError",
     "SingularityError",
     "UnreachablePoseError",
+    "ViewerError",
 ]
 
 
@@ -199,3 +200,17 @@ class BrowserNotFoundError(DpraError, FileNotFoundError):
             + ", ".join(self.tried)
             + "); install it with `apt-get install chromium` or set DPRA_CHROMIUM=/path"
         )
+
+
+class ViewerError(DpraError, RuntimeError):
+    """The meshcat server or the headless browser failed.
+
+    Attributes:
+        operation: What was attempted (``"meshcat server"``, ``"screenshot"``, ...).
+        reason: What went wrong.
+    """
+
+    def __init__(self, operation: str, reason: str) -> None:
+        self.operation = operation
+        self.reason = reason
+        super().__init__(f"{operation}: {reason}")

@@ -13,7 +13,6 @@ R = I, at 200 mm/s with 0.1 s of acceleration and of deceleration.
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +24,7 @@ from .errors import InputError, OutOfStrokeError
 from .jacobians import velocity_jacobian
 from .kinematics import direct_kinematics, inverse_kinematics
 from .params import ACTUATOR_NAMES, Params
+from .trajectory import write_trajectory_csv
 
 __all__ = [
     "PAPER_PERIODS",
@@ -294,15 +294,9 @@ def simulate(
 def write_csv(result: SimulationResult, path: str | Path) -> Path:
     """Write the actuator trajectory as CSV: ``t,L1,L2,L3,L4,L5,theta6`` (s, m, rad).
 
-    ``dpra view --animate FILE`` plays it.
+    ``dpra view --animate FILE`` plays it (:mod:`dpra_pin.trajectory`).
     """
-    path = Path(path)
-    with path.open("w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(["t", *ACTUATOR_NAMES])
-        for t, a in zip(result.times, result.actuators, strict=True):
-            writer.writerow([repr(float(t)), *(repr(float(x)) for x in a)])
-    return path
+    return write_trajectory_csv(result.times, result.actuators, path)
 
 
 def deviation_table(

@@ -1,0 +1,137 @@
+"""Actuator trajectories as CSV files: ``t,L1,L2,L3,L4,L5,theta6`` (s, m, rad).
+
+:func:`write_trajectory_csv` writes them (``dpra simulate --csv``), :func:`read_actuator_csv`
+reads them back (``dpra view --animate``), with or without the header and the time
+column.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from .closed_loop import check_actuators
+from .errors import InputError, OutOfStrokeError
+from .params import ACTUATOR_NAMES, Params
+
+__all__ = ["read_actuator_csv", "write_trajectory_csv"]
+
+
+def write_trajectory_csv(
+    times: Sequence[float], actuators: np.ndarray, path: str | os.PathLike
+) -> Path:
+    """Write ``t,L1,..,theta6`` rows (floats in ``repr`` precision), atomically.
+
+    Args:
+        times: The instants (s), shape (N,).
+        actuators: The actuator vectors (m, rad), shape (N, 6).
+        path: The file to write.
+
+    Returns:
+        The path written.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or Path("."))
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(["t", *ACTUATOR_NAMES])
+            for t, a in zip(times, actuators, strict=True):
+                writer.writerow([repr(float(t)), *(repr(float(x)) for x in a)])
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_actuator_csv(
+    path: str | os.PathLike, params: Params | None = None
+) -> tuple[np.ndarray | None, np.ndarray]:
+    """Read actuator vectors from a CSV file.
+
+    Columns ``L1, L2, L3, L4, L5, theta6`` (m, rad), optionally preceded by a time
+    column ``t`` (s). A header row is optional; with one, columns are taken by name
+    (extra columns are ignored), without one the file has 6 or 7 columns.
+
+    Args:
+        path: The CSV file.
+        params: When given, every row is checked against the strokes.
+
+    Returns:
+        ``(t, A)``: the times (N,) or ``None``, and the actuators (N, 6).
+
+    Raises:
+        InputError: Unreadable file, bad header, wrong column count, non-numbers.
+        OutOfStrokeError: Some row outside the strokes (the row is named).
+    """
+    what = f"CSV {os.fspath(path)}"
+    try:
+        with open(path, newline="") as fh:
+            rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
+    except OSError as exc:
+        raise InputError(what, path, f"cannot read: {exc.strerror}") from None
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise InputError(what, path, f"not a CSV file: {exc}") from None
+    if not rows:
+        raise InputError(what, path, "no rows")
+    header = [c.strip() for c in rows[0]]
+    first_line = 1
+    if not all(_is_number(c) for c in header):
+        missing = [n for n in ACTUATOR_NAMES if n not in header]
+        if missing:
+            raise InputError(
+                what, header, "header lacks column(s) " + ", ".join(missing) + " (need L1..theta6)"
+            )
+        cols = [header.index(n) for n in ACTUATOR_NAMES]
+        t_col = header.index("t") if "t" in header else None
+        rows, first_line = rows[1:], 2
+        if not rows:
+            raise InputError(what, path, "a header and no data")
+    else:
+        if len(header) not in (6, 7):
+            raise InputError(
+                what, header, f"expected 6 columns (L1..theta6) or 7 (t, L1..), got {len(header)}"
+            )
+        t_col = 0 if len(header) == 7 else None
+        cols = list(range(len(header) - 6, len(header)))
+    width = len(rows[0]) if first_line == 1 else len(header)
+    values = np.empty((len(rows), 7))
+    for k, row in enumerate(rows):
+        line = first_line + k
+        if len(row) != width:
+            raise InputError(what, row, f"line {line}: {len(row)} columns, expected {width}")
+        try:
+            picked = [float(row[c]) for c in ([t_col] if t_col is not None else []) + cols]
+        except ValueError:
+            raise InputError(what, row, f"line {line}: not a number") from None
+        if not all(math.isfinite(v) for v in picked):
+            raise InputError(what, row, f"line {line}: non-finite value")
+        values[k, 7 - len(picked) :] = picked
+    A = values[:, 1:]
+    t = values[:, 0].copy() if t_col is not None else None
+    if t is not None and t.size > 1 and not np.all(np.diff(t) > 0):
+        raise InputError(what, path, "the time column t must increase strictly")
+    if params is not None:
+        for k, a in enumerate(A):
+            try:
+                check_actuators(params, a)
+            except OutOfStrokeError as exc:
+                raise OutOfStrokeError(
+                    [(f"{n} (line {first_line + k})", *rest) for n, *rest in exc.violations]
+                ) from None
+    return t, A
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
