@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..cli import add_params_options, emit_json, params_from_args
 from ..errors import InputError
+from ._options import add_params_options, emit_json, params_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -8,8 +8,6 @@ import sys
 
 import numpy as np
 
-from ..cli import add_params_options, emit_json, params_from_args
-from ..closed_loop import check_actuators
 from ..errors import InputError
 from ..jacobians import (
     closed_loop_jacobians,
@@ -20,6 +18,13 @@ from ..jacobians import (
 from ..model import load
 from ..params import ACTUATOR_NAMES
 from ..statics import static_forces
+from ._options import (
+    actuators_from_args,
+    add_actuators,
+    add_params_options,
+    emit_json,
+    params_from_args,
+)
 
 _ROWS = ("dL1", "dL2", "dL3", "dL4", "dL5", "dtheta6")
 _COLS = ("vx", "vy", "vz", "wx", "wy", "wz")
@@ -40,12 +45,6 @@ _STATICS_NOTE = (
 )
 
 
-def _add_actuators(parser: argparse.ArgumentParser) -> None:
-    for name in ACTUATOR_NAMES:
-        unit = "rad" if name == "theta6" else "m"
-        parser.add_argument(name, type=float, help=f"{name} ({unit})")
-
-
 def register(sub: argparse._SubParsersAction) -> None:
     """Add both subcommands."""
     register_jacobian(sub)
@@ -61,7 +60,7 @@ def register_jacobian(sub: argparse._SubParsersAction) -> None:
         "of the paper (full, Eq. 27-28, or simplified, Eq. 29-30) or Pinocchio's inverse "
         "closed-loop Jacobian. " + _TWIST_NOTE,
     )
-    _add_actuators(parser)
+    add_actuators(parser)
     parser.add_argument(
         "--kind",
         choices=("full", "simplified", "pinocchio"),
@@ -82,7 +81,7 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
         description="Solve the direct kinematics for the actuators, then the static "
         "equilibrium with Pinocchio (S^T tau_a + K^T lambda = g(q) - J_tool^T w). " + _STATICS_NOTE,
     )
-    _add_actuators(parser)
+    add_actuators(parser)
     parser.add_argument(
         "--force",
         nargs=3,
@@ -114,7 +113,7 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
 
 def _configuration(args: argparse.Namespace):
     params = params_from_args(args)
-    a = check_actuators(params, [getattr(args, n) for n in ACTUATOR_NAMES])
+    a = actuators_from_args(args, params)
     dm = load(params)
     theta, legs = configuration_from_actuators(dm, a)
     return dm, a, theta, legs

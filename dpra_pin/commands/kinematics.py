@@ -8,8 +8,16 @@ import sys
 import numpy as np
 import pinocchio as pin
 
-from ..cli import add_numbers, add_params_options, emit_json, get_numbers, params_from_args
 from ..params import ACTUATOR_NAMES
+from ._options import (
+    actuators_from_args,
+    add_actuators,
+    add_numbers,
+    add_params_options,
+    emit_json,
+    get_numbers,
+    params_from_args,
+)
 
 CENTRAL_NAMES = ("theta1", "theta2", "theta3", "theta4", "theta5", "theta6")
 POSE_NAMES = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -25,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "solve. The residual is the largest leg-length (paper) or tip-to-anchor "
         "(Pinocchio) error, m.",
     )
-    add_numbers(dk, ACTUATOR_NAMES, "leg lengths L1..L5 (m), roll theta6 (rad)")
+    add_actuators(dk)
     dk.add_argument("--method", choices=("paper", "pinocchio"), default="paper")
     dk.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(dk)
@@ -85,11 +93,10 @@ def _joint_lines(names, values) -> list[str]:
 
 def run_dk(args: argparse.Namespace) -> int:
     """Print the tool pose for the actuators."""
-    from ..closed_loop import check_actuators
     from ..model import load
 
     params = params_from_args(args)
-    a = check_actuators(params, get_numbers(args, ACTUATOR_NAMES))
+    a = actuators_from_args(args, params)
     out = solve_dk(load(params), a, args.method)
     if args.json:
         emit_json(out)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..cli import add_params_options, params_from_args
 from ..description import urdf_string
 from ..errors import InputError
+from ._options import add_params_options, params_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -6,8 +6,8 @@ import argparse
 import sys
 import time
 
-from ..cli import add_params_options, params_from_args
 from ..errors import InputError
+from ._options import actuators_from_args, add_actuators, add_params_options, params_from_args
 
 #: Time step of ``--animate`` when neither ``--dt`` nor a ``t`` column gives one, s.
 DEFAULT_DT = 0.05
@@ -24,13 +24,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "write the files and exit. SI units (m, rad).",
     )
     where = parser.add_mutually_exclusive_group()
-    where.add_argument(
-        "--actuators",
-        nargs=6,
-        type=float,
-        metavar=("L1", "L2", "L3", "L4", "L5", "THETA6"),
-        help="actuator coordinates (m, rad)",
-    )
+    add_actuators(where, "--actuators")
     where.add_argument(
         "--pose",
         nargs=6,
@@ -130,7 +124,8 @@ def run(args: argparse.Namespace) -> int:
         q = _pose_configuration(dm, args.pose)
         dv = show(dm, q, frames=args.frames, anchors=args.anchors)
     elif args.actuators is not None:
-        dv = show(dm, actuators=args.actuators, frames=args.frames, anchors=args.anchors)
+        a = actuators_from_args(args, params)
+        dv = show(dm, actuators=a, frames=args.frames, anchors=args.anchors)
     else:
         dv = show(dm, home, frames=args.frames, anchors=args.anchors)
     try:

@@ -7,8 +7,8 @@ import math
 import sys
 import time
 
-from ..cli import add_params_options, emit_json, params_from_args
 from ..errors import InputError
+from ._options import add_params_options, emit_json, params_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
