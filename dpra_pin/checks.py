@@ -1,8 +1,9 @@
 """The closed-loop checks behind ``dpra check``: the paper's method against Pinocchio.
 
-Each check runs over seeded random actuator vectors drawn uniformly inside the strokes
-(every such vector is an assembly of the DPRA: the direct kinematics is unique) and
-reports its worst error next to its tolerance. :func:`run_checks` returns a
+Each check runs over seeded random configurations within every joint limit
+(:mod:`dpra_pin.sampling`: central joints drawn uniformly, kept when the closed
+configuration respects the limits) and reports its worst error next to its
+tolerance. :func:`run_checks` returns a
 :class:`CheckReport`; the CLI prints it and exits non-zero if any row fails.
 """
 
@@ -16,6 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from .closed_loop import closure_distances, solve_closed_loop
+from .collision import BatchCollision, clearance, make_geometry_data
 from .errors import DpraError
 from .home import home_actuators
 from .model import DpraModel
@@ -24,6 +26,7 @@ from .paper_kinematics import (
     direct_kinematics_batch,
     inverse_kinematics,
     kin_center,
+    leg_joints,
 )
 from .sampling import sample_actuators
 
@@ -282,6 +285,61 @@ def _jacobian_rows(
     return rows, stats
 
 
+def _feasibility_rows(dm: DpraModel, A: np.ndarray, n_coal: int) -> tuple[list[CheckRow], dict]:
+    """Collisions and joint limits: home and the velocity-control path apart (coal), the
+    direct kinematics of every sample within the limits (the samples are drawn within
+    them, so the unique solution there must be found), the batch distances against coal.
+    """
+    from .simulation import LinePath
+
+    p = dm.params
+    data, gd = dm.model.createData(), make_geometry_data(dm)
+    home = direct_kinematics(p, home_actuators(dm=dm))
+    ch = clearance(
+        dm, dm.configuration(home.central_joints, home.leg_joints), data=data, geometry_data=gd
+    )
+    path = LinePath()
+    worst_path, worst_pair = math.inf, ("", "")
+    for t in np.linspace(0.0, path.duration, 25):
+        theta = inverse_kinematics(p, path.pose(t)).central_joints
+        c = clearance(
+            dm, dm.configuration(theta, leg_joints(p, theta)), data=data, geometry_data=gd
+        )
+        if c.min_distance < worst_path:
+            worst_path, worst_pair = c.min_distance, c.closest_pair
+    outside = sum(not direct_kinematics(p, a).within_limits for a in A)
+    batch = BatchCollision(dm)
+    sub = A[:n_coal]
+    qs = []
+    for a in sub:
+        dk = direct_kinematics(p, a)
+        qs.append(dm.configuration(dk.central_joints, dk.leg_joints))
+    qs = np.array(qs)
+    D = batch.link_distances(qs)
+    diff, signs = 0.0, 0
+    for n, q in enumerate(qs):
+        c = clearance(dm, q, data=data, geometry_data=gd)
+        ref = np.array([c.distances[pair] for pair in batch.pairs])
+        apart = batch.exact & (ref > 0.0)
+        diff = max(diff, float(np.abs(D[n][apart] - ref[apart]).max()))
+        signs += int(np.sum((D[n] <= 0.0) != (ref <= 0.0)))
+    rows = [
+        CheckRow("home: minus the smallest link distance", -ch.min_distance, 0.0, "m"),
+        CheckRow("velocity-control path: minus the smallest link distance", -worst_path, 0.0, "m"),
+        CheckRow("direct kinematics of the samples outside the joint limits", outside, 0, "count"),
+        CheckRow("batch link distances vs coal (pairs apart)", diff, 1e-8, "m"),
+        CheckRow("batch vs coal: collision verdicts that differ", signs, 0, "count"),
+    ]
+    stats = {
+        "home_clearance_m": ch.min_distance,
+        "home_closest_pair": list(ch.closest_pair),
+        "path_clearance_m": worst_path,
+        "path_closest_pair": list(worst_pair),
+        "coal_configurations": len(qs),
+    }
+    return rows, stats
+
+
 #: Largest 2-norm condition number of the paper's J accepted by ``dpra check``.
 DEFAULT_COND_THRESHOLD = 1e3
 
@@ -292,6 +350,7 @@ def run_checks(
     seed: int = 0,
     *,
     cond_threshold: float = DEFAULT_COND_THRESHOLD,
+    coal_samples: int = 200,
 ) -> CheckReport:
     """Run every closed-loop check.
 
@@ -302,6 +361,7 @@ def run_checks(
         seed: Seed of ``numpy.random.default_rng``.
         cond_threshold: Configurations whose Jacobian ``J`` has a larger 2-norm
             condition number are counted as (near-)singular and fail the check.
+        coal_samples: How many of the samples compare the batch distances with coal.
 
     Returns:
         The :class:`CheckReport`.
@@ -325,6 +385,9 @@ def run_checks(
     jac_rows, jac_stats = _jacobian_rows(dm, A, rng, cond_threshold)
     rows += jac_rows
     stats.update(jac_stats)
+    feas_rows, feas_stats = _feasibility_rows(dm, A, min(samples, coal_samples))
+    rows += feas_rows
+    stats.update(feas_stats)
     return CheckReport(tuple(rows), stats, samples, seed)
 
 

@@ -32,13 +32,20 @@ from .errors import InputError
 from .model import DpraModel
 
 __all__ = [
+    "GJK_TOLERANCE",
     "BatchCollision",
     "Clearance",
     "clearance",
     "link_pairs",
+    "make_geometry_data",
+    "segment_distance",
 ]
 
+#: coal's GJK tolerance in :func:`make_geometry_data` (m): its default, 1e-6, leaves distance
+#: errors of that order; 1e-10 gives them to ~1e-10 m.
+GJK_TOLERANCE = 1e-10
 _GOLDEN_ITERATIONS = 60  # 0.618^60 ~ 3e-13 of a segment's length
+_CHUNK = 2048  # configurations at a time: the temporaries stay in cache
 
 
 def _link_of(dm: DpraModel, gid: int) -> str:
@@ -52,6 +59,14 @@ def link_pairs(dm: DpraModel) -> tuple[tuple[str, str], ...]:
         a, b = _link_of(dm, cp.first), _link_of(dm, cp.second)
         pairs.add((a, b) if a < b else (b, a))
     return tuple(sorted(pairs))
+
+
+def make_geometry_data(dm: DpraModel, tolerance: float = GJK_TOLERANCE) -> pin.GeometryData:
+    """A ``pin.GeometryData`` of the collision model with coal's GJK tolerance set."""
+    gd = pin.GeometryData(dm.collision_model)
+    for request in gd.distanceRequests:
+        request.gjk_tolerance = tolerance
+    return gd
 
 
 @dataclass(frozen=True)
@@ -89,7 +104,7 @@ def clearance(
     Args:
         dm: The model.
         q: A configuration (21,), usually closed (e.g. ``solve_closed_loop(...).q``).
-        data, geometry_data: Workspaces to reuse.
+        data, geometry_data: Workspaces to reuse (default: :func:`make_geometry_data`).
 
     Raises:
         InputError: ``q`` is not 21 finite numbers.
@@ -98,7 +113,7 @@ def clearance(
     if qv.shape != (dm.model.nq,) or not np.all(np.isfinite(qv)):
         raise InputError("q", q, f"expected {dm.model.nq} finite numbers")
     data = data if data is not None else dm.model.createData()
-    gd = geometry_data if geometry_data is not None else pin.GeometryData(dm.collision_model)
+    gd = geometry_data if geometry_data is not None else make_geometry_data(dm)
     pin.computeDistances(dm.model, data, dm.collision_model, gd, qv)
     dist: dict[tuple[str, str], float] = {}
     for k, cp in enumerate(dm.collision_model.collisionPairs):
@@ -184,7 +199,7 @@ def _components(dm: DpraModel) -> dict[str, list]:
     return out
 
 
-def _segment_distance(p1, q1, p2, q2) -> np.ndarray:
+def segment_distance(p1, q1, p2, q2) -> np.ndarray:
     """Distance between segments ``[p1, q1]`` and ``[p2, q2]`` (arrays (..., 3)); either
     may be a point. Closest parameters ``s``, ``t`` in [0, 1]: the unconstrained ``s``
     clamped, ``t`` from it, and ``s`` again from a clamped ``t`` (exact: the squared
@@ -341,6 +356,14 @@ class BatchCollision:
         self._link_r = np.array(radii)
         pos = {n: k for k, n in enumerate(links)}
         self._pair_links = np.array([(pos[a], pos[b]) for a, b in self.pairs]).reshape(-1, 2)
+        # which coordinates move one link of a pair relative to the other: the joints on
+        # the tree path between the two links' joints
+        supports = [set(m.supports[j]) for j in range(m.njoints)]
+        self._path = np.zeros((len(self.pairs), m.nq), dtype=bool)
+        for k, (ia, ib) in enumerate(self._pair_links):
+            ja, jb = self._link_joint[ia], self._link_joint[ib]
+            for j in supports[ja] ^ supports[jb]:
+                self._path[k, m.idx_qs[j]] = True
 
     def joint_placements(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World placements of every joint for configurations ``q`` (N, nq).
@@ -389,62 +412,96 @@ class BatchCollision:
             are a penetration measure whose sign, not size, matches coal's.
         """
         qv = np.asarray(q, dtype=float)
-        if qv.ndim != 2 or qv.shape[1] != self.dm.model.nq:
-            raise InputError("q", q, f"must have shape (N, {self.dm.model.nq})")
+        if qv.ndim != 2 or qv.shape[1] != self.dm.model.nq or not np.all(np.isfinite(qv)):
+            raise InputError("q", q, f"must be finite, of shape (N, {self.dm.model.nq})")
         R, p = self.joint_placements(qv)
-        # links: bounding spheres
+        # a pair whose relative placement no varying coordinate changes is computed once
+        moving = self._path[:, np.ptp(qv, axis=0) > 0].any(axis=1)
+        out = np.empty((qv.shape[0], len(self.pairs)))
+        fixed = np.flatnonzero(~moving)
+        if fixed.size:
+            out[:, fixed] = self._distances(R[:1], p[:1], fixed, cutoff)
+        cols = np.flatnonzero(moving)
+        if cols.size:
+            for lo in range(0, qv.shape[0], _CHUNK):
+                sl = slice(lo, lo + _CHUNK)
+                out[sl, cols] = self._distances(R[sl], p[sl], cols, cutoff)
+        return out
+
+    def _distances(self, R, p, cols: np.ndarray, cutoff: float) -> np.ndarray:
+        """Distances (N, len(cols)) of the pairs ``cols`` from joint placements."""
         J = self._link_joint
-        centres = np.einsum("nkij,kj->nki", R[:, J], self._link_c) + p[:, J]
-        la, lb = self._pair_links.T
-        bound = np.linalg.norm(centres[:, la] - centres[:, lb], axis=-1)
-        bound -= self._link_r[la] + self._link_r[lb]
-        out = np.where(bound < cutoff, np.inf, bound)
+        centres = (R[:, J] @ self._link_c[:, :, None])[..., 0] + p[:, J]
+        xyz = np.moveaxis(centres, 2, 0)  # (3, N, links): contiguous per coordinate
+        la, lb = self._pair_links[cols].T
+        bound = np.zeros((R.shape[0], cols.size))
+        for x in xyz:
+            dx = x[:, la] - x[:, lb]
+            bound += dx * dx
+        bound = np.sqrt(bound, out=bound) - (self._link_r[la] + self._link_r[lb])
         need = bound < cutoff
+        out = np.where(need, np.inf, bound)
+        column = np.full(len(self.pairs), -1)
+        column[cols] = np.arange(cols.size)
         Rc, pc = R[:, self._cap_joint], p[:, self._cap_joint]
-        A = np.einsum("nkij,kj->nki", Rc, self._cap_a) + pc
-        B = np.einsum("nkij,kj->nki", Rc, self._cap_b) + pc
-        if len(self._cc):
-            n, row = np.nonzero(need[:, self._cc[:, 0]])
-            k, i, j = self._cc[row].T
-            d = _segment_distance(A[n, i], B[n, i], A[n, j], B[n, j])
-            np.minimum.at(out, (n, k), d - self._cap_r[i] - self._cap_r[j])
-        if len(self._cp):
-            n, row = np.nonzero(need[:, self._cp[:, 0]])
-            k, i, j = self._cp[row].T
+        A = (Rc @ self._cap_a[:, :, None])[..., 0] + pc
+        B = (Rc @ self._cap_b[:, :, None])[..., 0] + pc
+
+        def capsules(n, i, j):
+            d = segment_distance(A[n, i], B[n, i], A[n, j], B[n, j])
+            return d - self._cap_r[i] - self._cap_r[j]
+
+        def capsule_plate(n, i, j):
             Jp = self._plate_joint[j]
             Rp = R[n, Jp] @ self._plate_R[j]
-            cpl = np.einsum("mij,mj->mi", R[n, Jp], self._plate_c[j]) + p[n, Jp]
+            c = np.einsum("mij,mj->mi", R[n, Jp], self._plate_c[j]) + p[n, Jp]
             # the capsule's axis in the plate's frame
-            a = np.einsum("mji,mj->mi", Rp, A[n, i] - cpl)
-            b = np.einsum("mji,mj->mi", Rp, B[n, i] - cpl)
+            a = np.einsum("mji,mj->mi", Rp, A[n, i] - c)
+            b = np.einsum("mji,mj->mi", Rp, B[n, i] - c)
             rj, hj, ri = self._plate_r[j], self._plate_h[j], self._cap_r[i]
             zero = np.zeros_like(a)
-            d = _segment_distance(a, b, zero, zero) - np.hypot(rj, hj) - ri
+            d = segment_distance(a, b, zero, zero) - np.hypot(rj, hj) - ri
             close = d < cutoff
             if close.any():
                 ac, bc, rc, hc = a[close], b[close], rj[close], hj[close]
-                d[close] = (
-                    _golden_minimum(
-                        lambda t: _plate_distance(ac + (bc - ac) * t[:, None], rc, hc),
-                        (ac.shape[0],),
-                    )
-                    - ri[close]
+                d[close] = _golden_minimum(
+                    lambda t: _plate_distance(ac + (bc - ac) * t[:, None], rc, hc),
+                    (ac.shape[0],),
                 )
-            np.minimum.at(out, (n, k), d)
-        if len(self._pp):
-            n, row = np.nonzero(need[:, self._pp[:, 0]])
-            k, i, j = self._pp[row].T
-            ci = np.einsum("mij,mj->mi", R[n, self._plate_joint[i]], self._plate_c[i])
-            cj = np.einsum("mij,mj->mi", R[n, self._plate_joint[j]], self._plate_c[j])
-            ci += p[n, self._plate_joint[i]]
-            cj += p[n, self._plate_joint[j]]
+                d[close] -= ri[close]
+            return d
+
+        def plates(n, i, j):
+            Ji, Jj = self._plate_joint[i], self._plate_joint[j]
+            ci = np.einsum("mij,mj->mi", R[n, Ji], self._plate_c[i]) + p[n, Ji]
+            cj = np.einsum("mij,mj->mi", R[n, Jj], self._plate_c[j]) + p[n, Jj]
             d = np.linalg.norm(ci - cj, axis=-1)
-            d -= np.hypot(self._plate_r[i], self._plate_h[i]) + np.hypot(
-                self._plate_r[j], self._plate_h[j]
+            return (
+                d
+                - np.hypot(self._plate_r[i], self._plate_h[i])
+                - np.hypot(self._plate_r[j], self._plate_h[j])
             )
-            np.minimum.at(out, (n, k), d)
+
+        for rows, fn in ((self._cc, capsules), (self._cp, capsule_plate), (self._pp, plates)):
+            rows = rows[column[rows[:, 0]] >= 0]  # grouped by pair, as built
+            if not len(rows):
+                continue
+            k, i, j = rows.T
+            n, r = np.nonzero(need[:, column[k]])
+            dense = np.full((R.shape[0], len(rows)), np.inf)
+            dense[n, r] = fn(n, i[r], j[r])
+            first = np.flatnonzero(np.r_[True, k[1:] != k[:-1]])
+            c = column[k[first]]
+            out[:, c] = np.minimum(out[:, c], np.minimum.reduceat(dense, first, axis=1))
         return out
 
     def min_distance(self, q: object) -> np.ndarray:
-        """The smallest link-pair distance per configuration (N,), m."""
+        """The smallest link-pair distance per configuration (N,), m (exact)."""
         return self.link_distances(q).min(axis=1)
+
+    def collision_free(self, q: object, margin: float = 0.0) -> np.ndarray:
+        """Whether every link pair is farther apart than ``margin`` (m), per configuration.
+
+        Uses ``cutoff = margin``, so only the pairs that come close are computed exactly.
+        """
+        return self.link_distances(q, cutoff=margin).min(axis=1) > margin

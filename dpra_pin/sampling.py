@@ -62,7 +62,7 @@ def sample_central_joints(
         ok = within_limits(p, theta, legs)
         if collision is not None and ok.any():
             q = collision.dm.configuration(theta[ok], legs[ok])
-            ok[ok] = collision.min_distance(q) > 0.0
+            ok[ok] = collision.collision_free(q)
         drawn += batch
         out.append(theta[ok])
         count += int(ok.sum())

@@ -23,7 +23,8 @@ import pinocchio as pin
 
 from .errors import InputError, OutOfStrokeError
 from .jacobians import velocity_jacobian
-from .paper_kinematics import direct_kinematics, inverse_kinematics
+from .limits import LIMIT_NAMES, LIMIT_TOLERANCE, limit_margins
+from .paper_kinematics import direct_kinematics, inverse_kinematics, leg_joints_batch
 from .params import ACTUATOR_NAMES, Params
 
 __all__ = [
@@ -150,6 +151,7 @@ class SimulationResult:
         orientation_errors: Angle between R6 and the desired orientation (rad), (N+1,).
         desired: Desired O6 at t_k (m), (N+1, 3).
         commands: Actuator velocities applied during each period (m/s, rad/s), (N, 6).
+        central_joints: ``theta1..theta6`` from the direct kinematics at t_k, (N+1, 6).
         period: Control period (s).
         jacobian: ``"full"`` or ``"simplified"``.
         delay: Whether each command was applied one period late.
@@ -162,10 +164,12 @@ class SimulationResult:
     orientation_errors: np.ndarray
     desired: np.ndarray
     commands: np.ndarray
+    central_joints: np.ndarray
     period: float
     jacobian: str
     delay: bool
     path: LinePath
+    params: Params
 
     @property
     def cycles(self) -> int:
@@ -194,8 +198,23 @@ class SimulationResult:
         """RMS path deviation over the control instants (mm)."""
         return float(np.sqrt(np.mean(self.deviation**2)) * 1e3)
 
+    @property
+    def speed_use(self) -> np.ndarray:
+        """(6,) the largest ``|da/dt|`` commanded, over the drives' speed limits."""
+        if not len(self.commands):
+            return np.zeros(6)
+        return np.abs(self.commands).max(axis=0) / self.params.actuator_speed_limits
+
+    @property
+    def limit_margins(self) -> np.ndarray:
+        """Margins of every joint limit at each t_k, (N+1, 26) (:mod:`dpra_pin.limits`)."""
+        th = self.central_joints
+        return limit_margins(self.params, th, leg_joints_batch(self.params, th))
+
     def summary(self) -> dict:
         """JSON-ready figures of the run."""
+        margins = self.limit_margins.min(axis=0)
+        speed = self.speed_use
         return {
             "max_deviation_mm": self.max_deviation_mm,
             "rms_deviation_mm": self.rms_deviation_mm,
@@ -205,6 +224,11 @@ class SimulationResult:
             "jacobian": self.jacobian,
             "delay": self.delay,
             "cycles": self.cycles,
+            "speed_use": speed.tolist(),
+            "over_speed_limit": [n for n, u in zip(ACTUATOR_NAMES, speed, strict=True) if u > 1],
+            "within_limits": bool(margins.min() >= -LIMIT_TOLERANCE),
+            "min_limit_margin": float(margins.min()),
+            "min_limit_margin_joint": LIMIT_NAMES[int(np.argmin(margins))],
         }
 
 
@@ -262,6 +286,7 @@ def simulate(
 
     actuators = np.empty((n + 1, 6))
     positions = np.empty((n + 1, 3))
+    central = np.empty((n + 1, 6))
     rot_err = np.empty(n + 1)
     commands = np.zeros((n, 6))
     twist = np.zeros(6)
@@ -270,6 +295,7 @@ def simulate(
         dk = direct_kinematics(params, a)
         actuators[k] = a
         positions[k] = dk.pose.translation
+        central[k] = dk.central_joints
         rot_err[k] = np.linalg.norm(pin.log3(R_d.T @ dk.pose.rotation))
         if k == n:
             break
@@ -287,7 +313,18 @@ def simulate(
         commands[k] = applied
         a = a_next
     return SimulationResult(
-        times, actuators, positions, rot_err, desired, commands, period, jacobian, delay, path
+        times,
+        actuators,
+        positions,
+        rot_err,
+        desired,
+        commands,
+        central,
+        period,
+        jacobian,
+        delay,
+        path,
+        params,
     )
 
 

@@ -12,8 +12,11 @@ Sign conventions (all SI, world axes):
   the torque of the roll joint theta6 about ``+z5``. These are the generalized forces
   of the actuated joints ``q[dm.actuated_idx]`` that hold the mechanism in equilibrium.
 * Motor torques: ball screws ``tau = F lead / (2 pi eta_screw)``; roll
-  ``tau = tau_roll / (worm_ratio eta_worm)``. Dividing by the efficiency is the
-  driving case (the motor supplies the losses); the sign follows the force.
+  ``tau = tau_roll / (worm_ratio eta_worm)`` (``Params.drive_ratios``). Dividing by the
+  efficiency is the driving case (the motor supplies the losses); the sign follows the
+  force.
+* Drive use: ``|tau_a| / Params.actuator_force_limits``, the load as a fraction of what
+  each drive gives at its motor's rated torque; above 1 the drive is overloaded.
 
 Equilibrium of the open tree with the loop-closure forces (Lagrange multipliers):
 
@@ -46,10 +49,12 @@ from .jacobians import (
 )
 from .model import DpraModel
 from .paper_kinematics import inverse_kinematics, leg_joints
+from .params import ACTUATOR_NAMES
 
 __all__ = [
     "LoadCaseResult",
     "StaticsResult",
+    "drive_use",
     "load_case_along_path",
     "motor_torques",
     "static_forces",
@@ -73,6 +78,7 @@ class StaticsResult:
         J_closed: (6, 6) ``da/dt`` -> tool twist, for the cross-check
             ``tau_a = G^T g - J_closed^T w``.
         G: (21, 6) ``dq = G da``.
+        drive_use: (6,) ``|tau_a|`` over the drive limits at the rated motor torques.
     """
 
     actuator_forces: np.ndarray
@@ -84,6 +90,12 @@ class StaticsResult:
     gravity_torques: np.ndarray
     J_closed: np.ndarray
     G: np.ndarray
+    drive_use: np.ndarray
+
+    @property
+    def over_limit(self) -> tuple[str, ...]:
+        """Names of the actuators whose load exceeds their drive limit."""
+        return tuple(n for n, u in zip(ACTUATOR_NAMES, self.drive_use, strict=True) if u > 1.0)
 
 
 def _vec3(name: str, value: object) -> np.ndarray:
@@ -109,15 +121,17 @@ def _payload(value: object) -> float:
 
 
 def motor_torques(params, tau_a: np.ndarray) -> np.ndarray:
-    """Motor torques (6,) N m from actuator loads ``(F1..F5 [N], tau_roll [N m])``.
+    """Motor torques (..., 6) N m from actuator loads ``(F1..F5 [N], tau_roll [N m])``.
 
-    Ball screws ``F lead / (2 pi eta_screw)``, roll ``tau / (worm_ratio eta_worm)``.
+    Ball screws ``F lead / (2 pi eta_screw)``, roll ``tau / (worm_ratio eta_worm)``:
+    the loads divided by :attr:`~dpra_pin.params.Params.drive_ratios`.
     """
-    tau_a = np.asarray(tau_a, dtype=float)
-    out = np.empty(6)
-    out[:5] = tau_a[:5] * params.screw_lead / (2.0 * math.pi * params.screw_efficiency)
-    out[5] = tau_a[5] / (params.worm_ratio * params.worm_efficiency)
-    return out
+    return np.asarray(tau_a, dtype=float) / params.drive_ratios
+
+
+def drive_use(params, tau_a: np.ndarray) -> np.ndarray:
+    """``|tau_a|`` (..., 6) as a fraction of each drive's limit at its rated torque."""
+    return np.abs(np.asarray(tau_a, dtype=float)) / params.actuator_force_limits
 
 
 def static_forces(
@@ -184,6 +198,7 @@ def static_forces(
         gravity_torques=g,
         J_closed=cl.J_closed,
         G=cl.G,
+        drive_use=drive_use(dm.params, tau_a),
     )
 
 
@@ -207,6 +222,7 @@ class LoadCaseResult:
             ``+F ez`` (the workpiece below pushes the tool up) and moment ``+M ez``.
         nominal_motor_torques: (n, 6) their motor torques, N m.
         force, moment, payload, gravity: The load case.
+        params: The design parameters (for the drive limits).
     """
 
     positions: np.ndarray
@@ -220,6 +236,17 @@ class LoadCaseResult:
     moment: float
     payload: float
     gravity: bool
+    params: object
+
+    @property
+    def max_worst_drive_use(self) -> np.ndarray:
+        """(6,) max over the path of the worst-case drive use (load / drive limit)."""
+        return drive_use(self.params, self.worst_forces).max(axis=0)
+
+    @property
+    def max_nominal_drive_use(self) -> np.ndarray:
+        """(6,) max over the path of the nominal drive use (load / drive limit)."""
+        return drive_use(self.params, self.nominal_forces).max(axis=0)
 
     @property
     def max_worst_forces(self) -> np.ndarray:
@@ -322,11 +349,12 @@ def load_case_along_path(
         actuators=np.array(acts),
         base_forces=np.array(base),
         worst_forces=worst_a,
-        worst_motor_torques=np.array([motor_torques(dm.params, t) for t in worst_a]),
+        worst_motor_torques=motor_torques(dm.params, worst_a),
         nominal_forces=nominal_a,
-        nominal_motor_torques=np.array([motor_torques(dm.params, t) for t in nominal_a]),
+        nominal_motor_torques=motor_torques(dm.params, nominal_a),
         force=float(force),
         moment=float(moment),
         payload=float(payload),
         gravity=bool(gravity),
+        params=dm.params,
     )

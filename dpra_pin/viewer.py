@@ -51,6 +51,7 @@ from .closed_loop import (
     closure_distances,
     solve_closed_loop,
 )
+from .collision import Clearance, clearance, make_geometry_data
 from .errors import BrowserNotFoundError, DpraError, InputError, OutOfStrokeError
 from .home import home_configuration
 from .model import DpraModel, load
@@ -107,6 +108,8 @@ DEFAULT_CAMERA_POSITION: tuple[float, float, float] = (1.55, 1.05, 1.4)
 
 _ANCHOR_RADIUS = 0.03
 _ANCHOR_COLOR = 0xFFD400  # yellow: no robot material has this hue
+#: RGBA of the links in collision.
+COLLISION_COLOR = (1.0, 0.0, 0.0, 1.0)
 _AXIS_LENGTH = 0.2
 #: The floor grid (z = 0, 3 m x 3 m, 0.25 m spacing).
 GROUND_PATH = "ground"
@@ -408,6 +411,8 @@ class DpraViewer:
         url: The live viewer page.
         frames: Whether frame axes are drawn.
         anchors: Whether anchor spheres are drawn.
+        collisions: The :class:`~dpra_pin.collision.Clearance` of the displayed
+            configuration; the links of its colliding pairs are drawn red.
     """
 
     def __init__(
@@ -431,6 +436,9 @@ class DpraViewer:
         self._anchor_ids = [dm.frame_id(n) for n in ANCHOR_NAMES]
         self._data = dm.model.createData()
         self._visual_data = pin.GeometryData(dm.visual_model)
+        self._collision_data = make_geometry_data(dm)
+        self._red: frozenset[str] = frozenset()
+        self.collisions: Clearance | None = None
 
         self.viz = MeshcatVisualizer(dm.model, dm.collision_model, dm.visual_model)
         self.viz.initViewer(viewer=viewer, open=False)
@@ -479,6 +487,19 @@ class DpraViewer:
         for path, T in self._anchor_transforms(q).items():
             self.viewer[path].set_transform(T)
         self._q = q.copy()
+        self._show_collisions(q)
+
+    def _show_collisions(self, q: np.ndarray) -> None:
+        """Colour the visuals of every link in collision red (:attr:`collisions`)."""
+        c = clearance(self.dm, q, data=self._data, geometry_data=self._collision_data)
+        red = c.colliding_links
+        for obj in self.dm.visual_model.geometryObjects:
+            link = self.dm.model.frames[obj.parentFrame].name
+            if (link in red) != (link in self._red):
+                color = COLLISION_COLOR if link in red else np.asarray(obj.meshColor)
+                self.viewer[f"{ROOT}/visuals/{obj.name}"].set_property("color", list(color))
+        self._red = red
+        self.collisions = c
 
     def display_actuators(
         self, actuators: Sequence[float], q0: np.ndarray | None = None

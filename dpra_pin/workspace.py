@@ -43,8 +43,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .collision import BatchCollision, segment_distance
 from .errors import InputError
-from .paper_kinematics import _consts, _legs45_batch, _legs123_batch, leg_lengths_batch
+from .limits import within_limits
+from .paper_kinematics import (
+    leg_joints_batch,
+    leg_lengths_batch,
+)
 from .params import Params
 
 __all__ = [
@@ -59,6 +64,7 @@ __all__ = [
     "Progress",
     "Section",
     "StewartLayout",
+    "StewartLegs",
     "VoxelCount",
     "central_from_platform1_batch",
     "check_step",
@@ -70,6 +76,7 @@ __all__ = [
     "stewart_anchors",
     "stewart_centre",
     "stewart_leg_lengths",
+    "stewart_legs",
     "stewart_orientational_workspace",
     "stewart_positional_mask",
     "stewart_positional_section",
@@ -403,49 +410,51 @@ def _ball_prefilter(params: Params, P: np.ndarray, anchors: np.ndarray) -> np.nd
 
 
 def positional_mask(
-    params: Params, points: np.ndarray, *, limits: bool = False, both: bool = False
+    params: Params,
+    points: np.ndarray,
+    *,
+    limits: bool = False,
+    both: bool = False,
+    collision: BatchCollision | None = None,
 ) -> np.ndarray:
     """Which O3 are inside the DPRA's positional workspace (module docstring).
 
     Args:
         params: Design parameters.
         points: O3 in {0}, shape (N, 3) (m).
-        limits: Also require the passive joint limits.
-        both: Return the two masks, strokes only and strokes + limits, shape (N, 2).
+        limits: Also require every joint limit (:mod:`dpra_pin.limits`, the second
+            mechanism at ``theta4 = theta5 = theta6 = 0``).
+        both: Return every mask: strokes only, strokes + limits and, with
+            ``collision``, interference-free (limits and no collision), shape (N, 2|3).
+        collision: The batch collision model (of a model built from ``params``); with it
+            and without ``both``, the interference-free mask.
 
     Returns:
-        Boolean mask (N,), or (N, 2) with ``both``.
+        Boolean mask (N,), or (N, 2) or (N, 3) with ``both``.
     """
     P = _points(points)
     N = P.shape[0]
-    out = np.zeros((N, 2), dtype=bool)
+    out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
     idx = np.nonzero(_ball_prefilter(params, P, params.base1_anchors))[0]
     theta3, valid = central_from_platform1_batch(params, P[idx])
     idx, theta3 = idx[valid], theta3[valid]
     theta = np.zeros((idx.size, 6))
     theta[:, :3] = theta3
-    L = leg_lengths_batch(params, theta)[:, :3]
-    ok = np.all((params.L13_min <= L) & (params.L13_max >= L), axis=1)
-    idx, theta3 = idx[ok], theta3[ok]
-    t1, t2, t3 = theta3.T
-    k = _consts(params)
-    cp = params.cp
-    ulim = params.leg_u_limit
-    ok = np.ones(idx.size, dtype=bool)
-    lim = (
-        (np.abs(t1) <= params.theta12_limit)
-        & (np.abs(t2) <= params.theta12_limit)
-        & (t3 >= params.theta3_min)
-        & (t3 <= params.theta3_max)
-    )
-    for dx, dy, dz in _legs123_batch(k, t1, t2, t3):
-        e = np.hypot(dy, dz) - cp
-        ok &= e > 0.0  # second U-joint angle inside (-90, 90) deg: the positive root
-        lim &= (np.abs(np.arctan2(-dy, dz)) <= ulim) & (np.abs(np.arctan2(dx, e)) <= ulim)
+    legs = leg_joints_batch(params, theta)
+    L, u2 = legs[:, :3, 2], legs[:, :3, 1]
+    # in stroke, with each second U-joint angle inside (-90, 90) deg: the positive root
+    ok = np.all((params.L13_min <= L) & (params.L13_max >= L) & (np.abs(u2) < _HALF_PI), axis=1)
     out[idx, 0] = ok
-    out[idx, 1] = ok & lim
+    idx, theta, legs = idx[ok], theta[ok], legs[ok]
+    lim = within_limits(params, theta, legs)
+    out[idx, 1] = lim
+    if collision is not None:
+        q = collision.dm.configuration(theta[lim], legs[lim])
+        out[idx[lim], 2] = collision.collision_free(q) if q.shape[0] else False
     if both:
         return out
+    if collision is not None:
+        return out[:, 2]
     return out[:, 1] if limits else out[:, 0]
 
 
@@ -495,28 +504,39 @@ def positional_workspace(
     step: float = DEFAULT_STEP,
     *,
     progress: Callable[[float], None] | None = None,
-) -> tuple[PositionalWorkspace, PositionalWorkspace]:
+    interference: bool = False,
+) -> tuple[PositionalWorkspace, ...]:
     """Volume and extents of the DPRA's positional workspace, by voxel counting.
 
-    One sweep of :func:`positional_box` gives both masks: strokes only (the paper's
-    definition) and strokes + passive joint limits. Height and width are the extents of
-    the inside voxel centres plus one step (the voxels' own size).
+    One sweep of :func:`positional_box` gives every mask: strokes only, strokes + every
+    joint limit and, with ``interference``, the paper's "excluding the regions of
+    interferences": limits and no collision among the links (:mod:`dpra_pin.collision`,
+    the second mechanism at ``theta4 = theta5 = 0``). Height and width are the extents
+    of the inside voxel centres plus one step (the voxels' own size).
 
     Returns:
-        ``(strokes_only, with_limits)``.
+        ``(strokes_only, with_limits)``, or ``(strokes_only, with_limits,
+        interference_free)`` with ``interference``.
 
     Raises:
         InputError: A bad ``step``.
     """
     step = check_step(step)
+    collision = _collision_model(params) if interference else None
     sweep = voxel_count(
-        lambda p: positional_mask(params, p, both=True),
+        lambda p: positional_mask(params, p, both=True, collision=collision),
         positional_box(params),
         step,
         progress=progress,
     )
-    a, b = _workspaces(sweep, (False, True))
-    return a, b
+    flags = (False, True, True) if interference else (False, True)
+    return tuple(_workspaces(sweep, flags))
+
+
+def _collision_model(params: Params) -> BatchCollision:
+    from .model import load
+
+    return BatchCollision(load(params))
 
 
 @dataclass(frozen=True, eq=False)
@@ -693,18 +713,19 @@ def orientational_workspace(
     step: float = DEFAULT_ANGLE_STEP,
     *,
     limits: bool = False,
+    interference: bool = False,
 ) -> OrientationalWorkspace:
     """The ``(theta4, theta5)`` region of the DPRA (Fig. 8) with Platform-1 at ``theta123``.
 
-    The leg lengths are :func:`~dpra_pin.paper_kinematics.leg_lengths_batch` of the full
+    The leg joints are :func:`~dpra_pin.paper_kinematics.leg_joints_batch` of the full
     central joints ``(theta1, theta2, theta3, theta4, theta5, 0)``.
 
     Args:
         params: Design parameters.
         theta123: ``(theta1, theta2, theta3)`` of the central axis (rad, rad, m).
         step: Pixel edge (rad).
-        limits: Also require ``|theta4|, |theta5| <= theta45_limit`` and the leg
-            universal-joint limits.
+        limits: Also require every joint limit (:mod:`dpra_pin.limits`).
+        interference: Also require no collision among the links (implies ``limits``).
 
     Raises:
         InputError: A bad ``step`` or ``theta123``.
@@ -714,23 +735,20 @@ def orientational_workspace(
         raise InputError("theta123", theta123, "must be 3 numbers")
     step, c = _angle_grid(step)
     A, Bm = np.meshgrid(c, c)
-    t4, t5 = A.ravel(), Bm.ravel()
-    theta = np.zeros((t4.size, 6))
+    theta = np.zeros((A.size, 6))
     theta[:, :3] = t123
-    theta[:, 3] = t4
-    theta[:, 4] = t5
-    L = leg_lengths_batch(params, theta)[:, 3:].T
-    k = _consts(params)
-    ok = np.all((params.L45_min <= L) & (params.L45_max >= L), axis=0)
-    lim = (np.abs(t4) <= params.theta45_limit) & (np.abs(t5) <= params.theta45_limit)
-    for j, (dx, dy, dz) in enumerate(_legs45_batch(k, t4, t5)):
-        e = np.hypot(dy, dz) - params.cp
-        ok &= e > 0.0
-        L[j, ~(e > 0.0)] = np.nan
-        u1, u2 = np.arctan2(dy, -dz), np.arctan2(-dx, e)
-        lim &= (np.abs(u1) <= params.leg_u_limit) & (np.abs(u2) <= params.leg_u_limit)
-    if limits:
-        ok &= lim
+    theta[:, 3] = A.ravel()
+    theta[:, 4] = Bm.ravel()
+    legs = leg_joints_batch(params, theta)
+    L = legs[:, 3:, 2].T.copy()
+    positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
+    L[~positive] = np.nan
+    ok = np.all(positive & (params.L45_min <= L) & (params.L45_max >= L), axis=0)
+    if limits or interference:
+        ok &= within_limits(params, theta, legs)
+    if interference and ok.any():
+        dm = _collision_model(params)
+        ok[ok] = dm.collision_free(dm.dm.configuration(theta[ok], legs[ok]))
     shape = A.shape
     return _orientational_result(
         ("theta4", "theta5"),
@@ -825,6 +843,93 @@ def yaw_pitch(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
     return R
 
 
+@dataclass(frozen=True, eq=False)
+class StewartLegs:
+    """The six legs of the SP at N platform poses (see :func:`stewart_legs`).
+
+    Attributes:
+        lengths: ``L`` (N, 6), m.
+        valid: The positive root holds, ``sqrt(d_y^2 + d_z^2) > cp`` (N, 6).
+        u1, u2: Universal-joint angles (N, 6), rad.
+        cone: Angle between each leg's axis and the platform normal ``R ez`` at its
+            spherical joint (N, 6), rad.
+        cross: The u2 axis point of each leg ``B + Rx(u1) cp ez`` (N, 6, 3), m.
+        axis: Each leg's unit axis ``Rx(u1) Ry(u2) ez`` (N, 6, 3).
+    """
+
+    lengths: np.ndarray
+    valid: np.ndarray
+    u1: np.ndarray
+    u2: np.ndarray
+    cone: np.ndarray
+    cross: np.ndarray
+    axis: np.ndarray
+
+    def within_limits(self, params: Params) -> np.ndarray:
+        """Every leg with its universal joint within ``leg_u_limit`` and its spherical
+        joint within ``sph13_cone_limit`` (the DPRA's legs 1-3 limits), (N,)."""
+        ok = (np.abs(self.u1) <= params.leg_u_limit) & (np.abs(self.u2) <= params.leg_u_limit)
+        ok &= self.cone <= params.sph13_cone_limit
+        return np.all(ok & self.valid, axis=1)
+
+    def clearance(self, params: Params) -> np.ndarray:
+        """Smallest distance between two legs (N,), m: each leg is the DPRA's leg
+        geometry, a cylinder capsule from its u2 axis point (radius
+        ``visual_leg_radius``, length ``visual_cylinder_length``) and a rod capsule from
+        the tip back by ``L13_min - visual_leg_radius - visual_rod_radius`` (radius
+        ``visual_rod_radius``)."""
+        rl, rr = params.visual_leg_radius, params.visual_rod_radius
+        tip = self.cross + self.axis * self.lengths[..., None]
+        segs = (
+            (self.cross, self.cross + self.axis * params.visual_cylinder_length, rl),
+            (tip - self.axis * (params.L13_min - rl - rr), tip, rr),
+        )
+        best = np.full(self.lengths.shape[0], np.inf)
+        k, m = np.triu_indices(6, 1)
+        for a0, a1, ra in segs:
+            for b0, b1, rb in segs:
+                d = segment_distance(a0[:, k], a1[:, k], b0[:, m], b1[:, m]) - ra - rb
+                best = np.minimum(best, d.min(axis=1))
+        return best
+
+
+def stewart_legs(
+    params: Params,
+    layout: StewartLayout,
+    positions: np.ndarray,
+    rotations: np.ndarray | None = None,
+) -> StewartLegs:
+    """The SP's legs: ``d_k = O3 + R p_k - B_k`` in {0} and the DPRA's offset
+    universal-joint model ``d = Rx(u1) (cp ez + Ry(u2) L ez)``, so with
+    ``r = sqrt(d_y^2 + d_z^2)``: ``u1 = atan2(-d_y, d_z)``, ``u2 = atan2(d_x, r - cp)``,
+    ``L = hypot(d_x, r - cp)`` (the positive root, valid while ``r > cp``).
+
+    Args:
+        params: Design parameters (rB1, rP1, cp, the leg geometry).
+        layout: Anchor layout.
+        positions: Platform centres O3, (N, 3) (m).
+        rotations: Platform orientations (N, 3, 3); ``None`` is the identity.
+    """
+    P = _points(positions)
+    base, plat = stewart_anchors(params, layout)
+    if rotations is None:
+        tips = P[:, None, :] + plat[None, :, :]
+        normal = np.broadcast_to([0.0, 0.0, 1.0], (P.shape[0], 3))
+    else:
+        tips = P[:, None, :] + np.einsum("nij,kj->nki", rotations, plat)
+        normal = rotations[:, :, 2]
+    d = tips - base[None, :, :]
+    r = np.hypot(d[..., 1], d[..., 2])
+    e = r - params.cp
+    u1 = np.arctan2(-d[..., 1], d[..., 2])
+    u2 = np.arctan2(d[..., 0], e)
+    s1, c1, s2, c2 = np.sin(u1), np.cos(u1), np.sin(u2), np.cos(u2)
+    axis = np.stack([s2, -s1 * c2, c1 * c2], axis=-1)
+    cross = base[None, :, :] + params.cp * np.stack([0.0 * s1, -s1, c1], axis=-1)
+    cone = np.arccos(np.clip(np.einsum("nki,ni->nk", axis, normal), -1.0, 1.0))
+    return StewartLegs(np.hypot(d[..., 0], e), e > 0.0, u1, u2, cone, cross, axis)
+
+
 def stewart_leg_lengths(
     params: Params,
     layout: StewartLayout,
@@ -833,12 +938,7 @@ def stewart_leg_lengths(
     *,
     u_limit: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Leg lengths of the SP and the mask of valid legs.
-
-    ``d_k = O3 + R p_k - B_k`` in {0} and the DPRA's offset universal-joint model
-    ``L(d) = sqrt(d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2)`` (first axis x0, the positive
-    root: valid while ``sqrt(d_y^2 + d_z^2) > cp``). The universal-joint angles are
-    ``u1 = atan2(-d_y, d_z)``, ``u2 = atan2(d_x, sqrt(d_y^2 + d_z^2) - cp)``.
+    """Leg lengths of the SP and the mask of valid legs (see :func:`stewart_legs`).
 
     Args:
         params: Design parameters (rB1, rP1, cp).
@@ -850,21 +950,11 @@ def stewart_leg_lengths(
     Returns:
         ``(L (N, 6), valid (N, 6))``.
     """
-    P = _points(positions)
-    base, plat = stewart_anchors(params, layout)
-    if rotations is None:
-        tips = P[:, None, :] + plat[None, :, :]
-    else:
-        tips = P[:, None, :] + np.einsum("nij,kj->nki", rotations, plat)
-    d = tips - base[None, :, :]
-    r = np.hypot(d[..., 1], d[..., 2])
-    e = r - params.cp
-    L = np.hypot(d[..., 0], e)
-    valid = e > 0.0
+    legs = stewart_legs(params, layout, positions, rotations)
+    valid = legs.valid.copy()
     if u_limit is not None:
-        valid &= np.abs(np.arctan2(-d[..., 1], d[..., 2])) <= u_limit
-        valid &= np.abs(np.arctan2(d[..., 0], e)) <= u_limit
-    return L, valid
+        valid &= (np.abs(legs.u1) <= u_limit) & (np.abs(legs.u2) <= u_limit)
+    return legs.lengths, valid
 
 
 def stewart_positional_mask(
@@ -874,25 +964,33 @@ def stewart_positional_mask(
     *,
     limits: bool = False,
     both: bool = False,
+    interference: bool = False,
 ) -> np.ndarray:
     """O3 (zero orientation) with all six legs valid and in the stroke ``L13``.
 
-    With ``limits`` the legs' universal-joint angles must also be within
-    ``leg_u_limit`` (the DPRA's leg limit); ``both`` returns the two masks (N, 2).
+    With ``limits`` the legs' universal joints must also be within ``leg_u_limit`` and
+    their spherical joints within ``sph13_cone_limit`` (the DPRA's leg limits); with
+    ``interference`` no two legs may touch as well (:meth:`StewartLegs.clearance`).
+    ``both`` returns every mask: strokes, limits and (with ``interference``)
+    interference-free, (N, 2) or (N, 3).
     """
     P = _points(points)
-    out = np.zeros((P.shape[0], 2), dtype=bool)
+    out = np.zeros((P.shape[0], 3 if interference else 2), dtype=bool)
     base = stewart_anchors(params, layout)[0]
     idx = np.nonzero((P[:, 2] > 0.0) & _ball_prefilter(params, P, base))[0]
-    L, valid = stewart_leg_lengths(params, layout, P[idx])
-    ok = valid & (params.L13_min <= L) & (params.L13_max >= L)
-    out[idx, 0] = np.all(ok, axis=1)
-    sel = idx[out[idx, 0]]
-    _, vlim = stewart_leg_lengths(params, layout, P[sel], u_limit=params.leg_u_limit)
-    out[sel, 1] = np.all(vlim, axis=1)
+    legs = stewart_legs(params, layout, P[idx])
+    inside = legs.valid & (params.L13_min <= legs.lengths) & (params.L13_max >= legs.lengths)
+    ok = np.all(inside, axis=1)
+    out[idx, 0] = ok
+    lim = ok & legs.within_limits(params)
+    out[idx, 1] = lim
+    if interference:
+        sel = np.flatnonzero(lim)
+        if sel.size:
+            out[idx[sel], 2] = stewart_legs(params, layout, P[idx[sel]]).clearance(params) > 0.0
     if both:
         return out
-    return out[:, 1] if limits else out[:, 0]
+    return out[:, 2] if interference else out[:, 1] if limits else out[:, 0]
 
 
 def stewart_positional_workspace(
@@ -901,22 +999,23 @@ def stewart_positional_workspace(
     step: float = DEFAULT_STEP,
     *,
     progress: Callable[[float], None] | None = None,
-) -> tuple[PositionalWorkspace, PositionalWorkspace]:
+    interference: bool = False,
+) -> tuple[PositionalWorkspace, ...]:
     """Volume and extents of the SP's positional workspace (zero orientation).
 
     Returns:
-        ``(strokes_only, with_leg_limits)`` from one sweep of :func:`positional_box`.
+        ``(strokes_only, with_leg_limits)`` from one sweep of :func:`positional_box`,
+        and ``interference_free`` (no two legs touching) third with ``interference``.
     """
     layout = StewartLayout() if layout is None else layout
     step = check_step(step)
     sweep = voxel_count(
-        lambda p: stewart_positional_mask(params, layout, p, both=True),
+        lambda p: stewart_positional_mask(params, layout, p, both=True, interference=interference),
         positional_box(params),
         step,
         progress=progress,
     )
-    a, b = _workspaces(sweep, (False, True))
-    return a, b
+    return tuple(_workspaces(sweep, (False, True, True)[: 3 if interference else 2]))
 
 
 def stewart_positional_section(
@@ -975,18 +1074,21 @@ def stewart_orientational_workspace(
     step: float = DEFAULT_ANGLE_STEP,
     *,
     limits: bool = False,
+    interference: bool = False,
 ) -> OrientationalWorkspace:
     """The SP's yaw-pitch ``(alpha, beta)`` region at a fixed platform centre (Fig. 10).
 
     ``R = Rz(alpha) Ry(beta)``, ``|alpha|, |beta| < 90 deg``; the legs as in
-    :func:`stewart_leg_lengths`.
+    :func:`stewart_legs`.
 
     Args:
         params: Design parameters.
         layout: Anchor layout.
         centre: O3 (m); default :func:`stewart_centre`.
         step: Pixel edge (rad).
-        limits: Also require the legs' universal-joint angles within ``leg_u_limit``.
+        limits: Also require the legs' universal joints within ``leg_u_limit`` and their
+            spherical joints within ``sph13_cone_limit``.
+        interference: Also require that no two legs touch (implies ``limits``).
     """
     layout = StewartLayout() if layout is None else layout
     c0 = stewart_centre(params, layout) if centre is None else np.asarray(centre, float)
@@ -997,16 +1099,19 @@ def stewart_orientational_workspace(
     al, be = A.ravel(), Bm.ravel()
     lengths = np.empty((6, al.size))
     ok = np.zeros(al.size, dtype=bool)
-    u_limit = params.leg_u_limit if limits else None
     n = CHUNK_POINTS // 8
     for lo in range(0, al.size, n):
         sl = slice(lo, min(al.size, lo + n))
         P = np.broadcast_to(c0, (al[sl].size, 3))
         R = yaw_pitch(al[sl], be[sl])
-        L, valid = stewart_leg_lengths(params, layout, P, R)
-        ok[sl] = np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), axis=1)
-        if limits:
-            ok[sl] &= np.all(stewart_leg_lengths(params, layout, P, R, u_limit=u_limit)[1], 1)
+        legs = stewart_legs(params, layout, P, R)
+        L, valid = legs.lengths.copy(), legs.valid
+        good = np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), axis=1)
+        if limits or interference:
+            good &= legs.within_limits(params)
+        if interference and good.any():
+            good[good] = stewart_legs(params, layout, P[good], R[good]).clearance(params) > 0
+        ok[sl] = good
         L[~valid] = np.nan
         lengths[:, sl] = L.T
     shape = A.shape

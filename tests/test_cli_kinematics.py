@@ -30,7 +30,10 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
         "iterations",
         "residual",
         "method",
+        "within_limits",
+        "limit_violations",
     }
+    assert out["within_limits"] is True and out["limit_violations"] == []
     R, O = central_chain(params, th)["tool"]
     np.testing.assert_allclose(out["position"], O, atol=1e-10)
     np.testing.assert_allclose(out["rotation"], R, atol=1e-10)
@@ -38,6 +41,18 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
     np.testing.assert_allclose(out["central_joints"], th, atol=1e-9)
     assert out["residual"] < 1e-12 and out["iterations"] > 0
     assert out["method"].startswith(method)
+
+
+@pytest.mark.parametrize("method", ["paper", "pinocchio"])
+def test_dk_outside_the_limits_warns(method, capsys):
+    # Platform-1 below the base: another assembly mode (theta2 = -96.6 deg)
+    argv = ["dk", "0.754", "0.754", "1.1236142700649348", "0.7", "0.7", "0", "--json"]
+    assert main([*argv, "--method", method]) == 0
+    cap = capsys.readouterr()
+    out = json.loads(cap.out)
+    assert out["within_limits"] is False and "theta2" in out["limit_violations"]
+    assert abs(out["central_joints"][1]) > np.radians(90)
+    assert cap.err.count("\n") == 1 and "outside the joint limits" in cap.err
 
 
 def test_ik_json_matches_the_reference_legs(params, rng, capsys):

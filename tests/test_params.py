@@ -48,6 +48,15 @@ def test_override_and_user_file(tmp_path):
         ({"cp": float("nan")}, "cp", "finite"),
         ({"zeta1": 2.0}, "zeta1", "(0, 1.5708)"),
         ({"screw_efficiency": 1.5}, "screw_efficiency", "(0, 1]"),
+        ({"sph13_cone_limit": 0.0}, "sph13_cone_limit", "(0, 1.5708)"),
+        ({"sph45_cone_limit": 1.6}, "sph45_cone_limit", "(0, 1.5708)"),
+        ({"leg_motor_rated_torque": 0.0}, "leg_motor_rated_torque", "(0, inf)"),
+        ({"roll_motor_rated_speed": -1.0}, "roll_motor_rated_speed", "(0, inf)"),
+        ({"spherical_housing_radius": -0.01}, "spherical_housing_radius", "(0, inf)"),
+        ({"central_guide_length": 0.9}, "central_guide_length", "below Platform-1"),
+        ({"central_rod_length": 0.3}, "central_rod_length", "stay in its guide"),
+        ({"central_rod_length": 0.75}, "central_rod_length", "central universal joint"),
+        ({"theta3_min": 0.1, "theta3_max": 0.2}, "central_guide_length", "below Platform-1"),
     ],
 )
 def test_bad_parameters_are_named(overrides, name, words):

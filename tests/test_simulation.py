@@ -9,6 +9,7 @@ import pytest
 from dpra_pin.cli import main
 from dpra_pin.errors import InputError
 from dpra_pin.jacobians import paper_jacobian
+from dpra_pin.limits import LIMIT_NAMES
 from dpra_pin.paper_kinematics import direct_kinematics, inverse_kinematics
 from dpra_pin.simulation import LinePath, WorkspaceExitError, simulate, write_csv
 
@@ -82,6 +83,16 @@ def test_simplified_jacobian_runs_slower_or_faster_but_off_speed(params, full_1m
 def test_actuators_stay_in_stroke(params, full_1ms):
     assert np.all(full_1ms.actuators >= params.stroke_low)
     assert np.all(full_1ms.actuators <= params.stroke_high)
+
+
+def test_speed_and_joint_limits_are_reported(params, full_1ms):
+    out = full_1ms.summary()
+    speed = np.abs(full_1ms.commands).max(axis=0)
+    limits = [params.leg_motor_rated_speed * params.screw_lead / (2 * np.pi)] * 5
+    limits.append(params.roll_motor_rated_speed / params.worm_ratio)
+    np.testing.assert_allclose(out["speed_use"], speed / limits, rtol=1e-12)
+    assert out["over_speed_limit"] == [] and out["within_limits"]
+    assert out["min_limit_margin"] > 0 and out["min_limit_margin_joint"] in LIMIT_NAMES
 
 
 def test_leaving_the_workspace_stops_before_the_stroke(params):

@@ -12,7 +12,9 @@ from reference import home_theta3, leg_joint_angles, random_feasible_theta
 from dpra_pin.cli import main
 from dpra_pin.closed_loop import solve_closed_loop
 from dpra_pin.errors import InputError, SingularityError
+from dpra_pin.home import home_configuration
 from dpra_pin.jacobians import paper_jacobian
+from dpra_pin.params import ACTUATOR_NAMES
 from dpra_pin.statics import load_case_along_path, motor_torques, static_forces
 
 
@@ -107,6 +109,28 @@ def test_motor_torques(params):
     assert mt[5] == pytest.approx(9.0 / (params.worm_ratio * params.worm_efficiency))
 
 
+def test_drive_use_against_the_rated_loads(dm, params):
+    q = home_configuration(dm).q
+    res = static_forces(dm, q, force=(0, 0, 300.0), moment=(0, 0, 60.0), payload=50.0)
+    rated = 2 * math.pi * params.screw_efficiency * params.leg_motor_rated_torque
+    limits = [rated / params.screw_lead] * 5
+    limits.append(params.roll_motor_rated_torque * params.worm_ratio * params.worm_efficiency)
+    np.testing.assert_allclose(res.drive_use, np.abs(res.tau_a) / limits, rtol=1e-12)
+    assert res.over_limit == ()
+    big = static_forces(dm, q, force=(0, 0, -20000.0))
+    assert {"L1", "L2", "L3"} <= set(big.over_limit)
+    assert all(big.drive_use[ACTUATOR_NAMES.index(n)] > 1 for n in big.over_limit)
+
+
+def test_cli_statics_flags_an_overload(capsys):
+    argv = ["statics", "0.941", "0.941", "0.941242", "0.714898", "0.714898", "0"]
+    assert main([*argv, "--force", "0", "0", "-20000", "--json"]) == 0
+    cap = capsys.readouterr()
+    out = json.loads(cap.out)
+    assert set(out["over_limit"]) >= {"L1", "L2", "L3"} and len(out["drive_use"]) == 6
+    assert "over the drive limit" in cap.err and cap.err.count("\n") == 1
+
+
 def test_load_case_along_the_path(dm, params):
     r = load_case_along_path(dm, n_points=9)
     assert r.positions.shape == (9, 3) and r.worst_forces.shape == (9, 6)
@@ -130,6 +154,11 @@ def test_load_case_along_the_path(dm, params):
     print("max nominal motor torques (N m):", r.max_nominal_motor_torques.round(3))
     # the paper reports < 1.6 N m; ours for the nominal wrench has the same magnitude
     assert 0.3 < r.max_nominal_motor_torques[:5].max() < 5.0
+    # within the drives' rating for the nominal wrench
+    assert np.all(r.max_nominal_drive_use < 1.0)
+    np.testing.assert_allclose(
+        r.max_worst_drive_use, r.max_worst_forces / params.actuator_force_limits, rtol=1e-12
+    )
 
 
 @pytest.mark.parametrize(

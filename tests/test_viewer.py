@@ -355,3 +355,28 @@ def test_live_server_page_renders_the_robot(dm, tmp_path):
     # the page built from websocket messages shows the same scene as the static file
     for name, n in counts.items():
         assert abs(n - static[name]) <= 0.05 * static[name] + 50, name
+
+
+#: Actuators whose direct kinematics puts Platform-1 below the base (another assembly mode).
+COLLIDING = ["0.754", "0.754", "1.1236142700649348", "0.7", "0.7", "0"]
+
+
+def test_colliding_links_are_drawn_red(dm, tmp_path, capsys):
+    out = tmp_path / "view.html"
+    argv = ["view", "--actuators", *COLLIDING, "--collisions", "--html", str(out)]
+    assert main(argv) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[1].startswith("colliding pairs (drawn red): ") and "central_guide" in lines[1]
+    red = {
+        c["path"].split("/")[-1]
+        for c in scene_commands(out.read_text())
+        if c.get("property") == "color" and list(c.get("value")) == [1.0, 0.0, 0.0, 1.0]
+    }
+    links = {dm.model.frames[o.parentFrame].name: o.name for o in dm.visual_model.geometryObjects}
+    assert links["central_guide"] in red and links["base_1"] in red
+    assert links["platform_2"] not in red  # not in any colliding pair
+
+
+def test_home_has_no_red(home_view):
+    assert home_view.collisions.colliding_pairs == ()
+    assert home_view.collisions.min_distance > 0.01

@@ -13,8 +13,10 @@ from reference import Ry, Rz, central_chain, leg_joint_angles, leg_length, leg_v
 
 from dpra_pin import workspace as ws
 from dpra_pin.cli import main
+from dpra_pin.collision import BatchCollision, clearance
 from dpra_pin.errors import InputError, OutOfStrokeError
-from dpra_pin.paper_kinematics import inverse_kinematics, leg_lengths_batch
+from dpra_pin.model import load
+from dpra_pin.paper_kinematics import inverse_kinematics, leg_joints_batch, leg_lengths_batch
 
 
 def _reference_inside(p, O3, theta123, limits=False):
@@ -252,6 +254,11 @@ def test_cli_json(capsys):
     assert out["time_s"] > 0 and out["points_per_second"] > 0
     assert "positional_volume_limits_m3" in out
     assert 0.2 < out["positional_volume_m3"] < 0.6
+    free = out["positional_volume_interference_free_m3"]
+    assert free <= out["positional_volume_limits_m3"] <= out["positional_volume_m3"]
+    for key in ("orientational_limits", "orientational_interference_free"):
+        assert key in out and key in out["stewart"]
+    assert out["stewart"]["positional_volume_interference_free_m3"] > 0
 
 
 @pytest.mark.parametrize(
@@ -261,3 +268,99 @@ def test_cli_bad_input_is_one_line_exit_2(capsys, bad):
     assert main(["workspace", *bad, "--json"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("dpra workspace: error:")
+
+
+# --- joint limits and interference ----------------------------------------------------
+
+
+def test_interference_free_volumes_nest_and_see_collisions(params):
+    full, lim, free = ws.positional_workspace(params, 0.05, interference=True)
+    assert free.volume <= lim.volume < full.volume
+    # Base-2 in Platform-1's plane: the joint housings of legs 3 and 4-5 collide everywhere
+    _, lim0, free0 = ws.positional_workspace(params.replace(h2=0.0), 0.05, interference=True)
+    assert lim0.volume > 0.2 and free0.volume == 0.0
+
+
+def test_interference_mask_agrees_with_coal(params):
+    """With the joint limits opened up to nearly 90 deg, the leg cylinders hit the central
+    guide at the rim of the workspace: the batch verdicts of the positional mask match
+    coal's there and at free points."""
+    wide = params.replace(
+        theta12_limit=1.55,
+        leg_u_limit=1.55,
+        sph13_cone_limit=1.55,
+        sph45_cone_limit=1.55,
+        theta3_min=0.66,
+        central_guide_length=0.6,
+    )
+    dm = load(wide)
+    box = ws.positional_box(wide)
+    P = np.random.default_rng(0).uniform(box.lo, box.hi, size=(40000, 3))
+    masks = ws.positional_mask(wide, P, both=True, collision=BatchCollision(dm))
+    hit = np.flatnonzero(masks[:, 1] & ~masks[:, 2])
+    free = np.flatnonzero(masks[:, 2])[:40]
+    assert hit.size >= 1 and free.size == 40
+    sel = np.concatenate([hit, free])
+    th = np.zeros((sel.size, 6))
+    th[:, :3] = ws.central_from_platform1_batch(wide, P[sel])[0]
+    legs = leg_joints_batch(wide, th)
+    for k in range(sel.size):
+        c = clearance(dm, dm.configuration(th[k], legs[k]))
+        assert masks[sel[k], 2] == (c.min_distance > 0)
+        if not masks[sel[k], 2]:
+            assert any("central_guide" in pair for pair in c.colliding_pairs)
+
+
+def test_orientational_interference_and_limits_nest(params):
+    step = math.radians(2.0)
+    o = ws.orientational_workspace(params, step=step)
+    lim = ws.orientational_workspace(params, step=step, limits=True)
+    free = ws.orientational_workspace(params, step=step, interference=True)
+    assert not np.any(free.mask & ~lim.mask) and not np.any(lim.mask & ~o.mask)
+    fat = ws.orientational_workspace(
+        params.replace(visual_post_radius=0.09), step=step, interference=True
+    )
+    assert fat.area < free.area  # a fat post hits Platform-2 when it tilts
+
+
+def test_stewart_legs_geometry_and_clearance(params, rng):
+    layout = ws.StewartLayout()
+    base, plat = ws.stewart_anchors(params, layout)
+    O = rng.uniform([-0.2, -0.2, 0.8], [0.2, 0.2, 1.0], size=(20, 3))
+    R = ws.yaw_pitch(rng.uniform(-0.5, 0.5, 20), rng.uniform(-0.3, 0.3, 20))
+    legs = ws.stewart_legs(params, layout, O, R)
+    tips = O[:, None] + np.einsum("nij,kj->nki", R, plat)
+    np.testing.assert_allclose(legs.cross + legs.axis * legs.lengths[..., None], tips, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(legs.cross - base, axis=-1), params.cp, atol=1e-15)
+    cos = np.einsum("nki,ni->nk", legs.axis, R[:, :, 2])
+    np.testing.assert_allclose(np.cos(legs.cone), cos, atol=1e-12)
+    got = legs.clearance(params)
+    rl, rr, lr = params.visual_leg_radius, params.visual_rod_radius, params.L13_min
+    s = np.linspace(0, 1, 301)[:, None]
+    for n in range(3):  # brute force on sampled segment points
+        pts = []
+        for k in range(6):
+            c, a, L = legs.cross[n, k], legs.axis[n, k], legs.lengths[n, k]
+            cyl = c + s * a * params.visual_cylinder_length
+            tip = c + a * L
+            rod = tip - a * (lr - rl - rr) + s * a * (lr - rl - rr)
+            pts.append([(cyl, rl), (rod, rr)])
+        best = np.inf
+        for k in range(6):
+            for m in range(k + 1, 6):
+                for pa, ra in pts[k]:
+                    for pb, rb in pts[m]:
+                        d = np.min(np.linalg.norm(pa[:, None] - pb[None], axis=-1)) - ra - rb
+                        best = min(best, d)
+        assert best - 2e-3 <= got[n] <= best + 1e-12
+
+
+def test_stewart_cone_limit_is_what_cuts_its_workspace(params):
+    layout = ws.StewartLayout()
+    _, u_only = ws.stewart_positional_workspace(
+        params.replace(sph13_cone_limit=math.radians(89.9)), layout, 0.05
+    )
+    _, lim, free = ws.stewart_positional_workspace(params, layout, 0.05, interference=True)
+    assert free.volume <= lim.volume < u_only.volume
+    o = ws.stewart_orientational_workspace(params, layout, step=math.radians(2), limits=True)
+    assert max(abs(v) for v in o.b_range) < math.radians(50)

@@ -6,12 +6,13 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import bench, check, jacobian, kinematics, simulate, urdf, view, workspace
+from . import bench, check, clearance, jacobian, kinematics, simulate, urdf, view, workspace
 
 #: The registration functions, in the order ``dpra --help`` lists them.
 REGISTRY = [
     urdf.register,
     kinematics.register,
+    clearance.register,
     jacobian.register,
     check.register,
     view.register,

@@ -170,6 +170,10 @@ def run_statics(args: argparse.Namespace) -> int:
         payload=args.payload,
         gravity=not args.no_gravity,
     )
+    if res.over_limit:
+        sys.stderr.write(
+            "dpra statics: warning: over the drive limit: " + ", ".join(res.over_limit) + "\n"
+        )
     if args.json:
         emit_json(
             {
@@ -179,18 +183,32 @@ def run_statics(args: argparse.Namespace) -> int:
                 "motor_torques": res.motor_torques.tolist(),
                 "wrench": res.wrench.tolist(),
                 "gravity": not args.no_gravity,
+                "drive_limits": dm.params.actuator_force_limits.tolist(),
+                "drive_use": res.drive_use.tolist(),
+                "over_limit": list(res.over_limit),
                 "units": {
                     "actuator_forces": "N (positive extends the leg)",
                     "roll_torque": "N m",
                     "motor_torques": "N m",
+                    "drive_limits": "N (legs), N m (roll), at the rated motor torque",
+                    "drive_use": "load / drive limit",
                 },
             }
         )
         return 0
     out = ["static loads (positive actuator force extends the leg)"]
-    out.append(f"{'actuator':<9}{'load':>14}{'motor torque':>16}")
+    out.append(f"{'actuator':<9}{'load':>14}{'motor torque':>16}{'drive use':>12}")
+    limits = dm.params.actuator_force_limits
     for k, name in enumerate(ACTUATOR_NAMES):
         unit = "N m" if k == 5 else "N"
-        out.append(f"{name:<9}{res.tau_a[k]:12.3f} {unit:<3}{res.motor_torques[k]:12.4f} N m")
+        flag = "  over the drive limit" if res.drive_use[k] > 1.0 else ""
+        out.append(
+            f"{name:<9}{res.tau_a[k]:12.3f} {unit:<3}{res.motor_torques[k]:12.4f} N m"
+            f"{res.drive_use[k] * 100:10.1f} %{flag}"
+        )
+    out.append(
+        f"drive limits at the rated motor torque: {limits[0]:.1f} N (legs), "
+        f"{limits[5]:.1f} N m (roll)"
+    )
     sys.stdout.write("\n".join(out) + "\n")
     return 0

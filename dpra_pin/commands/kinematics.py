@@ -46,11 +46,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 def solve_dk(dm, a: np.ndarray, method: str) -> dict:
     """The JSON-ready direct kinematics by either method."""
     from ..closed_loop import solve_closed_loop
+    from ..limits import check_limits
     from ..paper_kinematics import direct_kinematics, leg_lengths
 
     if method == "paper":
         res = direct_kinematics(dm.params, a)
-        pose, central = res.pose, res.central_joints
+        pose, central, limits = res.pose, res.central_joints, res.limits
         iterations = int(sum(res.iterations))
         residual = float(np.abs(leg_lengths(dm.params, central) - res.actuators[:5]).max())
         label = f"paper ({res.method})"
@@ -60,6 +61,7 @@ def solve_dk(dm, a: np.ndarray, method: str) -> dict:
         pin.framesForwardKinematics(dm.model, data, sol.q)
         pose = data.oMf[dm.tool_frame]
         central = sol.q[dm.central_idx]
+        limits = check_limits(dm.params, central, sol.q[dm.leg_idx])
         iterations, residual, label = sol.iterations, sol.residual, "pinocchio"
     return {
         "position": pose.translation.tolist(),
@@ -70,6 +72,8 @@ def solve_dk(dm, a: np.ndarray, method: str) -> dict:
         "iterations": iterations,
         "residual": residual,
         "method": label,
+        "within_limits": limits.within_limits,
+        "limit_violations": list(limits.violations),
     }
 
 
@@ -91,6 +95,12 @@ def run_dk(args: argparse.Namespace) -> int:
     params = params_from_args(args)
     a = check_actuators(params, get_numbers(args, ACTUATOR_NAMES))
     out = solve_dk(load(params), a, args.method)
+    if not out["within_limits"]:
+        sys.stderr.write(
+            "dpra dk: warning: the solution is outside the joint limits ("
+            + ", ".join(out["limit_violations"])
+            + "): another assembly mode, or actuators the robot cannot reach within them\n"
+        )
     if args.json:
         emit_json(out)
         return 0
@@ -109,6 +119,7 @@ def run_dk(args: argparse.Namespace) -> int:
         *_joint_lines(CENTRAL_NAMES, out["central_joints"]),
         f"iterations: {out['iterations']}   residual: {out['residual']:.3g} m   "
         f"method: {out['method']}",
+        f"within the joint limits: {'yes' if out['within_limits'] else 'NO'}",
     ]
     sys.stdout.write("\n".join(lines) + "\n")
     return 0

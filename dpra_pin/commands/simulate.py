@@ -73,6 +73,21 @@ def run(args: argparse.Namespace) -> int:
     if args.table:
         own = {k: measure_cycle(params, k).median_s for k in ("full", "simplified")}
         out["table"] = deviation_table(params, own)
+    if out["over_speed_limit"] or not out["within_limits"]:
+        sys.stderr.write(
+            "dpra simulate: warning: "
+            + (
+                "over the drive speed limit: " + ", ".join(out["over_speed_limit"]) + "; "
+                if out["over_speed_limit"]
+                else ""
+            )
+            + (
+                ""
+                if out["within_limits"]
+                else f"joint limit {out['min_limit_margin_joint']} violated"
+            )
+            + "\n"
+        )
     if args.json:
         emit_json(out)
         return 0
@@ -83,6 +98,11 @@ def run(args: argparse.Namespace) -> int:
         f"RMS {out['rms_deviation_mm']:.4f} mm",
         f"tracking error (vs the timed profile): max {out['max_tracking_error_mm']:.4f} mm; "
         f"orientation error max {out['max_orientation_error_rad']:.3g} rad",
+        "largest commanded speed / drive speed limit: "
+        + ", ".join(f"{u * 100:.0f} %" for u in out["speed_use"])
+        + " (L1..L5, theta6)",
+        f"joint limits: {'all held' if out['within_limits'] else 'VIOLATED'}, smallest "
+        f"margin {out['min_limit_margin']:.4g} ({out['min_limit_margin_joint']})",
     ]
     if "table" in out:
         lines.append("")

@@ -72,6 +72,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar=("W", "H"),
         help="screenshot size in pixels (default: 1024 768)",
     )
+    parser.add_argument(
+        "--collisions",
+        action="store_true",
+        help="list the colliding link pairs of the displayed configuration (they are "
+        "drawn red in any case) and the smallest distance between links",
+    )
     parser.add_argument("--no-wait", action="store_true", help="exit instead of serving")
     add_params_options(parser)
     parser.set_defaults(func=run)
@@ -135,6 +141,18 @@ def run(args: argparse.Namespace) -> int:
         dv = show(dm, home, frames=args.frames, anchors=args.anchors)
     try:
         sys.stdout.write(dv.url + "\n")
+        c = dv.collisions
+        if args.collisions:
+            pairs = ", ".join(" - ".join(p) for p in c.colliding_pairs) or "none"
+            sys.stdout.write(
+                f"colliding pairs (drawn red): {pairs}; smallest distance between links "
+                f"{c.min_distance * 1e3:.2f} mm ({' - '.join(c.closest_pair)})\n"
+            )
+        elif c.colliding_pairs:
+            sys.stderr.write(
+                f"dpra view: warning: {len(c.colliding_pairs)} link pairs collide (drawn red; "
+                "--collisions lists them)\n"
+            )
         sys.stdout.flush()
         if animation is not None:
             traj, dt = animation

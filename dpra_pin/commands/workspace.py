@@ -20,7 +20,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "L1..L3 in their strokes: volume by voxel counting, the section at height z, "
         "height and width), its orientational workspace (theta4, theta5 with L4, L5 in "
         "their strokes) and the same for a Stewart platform with the DPRA's leg "
-        "parameters (paper, section 5). SI units.",
+        "parameters (paper, section 5). Each is reported with strokes only, with every "
+        "joint limit (universal joints, spherical-joint cones, central axis) and "
+        "interference-free (limits and no collision among the links, the paper's "
+        "definition). SI units.",
     )
     parser.add_argument(
         "--step", type=float, default=0.01, metavar="M", help="voxel edge (m), default 0.01"
@@ -56,7 +59,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--limits",
         action="store_true",
-        help="also report the workspaces with the passive joint limits of the parameters",
+        help="also the sections with the joint limits (the volumes and orientational "
+        "workspaces with limits and interference-free are always reported)",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
@@ -101,36 +105,60 @@ def run(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     p1 = bar("DPRA positional")
-    full, lim = ws.positional_workspace(params, step, progress=p1)
+    full, lim, free = ws.positional_workspace(params, step, progress=p1, interference=True)
     if p1:
         p1.close()
     sec = ws.positional_section(params, z, args.section_step)
     orient = ws.orientational_workspace(params, step=args.angle_step)
+    lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
+    free_or = ws.orientational_workspace(params, step=args.angle_step, interference=True)
     p2 = bar("Stewart positional")
-    sp_full, sp_lim = ws.stewart_positional_workspace(params, layout, step, progress=p2)
+    sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
+        params, layout, step, progress=p2, interference=True
+    )
     if p2:
         p2.close()
     sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
     sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
+    sp_lor = ws.stewart_orientational_workspace(params, layout, step=args.angle_step, limits=True)
+    sp_for = ws.stewart_orientational_workspace(
+        params, layout, step=args.angle_step, interference=True
+    )
     sweep = full.sweep
+
+    def ratio(a, b):
+        return a.volume / b.volume if b.volume else None
+
     out = {
         "positional_volume_m3": full.volume,
+        "positional_volume_limits_m3": lim.volume,
+        "positional_volume_interference_free_m3": free.volume,
         "section": {"z": z, "area_m2": sec.area, "step_m": sec.step},
         "height_m": full.height,
         "width_m": full.width,
+        "height_limits_m": lim.height,
+        "width_limits_m": lim.width,
+        "height_interference_free_m": free.height,
+        "width_interference_free_m": free.width,
         "extent_lo_m": full.lo.tolist(),
         "extent_hi_m": full.hi.tolist(),
         "orientational": _orient(orient),
+        "orientational_limits": _orient(lim_or),
+        "orientational_interference_free": _orient(free_or),
         "stewart": {
             "positional_volume_m3": sp_full.volume,
+            "positional_volume_limits_m3": sp_lim.volume,
+            "positional_volume_interference_free_m3": sp_free.volume,
             "section": {"z": z, "area_m2": sp_sec.area},
             "height_m": sp_full.height,
             "width_m": sp_full.width,
             "orientational": _orient(sp_orient),
+            "orientational_limits": _orient(sp_lor),
+            "orientational_interference_free": _orient(sp_for),
             "layout": layout.as_dict(),
-            "volume_ratio_dpra_over_stewart": full.volume / sp_full.volume
-            if sp_full.volume
-            else None,
+            "volume_ratio_dpra_over_stewart": ratio(full, sp_full),
+            "volume_ratio_limits_dpra_over_stewart": ratio(lim, sp_lim),
+            "volume_ratio_interference_free_dpra_over_stewart": ratio(free, sp_free),
         },
         "step_m": step,
         "voxels": sweep.n_points,
@@ -140,17 +168,7 @@ def run(args: argparse.Namespace) -> int:
     }
     if args.limits:
         lim_sec = ws.positional_section(params, z, args.section_step, limits=True)
-        lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
-        out["positional_volume_limits_m3"] = lim.volume
-        out["height_limits_m"] = lim.height
-        out["width_limits_m"] = lim.width
         out["section"]["area_limits_m2"] = lim_sec.area
-        out["orientational_limits"] = _orient(lim_or)
-        out["stewart"]["positional_volume_limits_m3"] = sp_lim.volume
-        sp_lor = ws.stewart_orientational_workspace(
-            params, layout, step=args.angle_step, limits=True
-        )
-        out["stewart"]["orientational_limits"] = _orient(sp_lor)
     if args.plots:
         from ..workspace_plots import plot_all
 
@@ -180,13 +198,21 @@ def run(args: argparse.Namespace) -> int:
             *so["alpha_range_deg"], *so["beta_range_deg"], so["area_rad2"]
         ),
     ]
+    fo, sfo = (
+        out["orientational_interference_free"],
+        out["stewart"]["orientational_interference_free"],
+    )
+    lines += [
+        "with every joint limit / interference-free (limits and no collision):",
+        f"  DPRA volume {lim.volume:.4f} / {free.volume:.4f} m^3 (height {free.height:.3f} m, "
+        f"width {free.width:.3f} m); theta4 {fo['theta4_range_deg'][0]:.2f} .. "
+        f"{fo['theta4_range_deg'][1]:.2f} deg, centred square +-{fo['half_square_deg']:.2f} deg",
+        f"  Stewart volume {sp_lim.volume:.4f} / {sp_free.volume:.4f} m^3; beta "
+        f"{sfo['beta_range_deg'][0]:.2f} .. {sfo['beta_range_deg'][1]:.2f} deg, centred "
+        f"square +-{sfo['half_square_deg']:.2f} deg",
+    ]
     if args.limits:
-        lines += [
-            "with passive joint limits:",
-            f"  DPRA volume {lim.volume:.4f} m^3, section area "
-            f"{out['section']['area_limits_m2']:.4f} m^2; Stewart volume "
-            f"{sp_lim.volume:.4f} m^3",
-        ]
+        lines.append(f"  DPRA section area with limits {out['section']['area_limits_m2']:.4f} m^2")
     if args.plots:
         lines.append("plots: " + ", ".join(out["plots"]))
     sys.stdout.write("\n".join(lines) + "\n")

@@ -1,0 +1,227 @@
+"""The collision model: SRDF, coal queries, the batch distances, and the description as
+other engines read it (yourdfpy, MuJoCo)."""
+
+import itertools
+import math
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import yourdfpy
+
+from dpra_pin.collision import (
+    BatchCollision,
+    clearance,
+    link_pairs,
+    make_geometry_data,
+    segment_distance,
+)
+from dpra_pin.description import load_closures, srdf_string, urdf_string, write_urdf
+from dpra_pin.home import home_configuration
+from dpra_pin.model import load
+from dpra_pin.paper_kinematics import inverse_kinematics, leg_joints, leg_joints_batch
+from dpra_pin.sampling import sample_central_joints
+from dpra_pin.simulation import LinePath
+
+
+@pytest.fixture(scope="module")
+def robot(tmp_path_factory):
+    return yourdfpy.URDF.load(str(write_urdf(tmp_path_factory.mktemp("u") / "dpra.urdf")))
+
+
+@pytest.fixture(scope="module")
+def batch(dm):
+    return BatchCollision(dm)
+
+
+def _srdf_pairs():
+    root = ET.fromstring(srdf_string())
+    return {
+        tuple(sorted((e.get("link1"), e.get("link2")))): e.get("reason")
+        for e in root.iter("disable_collisions")
+    }
+
+
+def test_srdf_lists_exactly_the_designed_contacts(robot):
+    """Jointed neighbours, the two links a universal-joint cross connects, the two sides
+    of each cut spherical joint, and U3's cross with the roll drive: derived here from the
+    URDF's tree and the closures sidecar."""
+    solid = {n for n, link in robot.link_map.items() if link.collisions}
+    parent = {j.child: j.parent for j in robot.joint_map.values()}
+
+    def body(link):  # frames hang from solid links by fixed joints
+        while link not in solid:
+            link = parent[link]
+        return link
+
+    expected = set()
+    for j in robot.joint_map.values():
+        if j.type != "fixed" and j.parent in solid and j.child in solid:
+            expected.add(tuple(sorted((j.parent, j.child))))
+            if j.parent.endswith("_cross"):  # a universal joint: the cross's two yokes
+                expected.add(tuple(sorted((parent[j.parent], j.child))))
+    expected.add(("base_2", "platform_1"))  # one rigid body (fixed joint)
+    for c in load_closures().closures:
+        expected.add(tuple(sorted((body(c.frame1), body(c.frame2)))))
+    expected.add(("central_u3_cross", "tool_flange"))
+    pairs = _srdf_pairs()
+    assert set(pairs) == expected
+    assert all(a in robot.link_map and b in robot.link_map for a, b in pairs)
+
+
+def test_model_collision_pairs_exclude_the_srdf(dm):
+    disabled = set(_srdf_pairs())
+    pairs = set(link_pairs(dm))
+    assert not pairs & disabled
+    links = {dm.model.frames[o.parentFrame].name for o in dm.collision_model.geometryObjects}
+    all_pairs = {tuple(sorted(p)) for p in itertools.combinations(links, 2)}
+    assert pairs == all_pairs - disabled
+
+
+def test_every_body_has_collision_geometry(robot):
+    frames = {n for n, link in robot.link_map.items() if not link.collisions}
+    expected_frames = {"tool"} | {f"leg{i}_tip" for i in range(1, 6)}
+    expected_frames |= {f"platform_1_anchor_{i}" for i in (1, 2, 3)}
+    expected_frames |= {f"base_2_anchor_{i}" for i in (4, 5)}
+    assert frames == expected_frames
+    for name in frames:  # massless frames carry an explicit zero inertial
+        inertial = robot.link_map[name].inertial
+        assert inertial is not None and inertial.mass == 0.0
+
+
+def test_home_and_path_are_apart(dm, params):
+    c = clearance(dm, home_configuration(dm).q)
+    assert not c.colliding_pairs
+    assert c.min_distance > 0.01
+    path = LinePath()
+    for t in np.linspace(0, path.duration, 9):
+        theta = inverse_kinematics(params, path.pose(t)).central_joints
+        assert clearance(dm, dm.configuration(theta, leg_joints(params, theta))).min_distance > 0.01
+
+
+def test_h2_zero_puts_the_housings_into_each_other(params):
+    """With Base-2 in Platform-1's plane the spherical joints of legs 3 and 4-5 are 27.8 mm
+    apart: their housings cannot fit (the reason for the default h2)."""
+    dm0 = load(params.replace(h2=0.0))
+    c = clearance(dm0, home_configuration(dm0).q)
+    assert ("base_2", "leg3_rod") in c.colliding_pairs
+
+
+def _brute_segment_distance(p1, q1, p2, q2, n=401):
+    s = np.linspace(0, 1, n)
+    a = p1 + np.outer(s, q1 - p1)
+    b = p2 + np.outer(s, q2 - p2)
+    return np.min(np.linalg.norm(a[:, None] - b[None], axis=-1))
+
+
+def test_segment_distance(rng):
+    cases = [rng.normal(size=(4, 3)) for _ in range(200)]
+    p = rng.normal(size=3)
+    cases.append(np.array([p, p, rng.normal(size=3), rng.normal(size=3)]))  # a point
+    d = rng.normal(size=3)
+    ez = np.array([0.0, 0.0, 1.0])
+    cases.append(np.array([p, p + d, p + ez, p + ez + 2 * d]))  # parallel
+    cases.append(np.array([p, p, p + 1, p + 1]))  # two points
+    for c in cases:
+        got = segment_distance(*c)
+        ref = _brute_segment_distance(*c)
+        assert ref - 1e-2 <= got <= ref + 1e-12  # the brute force is on a 1/400 grid
+
+
+def test_batch_distances_agree_with_coal(dm, params, batch):
+    """1000 configurations: 500 within the limits, 500 beyond them (with collisions)."""
+    rng = np.random.default_rng(1)
+    th = sample_central_joints(params, 500, rng)
+    wide = rng.uniform([-1.2, -1.2, 0.7, -1.3, -1.3, -3], [1.2, 1.2, 1.15, 1.3, 1.3, 3], (500, 6))
+    th = np.vstack([th, wide])
+    q = dm.configuration(th, leg_joints_batch(params, th))
+    D = batch.link_distances(q)
+    D0 = batch.link_distances(q, cutoff=0.0)
+    data, gd = dm.model.createData(), make_geometry_data(dm)
+    collided = 0
+    for n in range(len(q)):
+        c = clearance(dm, q[n], data=data, geometry_data=gd)
+        ref = np.array([c.distances[p] for p in batch.pairs])
+        apart = batch.exact & (ref > 0.0)
+        np.testing.assert_allclose(D[n][apart], ref[apart], atol=1e-8)
+        np.testing.assert_array_equal(D[n] <= 0, ref <= 0)
+        np.testing.assert_array_equal(D0[n] <= 0, ref <= 0)
+        assert np.all(D[n][~batch.exact] <= ref[~batch.exact] + 1e-9)  # plate pairs: bounds
+        collided += bool(c.colliding_pairs)
+    assert 50 < collided < 500  # the wide half collides in places, the limited half nowhere
+    assert np.all(batch.collision_free(q[:500]))
+
+
+def test_drive_limits_in_the_urdf(robot, params):
+    """effort and velocity of the actuated joints: the motor ratings through the paper's
+    5 mm lead and 1/90 worm."""
+    force = 2 * math.pi * params.screw_efficiency * params.leg_motor_rated_torque / 0.005
+    speed = params.leg_motor_rated_speed * 0.005 / (2 * math.pi)
+    for i in range(1, 6):
+        lim = robot.joint_map[f"leg{i}_prismatic"].limit
+        assert lim.effort == pytest.approx(force) and lim.velocity == pytest.approx(speed)
+    lim = robot.joint_map["theta6"].limit
+    assert lim.effort == pytest.approx(params.roll_motor_rated_torque * 90 * 0.5)
+    assert lim.velocity == pytest.approx(params.roll_motor_rated_speed / 90)
+    np.testing.assert_allclose(params.actuator_force_limits, [force] * 5 + [lim.effort])
+    np.testing.assert_allclose(params.actuator_speed_limits, [speed] * 5 + [lim.velocity])
+
+
+def test_urdf_is_the_same_everywhere():
+    text = urdf_string()
+    assert "autogenerated" not in text and "site-packages" not in text
+    assert "/work/" not in text and "/tmp" not in text
+    assert text == urdf_string(None)
+
+
+def test_mujoco_keeps_the_frames_and_the_mass(dm):
+    mujoco = pytest.importorskip("mujoco")
+    m = mujoco.MjModel.from_xml_string(urdf_string())
+    names = {m.body(k).name for k in range(m.nbody)}
+    frames = {f"leg{i}_tip" for i in range(1, 6)} | {"tool"}
+    frames |= {f"platform_1_anchor_{i}" for i in (1, 2, 3)} | {f"base_2_anchor_{i}" for i in (4, 5)}
+    assert frames <= names
+    pin_mass = sum(dm.model.inertias[j].mass for j in range(dm.model.njoints))
+    # base_1 is the world in both; MuJoCo's world body 0 carries it
+    assert float(np.sum(m.body_mass)) == pytest.approx(pin_mass, rel=1e-12)
+
+
+def test_pinocchio_total_mass_is_the_parameter_sum(dm, params):
+    p = params
+    total = (
+        p.mass_base_1
+        + 2 * p.mass_central_u
+        + p.mass_central_u  # the central guide
+        + p.mass_platform_1
+        + p.mass_base_2
+        + p.mass_platform_2
+        + p.mass_tool
+        + 5 * (p.mass_leg_cross + p.mass_leg_cylinder + p.mass_leg_rod)
+    )
+    assert sum(dm.model.inertias[j].mass for j in range(dm.model.njoints)) == pytest.approx(total)
+    data = dm.model.createData()
+    pin.computeTotalMass(dm.model, data)  # the moving links: base_1 is fixed to the world
+    assert data.mass[0] == pytest.approx(total - p.mass_base_1, rel=1e-12)
+
+
+def test_cli_clearance(dm, capsys):
+    from dpra_pin.cli import main
+
+    home = home_configuration(dm).q
+    a = dm.actuators(home)
+    assert main(["clearance", *(repr(float(x)) for x in a), "--json"]) == 0
+    out = __import__("json").loads(capsys.readouterr().out)
+    ref = clearance(dm, home)
+    assert out["min_distance_m"] == pytest.approx(ref.min_distance, abs=1e-9)
+    assert tuple(out["closest_pair"]) in ref.distances
+    assert out["colliding_pairs"] == [] and out["within_limits"] is True
+    assert set(out["limit_margins"]) >= {"theta1", "leg1_u1", "leg5_spherical"}
+    assert all(m > 0 for m in out["limit_margins"].values())
+    argv = ["clearance", "0.754", "0.754", "1.1236142700649348", "0.7", "0.7", "0", "--json"]
+    assert main(argv) == 0
+    out = __import__("json").loads(capsys.readouterr().out)
+    assert out["within_limits"] is False and out["colliding_pairs"]
+    assert out["limit_margins"]["theta2"] < 0
+    assert main(["clearance", "0.941", "0.941", "0.941", "0.7", "0.7"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
