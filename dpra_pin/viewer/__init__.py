@@ -13,6 +13,7 @@ from ..errors import ViewerError
 from ..trajectory import read_actuator_csv
 from .scene import (
     ANCHOR_NAMES,
+    COLLISION_COLOR,
     DEFAULT_CAMERA_POSITION,
     DEFAULT_CAMERA_TARGET,
     FRAME_NAMES,
@@ -35,6 +36,7 @@ __all__ = [
     "ANCHOR_NAMES",
     "CHROMIUM_FLAGS",
     "CHROMIUM_NAMES",
+    "COLLISION_COLOR",
     "DEFAULT_CAMERA_POSITION",
     "DEFAULT_CAMERA_TARGET",
     "FRAME_NAMES",
