@@ -223,14 +223,14 @@ def _median_us(fns: list[Callable[[], object]], reps: int) -> float:
 def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
     """Time the steps of Table 1 at each configuration of ``A``."""
     from . import jacobians as jm
+    from .kinematics.constraints import FIRST, SECOND
     from .kinematics.geometry import constants, leg_joints, tool_pose
     from .kinematics.newton import (
         DEFAULT_FTOL,
         DEFAULT_MAX_ITER,
         DEFAULT_TOL,
-        FIRST,
-        SECOND,
-        newton_scalar,
+        Probe,
+        ScalarStop,
     )
     from .kinematics.xp import SCALAR
 
@@ -250,16 +250,16 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
 
         def initial(L=L, Lsq1=Lsq1, Lsq2=Lsq2):
             # X^0 and J^0 (its inverse, and with them the first step)
-            FIRST.step(SCALAR, k, FIRST.initial(SCALAR, k, *L[:3]), Lsq1)
-            SECOND.step(SCALAR, k, SECOND.initial(SCALAR, k, *L[3:5]), Lsq2)
+            FIRST.iterate(SCALAR, k, FIRST.initial(SCALAR, k, *L[:3]), Lsq1, True, Probe())
+            SECOND.iterate(SCALAR, k, SECOND.initial(SCALAR, k, *L[3:5]), Lsq2, True, Probe())
 
         def newton(x1=x1, x2=x2, Lsq1=Lsq1, Lsq2=Lsq2):
-            newton_scalar(FIRST, k, x1, Lsq1, False, tol, ftol, it)
-            newton_scalar(SECOND, k, x2, Lsq2, False, tol, ftol, it)
+            FIRST.iterate(SCALAR, k, x1, Lsq1, False, ScalarStop(tol, ftol, it))
+            SECOND.iterate(SCALAR, k, x2, Lsq2, False, ScalarStop(tol, ftol, it))
 
         def jacobian0(x1=x1, x2=x2, Lsq1=Lsq1, Lsq2=Lsq2):
-            FIRST.step(SCALAR, k, x1, Lsq1)
-            SECOND.step(SCALAR, k, x2, Lsq2)
+            FIRST.iterate(SCALAR, k, x1, Lsq1, True, Probe())
+            SECOND.iterate(SCALAR, k, x2, Lsq2, True, Probe())
 
         steps["1 initial value X_p^0, J_p^0"].append(initial)
         steps["2 Newton's iterations"].append(newton)

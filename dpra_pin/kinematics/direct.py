@@ -22,6 +22,7 @@ import pinocchio as pin
 from ..errors import ConvergenceError, InputError, NoAssemblyError, OutOfStrokeError
 from ..limits import LimitReport, check_limits
 from ..params import Params
+from .constraints import FIRST, SECOND, Mechanism
 from .geometry import KinematicConstants, constants, leg_joints, tool_pose
 from .inputs import as_matrix, as_vector, raise_out_of_stroke, stroke_violations
 from .newton import (
@@ -29,12 +30,9 @@ from .newton import (
     DEFAULT_MAX_ITER,
     DEFAULT_TOL,
     FALLBACK_MIN_ITER,
-    FIRST,
-    SECOND,
-    Mechanism,
+    BatchStop,
+    ScalarStop,
     line_search,
-    newton_batch,
-    newton_scalar,
 )
 from .xp import ARRAY, SCALAR
 
@@ -61,10 +59,8 @@ METHOD_WARM = "constant-jacobian (warm)"
 METHOD_NEWTON = "newton"
 METHOD_NEWTON_WARM = "newton (warm)"
 METHOD_FALLBACK = "newton-line-search"
-_PATHS = {
-    "paper": (METHOD_CONSTANT, METHOD_WARM),
-    "newton": (METHOD_NEWTON, METHOD_NEWTON_WARM),
-}
+_COLD = (METHOD_CONSTANT, METHOD_NEWTON)  # by newton = False, True
+_WARM = (METHOD_WARM, METHOD_NEWTON_WARM)
 #: The batch default: full Newton, the faster of the two on arrays (docs/benchmark.md).
 DEFAULT_BATCH_METHOD = "newton"
 #: Samples per block of the batch solver (its arrays stay in the cache).
@@ -72,15 +68,19 @@ BATCH_BLOCK = 16384
 
 
 def _method(method: object) -> bool:
-    if method not in METHODS:
-        raise InputError("method", method, "must be 'paper' or 'newton'")
-    return method == "newton"
+    """Whether ``method`` is full Newton (``"newton"``) rather than the paper's."""
+    if method == "paper":
+        return False
+    if method == "newton":
+        return True
+    raise InputError("method", method, "must be 'paper' or 'newton'")
 
 
 def solve_mechanism(
     mech: Mechanism,
     k: KinematicConstants,
     L: Sequence[float],
+    Lsq: Sequence[float],
     newton: bool,
     tol: float,
     ftol: float,
@@ -89,22 +89,21 @@ def solve_mechanism(
 ) -> tuple:
     """Steps 1-3 for one mechanism: ``(x, iterations, max|F|, path)``.
 
-    ``warm``: a previous solution to start from (the Jacobian is then evaluated there);
-    if that fails, or ends outside :meth:`Mechanism.valid`, the cold start follows.
+    ``L`` are its leg lengths (m) and ``Lsq`` their squares. ``warm``: a previous
+    solution to start from (the Jacobian is then evaluated there); if that fails, or
+    ends outside :meth:`Mechanism.valid`, the cold start follows.
 
     Raises:
         NoAssemblyError: Even the line-search fallback did not converge.
     """
-    Lsq = [v * v for v in L]
-    cold, warm_path = _PATHS["newton" if newton else "paper"]
     if warm is not None:
-        res = newton_scalar(mech, k, warm, Lsq, newton, tol, ftol, max_iter)
-        if res is not None and mech.valid(res[0]):
-            return (*res, warm_path)
+        stop = mech.iterate(SCALAR, k, warm, Lsq, newton, ScalarStop(tol, ftol, max_iter))
+        if stop.x is not None and mech.valid(stop.x):
+            return stop.x, stop.iterations, stop.residual, _WARM[newton]
     x0 = mech.initial(SCALAR, k, *L)
-    res = newton_scalar(mech, k, x0, Lsq, newton, tol, ftol, max_iter)
-    if res is not None:
-        return (*res, cold)
+    stop = mech.iterate(SCALAR, k, x0, Lsq, newton, ScalarStop(tol, ftol, max_iter))
+    if stop.x is not None:
+        return stop.x, stop.iterations, stop.residual, _COLD[newton]
     x, it, fm = line_search(mech, k, x0, Lsq, tol, ftol, max(2 * max_iter, FALLBACK_MIN_ITER))
     if x is None:
         raise NoAssemblyError(mech.name, L, it, fm, ftol)
@@ -318,24 +317,29 @@ def direct_kinematics(
         av = a.tolist()
     else:
         av = as_vector(a, 6, "a").tolist()
+    a0, a1, a2, a3, a4, t6 = av
     low, high = k.low, k.high
     if not (
-        low[0] <= av[0] <= high[0]
-        and low[1] <= av[1] <= high[1]
-        and low[2] <= av[2] <= high[2]
-        and low[3] <= av[3] <= high[3]
-        and low[4] <= av[4] <= high[4]
-        and low[5] <= av[5] <= high[5]
+        low[0] <= a0 <= high[0]
+        and low[1] <= a1 <= high[1]
+        and low[2] <= a2 <= high[2]
+        and low[3] <= a3 <= high[3]
+        and low[4] <= a4 <= high[4]
+        and low[5] <= t6 <= high[5]
     ):
         raise_out_of_stroke(low, high, av)
-    newton = method == "newton" or _method(method)
+    newton = _method(method)
     w1 = w2 = None
     if initial is not None:
         x = _initial(initial)
         w1, w2 = x[0:3], x[3:5]
-    x1, it1, r1, m1 = solve_mechanism(FIRST, k, av[0:3], newton, tol, ftol, max_iter, w1)
-    x2, it2, r2, m2 = solve_mechanism(SECOND, k, av[3:5], newton, tol, ftol, max_iter, w2)
-    t = [x1[0], x1[1], x1[2], x2[0], x2[1], av[5]]
+    x1, it1, r1, m1 = solve_mechanism(
+        FIRST, k, (a0, a1, a2), (a0 * a0, a1 * a1, a2 * a2), newton, tol, ftol, max_iter, w1
+    )
+    x2, it2, r2, m2 = solve_mechanism(
+        SECOND, k, (a3, a4), (a3 * a3, a4 * a4), newton, tol, ftol, max_iter, w2
+    )
+    t = [x1[0], x1[1], x1[2], x2[0], x2[1], t6]
     R, O = tool_pose(SCALAR, k, *t)
     return DirectKinematicsResult._lazy(
         R, O, t, av, (it1, it2), r1 if r1 > r2 else r2, (m1, m2), params
@@ -418,14 +422,19 @@ def direct_kinematics_batch(
     its = np.empty((2, N), dtype=np.int64)
     res = np.empty((2, N))
     ok = np.empty((2, N), dtype=bool)
-    for lo in range(0, N, BATCH_BLOCK):
-        sl = slice(lo, min(N, lo + BATCH_BLOCK))
-        for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
-            L = [A[sl, j] for j in range(mech.legs.start, mech.legs.stop)]
-            X0 = mech.initial(ARRAY, k, *L)
-            X[rows, sl], its[m, sl], res[m, sl], ok[m, sl] = newton_batch(
-                mech, k, X0, [v * v for v in L], newton, tol, ftol, max_iter
-            )
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        for lo in range(0, N, BATCH_BLOCK):
+            sl = slice(lo, min(N, lo + BATCH_BLOCK))
+            for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
+                L = [A[sl, j] for j in range(mech.legs.start, mech.legs.stop)]
+                stop = BatchStop(mech.size, sl.stop - lo, tol, ftol, max_iter)
+                mech.iterate(ARRAY, k, mech.initial(ARRAY, k, *L), [v * v for v in L], newton, stop)
+                X[rows, sl], its[m, sl], res[m, sl], ok[m, sl] = (
+                    stop.X,
+                    stop.iterations,
+                    stop.residual,
+                    stop.ok,
+                )
     fallback = ~(ok[0] & ok[1])
     converged = np.ones(N, dtype=bool)
     for i in np.flatnonzero(fallback).tolist():
@@ -433,8 +442,9 @@ def direct_kinematics_batch(
         try:
             for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
                 if not ok[m, i]:
+                    L = av[mech.legs]
                     x, its[m, i], res[m, i], _ = solve_mechanism(
-                        mech, k, av[mech.legs], newton, tol, ftol, max_iter
+                        mech, k, L, [v * v for v in L], newton, tol, ftol, max_iter
                     )
                     X[rows, i] = x
         except ConvergenceError:

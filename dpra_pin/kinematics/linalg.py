@@ -1,4 +1,9 @@
-"""The small inverses of Newton's method (2x2, 3x3), over a function namespace ``xp``."""
+"""The small inverses of Newton's method (2x2, 3x3), over a function namespace ``xp``.
+
+A matrix counts as singular when its determinant is not finite or ``|det| <= 1e-14
+max|entries|^n`` (``n`` its size); its "inverse" is then all NaN, so that the Newton step
+through it is NaN and the iteration stops as divergent (:func:`.newton.step_ends`).
+"""
 
 from __future__ import annotations
 
@@ -7,22 +12,20 @@ from collections.abc import Sequence
 __all__ = ["inverse2", "inverse3"]
 
 
-def _regular(xp, det, entries: Sequence, power: int):
-    """``det`` finite and ``|det| > 1e-14 max|entries|^power``: invertible in practice."""
-    return xp.isfinite(det) & (abs(det) > 1e-14 * xp.absmax(entries) ** power)
+def _reciprocal(xp, det, entries: Sequence, power: int):
+    """``1 / det`` where the matrix is regular in practice, NaN where it is not."""
+    return xp.reciprocal(det, abs(det) > 1e-14 * xp.absmax(entries) ** power)
 
 
 def inverse3(xp, J: Sequence) -> tuple:
-    """``(M, ok)``: the inverse of a 3x3 matrix (row-major 9-tuple) by its adjugate, and
-    whether the matrix is regular (where it is not, ``M`` is meaningless)."""
+    """The inverse of a 3x3 matrix (row-major 9-tuple) by its adjugate, row-major; NaN
+    if the matrix is singular."""
     a, b, c, d, e, f, g, h, i = J
     A = e * i - f * h
     B = f * g - d * i
     C = d * h - e * g
-    det = a * A + b * B + c * C
-    ok = _regular(xp, det, J, 3)
-    r = 1.0 / xp.where(ok, det, 1.0)
-    M = (
+    r = _reciprocal(xp, a * A + b * B + c * C, J, 3)
+    return (
         A * r,
         (c * h - b * i) * r,
         (b * f - c * e) * r,
@@ -33,13 +36,10 @@ def inverse3(xp, J: Sequence) -> tuple:
         (b * g - a * h) * r,
         (a * e - b * d) * r,
     )
-    return M, ok
 
 
 def inverse2(xp, J: Sequence) -> tuple:
-    """``(M, ok)``: the inverse of a 2x2 matrix (row-major 4-tuple), as :func:`inverse3`."""
+    """The inverse of a 2x2 matrix (row-major 4-tuple), as :func:`inverse3`."""
     a, b, c, d = J
-    det = a * d - b * c
-    ok = _regular(xp, det, J, 2)
-    r = 1.0 / xp.where(ok, det, 1.0)
-    return (d * r, -b * r, -c * r, a * r), ok
+    r = _reciprocal(xp, a * d - b * c, J, 2)
+    return d * r, -b * r, -c * r, a * r

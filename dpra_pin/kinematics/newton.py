@@ -1,43 +1,51 @@
-"""Newton's method on the GC equations (paper Eq. 18): the paper's constant-Jacobian
-iteration and full Newton, for one configuration (floats) or N at once (arrays).
+"""Newton's method on the GC equations (paper Eq. 18): its stopping rule, the records
+of where it stopped (one configuration or N), and the line-search fallback.
 
 ``X <- X - M F(X)``: the paper evaluates the Jacobian once, at the initial value, and
-keeps ``M = J(X^0)^-1`` (after Merlet); full Newton (``newton=True``) re-evaluates and
-inverts it at every step. Both run the step functions of :mod:`.constraints` and share
-one stopping rule (:func:`step_converged`): the constant-Jacobian iteration converges
+keeps ``M = J(X^0)^-1`` (after Merlet); full Newton re-evaluates and inverts it at every
+step. The iteration itself is written once per mechanism, in :mod:`.constraints`
+(:func:`~.constraints.iterate_first`, :func:`~.constraints.iterate_second`), for floats
+and arrays alike; it reports the steps that may end it (``stop.ends``) to a *stop record*
+whose ``settle`` decides when to stop:
+:class:`ScalarStop` (one configuration), :class:`BatchStop` (N at once: every sample is
+recorded at the step where it stops, the iteration runs until all have stopped) or
+:class:`Probe` (one step: ``F`` and ``J`` at a point and the full Newton step from it).
+
+The stopping rule (:func:`step_ends`): the constant-Jacobian iteration converges
 linearly, so with ``s_k`` the step sizes (Euclidean norms) the error left after a step is
 ``s_k rho / (1 - rho)`` with the observed rate ``rho = s_k / s_(k-1)``, i.e.
 ``s_k^2 / (s_(k-1) - s_k)``; a step counts as converged when that (or ``s_k`` itself) is
 at most ``tol`` and it was taken from a point with ``max |F| <= ftol``. For full Newton
-the estimate is conservative (its convergence is quadratic). A step larger than
-:data:`MAX_STEP` is divergence. Where an iteration fails, :func:`line_search` (full
-Newton with backtracking) is the fallback.
+the estimate is conservative (its convergence is quadratic). A step of at least
+:data:`MAX_STEP`, or NaN (a singular Jacobian, see :mod:`.linalg`), is divergence. Where
+the iteration fails, :func:`line_search` (full Newton with backtracking) is the fallback.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .constraints import first_initial, first_step, second_initial, second_step
-from .geometry import KinematicConstants
 from .xp import ARRAY, SCALAR
+
+if TYPE_CHECKING:
+    from .constraints import Mechanism
+    from .geometry import KinematicConstants
 
 __all__ = [
     "DEFAULT_FTOL",
     "DEFAULT_MAX_ITER",
     "DEFAULT_TOL",
-    "FIRST",
+    "FALLBACK_MIN_ITER",
     "MAX_STEP",
-    "SECOND",
-    "Mechanism",
+    "BatchStop",
+    "Probe",
+    "ScalarStop",
     "line_search",
-    "newton_batch",
-    "newton_scalar",
-    "step_converged",
+    "step_ends",
 ]
 
 #: Step tolerance (Euclidean norm of the step; m for theta3, rad otherwise). The
@@ -49,92 +57,118 @@ DEFAULT_TOL = 1e-13
 DEFAULT_FTOL = 1e-12
 #: Iteration bound of the Newton iterations.
 DEFAULT_MAX_ITER = 50
-#: A step larger than this (m or rad) is divergence.
+#: A step this large (m or rad) is divergence.
 MAX_STEP = 1.0
 #: Iteration budget of the line-search fallback, at least.
 FALLBACK_MIN_ITER = 100
-_HALF_PI = 0.5 * math.pi
 
 
-def step_converged(last, prev, tol: float):
-    """The stopping rule on the step sizes: ``s_k <= tol`` or ``s_k^2 <= tol (s_(k-1) -
-    s_k)`` (remaining error of a linear convergence at the observed rate)."""
-    return (last <= tol) | (last * last <= tol * (prev - last))
+def step_ends(size, prev, tol):
+    """Whether the iteration ends after a step of size ``size`` (the previous one
+    ``prev``), elementwise: the stopping rule holds (``s_k <= tol`` or ``s_k^2 <= tol
+    (s_(k-1) - s_k)``) or the step diverges (``>= MAX_STEP``, or NaN).
+
+    Where the rule holds, the stop records still require ``max |F| <= ftol``.
+    """
+    return (
+        (size <= tol) | (size * size <= tol * (prev - size)) | (size >= MAX_STEP) | (size != size)
+    )
 
 
-# ------------------------------------------------------------------------------------
-# the two mechanisms
-# ------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True, eq=False)
-class Mechanism:
-    """What the solvers need of one parallel mechanism.
+class ScalarStop:
+    """Where the iteration of one configuration stopped.
 
     Attributes:
-        name: ``"first"`` (legs 1-3, ``X1 = (t1, t2, t3)``) or ``"second"`` (legs 4-5,
-            ``X2 = (t4, t5)``).
-        size: Number of unknowns (3 or 2).
-        legs: Its slice of ``a``.
-        step: ``(xp, k, x, Lsq, M) -> (x_next, |step|, F, J, M, ok)``, one step of Eq. 18
-            (:func:`~.constraints.first_step`, :func:`~.constraints.second_step`).
-        initial: ``(xp, k, *L) -> X^0`` from the simplified DPRA.
+        tol, ftol, max_iter: The stopping rule's tolerances and the iteration bound.
+        x: The solution (a tuple), or ``None`` while (or if) there is none.
+        iterations: The number of steps taken to it (set with :attr:`x`).
+        residual: ``max |F|`` at the point the last step was taken from (m^2; the final
+            point's is smaller still; set with :attr:`x`).
     """
 
-    name: str
-    size: int
-    legs: slice
-    step: Callable
-    initial: Callable
+    __slots__ = ("ftol", "iterations", "max_iter", "residual", "tol", "x")
+    #: Whether a step ends the iteration (then :meth:`settle` decides).
+    ends = staticmethod(step_ends)
 
-    def valid(self, x: Sequence[float]) -> bool:
-        """Inside the joint ranges that make the solution unique: ``|t1|, |t2| < 90 deg``
-        and ``t3 > 0`` (first), ``|t4|, |t5| < 90 deg`` (second)."""
-        ok = -_HALF_PI < x[0] < _HALF_PI and -_HALF_PI < x[1] < _HALF_PI
-        return ok and (self.size == 2 or x[2] > 0.0)
+    def __init__(self, tol: float, ftol: float, max_iter: int) -> None:
+        self.tol, self.ftol, self.max_iter = tol, ftol, max_iter
+        self.x = None
 
-
-FIRST = Mechanism("first", 3, slice(0, 3), first_step, first_initial)
-SECOND = Mechanism("second", 2, slice(3, 5), second_step, second_initial)
-
-
-# ------------------------------------------------------------------------------------
-# one configuration
-# ------------------------------------------------------------------------------------
-
-
-def newton_scalar(
-    mech: Mechanism,
-    k: KinematicConstants,
-    x: Sequence[float],
-    Lsq: Sequence[float],
-    newton: bool,
-    tol: float,
-    ftol: float,
-    max_iter: int,
-) -> tuple | None:
-    """Eq. 18 from ``x`` on one mechanism: ``(x, iterations, max|F|)``, or ``None`` when
-    it fails (a singular Jacobian, divergence, NaN, no convergence in ``max_iter``).
-
-    ``newton=False`` is the paper's constant Jacobian (evaluated at ``x``: the first step
-    is a full Newton step), ``True`` full Newton. The reported residual is ``max |F|`` at
-    the point the last step was taken from (the final point's is smaller still).
-    """
-    step, xp = mech.step, SCALAR
-    x, size, F, _, M, ok = step(xp, k, x, Lsq, None)
-    prev = math.inf
-    for it in range(1, max_iter + 1):
-        if not ok:
-            return None
-        if step_converged(size, prev, tol):
+    def settle(self, it: int, size: float, prev: float, F: tuple, x: tuple, J: tuple) -> bool:
+        """Called by the iteration when :func:`step_ends`: whether to stop (converged,
+        or divergent: then :attr:`x` stays ``None``)."""
+        if size < MAX_STEP:
             fm = max(map(abs, F))
-            if fm <= ftol and math.isfinite(sum(x)):
-                return x, it, fm
-        elif not size < MAX_STEP:  # divergent, or NaN
-            return None
-        prev = size
-        x, size, F, _, M, ok = step(xp, k, x, Lsq, None if newton else M)
-    return None
+            if not fm <= self.ftol:
+                return False
+            self.x, self.iterations, self.residual = x, it, fm
+        return True
+
+
+class BatchStop:
+    """Where the iteration of N configurations stopped, sample by sample.
+
+    Each sample is recorded at the step where it satisfies the rule of
+    :class:`ScalarStop` (so its result and iteration count are those of the scalar
+    solve) and the iteration goes on until every sample has stopped; samples that
+    diverge, or reach ``max_iter``, are failures.
+
+    Attributes:
+        X: The solutions, shape (n, N); NaN where the iteration failed.
+        iterations: Steps taken per sample, shape (N,); ``-1`` where it failed.
+        residual: ``max |F|`` per sample (m^2), shape (N,); NaN where it failed.
+    """
+
+    def __init__(self, n: int, N: int, tol: float, ftol: float, max_iter: int) -> None:
+        self.tol, self.ftol, self.max_iter = tol, ftol, max_iter
+        self.X = np.full((n, N), np.nan)
+        self.iterations = np.full(N, -1, dtype=np.int64)
+        self.residual = np.full(N, np.nan)
+        self._open = np.ones(N, dtype=bool)
+
+    @staticmethod
+    def ends(size, prev, tol) -> bool:
+        """Always: :meth:`settle` looks at every step, sample by sample."""
+        return True
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Where the iteration converged, shape (N,)."""
+        return self.iterations > 0
+
+    def settle(self, it: int, size, prev, F: tuple, x: tuple, J: tuple) -> bool:
+        """Record the samples that stop at this step; whether all have stopped."""
+        ends = step_ends(size, prev, self.tol) & self._open
+        if not ends.any():
+            return False
+        fm = ARRAY.absmax(F)
+        finite = size < MAX_STEP
+        done = ends & finite & (fm <= self.ftol)
+        if done.any():
+            for r, v in enumerate(x):
+                self.X[r, done] = v[done]
+            self.iterations[done] = it
+            self.residual[done] = fm[done]
+        self._open &= ~(done | (ends & ~finite))
+        return not self._open.any()
+
+
+class Probe:
+    """A stop record for one step: ``F`` and ``J`` at the starting point and the point
+    ``x`` the full Newton step leads to (NaN if ``J`` is singular)."""
+
+    __slots__ = ("F", "J", "x")
+    tol = math.inf
+    max_iter = 1
+
+    @staticmethod
+    def ends(size, prev, tol) -> bool:
+        """Always (there is one step)."""
+        return True
+
+    def settle(self, it: int, size, prev, F: tuple, x: tuple, J: tuple) -> bool:
+        self.F, self.J, self.x = F, J, x
+        return True
 
 
 def line_search(
@@ -148,83 +182,30 @@ def line_search(
 ) -> tuple:
     """Full Newton with a backtracking (Armijo) line search on ``|F|^2 / 2``: the fallback.
 
+    Each evaluation is one :class:`Probe` step of the mechanism's iteration.
+
     Returns:
         ``(x, iterations, max|F|)``; ``x`` is ``None`` on failure.
     """
-    xp, step = SCALAR, mech.step
     last = fm = math.inf
     for it in range(max_iter + 1):
-        full, size, F, _, M, ok = step(xp, k, x, Lsq, None)
+        probe = mech.iterate(SCALAR, k, x, Lsq, True, Probe())
+        F, full = probe.F, probe.x
         fm = max(map(abs, F))
         if not math.isfinite(fm):
             return None, it, fm
         if fm <= ftol and last <= tol:
-            return x, it, fm
-        if it == max_iter or not ok:
+            return tuple(x), it, fm
+        if it == max_iter or not math.isfinite(sum(full)):
             return None, it, fm
         merit = sum(v * v for v in F)
         lam = 1.0
         while True:
             trial = tuple(xi + lam * (fi - xi) for xi, fi in zip(x, full, strict=True))
-            Ft = step(xp, k, trial, Lsq, M)[2]
+            Ft = mech.iterate(SCALAR, k, trial, Lsq, True, Probe()).F
             if sum(v * v for v in Ft) <= (1.0 - 1e-4 * lam) * merit or lam < 1e-10:
                 break
             lam *= 0.5
+        last = lam * math.dist(x, full)
         x = trial
-        last = lam * size
     return None, max_iter, fm  # pragma: no cover
-
-
-# ------------------------------------------------------------------------------------
-# N configurations at once
-# ------------------------------------------------------------------------------------
-
-
-def newton_batch(
-    mech: Mechanism,
-    k: KinematicConstants,
-    X: Sequence[np.ndarray],
-    Lsq: Sequence[np.ndarray],
-    newton: bool,
-    tol: float,
-    ftol: float,
-    max_iter: int,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`newton_scalar` on N samples at once (a loop over the iterations).
-
-    Each sample is recorded at the iteration where :func:`newton_scalar` stops and then
-    leaves the working set, as do the samples that fail.
-
-    Returns:
-        ``(X (n, N), iterations (N,), residual (N,), ok (N,))``; NaN and ``-1`` where
-        the iteration failed.
-    """
-    xp, step = ARRAY, mech.step
-    n = mech.size
-    N = X[0].shape[0]
-    X_out = np.full((n, N), np.nan)
-    it_out = np.full(N, -1, dtype=np.int64)
-    res_out = np.full(N, np.nan)
-    idx = np.arange(N)
-    prev = np.full(N, np.inf)
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        X, size, F, _, M, ok = step(xp, k, X, Lsq, None)
-        for it in range(1, max_iter + 1):
-            fm = xp.absmax(F)
-            done = ok & step_converged(size, prev, tol) & (fm <= ftol)
-            if done.any():
-                sel = idx[done]
-                for r in range(n):
-                    X_out[r, sel] = X[r][done]
-                it_out[sel] = it
-                res_out[sel] = fm[done]
-            keep = ok & ~done & (size < MAX_STEP)
-            if not keep.all():
-                if not keep.any():
-                    break
-                idx, size = idx[keep], size[keep]
-                X, Lsq = [x[keep] for x in X], [q[keep] for q in Lsq]
-                M = [m[keep] for m in M]
-            prev = size
-            X, size, F, _, M, ok = step(xp, k, X, Lsq, None if newton else M)
-    return X_out, it_out, res_out, it_out > 0

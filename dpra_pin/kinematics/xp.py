@@ -5,8 +5,9 @@ argument ``xp`` supplies the elementary functions: :data:`SCALAR` for Python flo
 per-cycle control path, where a numpy call would cost more than the arithmetic) and
 :data:`ARRAY` for numpy arrays of N samples. Both are modules with the same names:
 ``sin``, ``cos``, ``sqrt``, ``atan2``, ``asin``, ``hypot``, ``isfinite``, ``clip``,
-``maximum``, ``where`` (numpy's meanings) and ``absmax`` (the largest absolute value of a
-sequence); the arithmetic operators and the builtin ``abs`` serve both.
+``maximum``, ``where`` (numpy's meanings), ``absmax`` (the largest absolute value of a
+sequence) and ``reciprocal(x, ok)`` (``1 / x`` where ``ok``, NaN elsewhere); the
+arithmetic operators and the builtin ``abs`` serve both.
 """
 
 from __future__ import annotations

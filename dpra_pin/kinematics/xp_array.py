@@ -16,10 +16,16 @@ __all__ = [
     "hypot",
     "isfinite",
     "maximum",
+    "reciprocal",
     "sin",
     "sqrt",
     "where",
 ]
+
+
+def reciprocal(x: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """``1 / x`` where ``ok``, NaN elsewhere."""
+    return np.where(ok, 1.0, np.nan) / np.where(ok, x, 1.0)
 
 
 def absmax(values) -> np.ndarray:

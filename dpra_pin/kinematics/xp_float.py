@@ -1,9 +1,10 @@
 """The function namespace of Python floats (see :mod:`.xp`): ``math`` plus numpy's
-``clip``, ``maximum``, ``where`` and ``absmax`` for one number at a time."""
+``clip``, ``maximum``, ``where``, and ``absmax`` and ``reciprocal``, for one number at a
+time."""
 
 from __future__ import annotations
 
-from math import asin, atan2, cos, hypot, isfinite, sin, sqrt
+from math import asin, atan2, cos, hypot, isfinite, nan, sin, sqrt
 
 __all__ = [
     "absmax",
@@ -14,6 +15,7 @@ __all__ = [
     "hypot",
     "isfinite",
     "maximum",
+    "reciprocal",
     "sin",
     "sqrt",
     "where",
@@ -32,6 +34,11 @@ def where(condition: bool, a: float, b: float) -> float:
     return a if condition else b
 
 
+def reciprocal(x: float, ok: bool) -> float:
+    """``1 / x`` if ``ok``, else NaN."""
+    return 1.0 / x if ok else nan
+
+
 def absmax(values) -> float:
     """The largest absolute value of a sequence of numbers."""
-    return max(max(values), -min(values))
+    return max(map(abs, values))
