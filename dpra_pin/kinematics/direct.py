@@ -129,13 +129,11 @@ class DirectKinematicsResult:
             Outside them the Newton iteration may have landed on another assembly mode.
         limits: The full :class:`~dpra_pin.limits.LimitReport` (margins per joint).
 
-    The arrays and the ``pin.SE3`` are built on first access (the control loop often
-    needs only :attr:`central_joints`), then cached.
+    The tool pose (Eq. 1), the arrays and the ``pin.SE3`` are built on first access (the
+    control loop often needs only :attr:`central_joints`), then cached.
     """
 
     __slots__ = (
-        "_O",
-        "_R",
         "_a",
         "_actuators",
         "_central",
@@ -159,7 +157,7 @@ class DirectKinematicsResult:
         methods: tuple[str, str],
         params: Params,
     ) -> None:
-        self._R = self._O = self._t = self._a = self._legs = self._limits = None
+        self._t = self._a = self._legs = self._limits = None
         self._pose = pose
         self._central = central_joints
         self._actuators = actuators
@@ -169,10 +167,10 @@ class DirectKinematicsResult:
         self._params = params
 
     @classmethod
-    def _lazy(cls, R, O, t, a, iterations, residual, methods, params):
-        """The result from the plain floats of the solver (arrays built on access)."""
+    def _lazy(cls, t, a, iterations, residual, methods, params):
+        """The result from the plain floats of the solver (pose and arrays built on access)."""
         res = cls.__new__(cls)
-        res._R, res._O, res._t, res._a = R, O, t, a
+        res._t, res._a = t, a
         res._pose = res._central = res._actuators = res._legs = res._limits = None
         res._iterations, res._residual = iterations, residual
         res._methods, res._params = methods, params
@@ -182,7 +180,8 @@ class DirectKinematicsResult:
     def pose(self) -> pin.SE3:
         p = self._pose
         if p is None:
-            p = self._pose = pin.SE3(np.array(self._R).reshape(3, 3), np.array(self._O))
+            R, O = tool_pose(SCALAR, constants(self._params), *self._t)
+            p = self._pose = pin.SE3(np.array(R).reshape(3, 3), np.array(O))
         return p
 
     @property
@@ -340,10 +339,7 @@ def direct_kinematics(
         SECOND, k, (a3, a4), (a3 * a3, a4 * a4), newton, tol, ftol, max_iter, w2
     )
     t = [x1[0], x1[1], x1[2], x2[0], x2[1], t6]
-    R, O = tool_pose(SCALAR, k, *t)
-    return DirectKinematicsResult._lazy(
-        R, O, t, av, (it1, it2), r1 if r1 > r2 else r2, (m1, m2), params
-    )
+    return DirectKinematicsResult._lazy(t, av, (it1, it2), r1 if r1 > r2 else r2, (m1, m2), params)
 
 
 @dataclass(frozen=True, eq=False)

@@ -9,8 +9,9 @@ numpy arrays) and wrapped by the public functions below:
 * :func:`chain_points` ``O3``, ``O4``, ``O5`` in the frame {1} = Rx(t1) of the first
   joint, where the whole chain up to O5 is planar (Eq. 7, 14);
 * :func:`tool_pose` ``(R6, O6)`` (Eq. 1) and :func:`frames` (every frame of the chain);
-* :func:`leg_vectors` the five leg vectors ``d_i`` (Eq. 8, 15-16) and :func:`leg_terms`
-  the leg length ``L(d)`` (Eq. 12) and the two universal-joint angles.
+* :func:`leg_vectors` the five leg vectors ``d_i`` (Eq. 8, 15-16), :func:`leg_length`
+  the leg length ``L(d)`` (Eq. 12) and :func:`leg_terms` with the two universal-joint
+  angles.
 
 Frames, axes and signs are those of geometry.md: {0} the world (Base-1), {3}
 Platform-1, {2} Base-2 (rigid with Platform-1), {5} Platform-2, {6} the tool. Lengths
@@ -41,6 +42,7 @@ __all__ = [
     "kin_center",
     "leg_joints",
     "leg_joints_batch",
+    "leg_length",
     "leg_lengths",
     "leg_lengths_batch",
     "leg_terms",
@@ -327,19 +329,27 @@ def leg_vectors(xp, k: KinematicConstants, t1, t2, t3, t4, t5) -> list[tuple]:
     return out
 
 
+def leg_length(xp, cp: float, d: tuple) -> tuple:
+    """``(L, e)``: the leg length ``L(d) = sqrt(d_x^2 + e^2)`` of a leg vector ``d`` with
+    ``e = sqrt(d_y^2 + d_z^2) - cp`` (geometry.md, Eq. 12).
+
+    ``e`` is ``L cos(u2)``: positive while the second U-joint angle is inside (-90, 90)
+    deg, the root that makes the kinematics unique.
+    """
+    e = xp.hypot(d[1], d[2]) - cp
+    return xp.hypot(d[0], e), e
+
+
 def leg_terms(xp, cp: float, d: tuple, first: bool) -> tuple:
     """``(u1, u2, L, e)`` of one leg from its vector ``d`` (geometry.md, Eq. 12).
 
-    ``e = sqrt(d_y^2 + d_z^2) - cp`` is ``L cos(u2)``: positive while the second
-    U-joint angle is inside (-90, 90) deg, the root that makes the kinematics unique.
-    ``L = sqrt(d_x^2 + e^2)``. Legs 1-3 (``first``): ``d = Rx(u1) (cp ez + Ry(u2) L ez)``,
-    ``u1 = atan2(-d_y, d_z)``, ``u2 = atan2(d_x, e)``. Legs 4-5:
-    ``d = Rx(u1) (-cp ez + Ry(u2) (-L) ez)``, ``u1 = atan2(d_y, -d_z)``,
+    ``L`` and ``e`` are those of :func:`leg_length`. Legs 1-3 (``first``):
+    ``d = Rx(u1) (cp ez + Ry(u2) L ez)``, ``u1 = atan2(-d_y, d_z)``, ``u2 = atan2(d_x,
+    e)``. Legs 4-5: ``d = Rx(u1) (-cp ez + Ry(u2) (-L) ez)``, ``u1 = atan2(d_y, -d_z)``,
     ``u2 = atan2(-d_x, e)``.
     """
     dx, dy, dz = d
-    e = xp.hypot(dy, dz) - cp
-    L = xp.hypot(dx, e)
+    L, e = leg_length(xp, cp, d)
     if first:
         return xp.atan2(-dy, dz), xp.atan2(dx, e), L, e
     return xp.atan2(dy, -dz), xp.atan2(-dx, e), L, e
