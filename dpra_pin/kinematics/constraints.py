@@ -128,8 +128,15 @@ def iterate_first(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton,
         d3 = m31 * f1 + m32 * f2 + m33 * f3
         t1, t2, t3 = t1 - d1, t2 - d2, t3 - d3
         size = sqrt(d1 * d1 + d2 * d2 + d3 * d3)
-        if ends(size, prev, tol) and settle(it, size, prev, (f1, f2, f3), (t1, t2, t3), J):
-            break
+        if ends(size, prev, tol):
+            verdict = settle(it, size, prev, (f1, f2, f3), (t1, t2, t3), J)
+            if verdict is True:
+                break
+            if verdict is not False:  # arrays: go on with the rows still open
+                t1, t2, t3, q1, q2, q3, size = (v[verdict] for v in (t1, t2, t3, q1, q2, q3, size))
+                m11, m12, m13, m21, m22, m23, m31, m32, m33 = (
+                    v[verdict] for v in (m11, m12, m13, m21, m22, m23, m31, m32, m33)
+                )
         prev = size
         jacobian = newton
     return stop
@@ -183,8 +190,13 @@ def iterate_second(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton
         d5 = m21 * f4 + m22 * f5
         t4, t5 = t4 - d4, t5 - d5
         size = sqrt(d4 * d4 + d5 * d5)
-        if ends(size, prev, tol) and settle(it, size, prev, (f4, f5), (t4, t5), J):
-            break
+        if ends(size, prev, tol):
+            verdict = settle(it, size, prev, (f4, f5), (t4, t5), J)
+            if verdict is True:
+                break
+            if verdict is not False:  # arrays: go on with the rows still open
+                t4, t5, q4, q5, size = (v[verdict] for v in (t4, t5, q4, q5, size))
+                m11, m12, m21, m22 = (v[verdict] for v in (m11, m12, m21, m22))
         prev = size
         jacobian = newton
     return stop

@@ -36,6 +36,7 @@ if TYPE_CHECKING:
     from .geometry import KinematicConstants
 
 __all__ = [
+    "COMPRESS",
     "DEFAULT_FTOL",
     "DEFAULT_MAX_ITER",
     "DEFAULT_TOL",
@@ -61,6 +62,8 @@ DEFAULT_MAX_ITER = 50
 MAX_STEP = 1.0
 #: Iteration budget of the line-search fallback, at least.
 FALLBACK_MIN_ITER = 100
+#: The batch iteration drops its stopped rows when at most this fraction is left open.
+COMPRESS = 0.5
 
 
 def step_ends(size, prev, tol):
@@ -110,8 +113,9 @@ class BatchStop:
 
     Each sample is recorded at the step where it satisfies the rule of
     :class:`ScalarStop` (so its result and iteration count are those of the scalar
-    solve) and the iteration goes on until every sample has stopped; samples that
-    diverge, or reach ``max_iter``, are failures.
+    solve); samples that diverge, or reach ``max_iter``, are failures. When at most
+    :data:`COMPRESS` of the rows the iteration works on are still open, :meth:`settle`
+    returns their indices and the iteration goes on with those rows only.
 
     Attributes:
         X: The solutions, shape (n, N); NaN where the iteration failed.
@@ -124,6 +128,7 @@ class BatchStop:
         self.X = np.full((n, N), np.nan)
         self.iterations = np.full(N, -1, dtype=np.int64)
         self.residual = np.full(N, np.nan)
+        self._rows = np.arange(N)  # the sample of each row the iteration works on
         self._open = np.ones(N, dtype=bool)
 
     @staticmethod
@@ -136,21 +141,34 @@ class BatchStop:
         """Where the iteration converged, shape (N,)."""
         return self.iterations > 0
 
-    def settle(self, it: int, size, prev, F: tuple, x: tuple, J: tuple) -> bool:
-        """Record the samples that stop at this step; whether all have stopped."""
+    def settle(self, it: int, size, prev, F: tuple, x: tuple, J: tuple):
+        """Record the samples that stop at this step.
+
+        Returns:
+            ``True`` when all have stopped, the indices of the rows to go on with when
+            few are left open, else ``False``.
+        """
         ends = step_ends(size, prev, self.tol) & self._open
-        if not ends.any():
+        if ends.any():
+            fm = ARRAY.absmax(F)
+            finite = size < MAX_STEP
+            done = ends & finite & (fm <= self.ftol)
+            if done.any():
+                samples = self._rows[done]
+                for r, v in enumerate(x):
+                    self.X[r, samples] = v[done]
+                self.iterations[samples] = it
+                self.residual[samples] = fm[done]
+            self._open &= ~(done | (ends & ~finite))
+        n_open = np.count_nonzero(self._open)
+        if n_open == 0:
+            return True
+        if n_open > COMPRESS * self._open.size:
             return False
-        fm = ARRAY.absmax(F)
-        finite = size < MAX_STEP
-        done = ends & finite & (fm <= self.ftol)
-        if done.any():
-            for r, v in enumerate(x):
-                self.X[r, done] = v[done]
-            self.iterations[done] = it
-            self.residual[done] = fm[done]
-        self._open &= ~(done | (ends & ~finite))
-        return not self._open.any()
+        keep = np.flatnonzero(self._open)
+        self._rows = self._rows[keep]
+        self._open = np.ones(n_open, dtype=bool)
+        return keep
 
 
 class Probe:
