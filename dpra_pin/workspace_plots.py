@@ -134,7 +134,7 @@ def plot_positional_cloud(params: Params, stem: str | Path, step: float = 0.025)
     (Fig. 11.) The boundary voxels are the inside ones with an outside face neighbour.
     """
     box = ws.positional_box(params)
-    xs, ys, zs = (ws._centres(a, b, step) for a, b in zip(box.lo, box.hi, strict=True))
+    xs, ys, zs = (ws.cell_centres(a, b, step) for a, b in zip(box.lo, box.hi, strict=True))
     X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
     P = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
     inside = ws.positional_mask(params, P).reshape(X.shape)

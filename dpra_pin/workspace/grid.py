@@ -1,0 +1,322 @@
+"""Grids for the workspace sweeps, nothing DPRA-specific: voxel counting in a box
+(:func:`voxel_count`, generic in the predicate), pixel and angle grids, level curves, the
+largest centred square of a region, a progress bar and the checks of grid steps."""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = [
+    "CHUNK_POINTS",
+    "DEFAULT_ANGLE_STEP",
+    "DEFAULT_SECTION_STEP",
+    "DEFAULT_STEP",
+    "MAX_POINTS",
+    "MIN_STEP",
+    "Box",
+    "Progress",
+    "VoxelCount",
+    "angle_grid",
+    "as_points",
+    "cell_centres",
+    "check_step",
+    "contours",
+    "finite_number",
+    "half_square",
+    "level_curves",
+    "pixel_grid",
+    "voxel_count",
+    "voxel_volume",
+]
+
+_HALF_PI = 0.5 * math.pi
+
+
+#: Default voxel edge of the volume sweep (m).
+DEFAULT_STEP = 0.01
+
+
+#: Default pixel edge of a section (m).
+DEFAULT_SECTION_STEP = 0.002
+
+
+#: Default pixel edge of the orientational grids (rad): 0.25 deg.
+DEFAULT_ANGLE_STEP = math.radians(0.25)
+
+
+#: Smallest accepted voxel or pixel edge (m); below it a sweep of the DPRA's box takes
+#: hours.
+MIN_STEP = 1e-3
+
+
+#: Largest number of grid points a single sweep may have.
+MAX_POINTS = 6_000_000_000
+
+
+#: Points evaluated at once: bounds the temporaries to a few hundred MB.
+CHUNK_POINTS = 1 << 19
+
+
+class Progress:
+    """A one-line progress bar on stderr, shown only once a sweep has run ``delay`` s.
+
+    Call it with the fraction done (0..1); :meth:`close` ends the line if one was drawn.
+    """
+
+    def __init__(self, label: str, *, delay: float = 1.0, stream=None, width: int = 30):
+        self.label = label
+        self.delay = delay
+        self.stream = sys.stderr if stream is None else stream
+        self.width = width
+        self.start = time.perf_counter()
+        self.shown = False
+        self._last = -1.0
+
+    def __call__(self, fraction: float) -> None:
+        now = time.perf_counter()
+        elapsed = now - self.start
+        if elapsed < self.delay or (now - self._last < 0.1 and fraction < 1.0):
+            return
+        self._last = now
+        n = round(self.width * min(max(fraction, 0.0), 1.0))
+        eta = elapsed * (1.0 - fraction) / fraction if fraction > 0 else float("nan")
+        self.stream.write(
+            f"\r{self.label} [{'#' * n}{'.' * (self.width - n)}] {100 * fraction:5.1f}% "
+            f"{elapsed:6.1f} s, eta {eta:6.1f} s"
+        )
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def check_step(step: float, what: str = "step", minimum: float = MIN_STEP) -> float:
+    """Validate a grid step: finite, positive and not absurdly small.
+
+    Raises:
+        InputError: The step is not a finite number >= ``minimum``.
+    """
+    try:
+        value = float(step)
+    except (TypeError, ValueError):
+        raise InputError(what, step, "must be a number") from None
+    if not math.isfinite(value) or value <= 0.0:
+        raise InputError(what, step, "must be a finite number > 0")
+    if value < minimum:
+        raise InputError(what, step, f"is absurdly small (must be >= {minimum:g})")
+    return value
+
+
+def finite_number(value: float, what: str) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError(what, value, "must be a number") from None
+    if not math.isfinite(v):
+        raise InputError(what, value, "must be finite")
+    return v
+
+
+def as_points(points: object) -> np.ndarray:
+    P = np.asarray(points, dtype=float)
+    if P.ndim != 2 or P.shape[1] != 3:
+        raise InputError("points", points, f"must have shape (N, 3), got {P.shape}")
+    return P
+
+
+@dataclass(frozen=True)
+class Box:
+    """An axis-aligned box ``lo <= p <= hi`` (m)."""
+
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+
+    def __post_init__(self) -> None:
+        lo = tuple(finite_number(v, "box.lo") for v in self.lo)
+        hi = tuple(finite_number(v, "box.hi") for v in self.hi)
+        if len(lo) != 3 or len(hi) != 3 or not all(a < b for a, b in zip(lo, hi, strict=True)):
+            raise InputError("box", (self.lo, self.hi), "needs 3 coordinates with lo < hi")
+        object.__setattr__(self, "lo", lo)
+        object.__setattr__(self, "hi", hi)
+
+    @property
+    def volume(self) -> float:
+        return math.prod(b - a for a, b in zip(self.lo, self.hi, strict=True))
+
+
+def cell_centres(lo: float, hi: float, step: float) -> np.ndarray:
+    """Cell centres ``lo + (i + 1/2) step`` of a grid covering ``[lo, hi]``.
+
+    The cells start at ``lo``, so a face of the set on the box's lower face (the
+    ``z = 0`` plane of the workspaces) is counted exactly.
+    """
+    n = max(1, math.ceil((hi - lo) / step - 1e-9))
+    return lo + (np.arange(n) + 0.5) * step
+
+
+@dataclass(frozen=True, eq=False)
+class VoxelCount:
+    """Result of :func:`voxel_count`.
+
+    Attributes:
+        step: Voxel edge (m).
+        shape: Grid shape ``(nx, ny, nz)``.
+        n_points: Voxels evaluated.
+        counts: Voxels inside, one per mask the predicate returns.
+        volumes: ``counts * step^3`` (m^3).
+        lo, hi: Per mask, the smallest and largest coordinates of the inside voxel
+            centres, shape (k, 3) (NaN for an empty mask).
+        elapsed: Wall time of the sweep (s).
+    """
+
+    step: float
+    shape: tuple[int, int, int]
+    n_points: int
+    counts: np.ndarray
+    volumes: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    elapsed: float
+
+    @property
+    def volume(self) -> float:
+        """Volume of the first mask (m^3)."""
+        return float(self.volumes[0])
+
+    @property
+    def points_per_second(self) -> float:
+        return self.n_points / self.elapsed if self.elapsed > 0 else float("inf")
+
+
+def voxel_count(
+    predicate: Callable[[np.ndarray], np.ndarray],
+    box: Box,
+    step: float,
+    *,
+    chunk_points: int = CHUNK_POINTS,
+    progress: Callable[[float], None] | None = None,
+) -> VoxelCount:
+    """Count the voxels of a box whose centres satisfy ``predicate``.
+
+    The grid has cells of edge ``step`` covering ``box`` (rounded up, centred on it). The
+    points are generated and evaluated ``chunk_points`` at a time (one z layer, or a
+    block of its rows), so memory stays bounded whatever the step.
+
+    Args:
+        predicate: Maps points (M, 3) to a boolean mask (M,) or several masks (M, k).
+        box: The box to sweep; it must contain the set.
+        step: Voxel edge (m), > 0.
+        chunk_points: Points per evaluation.
+        progress: Called with the fraction done after each chunk.
+
+    Returns:
+        Counts, volumes and extents per mask, time and size of the sweep.
+
+    Raises:
+        InputError: ``step`` not finite and > 0, or a grid beyond :data:`MAX_POINTS`.
+    """
+    step = finite_number(step, "step")
+    if step <= 0.0:
+        raise InputError("step", step, "must be > 0")
+    xs, ys, zs = (cell_centres(a, b, step) for a, b in zip(box.lo, box.hi, strict=True))
+    nx, ny, nz = xs.size, ys.size, zs.size
+    n_total = nx * ny * nz
+    if n_total > MAX_POINTS:
+        raise InputError("step", step, f"gives {n_total:.3g} voxels (limit {MAX_POINTS:.3g})")
+    rows = max(1, min(ny, chunk_points // nx))
+    counts = None
+    lo = hi = None
+    done = 0
+    t0 = time.perf_counter()
+    pts = np.empty((rows * nx, 3))
+    for z in zs:
+        for j0 in range(0, ny, rows):
+            j1 = min(ny, j0 + rows)
+            m = (j1 - j0) * nx
+            p = pts[:m]
+            p[:, 0] = np.tile(xs, j1 - j0)
+            p[:, 1] = np.repeat(ys[j0:j1], nx)
+            p[:, 2] = z
+            mask = np.asarray(predicate(p), dtype=bool)
+            if mask.ndim == 1:
+                mask = mask[:, None]
+            if counts is None:
+                k = mask.shape[1]
+                counts = np.zeros(k, dtype=np.int64)
+                lo = np.full((k, 3), np.inf)
+                hi = np.full((k, 3), -np.inf)
+            counts += np.count_nonzero(mask, axis=0)
+            for c in range(mask.shape[1]):
+                if mask[:, c].any():
+                    sel = p[mask[:, c]]
+                    lo[c] = np.minimum(lo[c], sel.min(axis=0))
+                    hi[c] = np.maximum(hi[c], sel.max(axis=0))
+            done += m
+            if progress is not None:
+                progress(done / n_total)
+    elapsed = time.perf_counter() - t0
+    empty = counts == 0
+    lo[empty] = np.nan
+    hi[empty] = np.nan
+    return VoxelCount(
+        step, (nx, ny, nz), n_total, counts, counts * step**3, lo, hi, max(elapsed, 1e-12)
+    )
+
+
+def voxel_volume(
+    predicate: Callable[[np.ndarray], np.ndarray], box: Box, step: float, **kwargs
+) -> float:
+    """Volume (m^3) of ``{p in box : predicate(p)}`` by voxel counting (first mask)."""
+    return voxel_count(predicate, box, step, **kwargs).volume
+
+
+def pixel_grid(half_width: float, step: float):
+    """Pixel centres symmetric about 0, covering ``[-half_width, half_width]``."""
+    n = math.ceil(half_width / step - 1e-9)
+    c = (np.arange(-n, n) + 0.5) * step
+    return c, c
+
+
+def angle_grid(step: float, half: float = _HALF_PI):
+    step = check_step(step, "angle step", minimum=math.radians(0.01))
+    n = 2 * math.ceil(half / step)  # even: no pixel centre on +-half or at 0 exactly
+    c = (np.arange(n) - 0.5 * (n - 1)) * step
+    c = c[np.abs(c) < half]
+    return step, c
+
+
+def contours(x: np.ndarray, y: np.ndarray, values: np.ndarray, level: float) -> list:
+    """Curves where ``values`` (ny, nx; NaN = undefined) equals ``level``: (M, 2) arrays."""
+    import contourpy  # matplotlib's contouring engine
+
+    z = np.ma.masked_invalid(values)
+    gen = contourpy.contour_generator(x, y, z, line_type=contourpy.LineType.Separate)
+    return [np.asarray(c) for c in gen.lines(level) if len(c) > 1]
+
+
+def level_curves(x, y, lengths, low, high, first: int = 1) -> dict:
+    curves = {}
+    for i in range(lengths.shape[0]):
+        curves[(i + first, "min")] = contours(x, y, lengths[i], low)
+        curves[(i + first, "max")] = contours(x, y, lengths[i], high)
+    return curves
+
+
+def half_square(A: np.ndarray, Bm: np.ndarray, mask: np.ndarray, step: float) -> float:
+    """Largest h with every pixel of ``max(|a|, |b|) < h`` inside (to one step)."""
+    cheb = np.maximum(np.abs(A), np.abs(Bm))
+    outside = cheb[~mask]
+    if outside.size == 0:
+        return float(cheb.max() + 0.5 * step)
+    return float(max(outside.min() - 0.5 * step, 0.0))
