@@ -13,6 +13,7 @@ __all__ = [
     "BrowserNotFoundError",
     "ConvergenceError",
     "DpraError",
+    "DriveSpeedError",
     "InputError",
     "NoAssemblyError",
     "OutOfStrokeError",
@@ -41,6 +42,31 @@ class ParameterError(DpraError, ValueError):
         self.value = value
         self.reason = reason
         super().__init__(f"parameter {name!r} = {value!r}: {reason}")
+
+
+class DriveSpeedError(DpraError, ValueError):
+    """A motion faster than the drives can go (their motors' rated speed).
+
+    Attributes:
+        violations: One ``(name, speed, limit)`` tuple per actuator too fast (m/s for
+            legs, rad/s for ``theta6``), at its worst point.
+        time: Time of the worst point, s.
+        max_speed: The largest tool speed along the same path within every limit
+            (m/s), when the motion scales with a tool speed; otherwise ``None``.
+    """
+
+    def __init__(
+        self,
+        violations: Sequence[tuple[str, float, float]],
+        time: float,
+        max_speed: float | None = None,
+    ) -> None:
+        self.violations = [tuple(v) for v in violations]
+        self.time = time
+        self.max_speed = max_speed
+        parts = [f"{n} at {v:.4g} (limit {lim:.4g})" for n, v, lim in self.violations]
+        hint = f"; the drives allow about {max_speed:.4g} m/s on this path" if max_speed else ""
+        super().__init__(f"faster than the drives: at t = {time:.4f} s " + ", ".join(parts) + hint)
 
 
 class InputError(DpraError, ValueError):

@@ -6,7 +6,18 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import bench, check, jacobian, kinematics, simulate, urdf, view, workspace
+from . import (
+    bench,
+    check,
+    jacobian,
+    kinematics,
+    mjcf,
+    simulate,
+    torques,
+    urdf,
+    view,
+    workspace,
+)
 
 #: The registration functions, in the order ``dpra --help`` lists them.
 REGISTRY = [
@@ -17,5 +28,7 @@ REGISTRY = [
     view.register,
     simulate.register,
     workspace.register,
+    torques.register,
+    mjcf.register,
     bench.register,
 ]

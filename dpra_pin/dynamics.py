@@ -1,0 +1,754 @@
+"""Closed-loop rigid-body dynamics of the DPRA with Pinocchio: inverse and forward.
+
+**Model.** The open tree of :mod:`dpra_pin.model` (21 one-dof joints, ``nq = nv = 21``)
+with two additions, in a copy of the Pinocchio model (the kinematic model is untouched):
+
+* the **rotor inertia** of each motor, reflected to its actuated joint as Pinocchio's
+  ``armature``: ``J_rotor n^2`` with ``n`` the gear ratio of :func:`gear_ratios`
+  (``2 pi / lead`` rad per m for the ball screws, ``worm_ratio`` for the roll), so
+  about 237 kg per leg and 1.2 kg m^2 for the roll with the default parameters;
+* an optional **payload**, a point mass at the tool point O6 (it weighs and it has
+  inertia; the statics of :mod:`dpra_pin.statics` count only its weight).
+
+The loops are the five closures of ``closures.yaml``: each leg tip ``leg{i}_tip`` must
+coincide with its anchor. ``K`` (15 x 21) stacks the world-axes velocity of each tip
+relative to its anchor, ``getFrameJacobian(.., LOCAL_WORLD_ALIGNED)[:3]`` of the tip minus
+that of the anchor, so the loops stay closed when ``K dq = 0``.
+
+**Closed-loop motion** for actuators ``a(t)`` (paper: ``(L1..L5, theta6)``):
+
+* ``q``: Pinocchio's Newton on the passive joints (:func:`dpra_pin.solve_closed_loop`);
+* ``dq = G da`` with ``G[actuated] = I``, ``G[passive] = -K_p^-1 K_a``;
+* ``ddq = G dda + h``: differentiating ``K dq = 0`` once more gives
+  ``K ddq = -dK dq = -c(q, dq)``, where ``c`` is the **classical acceleration** of each
+  tip relative to its anchor at ``ddq = 0`` (``getFrameClassicalAcceleration``), hence
+  ``h[actuated] = 0``, ``h[passive] = -K_p^-1 c``.
+
+For a tool trajectory the same relations are inverted through the closed-loop Jacobian
+``J_closed = J_tool G``: ``da = J_closed^-1 V`` and
+``dda = J_closed^-1 (A - J_tool h - a_tool(q, dq, 0))`` for the tool twist ``V`` and its
+classical acceleration ``A`` (world axes, O6, linear first).
+
+**Inverse dynamics** (21 equations, 21 unknowns, the statics' system with the motion
+added)::
+
+    S^T tau_a + K^T lambda = M(q) ddq + C(q, dq) dq + g(q) - J_tool^T w
+
+with the right-hand side from Pinocchio's ``rnea`` (rotor inertia and payload included),
+``w = (f, m)`` the wrench applied by the environment on the tool at O6 (world axes, as
+in :func:`dpra_pin.static_forces`) and ``lambda_i`` the force of the anchor on leg tip
+``i`` (world axes, N). Equivalently ``tau_a = G^T (rnea - J_tool^T w)``.
+
+**Motor torques.** ``tau_a`` includes the force that accelerates the rotors,
+``armature * dda``. The rest, ``tau_a - armature * dda``, is the load the ball screw (or
+the worm) carries, turned into motor torque by :func:`dpra_pin.statics.motor_torques`
+(lead, worm ratio, efficiencies: the driving case, as in the statics); the rotor's own
+inertia torque ``J_rotor n dda`` is added on the motor side, without losses.
+
+**Forward dynamics.** ``pin.constraintDynamics`` with the legacy
+``RigidConstraintModel`` (``CONTACT_3D``, ``LOCAL``) for each closure, with Baumgarte
+terms, integrated by RK4; after each step the passive joints can be projected back onto
+the loops (actuators held) and the velocity onto ``K dq = 0``. The drift before each
+projection is recorded.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from .closed_loop import check_actuators, closure_distances, solve_closed_loop
+from .errors import InputError, SingularityError
+from .jacobians import DEFAULT_THRESHOLD
+from .model import DpraModel
+from .paper_kinematics import inverse_kinematics, leg_joints
+from .params import Params
+from .statics import motor_torques
+
+__all__ = [
+    "DEFAULT_BAUMGARTE",
+    "ClosedLoopDynamics",
+    "ClosedLoopState",
+    "DynamicsWorkspace",
+    "ForwardDynamicsResult",
+    "ForwardStep",
+    "InverseDynamicsResult",
+    "closed_loop_dynamics",
+    "closed_loop_state",
+    "forward_dynamics",
+    "gear_ratios",
+    "inverse_dynamics",
+    "mechanical_energy",
+    "reflected_inertias",
+    "simulate_dynamics",
+    "tool_state",
+]
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+#: Baumgarte gains ``(Kp [1/s^2], Kd [1/s])`` of the closures in forward dynamics: the
+#: closure error obeys ``e'' + Kd e' + Kp e = 0`` (critically damped at 100 rad/s).
+DEFAULT_BAUMGARTE = (1.0e4, 2.0e2)
+
+
+# ------------------------------------------------------------------------------------
+# drives
+# ------------------------------------------------------------------------------------
+
+
+def gear_ratios(params: Params) -> np.ndarray:
+    """Motor angle per unit of actuator coordinate (6,), lossless.
+
+    ``2 pi / screw_lead`` (rad per m) for the five ball screws, ``worm_ratio`` (rad per
+    rad) for the roll. (``params.drive_ratios`` is this times the efficiency.)
+    """
+    return np.array([2.0 * math.pi / params.screw_lead] * 5 + [params.worm_ratio])
+
+
+def reflected_inertias(params: Params) -> np.ndarray:
+    """Rotor inertia of each motor reflected to its actuated joint (6,): ``J_r n^2``.
+
+    kg for the five legs (the rotor and screw seen as a mass on the prismatic joint),
+    kg m^2 for the roll.
+    """
+    n = gear_ratios(params)
+    rotor = np.array([params.leg_motor_rotor_inertia] * 5 + [params.roll_motor_rotor_inertia])
+    return rotor * n**2
+
+
+# ------------------------------------------------------------------------------------
+# model and workspace
+# ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopDynamics:
+    """The dynamic model: the DPRA's open tree with rotors and payload, and its loops.
+
+    Build it with :func:`closed_loop_dynamics`.
+
+    Attributes:
+        dm: The kinematic model (its ``model`` is not modified).
+        model: Copy of ``dm.model`` with ``armature`` on the actuated joints and the
+            payload on the tool's joint.
+        payload: Point mass at O6, kg.
+        armature: (6,) reflected rotor inertias on ``a`` (zeros without rotors).
+        closure_frames: ``(tip, anchor)`` frame ids, in the order of the closures.
+        rigid_constraints: The legacy 3D ``RigidConstraintModel`` of each closure
+            (``LOCAL``), with Baumgarte gains, for ``pin.constraintDynamics``.
+        baumgarte: ``(Kp, Kd)`` of those constraints.
+    """
+
+    dm: DpraModel
+    model: pin.Model
+    payload: float
+    armature: np.ndarray
+    closure_frames: tuple[tuple[int, int], ...]
+    rigid_constraints: pin.StdVec_RigidConstraintModel
+    baumgarte: tuple[float, float]
+
+    @property
+    def params(self) -> Params:
+        """The design parameters."""
+        return self.dm.params
+
+    def create_workspace(self) -> DynamicsWorkspace:
+        """A fresh :class:`DynamicsWorkspace` (Pinocchio datas to reuse)."""
+        kin_data, kin_cdatas = self.dm.create_data()
+        cdatas = pin.StdVec_RigidConstraintData()
+        for cm in self.rigid_constraints:
+            cdatas.append(cm.createData())
+        data = self.model.createData()
+        pin.initConstraintDynamics(self.model, data, self.rigid_constraints, cdatas)
+        return DynamicsWorkspace(data, kin_data, kin_cdatas, cdatas)
+
+
+@dataclass(eq=False)
+class DynamicsWorkspace:
+    """Mutable Pinocchio datas for one thread of dynamics computations.
+
+    Attributes:
+        data: ``pin.Data`` of :attr:`ClosedLoopDynamics.model`.
+        kin_data, kin_cdatas: Data and point-anchor datas of the kinematic model (for
+            the closed-loop Newton).
+        rigid_datas: Datas of the legacy constraints (forward dynamics).
+        q_warm: Last closed configuration, the next Newton's warm start.
+    """
+
+    data: pin.Data
+    kin_data: pin.Data
+    kin_cdatas: list
+    rigid_datas: pin.StdVec_RigidConstraintData
+    q_warm: np.ndarray | None = field(default=None, repr=False)
+
+
+def closed_loop_dynamics(
+    dm: DpraModel,
+    *,
+    payload: float = 0.0,
+    rotor_inertia: bool = True,
+    baumgarte: tuple[float, float] = DEFAULT_BAUMGARTE,
+) -> ClosedLoopDynamics:
+    """The dynamic model of the closed-loop DPRA.
+
+    Args:
+        dm: The kinematic model from :func:`dpra_pin.load`.
+        payload: Point mass at O6 (kg, >= 0).
+        rotor_inertia: Add the motors' reflected rotor inertia (:func:`reflected_inertias`).
+        baumgarte: ``(Kp, Kd)`` of the closures in forward dynamics (1/s^2, 1/s, >= 0).
+
+    Raises:
+        InputError: A negative or non-finite payload or gain.
+    """
+    mp = _nonnegative("payload", payload)
+    kp, kd = (_nonnegative(n, v) for n, v in zip(("Kp", "Kd"), baumgarte, strict=True))
+    model = pin.Model(dm.model)
+    arm = reflected_inertias(dm.params) if rotor_inertia else np.zeros(6)
+    armature = np.zeros(model.nv)
+    armature[dm.actuated_idx] = arm
+    model.armature = armature
+    tool = model.frames[dm.tool_frame]
+    if mp > 0.0:
+        point = pin.Inertia(mp, tool.placement.translation, np.zeros((3, 3)))
+        model.inertias[tool.parentJoint] = model.inertias[tool.parentJoint] + point
+    pairs = tuple((dm.frame_id(c.frame1), dm.frame_id(c.frame2)) for c in dm.closures.closures)
+    rigid = pin.StdVec_RigidConstraintModel()
+    for i1, i2 in pairs:
+        f1, f2 = model.frames[i1], model.frames[i2]
+        cm = pin.RigidConstraintModel(
+            pin.ContactType.CONTACT_3D,
+            model,
+            f1.parentJoint,
+            f1.placement,
+            f2.parentJoint,
+            f2.placement,
+            pin.ReferenceFrame.LOCAL,
+        )
+        cm.setBaumgarteCorrectorParameters(pin.BaumgarteCorrectorParameters(kp, kd))
+        rigid.append(cm)
+    return ClosedLoopDynamics(dm, model, mp, arm, pairs, rigid, (kp, kd))
+
+
+def _nonnegative(name: str, value: object) -> float:
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise InputError(name, value, "expected a number") from None
+    if not (math.isfinite(x) and x >= 0.0):
+        raise InputError(name, value, "must be a finite number >= 0")
+    return x
+
+
+def _vec(name: str, value: object, n: int, unit: str) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(name, value, f"expected {n} numbers ({unit})") from None
+    if arr.shape != (n,):
+        raise InputError(name, value, f"expected {n} numbers ({unit}), got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(name, value, "must be finite")
+    return arr
+
+
+def _wrench(force: object, moment: object) -> np.ndarray:
+    return np.concatenate((_vec("force", force, 3, "N"), _vec("moment", moment, 3, "N m")))
+
+
+# ------------------------------------------------------------------------------------
+# closed-loop kinematics to second order
+# ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopState:
+    """A closed-loop configuration with its velocity and acceleration.
+
+    Attributes:
+        q, dq, ddq: (21,) joint positions, velocities, accelerations (``K dq = 0``,
+            ``K ddq + c = 0``).
+        a, da, dda: (6,) the actuated entries of ``q, dq, ddq``.
+        K: (15, 21) closure Jacobian (world-axes tip velocity relative to its anchor).
+        c: (15,) classical acceleration of each tip relative to its anchor at
+            ``ddq = 0`` (``dK dq``), m/s^2.
+        G: (21, 6) ``dq = G da``.
+        J_tool: (6, 21) ``LOCAL_WORLD_ALIGNED`` Jacobian of ``tool`` (O6).
+        tool_twist: (6,) ``(v_O6, w)``, world axes.
+        tool_acceleration: (6,) classical acceleration of O6 and angular acceleration.
+        tool_pose: The tool frame {6} in the world.
+        closure_error: Largest tip-to-anchor distance at ``q`` (m).
+    """
+
+    q: np.ndarray
+    dq: np.ndarray
+    ddq: np.ndarray
+    a: np.ndarray
+    da: np.ndarray
+    dda: np.ndarray
+    K: np.ndarray
+    c: np.ndarray
+    G: np.ndarray
+    J_tool: np.ndarray
+    tool_twist: np.ndarray
+    tool_acceleration: np.ndarray
+    tool_pose: pin.SE3
+    closure_error: float
+
+    @property
+    def J_closed(self) -> np.ndarray:
+        """(6, 6) ``da/dt`` -> tool twist."""
+        return self.J_tool @ self.G
+
+
+def _jacobians(
+    dyn: ClosedLoopDynamics, data: pin.Data, q: np.ndarray, threshold: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``K``, ``G`` and ``J_tool`` at ``q`` (leaves the placements of ``q`` in ``data``)."""
+    model = dyn.model
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    K = np.empty((3 * len(dyn.closure_frames), model.nv))
+    for k, (i1, i2) in enumerate(dyn.closure_frames):
+        K[3 * k : 3 * k + 3] = (
+            pin.getFrameJacobian(model, data, i1, _LWA)[:3]
+            - pin.getFrameJacobian(model, data, i2, _LWA)[:3]
+        )
+    J_tool = pin.getFrameJacobian(model, data, dyn.dm.tool_frame, _LWA)
+    act, pas = dyn.dm.actuated_idx, dyn.dm.passive_idx
+    K_p = K[:, pas]
+    cond = np.linalg.cond(K_p)
+    if not cond <= threshold:
+        raise SingularityError("K_p", float(cond), threshold)
+    G = np.zeros((model.nv, 6))
+    G[act] = np.eye(6)
+    G[pas] = -np.linalg.solve(K_p, K[:, act])
+    return K, G, J_tool
+
+
+def _drifts(
+    dyn: ClosedLoopDynamics, data: pin.Data, q: np.ndarray, dq: np.ndarray, K: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``c`` (15,), ``h`` (21,) and the tool's classical acceleration at ``ddq = 0``."""
+    model = dyn.model
+    pin.forwardKinematics(model, data, q, dq, np.zeros(model.nv))
+    c = np.empty(K.shape[0])
+    for k, (i1, i2) in enumerate(dyn.closure_frames):
+        c[3 * k : 3 * k + 3] = (
+            pin.getFrameClassicalAcceleration(model, data, i1, _LWA).linear
+            - pin.getFrameClassicalAcceleration(model, data, i2, _LWA).linear
+        )
+    a_tool = pin.getFrameClassicalAcceleration(model, data, dyn.dm.tool_frame, _LWA).vector
+    pas = dyn.dm.passive_idx
+    h = np.zeros(model.nv)
+    h[pas] = -np.linalg.solve(K[:, pas], c)
+    return c, h, np.array(a_tool)
+
+
+def _state(
+    dyn: ClosedLoopDynamics,
+    ws: DynamicsWorkspace,
+    q: np.ndarray,
+    *,
+    da: np.ndarray | None = None,
+    dda: np.ndarray | None = None,
+    twist: np.ndarray | None = None,
+    accel: np.ndarray | None = None,
+    threshold: float = DEFAULT_THRESHOLD,
+) -> ClosedLoopState:
+    """The state at a closed ``q`` from actuator rates or from a tool twist/acceleration."""
+    K, G, J_tool = _jacobians(dyn, ws.data, q, threshold)
+    J_closed = J_tool @ G
+    if da is None:
+        cond = np.linalg.cond(J_closed)
+        if not cond <= threshold:
+            raise SingularityError("J_closed", float(cond), threshold)
+        da = np.linalg.solve(J_closed, twist)
+    dq = G @ da
+    c, h, a_tool = _drifts(dyn, ws.data, q, dq, K)
+    if dda is None:
+        dda = np.linalg.solve(J_closed, accel - J_tool @ h - a_tool)
+    ddq = G @ dda + h
+    ws.q_warm = q
+    return ClosedLoopState(
+        q=q,
+        dq=dq,
+        ddq=ddq,
+        a=q[dyn.dm.actuated_idx].copy(),
+        da=np.array(da, dtype=float),
+        dda=np.array(dda, dtype=float),
+        K=K,
+        c=c,
+        G=G,
+        J_tool=J_tool,
+        tool_twist=J_tool @ dq,
+        tool_acceleration=J_tool @ ddq + a_tool,
+        tool_pose=pin.SE3(ws.data.oMf[dyn.dm.tool_frame]),
+        closure_error=float(closure_distances(dyn.dm, q, ws.kin_data).max()),
+    )
+
+
+def closed_loop_state(
+    dyn: ClosedLoopDynamics,
+    a: object,
+    da: object,
+    dda: object,
+    *,
+    q0: np.ndarray | None = None,
+    ws: DynamicsWorkspace | None = None,
+    threshold: float = DEFAULT_THRESHOLD,
+) -> ClosedLoopState:
+    """The closed-loop ``q, dq, ddq`` for actuator positions, rates and accelerations.
+
+    Args:
+        dyn: The dynamic model.
+        a: Actuators ``(L1..L5, theta6)`` (m, rad), within their strokes.
+        da: Their rates (m/s, rad/s).
+        dda: Their accelerations (m/s^2, rad/s^2).
+        q0: Warm start of the closed-loop Newton (default: the workspace's last ``q``).
+        ws: Workspace to reuse.
+        threshold: Largest condition number of ``K_p``.
+
+    Raises:
+        InputError, OutOfStrokeError: Bad actuators or rates.
+        ConvergenceError: The loops do not close.
+        SingularityError: ``K_p`` singular (a forward-kinematic singularity).
+    """
+    ws = ws if ws is not None else dyn.create_workspace()
+    a = check_actuators(dyn.params, a)
+    da = _vec("da", da, 6, "m/s, rad/s")
+    dda = _vec("dda", dda, 6, "m/s^2, rad/s^2")
+    warm = q0 if q0 is not None else ws.q_warm
+    sol = solve_closed_loop(dyn.dm, a, warm, data=ws.kin_data, cdatas=ws.kin_cdatas)
+    return _state(dyn, ws, sol.q, da=da, dda=dda, threshold=threshold)
+
+
+def tool_state(
+    dyn: ClosedLoopDynamics,
+    pose: pin.SE3,
+    twist: object,
+    acceleration: object,
+    *,
+    ws: DynamicsWorkspace | None = None,
+    threshold: float = DEFAULT_THRESHOLD,
+) -> ClosedLoopState:
+    """The closed-loop state for a tool pose, twist and acceleration (through the IK).
+
+    Args:
+        dyn: The dynamic model.
+        pose: Tool frame {6} (world).
+        twist: ``(v_O6, w)`` (m/s, rad/s), world axes.
+        acceleration: Classical acceleration of O6 and angular acceleration
+            (m/s^2, rad/s^2), world axes.
+        ws: Workspace to reuse.
+        threshold: Largest condition number of ``K_p`` and ``J_closed``.
+
+    Raises:
+        UnreachablePoseError, OutOfStrokeError: The pose cannot be reached.
+        SingularityError: A singular configuration.
+    """
+    ws = ws if ws is not None else dyn.create_workspace()
+    twist = _vec("twist", twist, 6, "m/s, rad/s")
+    acc = _vec("acceleration", acceleration, 6, "m/s^2, rad/s^2")
+    theta = inverse_kinematics(dyn.params, pose).central_joints
+    q = dyn.dm.configuration(theta, leg_joints(dyn.params, theta))
+    return _state(dyn, ws, q, twist=twist, accel=acc, threshold=threshold)
+
+
+# ------------------------------------------------------------------------------------
+# inverse dynamics
+# ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class InverseDynamicsResult:
+    """Actuator loads that produce a closed-loop motion.
+
+    Attributes:
+        tau_a: (6,) generalized forces of the actuated joints (N for legs 1-5, N m for
+            the roll; positive extends the leg): the ``tau`` of
+            ``S^T tau + K^T lambda = rnea - J_tool^T w``, the rotors' inertia included.
+        rotor_forces: (6,) the part of ``tau_a`` that accelerates the rotors,
+            ``armature * dda``.
+        drive_loads: (6,) ``tau_a - rotor_forces``: the load carried by each ball screw
+            (N) and by the worm (N m).
+        motor_torques: (6,) motor torques, N m: ``motor_torques(drive_loads)`` (lead,
+            ratio, efficiency) plus the rotor inertia torque ``J_r n dda``.
+        closure_forces: (5, 3) force of each anchor on its leg tip, world axes, N.
+        wrench: (6,) the environment's wrench on the tool at O6.
+        joint_torques: (21,) ``rnea(q, dq, ddq)`` of the open tree.
+    """
+
+    tau_a: np.ndarray
+    rotor_forces: np.ndarray
+    drive_loads: np.ndarray
+    motor_torques: np.ndarray
+    closure_forces: np.ndarray
+    wrench: np.ndarray
+    joint_torques: np.ndarray
+
+    @property
+    def actuator_forces(self) -> np.ndarray:
+        """(5,) leg forces, N (``tau_a[:5]``)."""
+        return self.tau_a[:5]
+
+    @property
+    def roll_torque(self) -> float:
+        """Roll joint torque about +z5, N m (``tau_a[5]``)."""
+        return float(self.tau_a[5])
+
+
+def inverse_dynamics(
+    dyn: ClosedLoopDynamics,
+    state: ClosedLoopState,
+    *,
+    force: object = (0.0, 0.0, 0.0),
+    moment: object = (0.0, 0.0, 0.0),
+    ws: DynamicsWorkspace | None = None,
+) -> InverseDynamicsResult:
+    """Actuator forces, roll torque and motor torques for a closed-loop motion.
+
+    Solves ``S^T tau_a + K^T lambda = rnea(q, dq, ddq) - J_tool^T w``.
+
+    Args:
+        dyn: The dynamic model (its payload is part of the robot).
+        state: From :func:`closed_loop_state` or :func:`tool_state`.
+        force: ``f`` (N) applied by the environment on the tool at O6, world axes.
+        moment: ``m`` (N m), the same.
+        ws: Workspace to reuse.
+
+    Raises:
+        InputError: A malformed force or moment.
+    """
+    ws = ws if ws is not None else dyn.create_workspace()
+    w = _wrench(force, moment)
+    model, dm = dyn.model, dyn.dm
+    tau = np.array(pin.rnea(model, ws.data, state.q, state.dq, state.ddq))
+    A = np.zeros((model.nv, model.nv))
+    A[dm.actuated_idx, np.arange(6)] = 1.0
+    A[:, 6:] = state.K.T
+    x = np.linalg.solve(A, tau - state.J_tool.T @ w)
+    tau_a = x[:6].copy()
+    rotor = dyn.armature * state.dda
+    loads = tau_a - rotor
+    motors = motor_torques(dm.params, loads) + rotor / gear_ratios(dm.params)
+    return InverseDynamicsResult(
+        tau_a=tau_a,
+        rotor_forces=rotor,
+        drive_loads=loads,
+        motor_torques=motors,
+        closure_forces=x[6:].reshape(-1, 3),
+        wrench=w,
+        joint_torques=tau,
+    )
+
+
+def mechanical_energy(
+    dyn: ClosedLoopDynamics, q: np.ndarray, dq: np.ndarray, ws: DynamicsWorkspace | None = None
+) -> tuple[float, float]:
+    """Kinetic (rotors included) and potential energy (J) of the robot and payload.
+
+    Pinocchio's ``computeKineticEnergy`` (``dq^T M dq / 2``, armature included) and
+    ``computePotentialEnergy`` (``-sum m_i g . c_i``, zero at the height of O0).
+    """
+    ws = ws if ws is not None else dyn.create_workspace()
+    kinetic = pin.computeKineticEnergy(dyn.model, ws.data, q, dq)
+    potential = pin.computePotentialEnergy(dyn.model, ws.data, q)
+    return float(kinetic), float(potential)
+
+
+# ------------------------------------------------------------------------------------
+# forward dynamics
+# ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class ForwardStep:
+    """The constrained acceleration for given actuator loads.
+
+    Attributes:
+        ddq: (21,) joint accelerations (closure drift corrected by the Baumgarte terms).
+        closure_forces: (15,) Pinocchio's contact forces ``lambda_c`` (each in the local
+            frame of its leg tip).
+        iterations: Proximal iterations used.
+    """
+
+    ddq: np.ndarray
+    closure_forces: np.ndarray
+    iterations: int
+
+
+def forward_dynamics(
+    dyn: ClosedLoopDynamics,
+    q: np.ndarray,
+    dq: np.ndarray,
+    tau_a: object,
+    *,
+    force: object = (0.0, 0.0, 0.0),
+    moment: object = (0.0, 0.0, 0.0),
+    ws: DynamicsWorkspace | None = None,
+    accuracy: float = 1e-12,
+    max_iter: int = 50,
+) -> ForwardStep:
+    """Joint accelerations of the closed loop for actuator loads ``tau_a``.
+
+    ``pin.constraintDynamics`` with the five 3D closures and their Baumgarte terms; the
+    passive joints carry no torque, the tool wrench enters as ``J_tool^T w``.
+
+    Args:
+        dyn: The dynamic model.
+        q, dq: Joint positions and velocities (21,).
+        tau_a: (6,) actuator forces (N) and roll torque (N m), rotor inertia included.
+        force, moment: Wrench of the environment on the tool at O6, world axes.
+        ws: Workspace to reuse.
+        accuracy, max_iter: Settings of Pinocchio's proximal solver.
+    """
+    ws = ws if ws is not None else dyn.create_workspace()
+    model, dm, data = dyn.model, dyn.dm, ws.data
+    tau_a = _vec("tau_a", tau_a, 6, "N, N m")
+    w = _wrench(force, moment)
+    tau = np.zeros(model.nv)
+    tau[dm.actuated_idx] = tau_a
+    if np.any(w):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        tau += pin.getFrameJacobian(model, data, dm.tool_frame, _LWA).T @ w
+    settings = pin.ProximalSettings(accuracy, 1e-12, max_iter)
+    ddq = pin.constraintDynamics(
+        model, data, q, dq, tau, dyn.rigid_constraints, ws.rigid_datas, settings
+    )
+    return ForwardStep(np.array(ddq), np.array(data.lambda_c), int(settings.iter))
+
+
+@dataclass(frozen=True, eq=False)
+class ForwardDynamicsResult:
+    """A trajectory integrated by :func:`simulate_dynamics`.
+
+    Attributes:
+        times: (n + 1,) s.
+        q, dq, ddq: (n + 1, 21) positions, velocities and accelerations at ``times``
+            (after the projection, if any).
+        tau_a: (n + 1, 6) actuator loads applied at ``times``.
+        closure_drift: (n + 1,) largest tip-to-anchor distance reached by each step
+            before its projection (m); 0 at the start.
+        velocity_drift: (n + 1,) largest ``|K dq|`` before the projection (m/s).
+        dt: Time step, s.
+        project: Whether the state was projected onto the loops after each step.
+    """
+
+    times: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    ddq: np.ndarray
+    tau_a: np.ndarray
+    closure_drift: np.ndarray
+    velocity_drift: np.ndarray
+    dt: float
+    project: bool
+
+    @property
+    def max_closure_drift(self) -> float:
+        """Largest closure drift over the run, m."""
+        return float(self.closure_drift.max())
+
+    @property
+    def max_velocity_drift(self) -> float:
+        """Largest velocity drift over the run, m/s."""
+        return float(self.velocity_drift.max())
+
+
+TorqueInput = np.ndarray | Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+
+
+def simulate_dynamics(
+    dyn: ClosedLoopDynamics,
+    q0: np.ndarray,
+    dq0: np.ndarray,
+    tau_a: TorqueInput,
+    duration: float,
+    *,
+    dt: float = 1e-3,
+    force: object = (0.0, 0.0, 0.0),
+    moment: object = (0.0, 0.0, 0.0),
+    project: bool = True,
+    ws: DynamicsWorkspace | None = None,
+) -> ForwardDynamicsResult:
+    """Integrate the constrained motion from ``(q0, dq0)`` with RK4.
+
+    Each stage calls :func:`forward_dynamics` (Baumgarte terms hold the loops within the
+    step). With ``project``, after each step the passive joints are solved again with
+    the actuators held (Newton, :func:`dpra_pin.solve_closed_loop`) and the velocity is
+    replaced by ``G da``; the distance the step had drifted off the loops is recorded
+    either way.
+
+    Args:
+        dyn: The dynamic model.
+        q0, dq0: A closed configuration and a velocity with ``K dq0 = 0`` (21,).
+        tau_a: Actuator loads (6,), constant, or a function ``(t, q, dq) -> (6,)``.
+        duration: Time to integrate, s (> 0).
+        dt: Step, s (> 0).
+        force, moment: Constant wrench of the environment on the tool at O6.
+        project: Project onto the loops after each step.
+        ws: Workspace to reuse.
+
+    Raises:
+        InputError: Bad arguments.
+        OutOfStrokeError: An actuator leaves its stroke (with ``project``).
+        ConvergenceError: The projection fails.
+    """
+    ws = ws if ws is not None else dyn.create_workspace()
+    model, dm = dyn.model, dyn.dm
+    duration, dt = _nonnegative("duration", duration), _nonnegative("dt", dt)
+    if not (duration > 0 and dt > 0):
+        raise InputError("dt", dt, "the duration and the step must be > 0 s")
+    q = _vec("q0", q0, model.nq, "m, rad").copy()
+    dq = _vec("dq0", dq0, model.nv, "m/s, rad/s").copy()
+    if callable(tau_a):
+        tau_fn = tau_a
+    else:
+        const = _vec("tau_a", tau_a, 6, "N, N m")
+
+        def tau_fn(t: float, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+            return const
+
+    def accel(t: float, q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        tau = np.asarray(tau_fn(t, q, dq), dtype=float)
+        step = forward_dynamics(dyn, q, dq, tau, force=force, moment=moment, ws=ws)
+        return step.ddq, tau
+
+    n = math.ceil(duration / dt - 1e-9)
+    times = np.arange(n + 1) * dt
+    Q, V, A = np.empty((n + 1, model.nq)), np.empty((n + 1, model.nv)), np.empty((n + 1, model.nv))
+    T = np.empty((n + 1, 6))
+    drift, vdrift = np.zeros(n + 1), np.zeros(n + 1)
+    Q[0], V[0] = q, dq
+    A[0], T[0] = accel(0.0, q, dq)
+    kin_data = ws.kin_data
+    for k in range(n):
+        t = times[k]
+        k1v, k1a = dq, A[k]
+        q2, v2 = pin.integrate(model, q, 0.5 * dt * k1v), dq + 0.5 * dt * k1a
+        k2a = accel(t + 0.5 * dt, q2, v2)[0]
+        q3, v3 = pin.integrate(model, q, 0.5 * dt * v2), dq + 0.5 * dt * k2a
+        k3a = accel(t + 0.5 * dt, q3, v3)[0]
+        q4, v4 = pin.integrate(model, q, dt * v3), dq + dt * k3a
+        k4a = accel(t + dt, q4, v4)[0]
+        q = pin.integrate(model, q, dt / 6.0 * (k1v + 2.0 * v2 + 2.0 * v3 + v4))
+        dq = dq + dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a)
+        drift[k + 1] = closure_distances(dm, q, kin_data).max()
+        K, G, _ = _jacobians(dyn, ws.data, q, math.inf)
+        vdrift[k + 1] = _max_norm3(K @ dq)
+        if project:
+            q = solve_closed_loop(dm, q[dm.actuated_idx], q, data=kin_data, cdatas=ws.kin_cdatas).q
+            K, G, _ = _jacobians(dyn, ws.data, q, math.inf)
+            dq = G @ dq[dm.actuated_idx]
+        Q[k + 1], V[k + 1] = q, dq
+        A[k + 1], T[k + 1] = accel(times[k + 1], q, dq)
+    return ForwardDynamicsResult(times, Q, V, A, T, drift, vdrift, float(dt), bool(project))
+
+
+def _max_norm3(x: np.ndarray) -> float:
+    return float(np.sqrt((x.reshape(-1, 3) ** 2).sum(axis=1)).max())
