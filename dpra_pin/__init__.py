@@ -7,10 +7,20 @@ __version__ = "0.1.0"
 from .checks import run_checks
 from .closed_loop import ClosedLoopSolution, closure_distances, solve_closed_loop
 from .description import urdf_string, write_urdf
+from .dynamics import (
+    ClosedLoopDynamics,
+    closed_loop_dynamics,
+    closed_loop_state,
+    forward_dynamics,
+    inverse_dynamics,
+    simulate_dynamics,
+    tool_state,
+)
 from .errors import (
     BrowserNotFoundError,
     ConvergenceError,
     DpraError,
+    DriveSpeedError,
     InputError,
     NoAssemblyError,
     OutOfStrokeError,
@@ -26,6 +36,7 @@ from .jacobians import (
     simplified_jacobian,
     velocity_jacobian,
 )
+from .mjcf import mjcf_string, write_mjcf
 from .model import DpraModel, load
 from .paper_kinematics import (
     DirectKinematicsResult,
@@ -40,16 +51,19 @@ from .paper_kinematics import (
 from .params import ACTUATOR_NAMES, Params, load_params
 from .simulation import LinePath, simulate
 from .statics import static_forces
+from .torques import torques_along_path, torques_along_trajectory
 from .workspace import orientational_workspace, positional_workspace
 
 __all__ = [
     "ACTUATOR_NAMES",
     "BrowserNotFoundError",
+    "ClosedLoopDynamics",
     "ClosedLoopSolution",
     "ConvergenceError",
     "DirectKinematicsResult",
     "DpraError",
     "DpraModel",
+    "DriveSpeedError",
     "InputError",
     "InverseKinematicsResult",
     "LinePath",
@@ -61,17 +75,22 @@ __all__ = [
     "SingularityError",
     "UnreachablePoseError",
     "__version__",
+    "closed_loop_dynamics",
     "closed_loop_jacobians",
+    "closed_loop_state",
     "closure_distances",
     "direct_kinematics",
     "direct_kinematics_batch",
+    "forward_dynamics",
     "home_actuators",
     "home_configuration",
+    "inverse_dynamics",
     "inverse_kinematics",
     "inverse_kinematics_batch",
     "kin_center",
     "load",
     "load_params",
+    "mjcf_string",
     "orientational_workspace",
     "paper_jacobian",
     "pose_from_xyzrpy",
@@ -79,9 +98,14 @@ __all__ = [
     "run_checks",
     "simplified_jacobian",
     "simulate",
+    "simulate_dynamics",
     "solve_closed_loop",
     "static_forces",
+    "tool_state",
+    "torques_along_path",
+    "torques_along_trajectory",
     "urdf_string",
     "velocity_jacobian",
+    "write_mjcf",
     "write_urdf",
 ]

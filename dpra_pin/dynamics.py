@@ -61,7 +61,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from .closed_loop import check_actuators, closure_distances, solve_closed_loop
+from .closed_loop import check_actuators, solve_closed_loop
 from .errors import InputError, SingularityError
 from .jacobians import DEFAULT_THRESHOLD
 from .model import DpraModel
@@ -304,47 +304,75 @@ class ClosedLoopState:
         return self.J_tool @ self.G
 
 
+@dataclass(frozen=True, eq=False)
+class _Jacobians:
+    K: np.ndarray
+    K_p_inv: np.ndarray
+    G: np.ndarray
+    J_tool: np.ndarray
+    closure_error: float
+
+
 def _jacobians(
-    dyn: ClosedLoopDynamics, data: pin.Data, q: np.ndarray, threshold: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``K``, ``G`` and ``J_tool`` at ``q`` (leaves the placements of ``q`` in ``data``)."""
+    dyn: ClosedLoopDynamics,
+    data: pin.Data,
+    q: np.ndarray,
+    threshold: float,
+    *,
+    gaps: bool = False,
+) -> _Jacobians:
+    """``K``, ``K_p^-1``, ``G``, ``J_tool`` and the closure error at ``q`` (leaves the
+    placements of ``q`` in ``data``).
+
+    The singularity test uses the 1-norm condition number of ``K_p`` (from the inverse
+    computed anyway; within a factor 15 of the 2-norm one). With ``gaps`` the closure
+    error (largest tip-to-anchor distance) is measured too, else it is NaN."""
     model = dyn.model
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
-    K = np.empty((3 * len(dyn.closure_frames), model.nv))
-    for k, (i1, i2) in enumerate(dyn.closure_frames):
-        K[3 * k : 3 * k + 3] = (
+    K = np.concatenate(
+        [
             pin.getFrameJacobian(model, data, i1, _LWA)[:3]
             - pin.getFrameJacobian(model, data, i2, _LWA)[:3]
-        )
+            for i1, i2 in dyn.closure_frames
+        ]
+    )
     J_tool = pin.getFrameJacobian(model, data, dyn.dm.tool_frame, _LWA)
     act, pas = dyn.dm.actuated_idx, dyn.dm.passive_idx
     K_p = K[:, pas]
-    cond = np.linalg.cond(K_p)
+    try:
+        K_p_inv = np.linalg.inv(K_p)
+    except np.linalg.LinAlgError:
+        raise SingularityError("K_p", math.inf, threshold) from None
+    cond = np.abs(K_p).sum(axis=0).max() * np.abs(K_p_inv).sum(axis=0).max()
     if not cond <= threshold:
         raise SingularityError("K_p", float(cond), threshold)
     G = np.zeros((model.nv, 6))
     G[act] = np.eye(6)
-    G[pas] = -np.linalg.solve(K_p, K[:, act])
-    return K, G, J_tool
+    G[pas] = -K_p_inv @ K[:, act]
+    err = math.nan
+    if gaps:
+        d = [data.oMf[i1].translation - data.oMf[i2].translation for i1, i2 in dyn.closure_frames]
+        err = float(np.sqrt(np.square(d).sum(axis=1)).max())
+    return _Jacobians(K, K_p_inv, G, J_tool, err)
 
 
 def _drifts(
-    dyn: ClosedLoopDynamics, data: pin.Data, q: np.ndarray, dq: np.ndarray, K: np.ndarray
+    dyn: ClosedLoopDynamics, data: pin.Data, q: np.ndarray, dq: np.ndarray, jac: _Jacobians
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``c`` (15,), ``h`` (21,) and the tool's classical acceleration at ``ddq = 0``."""
     model = dyn.model
     pin.forwardKinematics(model, data, q, dq, np.zeros(model.nv))
-    c = np.empty(K.shape[0])
-    for k, (i1, i2) in enumerate(dyn.closure_frames):
-        c[3 * k : 3 * k + 3] = (
+    c = np.concatenate(
+        [
             pin.getFrameClassicalAcceleration(model, data, i1, _LWA).linear
             - pin.getFrameClassicalAcceleration(model, data, i2, _LWA).linear
-        )
+            for i1, i2 in dyn.closure_frames
+        ]
+    )
     a_tool = pin.getFrameClassicalAcceleration(model, data, dyn.dm.tool_frame, _LWA).vector
-    pas = dyn.dm.passive_idx
     h = np.zeros(model.nv)
-    h[pas] = -np.linalg.solve(K[:, pas], c)
+    h[dyn.dm.passive_idx] = -jac.K_p_inv @ c
     return c, h, np.array(a_tool)
 
 
@@ -358,19 +386,27 @@ def _state(
     twist: np.ndarray | None = None,
     accel: np.ndarray | None = None,
     threshold: float = DEFAULT_THRESHOLD,
+    closure_error: float | None = None,
 ) -> ClosedLoopState:
-    """The state at a closed ``q`` from actuator rates or from a tool twist/acceleration."""
-    K, G, J_tool = _jacobians(dyn, ws.data, q, threshold)
+    """The state at a closed ``q`` from actuator rates or from a tool twist/acceleration;
+    the closure error is measured unless given."""
+    jac = _jacobians(dyn, ws.data, q, threshold, gaps=closure_error is None)
+    G, J_tool = jac.G, jac.J_tool
+    tool_pose = pin.SE3(ws.data.oMf[dyn.dm.tool_frame])
     J_closed = J_tool @ G
     if da is None:
-        cond = np.linalg.cond(J_closed)
+        try:
+            J_inv = np.linalg.inv(J_closed)
+        except np.linalg.LinAlgError:
+            raise SingularityError("J_closed", math.inf, threshold) from None
+        cond = np.abs(J_closed).sum(axis=0).max() * np.abs(J_inv).sum(axis=0).max()
         if not cond <= threshold:
             raise SingularityError("J_closed", float(cond), threshold)
-        da = np.linalg.solve(J_closed, twist)
+        da = J_inv @ twist
     dq = G @ da
-    c, h, a_tool = _drifts(dyn, ws.data, q, dq, K)
+    c, h, a_tool = _drifts(dyn, ws.data, q, dq, jac)
     if dda is None:
-        dda = np.linalg.solve(J_closed, accel - J_tool @ h - a_tool)
+        dda = J_inv @ (accel - J_tool @ h - a_tool)
     ddq = G @ dda + h
     ws.q_warm = q
     return ClosedLoopState(
@@ -380,14 +416,14 @@ def _state(
         a=q[dyn.dm.actuated_idx].copy(),
         da=np.array(da, dtype=float),
         dda=np.array(dda, dtype=float),
-        K=K,
+        K=jac.K,
         c=c,
         G=G,
         J_tool=J_tool,
         tool_twist=J_tool @ dq,
         tool_acceleration=J_tool @ ddq + a_tool,
-        tool_pose=pin.SE3(ws.data.oMf[dyn.dm.tool_frame]),
-        closure_error=float(closure_distances(dyn.dm, q, ws.kin_data).max()),
+        tool_pose=tool_pose,
+        closure_error=jac.closure_error if closure_error is None else closure_error,
     )
 
 
@@ -410,7 +446,7 @@ def closed_loop_state(
         dda: Their accelerations (m/s^2, rad/s^2).
         q0: Warm start of the closed-loop Newton (default: the workspace's last ``q``).
         ws: Workspace to reuse.
-        threshold: Largest condition number of ``K_p``.
+        threshold: Largest 1-norm condition number of ``K_p``.
 
     Raises:
         InputError, OutOfStrokeError: Bad actuators or rates.
@@ -423,7 +459,7 @@ def closed_loop_state(
     dda = _vec("dda", dda, 6, "m/s^2, rad/s^2")
     warm = q0 if q0 is not None else ws.q_warm
     sol = solve_closed_loop(dyn.dm, a, warm, data=ws.kin_data, cdatas=ws.kin_cdatas)
-    return _state(dyn, ws, sol.q, da=da, dda=dda, threshold=threshold)
+    return _state(dyn, ws, sol.q, da=da, dda=dda, threshold=threshold, closure_error=sol.residual)
 
 
 def tool_state(
@@ -444,7 +480,7 @@ def tool_state(
         acceleration: Classical acceleration of O6 and angular acceleration
             (m/s^2, rad/s^2), world axes.
         ws: Workspace to reuse.
-        threshold: Largest condition number of ``K_p`` and ``J_closed``.
+        threshold: Largest 1-norm condition number of ``K_p`` and ``J_closed``.
 
     Raises:
         UnreachablePoseError, OutOfStrokeError: The pose cannot be reached.
@@ -738,13 +774,12 @@ def simulate_dynamics(
         k4a = accel(t + dt, q4, v4)[0]
         q = pin.integrate(model, q, dt / 6.0 * (k1v + 2.0 * v2 + 2.0 * v3 + v4))
         dq = dq + dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a)
-        drift[k + 1] = closure_distances(dm, q, kin_data).max()
-        K, G, _ = _jacobians(dyn, ws.data, q, math.inf)
-        vdrift[k + 1] = _max_norm3(K @ dq)
+        jac = _jacobians(dyn, ws.data, q, math.inf, gaps=True)
+        drift[k + 1] = jac.closure_error
+        vdrift[k + 1] = _max_norm3(jac.K @ dq)
         if project:
             q = solve_closed_loop(dm, q[dm.actuated_idx], q, data=kin_data, cdatas=ws.kin_cdatas).q
-            K, G, _ = _jacobians(dyn, ws.data, q, math.inf)
-            dq = G @ dq[dm.actuated_idx]
+            dq = _jacobians(dyn, ws.data, q, math.inf).G @ dq[dm.actuated_idx]
         Q[k + 1], V[k + 1] = q, dq
         A[k + 1], T[k + 1] = accel(times[k + 1], q, dq)
     return ForwardDynamicsResult(times, Q, V, A, T, drift, vdrift, float(dt), bool(project))

@@ -56,6 +56,7 @@ __all__ = [
     "build_spec",
     "mjcf_string",
     "mujoco_indices",
+    "settle",
     "write_mjcf",
 ]
 
@@ -341,6 +342,26 @@ def _full_precision(xml: str, model) -> str:
             fill(key, {"qpos": model.key_qpos[k], "ctrl": model.key_ctrl[k]})
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="unicode") + "\n"
+
+
+def settle(model, data, *, max_time: float = 5.0, velocity_tol: float = 1e-10) -> float:
+    """Step MuJoCo until every joint speed is below ``velocity_tol`` (or ``max_time``).
+
+    Checks every 50 steps; ends with ``mj_forward`` so that the data are consistent.
+
+    Returns:
+        The simulated time, s.
+    """
+    import mujoco
+
+    t0 = data.time
+    while data.time - t0 < max_time:
+        for _ in range(50):
+            mujoco.mj_step(model, data)
+        if np.abs(data.qvel).max() < velocity_tol:
+            break
+    mujoco.mj_forward(model, data)
+    return float(data.time - t0)
 
 
 def write_mjcf(path: str | Path, params: Params | None = None, **kwargs) -> Path:

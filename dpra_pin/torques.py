@@ -84,6 +84,7 @@ class TorqueProfile:
         force, moment: The wrench on the tool at O6 (N, N m), world axes.
         payload: Point mass at O6, kg.
         source: ``"path"`` or the CSV file read.
+        actuator_force_limits, drive_ratios: (6,) of the parameters, for the ratings.
     """
 
     times: np.ndarray
@@ -100,6 +101,13 @@ class TorqueProfile:
     moment: tuple[float, float, float]
     payload: float
     source: str
+    actuator_force_limits: np.ndarray
+    drive_ratios: np.ndarray
+
+    @property
+    def rated_motor_torques(self) -> np.ndarray:
+        """(6,) the motors' rated torques (the assumed drives of ``dpra.yaml``), N m."""
+        return self.actuator_force_limits / self.drive_ratios
 
     @property
     def points(self) -> int:
@@ -130,6 +138,7 @@ class TorqueProfile:
             "actuators": list(ACTUATOR_NAMES),
             "units": {"max_actuator_forces_n": "N for L1..L5, N m for theta6"},
             "paper_max_motor_torque_nm": PAPER_MAX_MOTOR_TORQUE,
+            "rated_motor_torques_nm": self.rated_motor_torques.tolist(),
         }
 
 
@@ -266,7 +275,7 @@ def torques_along_path(
     rates = np.array([st.da for st in states])
     _check_speeds(dm, times, rates, path.speed)
     loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
-    return _profile(times, states, loads, path.speed, f, m, mp, "path")
+    return _profile(dm, times, states, loads, path.speed, f, m, mp, "path")
 
 
 def torques_along_trajectory(
@@ -347,10 +356,10 @@ def torques_along_trajectory(
     rates = np.array([st.da for st in states])
     _check_speeds(dm, sample_t, rates, peak * scale)
     loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
-    return _profile(sample_t, states, loads, peak * scale, f, m, mp, source)
+    return _profile(dm, sample_t, states, loads, peak * scale, f, m, mp, source)
 
 
-def _profile(times, states, loads, speed, f, m, mp, source) -> TorqueProfile:
+def _profile(dm, times, states, loads, speed, f, m, mp, source) -> TorqueProfile:
     s_f, s_t, d_f, d_t = (np.array(x) for x in zip(*loads, strict=True))
     return TorqueProfile(
         times=np.asarray(times, dtype=float),
@@ -367,6 +376,8 @@ def _profile(times, states, loads, speed, f, m, mp, source) -> TorqueProfile:
         moment=tuple(float(x) for x in m),
         payload=float(mp),
         source=source,
+        actuator_force_limits=dm.params.actuator_force_limits,
+        drive_ratios=dm.params.drive_ratios,
     )
 
 

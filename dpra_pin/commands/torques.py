@@ -140,7 +140,7 @@ def _table(out: dict) -> str:
         f"N m (on the tool at O6, world axes), payload {load['payload_kg']:g} kg",
         "",
         f"{'actuator':<9}{'static max |F|':>16}{'dynamic max |F|':>17}"
-        f"{'static max |T|':>16}{'dynamic max |T|':>17}",
+        f"{'static max |T|':>16}{'dynamic max |T|':>17}{'rated':>10}",
     ]
     s, d = out["static"], out["dynamic"]
     for k, name in enumerate(ACTUATOR_NAMES):
@@ -149,6 +149,12 @@ def _table(out: dict) -> str:
             f"{name:<9}{s['max_actuator_forces_n'][k]:12.1f} {unit:<3}"
             f"{d['max_actuator_forces_n'][k]:13.1f} {unit:<3}"
             f"{s['max_motor_torques_nm'][k]:12.4f} N m{d['max_motor_torques_nm'][k]:13.4f} N m"
+            f"{out['rated_motor_torques_nm'][k]:8.3f}"
+            + (
+                " (dynamic above rating)"
+                if d["max_motor_torques_nm"][k] > out["rated_motor_torques_nm"][k]
+                else ""
+            )
         )
     lines.append(
         f"paper (Fig. 15): leg motor torques < {out['paper_max_motor_torque_nm']:g} N m "
