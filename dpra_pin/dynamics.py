@@ -91,8 +91,10 @@ __all__ = [
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 #: Baumgarte gains ``(Kp [1/s^2], Kd [1/s])`` of the closures in forward dynamics: the
-#: closure error obeys ``e'' + Kd e' + Kp e = 0`` (critically damped at 100 rad/s).
-DEFAULT_BAUMGARTE = (1.0e4, 2.0e2)
+#: closure error obeys ``e'' + Kd e' + Kp e = 0`` (critically damped at 10 rad/s). Stiffer
+#: gains react to the O(dt^2) gaps of RK4's intermediate stages and cost accuracy
+#: (1e4, 2e2: 2e-8 m of actuator error after 0.5 s at dt = 2 ms, against 6e-13 m here).
+DEFAULT_BAUMGARTE = (1.0e2, 2.0e1)
 
 
 # ------------------------------------------------------------------------------------

@@ -160,9 +160,9 @@ def test_forward_dynamics_inverts_inverse_dynamics(dm, dyn, params, rng):
         np.testing.assert_allclose(again.tau_a, res.tau_a, atol=1e-8 * np.abs(res.tau_a).max())
 
 
-# Without the projection the states drift off the loops by ~1e-10 m, 1e-8 m/s, and the
-# Baumgarte terms (Kd 200/s) accelerate them back: forces recovered to ~3e-6 only.
-@pytest.mark.parametrize(("project", "rtol"), [(True, 1e-7), (False, 1e-5)])
+# Without the projection the states drift off the loops (1e-12 m, 1e-11 m/s in 0.2 s) and
+# the Baumgarte terms accelerate them back: the forces are recovered a little less well.
+@pytest.mark.parametrize(("project", "rtol"), [(True, 1e-9), (False, 1e-7)])
 def test_simulated_motion_follows_the_planned_one_and_forces_are_recovered(
     dm, dyn, params, project, rtol
 ):
@@ -183,8 +183,8 @@ def test_simulated_motion_follows_the_planned_one_and_forces_are_recovered(
     follow = max(
         np.abs(q[dm.actuated_idx] - traj(t)[0]).max() for t, q in zip(res.times, res.q, strict=True)
     )
-    assert follow < 1e-7, follow
-    assert res.max_closure_drift < 1e-9 and res.max_velocity_drift < 1e-7
+    assert follow < 1e-10, follow
+    assert res.max_closure_drift < 1e-11 and res.max_velocity_drift < 1e-9
     ws = dyn.create_workspace()
     for k in range(0, len(res.times), 20):
         q, dq, ddq = res.q[k], res.dq[k], res.ddq[k]
