@@ -41,9 +41,9 @@ from .dynamics import (
 from .errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
 from .limits import check_limits
 from .model import DpraModel
-from .params import ACTUATOR_NAMES
+from .params import ACTUATOR_NAMES, Params
 from .simulation import LinePath, WorkspaceExitError
-from .statics import static_forces
+from .statics import drive_use, static_forces
 
 __all__ = [
     "DEFAULT_POINTS",
@@ -84,7 +84,7 @@ class TorqueProfile:
         force, moment: The wrench on the tool at O6 (N, N m), world axes.
         payload: Point mass at O6, kg.
         source: ``"path"`` or the CSV file read.
-        actuator_force_limits, drive_ratios: (6,) of the parameters, for the ratings.
+        params: The design parameters (the drives' ratings).
     """
 
     times: np.ndarray
@@ -101,13 +101,13 @@ class TorqueProfile:
     moment: tuple[float, float, float]
     payload: float
     source: str
-    actuator_force_limits: np.ndarray
-    drive_ratios: np.ndarray
+    params: Params
 
     @property
     def rated_motor_torques(self) -> np.ndarray:
         """(6,) the motors' rated torques (the assumed drives of ``dpra.yaml``), N m."""
-        return self.actuator_force_limits / self.drive_ratios
+        p = self.params
+        return np.array([p.leg_motor_rated_torque] * 5 + [p.roll_motor_rated_torque])
 
     @property
     def points(self) -> int:
@@ -121,6 +121,7 @@ class TorqueProfile:
             return {
                 "max_actuator_forces_n": np.abs(forces).max(axis=0).tolist(),
                 "max_motor_torques_nm": np.abs(torques).max(axis=0).tolist(),
+                "max_drive_use": drive_use(self.params, forces).max(axis=0).tolist(),
             }
 
         return {
@@ -136,7 +137,10 @@ class TorqueProfile:
             "static": block(self.static_forces, self.static_motor_torques),
             "dynamic": block(self.dynamic_forces, self.dynamic_motor_torques),
             "actuators": list(ACTUATOR_NAMES),
-            "units": {"max_actuator_forces_n": "N for L1..L5, N m for theta6"},
+            "units": {
+                "max_actuator_forces_n": "N for L1..L5, N m for theta6",
+                "max_drive_use": "|load| / drive limit at the rated motor torque",
+            },
             "paper_max_motor_torque_nm": PAPER_MAX_MOTOR_TORQUE,
             "rated_motor_torques_nm": self.rated_motor_torques.tolist(),
         }
@@ -376,8 +380,7 @@ def _profile(dm, times, states, loads, speed, f, m, mp, source) -> TorqueProfile
         moment=tuple(float(x) for x in m),
         payload=float(mp),
         source=source,
-        actuator_force_limits=dm.params.actuator_force_limits,
-        drive_ratios=dm.params.drive_ratios,
+        params=dm.params,
     )
 
 

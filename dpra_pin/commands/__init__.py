@@ -9,6 +9,7 @@ from __future__ import annotations
 from . import (
     bench,
     check,
+    clearance,
     jacobian,
     kinematics,
     mjcf,
@@ -23,6 +24,7 @@ from . import (
 REGISTRY = [
     urdf.register,
     kinematics.register,
+    clearance.register,
     jacobian.register,
     check.register,
     view.register,
