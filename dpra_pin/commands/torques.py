@@ -48,7 +48,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--end", nargs=3, type=float, metavar=("X", "Y", "Z"), help="path end (m)")
     parser.add_argument(
-        "--accel-time", type=float, default=None, metavar="S", help="ramp duration (s, 0.1)"
+        "--accel-time",
+        type=float,
+        default=None,
+        metavar="S",
+        help="duration of each speed ramp (s; default 0.1)",
     )
     parser.add_argument(
         "--force",
