@@ -341,14 +341,7 @@ def _jacobians(
     )
     J_tool = pin.getFrameJacobian(model, data, dyn.dm.tool_frame, _LWA)
     act, pas = dyn.dm.actuated_idx, dyn.dm.passive_idx
-    K_p = K[:, pas]
-    try:
-        K_p_inv = np.linalg.inv(K_p)
-    except np.linalg.LinAlgError:
-        raise SingularityError("K_p", math.inf, threshold) from None
-    cond = np.abs(K_p).sum(axis=0).max() * np.abs(K_p_inv).sum(axis=0).max()
-    if not cond <= threshold:
-        raise SingularityError("K_p", float(cond), threshold)
+    K_p_inv = _inverse("K_p", K[:, pas], threshold)
     G = np.zeros((model.nv, 6))
     G[act] = np.eye(6)
     G[pas] = -K_p_inv @ K[:, act]
@@ -357,6 +350,18 @@ def _jacobians(
         d = [data.oMf[i1].translation - data.oMf[i2].translation for i1, i2 in dyn.closure_frames]
         err = float(np.sqrt(np.square(d).sum(axis=1)).max())
     return _Jacobians(K, K_p_inv, G, J_tool, err)
+
+
+def _inverse(name: str, A: np.ndarray, threshold: float) -> np.ndarray:
+    """``A^-1``, refused when ``A``'s 1-norm condition number exceeds ``threshold``."""
+    try:
+        inv = np.linalg.inv(A)
+    except np.linalg.LinAlgError:
+        raise SingularityError(name, math.inf, threshold) from None
+    cond = np.abs(A).sum(axis=0).max() * np.abs(inv).sum(axis=0).max()
+    if not cond <= threshold:
+        raise SingularityError(name, float(cond), threshold)
+    return inv
 
 
 def _drifts(
@@ -395,15 +400,9 @@ def _state(
     jac = _jacobians(dyn, ws.data, q, threshold, gaps=closure_error is None)
     G, J_tool = jac.G, jac.J_tool
     tool_pose = pin.SE3(ws.data.oMf[dyn.dm.tool_frame])
-    J_closed = J_tool @ G
+    if da is None or dda is None:
+        J_inv = _inverse("J_closed", J_tool @ G, threshold)
     if da is None:
-        try:
-            J_inv = np.linalg.inv(J_closed)
-        except np.linalg.LinAlgError:
-            raise SingularityError("J_closed", math.inf, threshold) from None
-        cond = np.abs(J_closed).sum(axis=0).max() * np.abs(J_inv).sum(axis=0).max()
-        if not cond <= threshold:
-            raise SingularityError("J_closed", float(cond), threshold)
         da = J_inv @ twist
     dq = G @ da
     c, h, a_tool = _drifts(dyn, ws.data, q, dq, jac)

@@ -351,6 +351,11 @@ def test_library_errors_are_typed(dm):
     torques_along_path(dm, LinePath(speed=0.9 * info.value.max_speed, accel_time=0.05), points=20)
     with pytest.raises((UnreachablePoseError, OutOfStrokeError)):
         torques_along_path(dm, LinePath(start=(-1.5, 0.0, 1.7)), points=20)
-    t = np.array([0.0, 0.2, 0.1])
+    for speed in (0.0, -0.2, math.nan):
+        with pytest.raises(InputError):
+            torques_along_path(dm, LinePath(speed=speed), points=20)
+    rows = np.tile(home_actuators(dm.params), (3, 1))
     with pytest.raises(InputError):
-        torques_along_trajectory(dm, t, np.tile(home_actuators(dm.params), (3, 1)))
+        torques_along_trajectory(dm, np.array([0.0, 0.2, 0.1]), rows)
+    with pytest.raises(InputError):
+        torques_along_trajectory(dm, np.array([0.0, 0.1, 0.2]), rows, speed=-1.0)

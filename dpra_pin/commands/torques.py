@@ -77,7 +77,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="KG",
         help=f"point mass at O6 (kg; default {PAPER_PAYLOAD:g})",
     )
-    parser.add_argument("--plots", metavar="DIR", help="write a Fig. 15-like PNG to DIR")
+    parser.add_argument(
+        "--plots",
+        metavar="DIR",
+        help="write a Fig. 15-like PNG to DIR ('wrote FILE' on stdout, on stderr with --json)",
+    )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run)
