@@ -17,7 +17,8 @@ from pathlib import Path
 
 import yaml
 
-from .errors import ParameterError
+from .errors import InputError, ParameterError
+from .files import atomic_write, check_output_file
 from .params import Params, load_params
 
 __all__ = [
@@ -106,7 +107,13 @@ def _urdf_cached(params: Params) -> str:
 
     with tempfile.TemporaryDirectory(prefix="dpra_") as tmp:
         yaml_file = params.to_yaml(Path(tmp) / "params.yaml")
-        doc = xacro.process_file(str(xacro_path()), mappings={"params": str(yaml_file)})
+        try:
+            doc = xacro.process_file(str(xacro_path()), mappings={"params": str(yaml_file)})
+        except Exception as exc:  # xacro raises its own and Python's errors alike
+            message = " ".join(str(exc).split())
+            raise ParameterError(
+                "params", "(the values given)", f"xacro failed: {message}"
+            ) from None
     # xacro's banner names the absolute path of the installed xacro file: drop it, so the
     # URDF is the same on every machine.
     for node in list(doc.childNodes):
@@ -125,11 +132,17 @@ def urdf_string(params: Params | None = None) -> str:
     Args:
         params: Design parameters; ``None`` uses the packaged defaults.
     """
-    return _urdf_cached(params if params is not None else load_params())
+    params = params if params is not None else load_params()
+    if not isinstance(params, Params):
+        raise InputError("params", params, "must be a dpra_pin.params.Params")
+    return _urdf_cached(params)
 
 
 def write_urdf(path: str | Path, params: Params | None = None) -> Path:
-    """Write the URDF to ``path`` and return the path."""
-    path = Path(path)
-    path.write_text(urdf_string(params))
-    return path
+    """Write the URDF to ``path`` (atomically) and return the path.
+
+    Raises:
+        InputError: ``path`` cannot be written.
+    """
+    check_output_file(path, "urdf")
+    return atomic_write(path, urdf_string(params), "urdf")

@@ -27,6 +27,12 @@ class DpraError(Exception):
     """Root of every error raised by dpra_pin."""
 
 
+def _short(value: object, limit: int = 80) -> str:
+    """``repr(value)`` cut to ``limit`` characters, on one line."""
+    text = " ".join(repr(value).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 class ParameterError(DpraError, ValueError):
     """A design parameter is unknown, not a number, or out of its allowed range.
 
@@ -40,7 +46,7 @@ class ParameterError(DpraError, ValueError):
         self.name = name
         self.value = value
         self.reason = reason
-        super().__init__(f"parameter {name!r} = {value!r}: {reason}")
+        super().__init__(f"parameter {_short(name)} = {_short(value)}: {reason}")
 
 
 class InputError(DpraError, ValueError):

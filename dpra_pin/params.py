@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
+import os
+import re
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
-from typing import TypeVar
+from typing import ClassVar, TypeVar
 
 import numpy as np
 import yaml
@@ -38,16 +41,39 @@ ACTUATOR_NAMES: tuple[str, ...] = ("L1", "L2", "L3", "L4", "L5", "theta6")
 _HALF_PI = math.pi / 2
 
 
-def _spec(kind: str, low: float | None = None, high: float | None = None) -> dict:
+#: Largest length accepted for any size (m): a robot of tens of metres is a typo.
+MAX_LENGTH = 10.0
+#: Smallest positive size (m): below a millimetre the formulas lose their precision.
+MIN_LENGTH = 1e-3
+
+
+def _spec(kind: str, low: float, high: float) -> dict:
+    """A range: ``kind`` is ``"open"`` ``(low, high)``, ``"closed"`` ``[low, high]`` or
+    ``"halfopen"`` ``(low, high]``."""
     return {"kind": kind, "low": low, "high": high}
 
 
-def _positive() -> dict:
-    return _spec("open", 0.0, None)
+def _length() -> dict:
+    """A size that must be positive: [1 mm, 10 m]."""
+    return _spec("closed", MIN_LENGTH, MAX_LENGTH)
 
 
-def _nonnegative() -> dict:
-    return _spec("closed", 0.0, None)
+def _offset() -> dict:
+    """A size that may be zero: [0, 10 m]."""
+    return _spec("closed", 0.0, MAX_LENGTH)
+
+
+def _angle_limit() -> dict:
+    """A half-range of a joint: (0, 90) deg."""
+    return _spec("open", 0.0, _HALF_PI)
+
+
+def _efficiency() -> dict:
+    return _spec("halfopen", 0.0, 1.0)
+
+
+def _mass() -> dict:
+    return _spec("closed", 0.0, 1e5)
 
 
 @dataclass(frozen=True)
@@ -58,60 +84,61 @@ class Params:
     the paper's and which are assumed. Build one with :func:`load_params`.
     """
 
-    rB1: float = field(metadata=_positive())
-    rP1: float = field(metadata=_nonnegative())
-    rB2: float = field(metadata=_nonnegative())
-    rP2: float = field(metadata=_positive())
-    cp: float = field(metadata=_nonnegative())
-    zeta1: float = field(metadata=_spec("open", 0.0, _HALF_PI))
-    zeta2: float = field(metadata=_spec("open", 0.0, _HALF_PI))
-    L13_min: float = field(metadata=_positive())
-    L13_max: float = field(metadata=_positive())
-    L45_min: float = field(metadata=_positive())
-    L45_max: float = field(metadata=_positive())
+    rB1: float = field(metadata=_length())
+    rP1: float = field(metadata=_offset())
+    rB2: float = field(metadata=_offset())
+    rP2: float = field(metadata=_length())
+    cp: float = field(metadata=_offset())
+    zeta1: float = field(metadata=_angle_limit())
+    zeta2: float = field(metadata=_angle_limit())
+    L13_min: float = field(metadata=_length())
+    L13_max: float = field(metadata=_length())
+    L45_min: float = field(metadata=_length())
+    L45_max: float = field(metadata=_length())
     theta6_min: float = field(metadata=_spec("closed", -2 * math.pi, 2 * math.pi))
     theta6_max: float = field(metadata=_spec("closed", -2 * math.pi, 2 * math.pi))
-    h2: float = field(metadata=_nonnegative())
-    l2: float = field(metadata=_positive())
-    d6: float = field(metadata=_nonnegative())
-    theta12_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
-    theta3_min: float = field(metadata=_positive())
-    theta3_max: float = field(metadata=_positive())
-    theta45_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
-    leg_u_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
-    sph13_cone_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
-    sph45_cone_limit: float = field(metadata=_spec("open", 0.0, _HALF_PI))
-    screw_lead: float = field(metadata=_positive())
-    screw_efficiency: float = field(metadata=_spec("halfopen", 0.0, 1.0))
-    worm_ratio: float = field(metadata=_positive())
-    worm_efficiency: float = field(metadata=_spec("halfopen", 0.0, 1.0))
-    leg_motor_rated_torque: float = field(metadata=_positive())
-    leg_motor_rated_speed: float = field(metadata=_positive())
-    leg_motor_rotor_inertia: float = field(metadata=_nonnegative())
-    roll_motor_rated_torque: float = field(metadata=_positive())
-    roll_motor_rated_speed: float = field(metadata=_positive())
-    roll_motor_rotor_inertia: float = field(metadata=_nonnegative())
-    mass_base_1: float = field(metadata=_nonnegative())
-    mass_central_u: float = field(metadata=_nonnegative())
-    mass_platform_1: float = field(metadata=_nonnegative())
-    mass_base_2: float = field(metadata=_nonnegative())
-    mass_platform_2: float = field(metadata=_nonnegative())
-    mass_tool: float = field(metadata=_nonnegative())
-    mass_leg_cross: float = field(metadata=_nonnegative())
-    mass_leg_cylinder: float = field(metadata=_nonnegative())
-    mass_leg_rod: float = field(metadata=_nonnegative())
-    visual_leg_radius: float = field(metadata=_positive())
-    visual_rod_radius: float = field(metadata=_positive())
-    visual_post_radius: float = field(metadata=_positive())
-    visual_disc_thickness: float = field(metadata=_positive())
-    visual_cylinder_length: float = field(metadata=_positive())
-    spherical_housing_radius: float = field(metadata=_positive())
-    central_guide_length: float = field(metadata=_positive())
-    central_rod_length: float = field(metadata=_positive())
+    h2: float = field(metadata=_offset())
+    l2: float = field(metadata=_length())
+    d6: float = field(metadata=_offset())
+    theta12_limit: float = field(metadata=_angle_limit())
+    theta3_min: float = field(metadata=_length())
+    theta3_max: float = field(metadata=_length())
+    theta45_limit: float = field(metadata=_angle_limit())
+    leg_u_limit: float = field(metadata=_angle_limit())
+    sph13_cone_limit: float = field(metadata=_angle_limit())
+    sph45_cone_limit: float = field(metadata=_angle_limit())
+    screw_lead: float = field(metadata=_spec("closed", 1e-4, 1.0))
+    screw_efficiency: float = field(metadata=_efficiency())
+    worm_ratio: float = field(metadata=_spec("closed", 1.0, 1e4))
+    worm_efficiency: float = field(metadata=_efficiency())
+    leg_motor_rated_torque: float = field(metadata=_spec("halfopen", 0.0, 1e4))
+    leg_motor_rated_speed: float = field(metadata=_spec("halfopen", 0.0, 1e5))
+    leg_motor_rotor_inertia: float = field(metadata=_spec("closed", 0.0, 10.0))
+    roll_motor_rated_torque: float = field(metadata=_spec("halfopen", 0.0, 1e4))
+    roll_motor_rated_speed: float = field(metadata=_spec("halfopen", 0.0, 1e5))
+    roll_motor_rotor_inertia: float = field(metadata=_spec("closed", 0.0, 10.0))
+    mass_base_1: float = field(metadata=_mass())
+    mass_central_u: float = field(metadata=_mass())
+    mass_platform_1: float = field(metadata=_mass())
+    mass_base_2: float = field(metadata=_mass())
+    mass_platform_2: float = field(metadata=_mass())
+    mass_tool: float = field(metadata=_mass())
+    mass_leg_cross: float = field(metadata=_mass())
+    mass_leg_cylinder: float = field(metadata=_mass())
+    mass_leg_rod: float = field(metadata=_mass())
+    visual_leg_radius: float = field(metadata=_length())
+    visual_rod_radius: float = field(metadata=_length())
+    visual_post_radius: float = field(metadata=_length())
+    visual_disc_thickness: float = field(metadata=_length())
+    visual_cylinder_length: float = field(metadata=_length())
+    spherical_housing_radius: float = field(metadata=_length())
+    central_guide_length: float = field(metadata=_length())
+    central_rod_length: float = field(metadata=_length())
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
+            value = _as_float(f.name, getattr(self, f.name))
+            object.__setattr__(self, f.name, value)
             _check_range(f.name, value, f.metadata)
         for low, high in (
             ("L13_min", "L13_max"),
@@ -122,8 +149,11 @@ class Params:
             lo, hi = getattr(self, low), getattr(self, high)
             if not lo < hi:
                 raise ParameterError(low, lo, f"must be less than {high} = {hi!r}")
-        if self.cp >= self.L45_min:
-            raise ParameterError("cp", self.cp, f"must be less than L45_min = {self.L45_min!r}")
+        shortest = min(self.L13_min, self.L45_min)
+        if self.cp >= shortest:
+            raise ParameterError(
+                "cp", self.cp, f"must be less than the shortest stroke end {shortest!r} m"
+            )
         top = self.theta3_min - self.visual_disc_thickness / 2
         if self.central_guide_length > top:
             raise ParameterError(
@@ -260,7 +290,7 @@ class Params:
 
 
 def _as_float(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterError(name, value, "must be a number (SI units)")
     value = float(value)
     if not math.isfinite(value):
@@ -318,13 +348,73 @@ def default_params_path() -> Path:
     return Path(str(resources.files("dpra_pin.data") / "config" / "dpra.yaml"))
 
 
-def _read_yaml(path: Path) -> dict:
+#: Largest parameter file read (bytes); the packaged one is about 5 KB.
+MAX_PARAMS_FILE = 1 << 20
+
+# YAML 1.1 reads 2e-2 or 1E3 (no decimal point) as strings; a parameter file means numbers.
+_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
+
+
+class _ParamsLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, stricter: no aliases (no expansion bombs), no duplicate
+    keys, and exponent floats without a decimal point are numbers."""
+
+    # a copy, so that the resolver added below does not change yaml.SafeLoader
+    yaml_implicit_resolvers: ClassVar[dict] = {
+        k: list(v) for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
+    }
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            mark = self.peek_event().start_mark
+            raise yaml.composer.ComposerError(
+                None, None, "aliases (*name) are not allowed in a parameter file", mark
+            )
+        return super().compose_node(parent, index)
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r}", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+_ParamsLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT, list("-+0123456789"))
+
+
+def _yaml_message(exc: yaml.YAMLError) -> str:
+    """One line: what is wrong and where."""
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    return f"not valid YAML{where}: {problem}"
+
+
+def _read_yaml(path: object) -> dict:
+    if not isinstance(path, (str, os.PathLike)) or isinstance(path, bytes):
+        raise ParameterError("params", path, "must be the path of a YAML file")
+    path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        if path.stat().st_size > MAX_PARAMS_FILE:
+            raise ParameterError(
+                "params", str(path), f"is larger than {MAX_PARAMS_FILE} bytes: not a parameter file"
+            )
+        text = path.read_bytes().decode("utf-8")
     except OSError as exc:
         raise ParameterError("params", str(path), f"cannot read: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise ParameterError("params", str(path), "is not UTF-8 text") from None
+    try:
+        data = yaml.load(text, Loader=_ParamsLoader)
     except yaml.YAMLError as exc:
-        raise ParameterError("params", str(path), f"not valid YAML: {exc}") from None
+        raise ParameterError("params", str(path), _yaml_message(exc)) from None
+    except RecursionError:
+        raise ParameterError("params", str(path), "is nested too deeply") from None
     if not isinstance(data, dict):
         raise ParameterError("params", str(path), "must be a mapping of name: value")
     return data
@@ -367,7 +457,7 @@ def load_params(
     """
     values = _read_yaml(default_params_path())
     if path is not None:
-        values.update(_read_yaml(Path(path)))
+        values.update(_read_yaml(path))
     if overrides:
         values.update(overrides)
     return Params.from_mapping(values)

@@ -1,5 +1,6 @@
 import math
 
+import numpy as np
 import pytest
 import yaml
 
@@ -38,8 +39,13 @@ def test_override_and_user_file(tmp_path):
 @pytest.mark.parametrize(
     ("overrides", "name", "words"),
     [
-        ({"rB1": -0.1}, "rB1", "(0, inf)"),
-        ({"rP2": 0.0}, "rP2", "(0, inf)"),
+        ({"rB1": -0.1}, "rB1", "[0.001, 10]"),
+        ({"rP2": 0.0}, "rP2", "[0.001, 10]"),
+        ({"rB1": 1e300}, "rB1", "[0.001, 10]"),
+        ({"d6": 1e300}, "d6", "[0, 10]"),
+        ({"rB1": 1e-300}, "rB1", "[0.001, 10]"),
+        ({"mass_tool": -1.0}, "mass_tool", "[0, 100000]"),
+        ({"cp": 0.8}, "cp", "shortest stroke end"),
         ({"L13_min": 1.2}, "L13_min", "less than L13_max"),
         ({"L45_max": 0.6}, "L45_min", "less than L45_max"),
         ({"bogus": 1.0}, "bogus", "unknown parameter"),
@@ -50,9 +56,9 @@ def test_override_and_user_file(tmp_path):
         ({"screw_efficiency": 1.5}, "screw_efficiency", "(0, 1]"),
         ({"sph13_cone_limit": 0.0}, "sph13_cone_limit", "(0, 1.5708)"),
         ({"sph45_cone_limit": 1.6}, "sph45_cone_limit", "(0, 1.5708)"),
-        ({"leg_motor_rated_torque": 0.0}, "leg_motor_rated_torque", "(0, inf)"),
-        ({"roll_motor_rated_speed": -1.0}, "roll_motor_rated_speed", "(0, inf)"),
-        ({"spherical_housing_radius": -0.01}, "spherical_housing_radius", "(0, inf)"),
+        ({"leg_motor_rated_torque": 0.0}, "leg_motor_rated_torque", "(0, 10000]"),
+        ({"roll_motor_rated_speed": -1.0}, "roll_motor_rated_speed", "(0, 100000]"),
+        ({"spherical_housing_radius": -0.01}, "spherical_housing_radius", "[0.001, 10]"),
         ({"central_guide_length": 0.9}, "central_guide_length", "below Platform-1"),
         ({"central_rod_length": 0.3}, "central_rod_length", "stay in its guide"),
         ({"central_rod_length": 0.75}, "central_rod_length", "central universal joint"),
@@ -86,3 +92,53 @@ def test_bad_user_file(tmp_path):
 def test_params_are_frozen(params):
     with pytest.raises(AttributeError):
         params.cp = 1.0
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("cp: 0.02\ncp: 0.03\n", "line 2, column 1: duplicate key 'cp'"),
+        ("a: &x [1, 2]\nb: *x\n", "aliases (*name) are not allowed"),
+        ("cp: [1, 2\n", "not valid YAML at line 2"),
+        ("cp: {a: 1}\n", "must be a number"),
+        ("cp\n", "mapping of name: value"),
+    ],
+)
+def test_bad_yaml_is_one_line(tmp_path, text, words):
+    f = tmp_path / "p.yaml"
+    f.write_text(text)
+    with pytest.raises(ParameterError) as info:
+        load_params(f)
+    assert words in str(info.value) and "\n" not in str(info.value)
+
+
+def test_yaml_bytes_that_are_not_text(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_bytes(bytes(range(256)) * 4)
+    with pytest.raises(ParameterError, match="UTF-8"):
+        load_params(f)
+    f.write_text("cp: 1\n", encoding="utf-16")
+    with pytest.raises(ParameterError, match="UTF-8"):
+        load_params(f)
+    f.write_bytes(b"# " + b"x" * (2 << 20))
+    with pytest.raises(ParameterError, match="larger than"):
+        load_params(f)
+
+
+def test_exponent_floats_are_numbers(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text("cp: 2e-2\nl2: 7.1E-1\nrP2: 15e-2\n")
+    p = load_params(f)
+    assert (p.cp, p.l2, p.rP2) == (0.02, 0.71, 0.15)
+    assert yaml.safe_load("x: 2e-2") == {"x": "2e-2"}  # PyYAML itself is left alone
+
+
+def test_params_built_directly_are_validated(params):
+    with pytest.raises(ParameterError, match="must be a number"):
+        params.replace(cp="x")
+    with pytest.raises(ParameterError, match="finite"):
+        params.replace(l2=float("inf"))
+    assert params.replace(l2=np.float64(0.7)).l2 == 0.7
+    assert params.replace(worm_ratio=np.int64(60)).worm_ratio == 60.0
+    with pytest.raises(ParameterError, match="path of a YAML file"):
+        load_params(5)
