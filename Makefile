@@ -1,34 +1,52 @@
 # Two entry points on a fresh machine with Python 3.11+ (each sets up .venv itself):
 #   make run    generate the URDF and run the closed-loop checks
-#   make test   lint, format check and the test suite
+#   make test   lint, format check and the whole test suite
+# and, once set up:
+#   make quick  the tests without the slow and the browser ones (under 30 s)
+#   make dev    an editable install with the test tools, for working on the code
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.dpra-installed
-SOURCES := pyproject.toml $(shell find dpra_pin description -name '*.py' -o -name '*.yaml' -o -name '*.xacro')
+RUN_STAMP := $(VENV)/.dpra-run
+TEST_STAMP := $(VENV)/.dpra-test
+SOURCES := pyproject.toml $(shell find dpra_pin description -name '*.py' -o -name '*.yaml' -o -name '*.xacro' -o -name '*.srdf')
+PIP := $(BIN)/python -m pip install --disable-pip-version-check --progress-bar off
 
-.PHONY: run test lint bench clean
+.PHONY: run test quick lint bench dev clean
 
-$(STAMP): $(SOURCES)
-	test -x $(BIN)/python || $(PY) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q ".[test]"
-	touch $(STAMP)
+$(BIN)/python:
+	@echo "make: creating the virtual environment $(VENV)"
+	$(PY) -m venv $(VENV)
 
-run: $(STAMP)
-	mkdir -p out
+$(RUN_STAMP): $(SOURCES) | $(BIN)/python
+	@echo "make: installing dpra_pin and what it needs to run (pin, xacro, yourdfpy, meshcat, ...)"
+	$(PIP) .
+	touch $(RUN_STAMP)
+
+$(TEST_STAMP): $(SOURCES) | $(BIN)/python
+	@echo "make: installing dpra_pin with its test tools (pytest, ruff, hypothesis, mujoco, ...)"
+	$(PIP) ".[test]"
+	touch $(TEST_STAMP) $(RUN_STAMP)
+
+run: $(RUN_STAMP)
 	$(BIN)/dpra urdf -o out/dpra.urdf
 	$(BIN)/dpra check
 
-lint: $(STAMP)
+lint: $(TEST_STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
 test: lint
 	$(BIN)/pytest
 
-bench: $(STAMP)
+quick: $(TEST_STAMP)
+	$(BIN)/pytest -m "not slow and not browser"
+
+bench: $(RUN_STAMP)
 	$(BIN)/dpra bench
+
+dev: | $(BIN)/python
+	$(PIP) -e ".[test]"
 
 clean:
 	rm -rf $(VENV) out build *.egg-info

@@ -6,8 +6,7 @@ import argparse
 import sys
 
 from ..cli import add_params_options, params_from_args
-from ..description import urdf_string
-from ..errors import InputError
+from ..description import urdf_string, write_urdf
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -24,14 +23,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Write the URDF to ``--output`` or stdout."""
-    text = urdf_string(params_from_args(args))
+    """Write the URDF to ``--output`` (atomically; "wrote FILE" on stderr) or stdout."""
+    params = params_from_args(args)
     if args.output:
-        try:
-            with open(args.output, "w") as fh:
-                fh.write(text)
-        except OSError as exc:
-            raise InputError("--output", args.output, f"cannot write: {exc.strerror}") from None
+        path = write_urdf(args.output, params)
+        sys.stderr.write(f"wrote {path}\n")
     else:
-        sys.stdout.write(text)
+        sys.stdout.write(urdf_string(params))
     return 0
