@@ -40,10 +40,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .atomic import atomic_write_text
 from .description import load_closures, srdf_string, urdf_string
 from .dynamics import reflected_inertias
 from .errors import InputError
+from .files import atomic_write, check_output_file
 from .home import home_configuration
 from .model import DpraModel, load
 from .params import Params, load_params
@@ -374,5 +374,10 @@ def settle(model, data, *, max_time: float = 5.0, velocity_tol: float = 1e-10) -
 
 
 def write_mjcf(path: str | Path, params: Params | None = None, **kwargs) -> Path:
-    """Write the MJCF to ``path`` atomically; return the path."""
-    return atomic_write_text(path, mjcf_string(params, **kwargs))
+    """Write the MJCF to ``path`` atomically; return the path.
+
+    Raises:
+        InputError: A path that cannot be written (checked before the model is built).
+    """
+    check_output_file(path, "MJCF file")
+    return atomic_write(path, mjcf_string(params, **kwargs), "MJCF file")

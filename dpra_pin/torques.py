@@ -29,7 +29,6 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .atomic import atomic_path
 from .dynamics import (
     ClosedLoopDynamics,
     ClosedLoopState,
@@ -39,6 +38,7 @@ from .dynamics import (
     tool_state,
 )
 from .errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
+from .files import atomic_write, check_output_dir
 from .limits import check_limits
 from .model import DpraModel
 from .params import ACTUATOR_NAMES, Params
@@ -391,12 +391,14 @@ def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
     Returns:
         The paths written.
     """
+    import io
+
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    directory = Path(directory)
+    directory = check_output_dir(directory, "plots folder")
     t = profile.times
     fig, (ax1, ax2) = plt.subplots(
         2, 1, figsize=(8, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1.4]}
@@ -429,8 +431,7 @@ def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    out = directory / f"torques_{profile.speed:.3g}mps.png"
-    with atomic_path(out) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, dpi=110, format="png")
     plt.close(fig)
-    return [out]
+    return [atomic_write(directory / f"torques_{profile.speed:.3g}mps.png", buffer.getvalue())]

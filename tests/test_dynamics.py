@@ -331,6 +331,15 @@ def test_cli_torques_bad_input(argv, needle, capsys):
     assert err.count("\n") == 1 and needle in err and "Traceback" not in err
 
 
+def test_cli_output_paths_are_checked_first(tmp_path, capsys):
+    a_file = tmp_path / "file.txt"
+    a_file.write_text("x")
+    assert main(["torques", "--plots", str(a_file)]) == 2
+    assert main(["mjcf", "-o", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 2 and "folder" in err
+
+
 def test_cli_torques_csv_with_time_going_back(tmp_path, capsys):
     a = home_actuators()
     rows = ["t,L1,L2,L3,L4,L5,theta6"]

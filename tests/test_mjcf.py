@@ -64,7 +64,7 @@ def _site_gap(m, d):
 def test_cli_writes_the_file_atomically(tmp_path, capsys):
     out = tmp_path / "sub" / "dpra.xml"
     assert main(["mjcf", "-o", str(out), "--actuators", "motor", "--payload", "5"]) == 0
-    assert capsys.readouterr().out == f"wrote {out}\n"
+    assert capsys.readouterr().err == f"wrote {out}\n"
     assert [p.name for p in out.parent.iterdir()] == ["dpra.xml"]
     m = mujoco.MjModel.from_xml_path(str(out))
     assert m.body_mass[m.body("tool").id] == 5.0

@@ -6,7 +6,6 @@ import argparse
 import sys
 
 from ..cli import add_params_options, params_from_args
-from ..errors import InputError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -39,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Write the MJCF to ``--output`` or stdout."""
+    """Write the MJCF to ``--output`` (atomically; "wrote FILE" on stderr) or stdout."""
     from ..mjcf import MujocoSettings, mjcf_string, write_mjcf
 
     params = params_from_args(args)
@@ -49,11 +48,8 @@ def run(args: argparse.Namespace) -> int:
         "settings": MujocoSettings(timestep=args.timestep),
     }
     if args.output:
-        try:
-            path = write_mjcf(args.output, params, **kwargs)
-        except OSError as exc:
-            raise InputError("--output", args.output, f"cannot write: {exc.strerror}") from None
-        sys.stdout.write(f"wrote {path}\n")
+        path = write_mjcf(args.output, params, **kwargs)
+        sys.stderr.write(f"wrote {path}\n")
     else:
         sys.stdout.write(mjcf_string(params, **kwargs))
     return 0

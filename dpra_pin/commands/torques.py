@@ -9,6 +9,7 @@ import sys
 
 from ..cli import add_params_options, emit_json, params_from_args
 from ..errors import InputError
+from ..files import check_output_dir
 from ..params import ACTUATOR_NAMES
 
 
@@ -80,7 +81,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--plots",
         metavar="DIR",
-        help="write a Fig. 15-like PNG to DIR ('wrote FILE' on stdout, on stderr with --json)",
+        help="write a Fig. 15-like PNG to DIR (atomically; 'wrote FILE' on stderr)",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
@@ -107,6 +108,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.speed is not None and not args.speed > 0:
         raise InputError("--speed", args.speed, "must be a positive tool speed in m/s")
+    if args.plots:
+        check_output_dir(args.plots, "--plots")
     dm = load(params_from_args(args))
     load_case = {"force": args.force, "moment": args.moment, "payload": args.payload}
     if args.csv:
@@ -125,17 +128,14 @@ def run(args: argparse.Namespace) -> int:
     out = profile.summary()
     written = []
     if args.plots:
-        try:
-            written = [str(p) for p in plot_torques(profile, args.plots)]
-        except OSError as exc:
-            raise InputError("--plots", args.plots, f"cannot write: {exc.strerror}") from None
+        written = [str(p) for p in plot_torques(profile, args.plots)]
         out["plots"] = written
     if args.json:
         emit_json(out)
     else:
         sys.stdout.write(_table(out) + "\n")
     for path in written:
-        (sys.stderr if args.json else sys.stdout).write(f"wrote {path}\n")
+        sys.stderr.write(f"wrote {path}\n")
     return 0
 
 
