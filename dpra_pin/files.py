@@ -10,13 +10,14 @@ computation, so that a bad path fails at once rather than after minutes.
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import tempfile
 from pathlib import Path
 
 from .errors import InputError
 
-__all__ = ["atomic_write", "check_output_dir", "check_output_file"]
+__all__ = ["atomic_write", "check_output_dir", "check_output_file", "save_figure"]
 
 
 def _path(path: object, what: str) -> Path:
@@ -94,3 +95,18 @@ def atomic_write(path: object, data: str | bytes, what: str = "output") -> Path:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
     return p
+
+
+def save_figure(fig, path: object, what: str = "plot", **kwargs) -> Path:
+    """Save a matplotlib figure atomically; the format follows the file's suffix.
+
+    Args:
+        fig: The ``matplotlib.figure.Figure``.
+        path: The file (``.png``, ``.svg``, ...).
+        what: What it is, for the error message.
+        **kwargs: Passed to ``fig.savefig`` (e.g. ``dpi``).
+    """
+    p = _path(path, what)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=p.suffix.lstrip(".") or "png", **kwargs)
+    return atomic_write(p, buffer.getvalue(), what)

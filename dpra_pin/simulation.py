@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import InputError, OutOfStrokeError
+from .files import check_output_dir, save_figure
 from .jacobians import velocity_jacobian
 from .limits import LIMIT_NAMES, LIMIT_TOLERANCE, limit_margins
 from .paper_kinematics import direct_kinematics, inverse_kinematics, leg_joints_batch
@@ -370,27 +371,28 @@ def deviation_table(
 def plot_simulation(result: SimulationResult, directory: str | Path) -> list[Path]:
     """Plots like the paper's Fig. 13 (velocity profiles) and Fig. 14 (paths), PNG.
 
+    The legends sit outside the axes; z is plotted in mm without an offset.
+
     Returns:
-        The paths of the files written.
+        The paths of the files written (atomically; the folder is created).
     """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
+    directory = check_output_dir(directory, "plots")
     tag = f"{result.jacobian}_{result.period * 1e3:.3g}ms" + ("_delay" if result.delay else "")
     t = result.times
     tc = t[:-1]
     tool_v = np.diff(result.positions, axis=0) / result.period
 
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
     ax1.plot(t, result.path.speed_at(t) * 1e3, "k--", lw=1, label="desired |v|")
     for i, name in enumerate("xyz"):
         ax1.plot(tc, tool_v[:, i] * 1e3, label=f"v_{name}")
     ax1.set_ylabel("tool velocity (mm/s)")
-    ax1.legend(loc="right")
+    ax1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     ax1.set_title(
         f"Velocity profiles (Fig. 13): {result.jacobian} Jacobian, "
         f"T = {result.period * 1e3:.3g} ms{', delayed' if result.delay else ''}"
@@ -399,10 +401,11 @@ def plot_simulation(result: SimulationResult, directory: str | Path) -> list[Pat
         ax2.plot(tc, result.commands[:, i] * 1e3, label=name)
     ax2.set_ylabel("actuator velocity (mm/s)")
     ax2.set_xlabel("time (s)")
-    ax2.legend(loc="right", ncol=2)
+    ax2.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
     fig.tight_layout()
-    f1 = directory / f"velocity_{tag}.png"
-    fig.savefig(f1, dpi=110)
+    f1 = save_figure(fig, directory / f"velocity_{tag}.png", dpi=110)
     plt.close(fig)
 
     x = result.positions * 1e3
@@ -419,8 +422,8 @@ def plot_simulation(result: SimulationResult, directory: str | Path) -> list[Pat
     axes[2].set_xlabel("x (mm)")
     for ax in axes:
         ax.grid(alpha=0.3)
+        ax.ticklabel_format(axis="y", useOffset=False)
     fig.tight_layout()
-    f2 = directory / f"path_{tag}.png"
-    fig.savefig(f2, dpi=110)
+    f2 = save_figure(fig, directory / f"path_{tag}.png", dpi=110)
     plt.close(fig)
     return [f1, f2]

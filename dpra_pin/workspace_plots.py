@@ -19,8 +19,10 @@ import numpy as np
 from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
+from matplotlib.ticker import MaxNLocator
 
 from . import workspace as ws
+from .files import check_output_dir, save_figure
 from .params import Params
 
 __all__ = [
@@ -38,14 +40,20 @@ _FILL = ListedColormap(["white", "#c9e4f6"])
 
 def _save(fig, stem: str | Path) -> list[Path]:
     stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
-    out = []
-    for ext in ("png", "svg"):
-        path = stem.with_suffix(f".{ext}")
-        fig.savefig(path, dpi=130, bbox_inches="tight")
-        out.append(path)
+    check_output_dir(stem.parent, "plots")
+    out = [
+        save_figure(fig, stem.with_suffix(f".{ext}"), dpi=130, bbox_inches="tight")
+        for ext in ("png", "svg")
+    ]
     plt.close(fig)
     return out
+
+
+def _legend_outside(ax, handles) -> None:
+    """The legend to the right of the axes, where it covers no data."""
+    ax.legend(
+        handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False
+    )
 
 
 def _extent(a: np.ndarray, b: np.ndarray, scale: float, step: float):
@@ -70,11 +78,12 @@ def _draw_region(ax, x, y, mask, curves, scale, step):
         for kind, style in (("max", "-"), ("min", "--")):
             for c in curves.get((i, kind), []):
                 ax.plot(c[:, 0] * scale, c[:, 1] * scale, style, color=colour, lw=1.2)
-        if curves.get((i, "min")):
-            label = f"S{i} max (—), S{i} min (--)"
-        else:
-            label = f"S{i} max (no S{i} min here)"
-        handles.append(Line2D([], [], color=colour, label=label))
+        shown = [kind for kind in ("max", "min") if curves.get((i, kind))]
+        if shown:  # a legend entry only for curves that are drawn
+            label = " and ".join(
+                f"S{i} {kind}" + (" (--)" if kind == "min" else "") for kind in shown
+            )
+            handles.append(Line2D([], [], color=colour, label=label))
     ax.set_aspect("equal")
     ax.grid(True, lw=0.3, alpha=0.5)
     return handles
@@ -98,9 +107,8 @@ def plot_section(
     sec: ws.Section, stem: str | Path, anchors: np.ndarray | None = None
 ) -> list[Path]:
     """A positional-workspace section with its S_i min / S_i max curves (Fig. 7, 9)."""
-    fig, ax = plt.subplots(figsize=(7.0, 6.4))
-    handles = _section_axes(ax, sec, anchors)
-    ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
+    fig, ax = plt.subplots(figsize=(8.4, 6.4))
+    _legend_outside(ax, _section_axes(ax, sec, anchors))
     return _save(fig, stem)
 
 
@@ -112,7 +120,7 @@ def _orient_axes(ax, o: ws.OrientationalWorkspace):
     sym = {"theta4": "θ4", "theta5": "θ5", "alpha": "α (yaw)", "beta": "β (pitch)"}
     ax.set_xlabel(f"{sym.get(o.names[0], o.names[0])} (deg)")
     ax.set_ylabel(f"{sym.get(o.names[1], o.names[1])} (deg)")
-    ax.set_title(f"{o.label}: orientational workspace, area {o.area:.3f} rad²")
+    ax.set_title(f"{o.label}: orientational workspace{_what(o)}, area {o.area:.3f} rad²")
     ax.set_xlim(-90, 90)
     ax.set_ylim(-90, 90)
     ax.set_xticks(range(-90, 91, 30))
@@ -120,24 +128,29 @@ def _orient_axes(ax, o: ws.OrientationalWorkspace):
     return handles
 
 
+def _what(o: ws.OrientationalWorkspace) -> str:
+    return "\n(joint limits, no interference)" if o.label == "Stewart" else ""
+
+
 def plot_orientational(o: ws.OrientationalWorkspace, stem: str | Path) -> list[Path]:
     """The (theta4, theta5) or (alpha, beta) region with its curves (Fig. 8, 10)."""
-    fig, ax = plt.subplots(figsize=(6.8, 6.4))
-    handles = _orient_axes(ax, o)
-    ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
+    fig, ax = plt.subplots(figsize=(8.4, 6.4))
+    _legend_outside(ax, _orient_axes(ax, o))
     return _save(fig, stem)
 
 
 def plot_positional_cloud(params: Params, stem: str | Path, step: float = 0.025) -> list[Path]:
-    """The positional workspace as a cloud of its boundary voxels and its y = 0 section.
+    """The positional workspace within the joint limits as a cloud of its boundary
+    voxels, and its y = 0 section (Fig. 11).
 
-    (Fig. 11.) The boundary voxels are the inside ones with an outside face neighbour.
+    The boundary voxels are the inside ones with an outside face neighbour; the colour
+    is the height. Within the limits the workspace has no thin rim near the base.
     """
     box = ws.positional_box(params)
     xs, ys, zs = (ws._centres(a, b, step) for a, b in zip(box.lo, box.hi, strict=True))
     X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
     P = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
-    inside = ws.positional_mask(params, P).reshape(X.shape)
+    inside = ws.positional_mask(params, P, limits=True).reshape(X.shape)
     pad = np.pad(inside, 1)
     interior = inside.copy()
     for ax_ in range(3):
@@ -145,11 +158,10 @@ def plot_positional_cloud(params: Params, stem: str | Path, step: float = 0.025)
             interior &= np.roll(pad, s, axis=ax_)[1:-1, 1:-1, 1:-1]
     shell = inside & ~interior
     pts = np.stack([X[shell], Y[shell], Z[shell]], axis=1) * 1e3
-    fig = plt.figure(figsize=(13.0, 5.6))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
-    sc = ax.scatter(
-        pts[:, 0], pts[:, 1], pts[:, 2], c=pts[:, 2], s=2, cmap="viridis", rasterized=True
-    )
+    fig = plt.figure(figsize=(14.0, 5.6))
+    grid = fig.add_gridspec(1, 2, wspace=0.3)
+    ax = fig.add_subplot(grid[0, 0], projection="3d")
+    ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], c=pts[:, 2], s=2, cmap="viridis", rasterized=True)
     B = params.base1_anchors * 1e3
     ax.scatter(B[:, 0], B[:, 1], B[:, 2], c="k", marker="^", s=30)
     ax.set_xlabel("x (mm)")
@@ -157,16 +169,20 @@ def plot_positional_cloud(params: Params, stem: str | Path, step: float = 0.025)
     ax.set_zlabel("z (mm)")
     ax.set_box_aspect((1, 1, 0.6))
     ax.view_init(elev=22, azim=-60)
-    ax.set_title(f"DPRA positional workspace (O3): boundary voxels, {step * 1e3:.0f} mm")
-    fig.colorbar(sc, ax=ax, shrink=0.6, pad=0.12, label="z (mm)")
-    ax2 = fig.add_subplot(1, 2, 2)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(5))
+    ax.set_title(
+        "DPRA positional workspace (O3) within the joint limits\n"
+        f"boundary voxels, {step * 1e3:.0f} mm"
+    )
+    ax2 = fig.add_subplot(grid[0, 1])
     fine = 0.004
     xv = np.arange(box.lo[0] + fine / 2, box.hi[0], fine)
     zv = np.arange(fine / 2, box.hi[2], fine)
     XX, ZZ = np.meshgrid(xv, zv)
     for yc, colour, label in ((0.0, "#3b8bc2", "y = 0"),):
         Q = np.stack([XX.ravel(), np.full(XX.size, yc), ZZ.ravel()], axis=1)
-        m = ws.positional_mask(params, Q).reshape(XX.shape)
+        m = ws.positional_mask(params, Q, limits=True).reshape(XX.shape)
         ax2.contourf(XX * 1e3, ZZ * 1e3, m.astype(float), levels=[0.5, 1.5], colors=[colour])
         ax2.contour(XX * 1e3, ZZ * 1e3, m.astype(float), levels=[0.5], colors="k", linewidths=0.8)
         ax2.plot([], [], color=colour, lw=6, label=label)
@@ -175,9 +191,9 @@ def plot_positional_cloud(params: Params, stem: str | Path, step: float = 0.025)
     ax2.set_aspect("equal")
     ax2.set_xlabel("x (mm)")
     ax2.set_ylabel("z (mm)")
-    ax2.set_title("section y = 0")
+    ax2.set_title("section y = 0, within the joint limits")
     ax2.grid(True, lw=0.3, alpha=0.5)
-    ax2.legend(fontsize=8, loc="lower center")
+    ax2.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
     return _save(fig, stem)
 
 
@@ -216,7 +232,7 @@ def plot_decoupling(orients: Sequence[ws.OrientationalWorkspace], stem: str | Pa
     ax.set_ylim(-90, 90)
     ax.set_aspect("equal")
     ax.grid(True, lw=0.3, alpha=0.5)
-    ax.legend(fontsize=8, loc="upper right")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
     return _save(fig, stem)
 
 
@@ -231,16 +247,15 @@ def plot_stewart_comparison(
     sp_anchors: np.ndarray | None = None,
 ) -> list[Path]:
     """DPRA and Stewart platform side by side: sections (Fig. 7, 9), orientations (8, 10)."""
-    fig, axes = plt.subplots(2, 2, figsize=(13.0, 12.4))
+    fig, axes = plt.subplots(2, 2, figsize=(16.0, 12.4))
     for ax, sec, anchors in (
         (axes[0, 0], dpra_sec, dpra_anchors),
         (axes[0, 1], sp_sec, sp_anchors),
     ):
-        handles = _section_axes(ax, sec, anchors)
-        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.9)
+        _legend_outside(ax, _section_axes(ax, sec, anchors))
     for ax, o in ((axes[1, 0], dpra_or), (axes[1, 1], sp_or)):
-        handles = _orient_axes(ax, o)
-        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.9)
+        _legend_outside(ax, _orient_axes(ax, o))
+    fig.tight_layout()
     return _save(fig, stem)
 
 
@@ -260,7 +275,8 @@ def plot_all(
     sec = ws.positional_section(params, z, section_step)
     sp_sec = ws.stewart_positional_section(params, layout, z, section_step)
     orient = ws.orientational_workspace(params, step=angle_step)
-    sp_or = ws.stewart_orientational_workspace(params, layout, step=angle_step)
+    # with strokes alone the SP reaches the whole +-90 deg square: show its limits
+    sp_or = ws.stewart_orientational_workspace(params, layout, step=angle_step, interference=True)
     base_sp = ws.stewart_anchors(params, layout)[0]
     positions = [(0.0, 0.0, 0.9), (0.35, -0.2, 0.8), (-0.3, 0.4, 1.05)]
     orients = [ws.orientational_workspace(params, t, angle_step) for t in positions]
