@@ -9,6 +9,7 @@ pair of geometries on different links except the allowed contacts of the SRDF), 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -96,6 +97,51 @@ class DpraModel:
     def actuators(self, q: np.ndarray) -> np.ndarray:
         """The actuated coordinates ``a`` read from ``q``."""
         return np.asarray(q)[self.actuated_idx].copy()
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """The 21 joint names in the order of ``q`` (the URDF's names)."""
+        order = sorted(range(1, self.model.njoints), key=lambda j: self.model.idx_qs[j])
+        return tuple(self.model.names[j] for j in order)
+
+    def joint_values(self, q: object) -> dict[str, float]:
+        """``q`` as ``{joint name: value}`` (rad, or m for the prismatic joints), in the
+        order of ``q``: what a URDF tool (yourdfpy, RViz, MuJoCo) needs to pose the
+        open tree.
+
+        Raises:
+            InputError: ``q`` is not 21 finite numbers.
+        """
+        qv = _vector(q, self.model.nq, "q")
+        return {name: float(qv[k]) for k, name in enumerate(self.joint_names)}
+
+    def q_from_joint_values(self, values: Mapping[str, object]) -> np.ndarray:
+        """The inverse of :meth:`joint_values`: ``q`` (21,) from a name -> value mapping.
+
+        Raises:
+            InputError: A joint missing, an unknown name, or a value that is not a
+                finite number.
+        """
+        if not isinstance(values, Mapping):
+            raise InputError("joint values", values, "must be a mapping of joint name: value")
+        names = self.joint_names
+        unknown = sorted(set(map(str, values)) - set(names))
+        if unknown:
+            raise InputError("joint values", unknown, "unknown joints; known: " + ", ".join(names))
+        missing = [n for n in names if n not in values]
+        if missing:
+            raise InputError("joint values", missing, "missing joints: " + ", ".join(missing))
+        return _vector([values[n] for n in names], self.model.nq, "joint values")
+
+
+def _vector(value: object, n: int, what: str) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(what, value, f"must be {n} numbers") from None
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
+        raise InputError(what, value, f"must be {n} finite numbers")
+    return arr
 
 
 def _q_index(model: pin.Model, joint: str) -> int:

@@ -7,6 +7,7 @@ import yourdfpy
 from reference import central_chain
 
 from dpra_pin.description import write_urdf
+from dpra_pin.errors import InputError
 
 
 def _random_q(dm, rng):
@@ -66,3 +67,31 @@ def test_inertias_from_parameters(dm, params):
         + 5 * (params.mass_leg_cross + params.mass_leg_cylinder + params.mass_leg_rod)
     )
     assert total == pytest.approx(expected)
+
+
+def test_joint_values_pose_the_urdf_in_yourdfpy(dm, tmp_path):
+    from dpra_pin import direct_kinematics
+
+    robot = yourdfpy.URDF.load(str(write_urdf(tmp_path / "dpra.urdf")))
+    assert set(dm.joint_names) == set(robot.actuated_joint_names)
+    dk = direct_kinematics(dm.params, [1.02, 0.88, 0.97, 0.76, 0.67, 0.7])
+    q = dm.configuration(dk.central_joints, dk.leg_joints)
+    joints = dm.joint_values(q)
+    np.testing.assert_array_equal(dm.q_from_joint_values(joints), q)
+    robot.update_cfg(joints)
+    np.testing.assert_allclose(robot.get_transform("tool")[:3, 3], dk.pose.translation, atol=1e-12)
+    for i in range(1, 6):  # the legs reach their anchors: the loops close in yourdfpy too
+        anchor = f"platform_1_anchor_{i}" if i <= 3 else f"base_2_anchor_{i}"
+        gap = robot.get_transform(f"leg{i}_tip")[:3, 3] - robot.get_transform(anchor)[:3, 3]
+        assert np.linalg.norm(gap) < 1e-12
+
+
+def test_joint_values_reject_bad_input(dm):
+    q = np.zeros(dm.model.nq)
+    values = dm.joint_values(q)
+    with pytest.raises(InputError, match="missing joints: theta1"):
+        dm.q_from_joint_values({k: v for k, v in values.items() if k != "theta1"})
+    with pytest.raises(InputError, match="unknown joints"):
+        dm.q_from_joint_values({**values, "elbow": 0.0})
+    with pytest.raises(InputError, match="finite"):
+        dm.joint_values([float("nan")] * 21)
