@@ -8,9 +8,9 @@ column.
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -18,6 +18,7 @@ import numpy as np
 
 from .closed_loop import check_actuators
 from .errors import InputError, OutOfStrokeError
+from .files import atomic_write
 from .params import ACTUATOR_NAMES, Params
 
 __all__ = ["read_actuator_csv", "write_trajectory_csv"]
@@ -26,7 +27,8 @@ __all__ = ["read_actuator_csv", "write_trajectory_csv"]
 def write_trajectory_csv(
     times: Sequence[float], actuators: np.ndarray, path: str | os.PathLike
 ) -> Path:
-    """Write ``t,L1,..,theta6`` rows (floats in ``repr`` precision), atomically.
+    """Write ``t,L1,..,theta6`` rows (floats in ``repr`` precision), atomically
+    (:func:`dpra_pin.files.atomic_write`).
 
     Args:
         times: The instants (s), shape (N,).
@@ -35,19 +37,16 @@ def write_trajectory_csv(
 
     Returns:
         The path written.
+
+    Raises:
+        InputError: The file cannot be written.
     """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or Path("."))
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(["t", *ACTUATOR_NAMES])
-            for t, a in zip(times, actuators, strict=True):
-                writer.writerow([repr(float(t)), *(repr(float(x)) for x in a)])
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    buffer = io.StringIO(newline="")
+    writer = csv.writer(buffer)
+    writer.writerow(["t", *ACTUATOR_NAMES])
+    for t, a in zip(times, actuators, strict=True):
+        writer.writerow([repr(float(t)), *(repr(float(x)) for x in a)])
+    path = atomic_write(path, buffer.getvalue(), "csv")
     return path
 
 

@@ -6,7 +6,19 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import bench, check, clearance, jacobian, kinematics, simulate, urdf, view, workspace
+from . import (
+    bench,
+    check,
+    clearance,
+    jacobian,
+    kinematics,
+    mjcf,
+    simulate,
+    torques,
+    urdf,
+    view,
+    workspace,
+)
 
 #: The registration functions, in the order ``dpra --help`` lists them.
 REGISTRY = [
@@ -18,5 +30,7 @@ REGISTRY = [
     view.register,
     simulate.register,
     workspace.register,
+    torques.register,
+    mjcf.register,
     bench.register,
 ]
