@@ -399,6 +399,7 @@ def run_benchmark(
         direct_kinematics_batch(p, Ab[:1000], method=method)
         t0 = time.perf_counter()
         out = direct_kinematics_batch(p, Ab, method=method)
+        batch_rate = n_batch / (time.perf_counter() - t0)
         its = out.iterations
         methods[method] = {
             "dk_us": _median_us(
@@ -415,7 +416,7 @@ def run_benchmark(
                 ],
                 reps,
             ),
-            "batch_solves_per_s": n_batch / (time.perf_counter() - t0),
+            "batch_solves_per_s": batch_rate,
             "iterations_median": np.median(its, axis=0).tolist(),
             "iterations_p99": np.percentile(its, 99, axis=0).tolist(),
             "iterations_max": its.max(axis=0).tolist(),

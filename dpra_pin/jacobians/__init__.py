@@ -27,24 +27,10 @@ The modules:
 * :mod:`.conditioning`: condition numbers (singularity measures); :mod:`.common`: the
   input checks and the condition-number helpers; :mod:`.geometry`: points and axes.
 
-The paper's construction:
-
-* ``J_c`` (6x6): tool twist for unit rates of the central joints theta1..theta6 (Eq. 21).
-* ``iJ_c``: legs 1-3, the 3x3 map from (theta1, theta2, theta3) rates to the linear
-  velocity of the Platform-1 point ``P_i`` (Eq. 24a); legs 4-5, the 6x2 map from
-  (theta4, theta5) rates to the twist of Platform-2 relative to Base-2 at ``P_i``
-  (Eq. 24b; relative, because legs 4-5 run between Base-2 and Platform-2).
-* ``iJ_i``: legs 1-3, the 3x3 map from the leg joint rates ``(u1, u2, L)`` to the
-  velocity of the leg tip; legs 4-5, the 6x6 map from six leg joint rates to the twist
-  of Platform-2 relative to Base-2 at ``P_i`` (Eq. 23). The leg 4-5 chain from Base-2
-  to Platform-2 is: spherical joint at ``B_i`` modelled as three orthogonal revolutes
-  through its centre (axes ``x'``, ``y'`` of the leg frame and the leg axis ``n``),
-  the prismatic joint, then the offset universal joint (``u2`` then ``u1``). The columns
-  are ordered ``(s_x, s_y, L, s_n, u2, u1)`` so that the prismatic joint is the third,
-  as the paper's ``theta_i3``. ``L``, ``u1``, ``u2`` rates have the URDF signs (the
-  joints of ``q``); the three sphere rates are internal.
-* ``iS_3`` = the prismatic row of ``iJ_i^-1`` (Eq. 26), ``A`` (6x22) and ``B`` (22x6)
-  (Eq. 27), ``J = A B J_c^-1`` (Eq. 28).
+The paper's construction (section 4) is described in :mod:`.paper`: ``J_c`` (6x6, Eq.
+21), the ``iJ_c`` blocks of ``B`` (Eq. 24), the leg Jacobians ``iJ_i`` (Eq. 23), their
+prismatic rows ``iS_3`` (Eq. 26), ``A`` and ``B`` (Eq. 27) and ``J = A B J_c^-1`` (Eq.
+28).
 
 The verification of these Jacobians against Pinocchio and finite differences is in
 :mod:`dpra_pin.checks`.
