@@ -36,9 +36,7 @@ from .jacobians import (
     simplified_jacobian,
     velocity_jacobian,
 )
-from .mjcf import mjcf_string, write_mjcf
-from .model import DpraModel, load
-from .paper_kinematics import (
+from .kinematics import (
     DirectKinematicsResult,
     InverseKinematicsResult,
     direct_kinematics,
@@ -48,6 +46,8 @@ from .paper_kinematics import (
     kin_center,
     pose_from_xyzrpy,
 )
+from .mjcf import mjcf_string, write_mjcf
+from .model import DpraModel, load
 from .params import ACTUATOR_NAMES, Params, load_params
 from .simulation import LinePath, simulate
 from .statics import static_forces

@@ -64,8 +64,8 @@ import pinocchio as pin
 from .closed_loop import check_actuators, solve_closed_loop
 from .errors import InputError, SingularityError
 from .jacobians import DEFAULT_THRESHOLD
+from .kinematics import inverse_kinematics, leg_joints
 from .model import DpraModel
-from .paper_kinematics import inverse_kinematics, leg_joints
 from .params import Params
 from .statics import motor_torques
 

@@ -14,8 +14,8 @@ import numpy as np
 
 from .collision import BatchCollision
 from .errors import InputError, SamplingError
+from .kinematics import leg_joints_batch
 from .limits import within_limits
-from .paper_kinematics import leg_joints_batch
 from .params import Params
 
 __all__ = ["MAX_SAMPLES", "sample_actuators", "sample_central_joints"]

@@ -25,8 +25,8 @@ import pinocchio as pin
 import dpra_pin
 from dpra_pin.dynamics import closed_loop_dynamics, closed_loop_state, inverse_dynamics
 from dpra_pin.home import home_actuators
+from dpra_pin.kinematics import direct_kinematics, leg_joints
 from dpra_pin.mjcf import MujocoSettings, build_spec, mujoco_indices, settle
-from dpra_pin.paper_kinematics import direct_kinematics, leg_joints
 from dpra_pin.sampling import sample_actuators
 from dpra_pin.statics import static_forces
 

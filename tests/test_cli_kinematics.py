@@ -45,8 +45,10 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
 
 @pytest.mark.parametrize("method", ["paper", "pinocchio"])
 def test_dk_outside_the_limits_warns(method, capsys):
-    # Platform-1 below the base: another assembly mode (theta2 = -96.6 deg)
-    argv = ["dk", "0.754", "0.754", "1.1236142700649348", "0.7", "0.7", "0", "--json"]
+    # Platform-1 below the base: another assembly mode (theta2 = -96.5 deg)
+    # (issue 10's L3 = 1.1236142700649348 lies 4.4e-13 m beyond the fold where leg 3
+    # crosses its U-joint axis: whether a solver accepts it depends on the last bit)
+    argv = ["dk", "0.754", "0.754", "1.1236", "0.7", "0.7", "0", "--json"]
     assert main([*argv, "--method", method]) == 0
     cap = capsys.readouterr()
     out = json.loads(cap.out)

@@ -19,8 +19,8 @@ from dpra_pin.collision import (
 )
 from dpra_pin.description import load_closures, srdf_string, urdf_string, write_urdf
 from dpra_pin.home import home_configuration
+from dpra_pin.kinematics import inverse_kinematics, leg_joints, leg_joints_batch
 from dpra_pin.model import load
-from dpra_pin.paper_kinematics import inverse_kinematics, leg_joints, leg_joints_batch
 from dpra_pin.sampling import sample_central_joints
 from dpra_pin.simulation import LinePath
 
@@ -218,7 +218,7 @@ def test_cli_clearance(dm, capsys):
     assert out["colliding_pairs"] == [] and out["within_limits"] is True
     assert set(out["limit_margins"]) >= {"theta1", "leg1_u1", "leg5_spherical"}
     assert all(m > 0 for m in out["limit_margins"].values())
-    argv = ["clearance", "0.754", "0.754", "1.1236142700649348", "0.7", "0.7", "0", "--json"]
+    argv = ["clearance", "0.754", "0.754", "1.1236", "0.7", "0.7", "0", "--json"]
     assert main(argv) == 0
     out = __import__("json").loads(capsys.readouterr().out)
     assert out["within_limits"] is False and out["colliding_pairs"]

@@ -247,7 +247,7 @@ def test_cli_view_writes_html_and_prints_the_url(tmp_path, capsys):
 
 
 def test_cli_view_pose_and_demo_animation(tmp_path, capsys):
-    pytest.importorskip("dpra_pin.paper_kinematics")
+    pytest.importorskip("dpra_pin.kinematics")
     out = tmp_path / "pose.html"
     argv = ["view", "--pose", "0.05", "0.02", "1.7", "0.1", "0.2", "0.3", "--html", str(out)]
     assert main(argv) == 0
@@ -358,7 +358,7 @@ def test_live_server_page_renders_the_robot(dm, tmp_path):
 
 
 #: Actuators whose direct kinematics puts Platform-1 below the base (another assembly mode).
-COLLIDING = ["0.754", "0.754", "1.1236142700649348", "0.7", "0.7", "0"]
+COLLIDING = ["0.754", "0.754", "1.1236", "0.7", "0.7", "0"]
 
 
 def test_colliding_links_are_drawn_red(dm, tmp_path, capsys):

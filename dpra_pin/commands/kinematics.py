@@ -8,8 +8,16 @@ import sys
 import numpy as np
 import pinocchio as pin
 
-from ..cli import add_numbers, add_params_options, emit_json, get_numbers, params_from_args
 from ..params import ACTUATOR_NAMES
+from ._options import (
+    actuators_from_args,
+    add_actuators,
+    add_numbers,
+    add_params_options,
+    emit_json,
+    get_numbers,
+    params_from_args,
+)
 
 CENTRAL_NAMES = ("theta1", "theta2", "theta3", "theta4", "theta5", "theta6")
 POSE_NAMES = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -25,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "solve. The residual is the largest leg-length (paper) or tip-to-anchor "
         "(Pinocchio) error, m.",
     )
-    add_numbers(dk, ACTUATOR_NAMES, "leg lengths L1..L5 (m), roll theta6 (rad)")
+    add_actuators(dk)
     dk.add_argument("--method", choices=("paper", "pinocchio"), default="paper")
     dk.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(dk)
@@ -46,8 +54,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def solve_dk(dm, a: np.ndarray, method: str) -> dict:
     """The JSON-ready direct kinematics by either method."""
     from ..closed_loop import solve_closed_loop
+    from ..kinematics import direct_kinematics, leg_lengths
     from ..limits import check_limits
-    from ..paper_kinematics import direct_kinematics, leg_lengths
 
     if method == "paper":
         res = direct_kinematics(dm.params, a)
@@ -89,11 +97,10 @@ def _joint_lines(names, values) -> list[str]:
 
 def run_dk(args: argparse.Namespace) -> int:
     """Print the tool pose for the actuators."""
-    from ..closed_loop import check_actuators
     from ..model import load
 
     params = params_from_args(args)
-    a = check_actuators(params, get_numbers(args, ACTUATOR_NAMES))
+    a = actuators_from_args(args, params)
     out = solve_dk(load(params), a, args.method)
     if not out["within_limits"]:
         sys.stderr.write(
@@ -128,7 +135,7 @@ def run_dk(args: argparse.Namespace) -> int:
 def run_ik(args: argparse.Namespace) -> int:
     """Print the actuators for the tool pose."""
     from ..errors import InputError
-    from ..paper_kinematics import inverse_kinematics, pose_from_xyzrpy
+    from ..kinematics import inverse_kinematics, pose_from_xyzrpy
 
     pose = get_numbers(args, POSE_NAMES)
     if not np.all(np.isfinite(pose)):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..cli import add_params_options, params_from_args
 from ..description import urdf_string, write_urdf
+from ._options import add_params_options, params_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -1,0 +1,229 @@
+"""Newton's method on the GC equations (paper Eq. 18): its stopping rule, the records
+of where it stopped (one configuration or N), and the line-search fallback.
+
+``X <- X - M F(X)``: the paper evaluates the Jacobian once, at the initial value, and
+keeps ``M = J(X^0)^-1`` (after Merlet); full Newton re-evaluates and inverts it at every
+step. The iteration itself is written once per mechanism, in :mod:`.constraints`
+(:func:`~.constraints.iterate_first`, :func:`~.constraints.iterate_second`), for floats
+and arrays alike; it reports the steps that may end it (``stop.ends``) to a *stop record*
+whose ``settle`` decides when to stop:
+:class:`ScalarStop` (one configuration), :class:`BatchStop` (N at once: every sample is
+recorded at the step where it stops, the iteration runs until all have stopped) or
+:class:`Probe` (one step: ``F`` and ``J`` at a point and the full Newton step from it).
+
+The stopping rule (:func:`step_ends`): the constant-Jacobian iteration converges
+linearly, so with ``s_k`` the step sizes (Euclidean norms) the error left after a step is
+``s_k rho / (1 - rho)`` with the observed rate ``rho = s_k / s_(k-1)``, i.e.
+``s_k^2 / (s_(k-1) - s_k)``; a step counts as converged when that (or ``s_k`` itself) is
+at most ``tol`` and it was taken from a point with ``max |F| <= ftol``. For full Newton
+the estimate is conservative (its convergence is quadratic). A step of at least
+:data:`MAX_STEP`, or NaN (a singular Jacobian, see :mod:`.linalg`), is divergence. Where
+the iteration fails, :func:`line_search` (full Newton with backtracking) is the fallback.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .xp import ARRAY, SCALAR
+
+if TYPE_CHECKING:
+    from .constraints import Mechanism
+    from .geometry import KinematicConstants
+
+__all__ = [
+    "COMPRESS",
+    "DEFAULT_FTOL",
+    "DEFAULT_MAX_ITER",
+    "DEFAULT_TOL",
+    "FALLBACK_MIN_ITER",
+    "MAX_STEP",
+    "BatchStop",
+    "Probe",
+    "ScalarStop",
+    "line_search",
+    "step_ends",
+]
+
+#: Step tolerance (Euclidean norm of the step; m for theta3, rad otherwise). The
+#: constant-Jacobian iteration converges with a rate of about 0.01-0.1, so the error
+#: left after a step below 1e-13 is ~1e-14 m at the tool.
+DEFAULT_TOL = 1e-13
+#: Residual tolerance on max |cf_i| (m^2). cf ~ 2 L dL, so 1e-12 m^2 is ~5e-13 m of leg
+#: length; the step tolerance is the binding one.
+DEFAULT_FTOL = 1e-12
+#: Iteration bound of the Newton iterations.
+DEFAULT_MAX_ITER = 50
+#: A step this large (m or rad) is divergence.
+MAX_STEP = 1.0
+#: Iteration budget of the line-search fallback, at least.
+FALLBACK_MIN_ITER = 100
+#: The batch iteration drops its stopped rows when at most this fraction is left open.
+COMPRESS = 0.5
+
+
+def step_ends(size, prev, tol):
+    """Whether the iteration ends after a step of size ``size`` (the previous one
+    ``prev``), elementwise: the stopping rule holds (``s_k <= tol`` or ``s_k^2 <= tol
+    (s_(k-1) - s_k)``) or the step diverges (``>= MAX_STEP``, or NaN).
+
+    Where the rule holds, the stop records still require ``max |F| <= ftol``.
+    """
+    return (
+        (size <= tol) | (size * size <= tol * (prev - size)) | (size >= MAX_STEP) | (size != size)
+    )
+
+
+class ScalarStop:
+    """Where the iteration of one configuration stopped.
+
+    Attributes:
+        tol, ftol, max_iter: The stopping rule's tolerances and the iteration bound.
+        x: The solution (a tuple), or ``None`` while (or if) there is none.
+        iterations: The number of steps taken to it (set with :attr:`x`).
+        residual: ``max |F|`` at the point the last step was taken from (m^2; the final
+            point's is smaller still; set with :attr:`x`).
+    """
+
+    __slots__ = ("ftol", "iterations", "max_iter", "residual", "tol", "x")
+    #: Whether a step ends the iteration (then :meth:`settle` decides).
+    ends = staticmethod(step_ends)
+
+    def __init__(self, tol: float, ftol: float, max_iter: int) -> None:
+        self.tol, self.ftol, self.max_iter = tol, ftol, max_iter
+        self.x = None
+
+    def settle(self, it: int, size: float, prev: float, F: tuple, x: tuple, J: tuple) -> bool:
+        """Called by the iteration when :func:`step_ends`: whether to stop (converged,
+        or divergent: then :attr:`x` stays ``None``)."""
+        if size < MAX_STEP:
+            fm = max(map(abs, F))
+            if not fm <= self.ftol:
+                return False
+            self.x, self.iterations, self.residual = x, it, fm
+        return True
+
+
+class BatchStop:
+    """Where the iteration of N configurations stopped, sample by sample.
+
+    Each sample is recorded at the step where it satisfies the rule of
+    :class:`ScalarStop` (so its result and iteration count are those of the scalar
+    solve); samples that diverge, or reach ``max_iter``, are failures. When at most
+    :data:`COMPRESS` of the rows the iteration works on are still open, :meth:`settle`
+    returns their indices and the iteration goes on with those rows only.
+
+    Attributes:
+        X: The solutions, shape (n, N); NaN where the iteration failed.
+        iterations: Steps taken per sample, shape (N,); ``-1`` where it failed.
+        residual: ``max |F|`` per sample (m^2), shape (N,); NaN where it failed.
+    """
+
+    def __init__(self, n: int, N: int, tol: float, ftol: float, max_iter: int) -> None:
+        self.tol, self.ftol, self.max_iter = tol, ftol, max_iter
+        self.X = np.full((n, N), np.nan)
+        self.iterations = np.full(N, -1, dtype=np.int64)
+        self.residual = np.full(N, np.nan)
+        self._rows = np.arange(N)  # the sample of each row the iteration works on
+        self._open = np.ones(N, dtype=bool)
+
+    @staticmethod
+    def ends(size, prev, tol) -> bool:
+        """Always: :meth:`settle` looks at every step, sample by sample."""
+        return True
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Where the iteration converged, shape (N,)."""
+        return self.iterations > 0
+
+    def settle(self, it: int, size, prev, F: tuple, x: tuple, J: tuple):
+        """Record the samples that stop at this step.
+
+        Returns:
+            ``True`` when all have stopped, the indices of the rows to go on with when
+            few are left open, else ``False``.
+        """
+        ends = step_ends(size, prev, self.tol) & self._open
+        if ends.any():
+            fm = ARRAY.absmax(F)
+            finite = size < MAX_STEP
+            done = ends & finite & (fm <= self.ftol)
+            if done.any():
+                samples = self._rows[done]
+                for r, v in enumerate(x):
+                    self.X[r, samples] = v[done]
+                self.iterations[samples] = it
+                self.residual[samples] = fm[done]
+            self._open &= ~(done | (ends & ~finite))
+        n_open = np.count_nonzero(self._open)
+        if n_open == 0:
+            return True
+        if n_open > COMPRESS * self._open.size:
+            return False
+        keep = np.flatnonzero(self._open)
+        self._rows = self._rows[keep]
+        self._open = np.ones(n_open, dtype=bool)
+        return keep
+
+
+class Probe:
+    """A stop record for one step: ``F`` and ``J`` at the starting point and the point
+    ``x`` the full Newton step leads to (NaN if ``J`` is singular)."""
+
+    __slots__ = ("F", "J", "x")
+    tol = math.inf
+    max_iter = 1
+
+    @staticmethod
+    def ends(size, prev, tol) -> bool:
+        """Always (there is one step)."""
+        return True
+
+    def settle(self, it: int, size, prev, F: tuple, x: tuple, J: tuple) -> bool:
+        self.F, self.J, self.x = F, J, x
+        return True
+
+
+def line_search(
+    mech: Mechanism,
+    k: KinematicConstants,
+    x: Sequence[float],
+    Lsq: Sequence[float],
+    tol: float,
+    ftol: float,
+    max_iter: int,
+) -> tuple:
+    """Full Newton with a backtracking (Armijo) line search on ``|F|^2 / 2``: the fallback.
+
+    Each evaluation is one :class:`Probe` step of the mechanism's iteration.
+
+    Returns:
+        ``(x, iterations, max|F|)``; ``x`` is ``None`` on failure.
+    """
+    last = fm = math.inf
+    for it in range(max_iter + 1):
+        probe = mech.iterate(SCALAR, k, x, Lsq, True, Probe())
+        F, full = probe.F, probe.x
+        fm = max(map(abs, F))
+        if not math.isfinite(fm):
+            return None, it, fm
+        if fm <= ftol and last <= tol:
+            return tuple(x), it, fm
+        if it == max_iter or not math.isfinite(sum(full)):
+            return None, it, fm
+        merit = sum(v * v for v in F)
+        lam = 1.0
+        while True:
+            trial = tuple(xi + lam * (fi - xi) for xi, fi in zip(x, full, strict=True))
+            Ft = mech.iterate(SCALAR, k, trial, Lsq, True, Probe()).F
+            if sum(v * v for v in Ft) <= (1.0 - 1e-4 * lam) * merit or lam < 1e-10:
+                break
+            lam *= 0.5
+        last = lam * math.dist(x, full)
+        x = trial
+    return None, max_iter, fm  # pragma: no cover
