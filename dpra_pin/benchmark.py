@@ -18,6 +18,7 @@ from .jacobians import paper_jacobian, simplified_jacobian, velocity_jacobian
 from .kinematics import direct_kinematics, inverse_kinematics
 from .params import Params
 from .sampling import sample_actuators
+from .validation import check_bool, check_seed
 
 __all__ = [
     "PAPER_TABLE_MS",
@@ -330,6 +331,8 @@ def run_benchmark(
 
     dm = load(params)
     p = dm.params
+    seed = check_seed(seed)
+    quick = check_bool(quick, "quick")
     n_cfg, reps, n_cycle, n_batch = (10, 3, 200, 10_000) if quick else (200, 20, 5000, 100_000)
     rng = np.random.default_rng(seed)
     A = sample_actuators(p, n_cfg, rng)

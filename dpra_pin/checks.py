@@ -28,10 +28,13 @@ from .kinematics import (
     kin_center,
     leg_joints,
 )
-from .model import DpraModel
+from .model import DpraModel, check_model
 from .sampling import sample_actuators, sample_central_joints
+from .validation import check_int, check_real, check_seed
 
 __all__ = [
+    "DEFAULT_COND_THRESHOLD",
+    "MAX_CHECK_SAMPLES",
     "CheckReport",
     "CheckRow",
     "check_jacobians",
@@ -345,6 +348,8 @@ def _feasibility_rows(dm: DpraModel, A: np.ndarray, n_coal: int) -> tuple[list[C
 
 #: Largest 2-norm condition number of the paper's J accepted by ``dpra check``.
 DEFAULT_COND_THRESHOLD = 1e3
+#: Most samples :func:`run_checks` takes (about 2 ms each: 1e5 take a few minutes).
+MAX_CHECK_SAMPLES = 100_000
 
 
 def run_checks(
@@ -368,7 +373,18 @@ def run_checks(
 
     Returns:
         The :class:`CheckReport`.
+
+    Raises:
+        InputError: ``samples`` not an integer in [1, MAX_CHECK_SAMPLES], a seed not in
+            [0, 2^63 - 1], ``cond_threshold`` not in (1, 1e16], ``coal_samples`` not in
+            [1, MAX_CHECK_SAMPLES].
+        SamplingError: The design leaves (almost) no configuration within the limits.
     """
+    check_model(dm)
+    samples = check_int(samples, "samples", 1, MAX_CHECK_SAMPLES)
+    seed = check_seed(seed)
+    cond_threshold = check_real(cond_threshold, "cond_threshold", 1.0, 1e16, low_open=True)
+    coal_samples = check_int(coal_samples, "coal_samples", 1, MAX_CHECK_SAMPLES)
     rng = np.random.default_rng(seed)
     A = sample_actuators(dm.params, samples, rng)
     home = home_actuators(dm=dm)

@@ -13,8 +13,10 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import ConvergenceError, InputError, OutOfStrokeError
-from .model import DpraModel
-from .params import ACTUATOR_NAMES, Params
+from .limits import LIMIT_TOLERANCE
+from .model import DpraModel, check_model
+from .params import ACTUATOR_NAMES, Params, check_params
+from .validation import check_int, check_real, real_array
 
 __all__ = [
     "ClosedLoopSolution",
@@ -30,28 +32,31 @@ __all__ = [
 def check_actuators(params: Params, a: object) -> np.ndarray:
     """Validate an actuator vector ``a = (L1, .., L5, theta6)``.
 
+    A value within :data:`~dpra_pin.limits.LIMIT_TOLERANCE` (1e-12) outside its stroke
+    counts as on the stroke end and is clipped onto it.
+
     Returns:
-        ``a`` as a float array of shape (6,).
+        ``a`` as a float array of shape (6,) (a new array when a value was clipped).
 
     Raises:
         InputError: Not six finite numbers.
         OutOfStrokeError: Some actuator outside its stroke (each one named).
     """
-    expected = "expected 6 numbers (L1..L5 in m, theta6 in rad)"
-    try:
-        arr = np.asarray(a, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError("actuators", a, expected) from None
+    check_params(params)
+    expected = "6 numbers (L1..L5 in m, theta6 in rad)"
+    arr = real_array(a, "actuators", expected)
     if arr.shape != (6,):
-        raise InputError("actuators", a, f"{expected}, got shape {arr.shape}")
+        raise InputError("actuators", a, f"expected {expected}, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         bad = [n for n, v in zip(ACTUATOR_NAMES, arr, strict=True) if not np.isfinite(v)]
         raise InputError("actuators", a, "non-finite value for " + ", ".join(bad))
     low, high = params.stroke_low, params.stroke_high
-    out = np.flatnonzero((arr < low) | (arr > high))
+    if np.all((arr >= low) & (arr <= high)):
+        return arr
+    out = np.flatnonzero((arr < low - LIMIT_TOLERANCE) | (arr > high + LIMIT_TOLERANCE))
     if out.size:
         raise OutOfStrokeError([(ACTUATOR_NAMES[k], arr[k], low[k], high[k]) for k in out])
-    return arr
+    return np.clip(arr, low, high)
 
 
 def closure_residual(dm: DpraModel, data: pin.Data, cdatas: list, q: np.ndarray) -> np.ndarray:
@@ -94,8 +99,10 @@ def closure_distances(dm: DpraModel, q: np.ndarray, data: pin.Data | None = None
     Independent of the constraint models: it reads ``oMf`` of the two frames named in
     the closures sidecar.
     """
+    check_model(dm)
+    qv = dm.as_configuration(q)
     data = data if data is not None else dm.model.createData()
-    pin.framesForwardKinematics(dm.model, data, np.asarray(q, dtype=float))
+    pin.framesForwardKinematics(dm.model, data, qv)
     return np.array(
         [
             np.linalg.norm(
@@ -163,18 +170,20 @@ def solve_closed_loop(
         The :class:`ClosedLoopSolution`.
 
     Raises:
-        InputError, OutOfStrokeError: Bad actuators.
+        InputError, OutOfStrokeError: Bad actuators, ``tol`` outside [1e-15, 1e-3] m or
+            ``max_iter`` not an integer in [1, 10000].
         ConvergenceError: No closure within ``max_iter`` iterations.
     """
+    check_model(dm)
     a = check_actuators(dm.params, a)
+    tol = check_real(tol, "tol", 1e-15, 1e-3, unit="m")
+    max_iter = check_int(max_iter, "max_iter", 1, 10_000)
     if data is None or cdatas is None:
         data, cdatas = dm.create_data()
     if q0 is None:
         q = initial_guess(dm, a)
     else:
-        q = np.array(q0, dtype=float)
-        if q.shape != (dm.model.nq,) or not np.all(np.isfinite(q)):
-            raise InputError("q0", q0, f"expected {dm.model.nq} finite numbers")
+        q = dm.as_configuration(q0, "q0").copy()
         q[dm.actuated_idx] = a
     passive = dm.passive_idx
     r, K = constraint_jacobian(dm, data, cdatas, q)

@@ -17,9 +17,9 @@ from pathlib import Path
 
 import yaml
 
-from .errors import InputError, ParameterError
+from .errors import ParameterError
 from .files import atomic_write, check_output_file
-from .params import Params, load_params
+from .params import Params, check_params, load_params
 
 __all__ = [
     "Closure",
@@ -132,9 +132,7 @@ def urdf_string(params: Params | None = None) -> str:
     Args:
         params: Design parameters; ``None`` uses the packaged defaults.
     """
-    params = params if params is not None else load_params()
-    if not isinstance(params, Params):
-        raise InputError("params", params, "must be a dpra_pin.params.Params")
+    params = check_params(params if params is not None else load_params())
     return _urdf_cached(params)
 
 

@@ -9,14 +9,21 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
 __all__ = [
     "BrowserNotFoundError",
     "ConvergenceError",
     "DpraError",
+    "DpraWarning",
     "DriveSpeedError",
+    "IllConditionedWarning",
     "InputError",
+    "InputTypeError",
     "NoAssemblyError",
+    "NumericalError",
     "OutOfStrokeError",
+    "OutputError",
     "ParameterError",
     "SamplingError",
     "SingularityError",
@@ -27,6 +34,32 @@ __all__ = [
 
 class DpraError(Exception):
     """Root of every error raised by dpra_pin."""
+
+
+class DpraWarning(UserWarning):
+    """Root of every warning issued by dpra_pin (``warnings.warn``); the CLI prints each
+    as one ``dpra COMMAND: warning: ...`` line on stderr."""
+
+
+class IllConditionedWarning(DpraWarning):
+    """A result computed through a matrix whose condition number exceeds the warning
+    threshold (:data:`dpra_pin.validation.WARN_CONDITION`): it is near a singularity,
+    small input changes move it a lot, and loads through it grow large.
+
+    Attributes:
+        matrix: Name of the matrix.
+        condition_number: Its 2-norm condition number.
+        threshold: The warning threshold.
+    """
+
+    def __init__(self, matrix: str, condition_number: float, threshold: float) -> None:
+        self.matrix = matrix
+        self.condition_number = condition_number
+        self.threshold = threshold
+        super().__init__(
+            f"near-singular configuration: condition number of {matrix} is "
+            f"{condition_number:.3g} (above {threshold:.3g}); the result is ill-conditioned"
+        )
 
 
 def _short(value: object, limit: int = 80) -> str:
@@ -76,18 +109,55 @@ class DriveSpeedError(DpraError, ValueError):
         super().__init__(f"faster than the drives: at t = {time:.4f} s " + ", ".join(parts) + hint)
 
 
+def _echo(value: object) -> str:
+    """`` = value`` for a scalar worth echoing in a message (a number or a short string),
+    else nothing."""
+    if isinstance(value, bool) or value is None:
+        return ""
+    if isinstance(value, (int, float, complex, str, bytes, np.number)):
+        return f" = {_short(value.item() if isinstance(value, np.number) else value, 60)}"
+    return ""
+
+
 class InputError(DpraError, ValueError):
-    """An input array has the wrong shape or holds non-finite values.
+    """An input has the wrong type, shape or value (out of range, not finite, ...).
+
+    The message echoes the value when it is a number or a short string:
+    ``"what = value: reason"``.
 
     Attributes:
         what: The name of the input.
         value: The offending value (as given).
-        reason: What was expected.
+        reason: What was expected, with the allowed range.
     """
 
     def __init__(self, what: str, value: object, reason: str) -> None:
         self.what = what
         self.value = value
+        self.reason = reason
+        echo = "" if isinstance(value, str) and value in what else _echo(value)
+        super().__init__(f"{what}{echo}: {reason}")
+
+
+class InputTypeError(InputError, TypeError):
+    """An input of the wrong type (``None`` for a model, a string for a number, ...).
+
+    Also a :class:`TypeError`, as Python expects of a wrong type, and an
+    :class:`InputError`.
+    """
+
+
+class NumericalError(DpraError, ArithmeticError):
+    """A result that is not finite (an overflow): the inputs lie beyond what the model
+    computes in floating point. Raised instead of returning NaN or inf.
+
+    Attributes:
+        what: The quantity computed.
+        reason: What went wrong (and, when known, which input is too large).
+    """
+
+    def __init__(self, what: str, reason: str) -> None:
+        self.what = what
         self.reason = reason
         super().__init__(f"{what}: {reason}")
 
@@ -110,6 +180,21 @@ class OutOfStrokeError(DpraError, ValueError):
                 f"{name} = {value:.6g} is {excess:.3g} {side} its range [{low:.6g}, {high:.6g}]"
             )
         super().__init__("out of stroke: " + "; ".join(parts))
+
+
+class OutputError(DpraError, OSError):
+    """The output stream (stdout) cannot be written: a full device, a closed pipe.
+
+    Attributes:
+        stream: Which stream (``"stdout"``).
+        reason: The system's message.
+    """
+
+    def __init__(self, stream: str, reason: str) -> None:
+        self.stream = stream
+        self.reason = reason
+        super().__init__(f"cannot write to {stream}: {reason}")
+        self.args = (f"cannot write to {stream}: {reason}",)
 
 
 class UnreachablePoseError(DpraError, ValueError):

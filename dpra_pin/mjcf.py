@@ -47,7 +47,8 @@ from .files import atomic_write, check_output_file
 from .home import home_configuration
 from .model import DpraModel, load
 from .params import Params, load_params
-from .statics import static_forces
+from .statics import MAX_PAYLOAD, static_forces
+from .validation import check_instance, check_int, check_real, real_array
 
 __all__ = [
     "ACTUATOR_KINDS",
@@ -72,6 +73,8 @@ FRAME_SITES: tuple[str, ...] = (
 )
 
 _INTEGRATORS = ("euler", "implicit", "implicitfast", "rk4")
+#: Range of the MuJoCo time step (s).
+MIN_TIMESTEP, MAX_TIMESTEP = 1e-6, 0.1
 
 
 @dataclass(frozen=True)
@@ -102,18 +105,24 @@ class MujocoSettings:
     servo_damping: float = 1.0
 
     def __post_init__(self) -> None:
-        for name in ("timestep", "servo_frequency", "servo_damping"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise InputError(name, v, "must be a positive number")
+        check_real(self.timestep, "timestep", MIN_TIMESTEP, MAX_TIMESTEP, unit="s")
+        for name in ("servo_frequency", "servo_damping"):
+            check_real(getattr(self, name), name, 0.0, 1e6, low_open=True)
+        check_real(self.tolerance, "tolerance", 0.0, 1.0, low_open=True)
+        if self.solref is not None:
+            ref = real_array(self.solref, "solref", "2 numbers (timeconst, dampratio)")
+            if ref.shape != (2,) or not np.all(np.isfinite(ref)) or not np.all(ref > 0):
+                raise InputError("solref", self.solref, "2 positive numbers (timeconst, dampratio)")
+        solimp = real_array(self.solimp, "solimp", "5 numbers (dmin, dmax, width, mid, power)")
+        if solimp.shape != (5,) or not np.all(np.isfinite(solimp)):
+            raise InputError("solimp", self.solimp, "5 numbers (dmin, dmax, width, mid, power)")
         if self.integrator not in _INTEGRATORS:
             raise InputError("integrator", self.integrator, "one of " + ", ".join(_INTEGRATORS))
         if len(self.solimp) != 5 or not all(0 < x for x in self.solimp[:3]):
             raise InputError("solimp", self.solimp, "5 numbers (dmin, dmax, width, mid, power)")
         if not (0 < self.solimp[0] < 1 and 0 < self.solimp[1] < 1):
             raise InputError("solimp", self.solimp, "dmin and dmax must be in (0, 1)")
-        if not (isinstance(self.iterations, int) and self.iterations >= 1):
-            raise InputError("iterations", self.iterations, "must be an integer >= 1")
+        check_int(self.iterations, "iterations", 1, 100_000)
 
     @property
     def closure_solref(self) -> tuple[float, float]:
@@ -172,9 +181,9 @@ def build_spec(
     mujoco = _mujoco()
     if actuators not in ACTUATOR_KINDS:
         raise InputError("actuators", actuators, "one of " + ", ".join(ACTUATOR_KINDS))
-    if not (isinstance(payload, (int, float)) and math.isfinite(payload) and payload >= 0):
-        raise InputError("payload", payload, "must be a finite mass >= 0 kg")
+    payload = check_real(payload, "payload", 0.0, MAX_PAYLOAD, unit="kg")
     settings = settings if settings is not None else MujocoSettings()
+    check_instance(settings, MujocoSettings, "settings", "a MujocoSettings")
     dm = dm if dm is not None else load(params if params is not None else load_params())
     p = dm.params
     spec = mujoco.MjSpec.from_string(urdf_string(p))

@@ -16,10 +16,11 @@ import numpy as np
 import pinocchio as pin
 
 from .description import ClosureSpec, load_closures, srdf_string, urdf_string
-from .errors import InputError
-from .params import Params, load_params
+from .errors import InputError, InputTypeError
+from .params import Params, check_params, load_params
+from .validation import real_array
 
-__all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "load"]
+__all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "check_model", "load"]
 
 #: The central axis joints theta1..theta6 (geometry.md).
 CENTRAL_JOINTS: tuple[str, ...] = tuple(f"theta{k}" for k in range(1, 7))
@@ -87,16 +88,35 @@ class DpraModel:
         Returns:
             The configuration, shape (21,), or (N, 21) for batches.
         """
-        central = np.asarray(central, dtype=float)
-        legs = np.asarray(legs, dtype=float)
+        central = real_array(central, "central", "central joints (..., 6)")
+        legs = real_array(legs, "legs", "leg joints (..., 5, 3)")
+        if central.shape[-1:] != (6,) or legs.shape != (*central.shape[:-1], 5, 3):
+            raise InputError(
+                "configuration",
+                (central.shape, legs.shape),
+                f"expected central (..., 6) and legs (..., 5, 3), got {central.shape} and "
+                f"{legs.shape}",
+            )
         q = np.empty((*central.shape[:-1], self.model.nq))
         q[..., self.central_idx] = central
         q[..., self.leg_idx.ravel()] = legs.reshape(*legs.shape[:-2], 15)
         return q
 
     def actuators(self, q: np.ndarray) -> np.ndarray:
-        """The actuated coordinates ``a`` read from ``q``."""
-        return np.asarray(q)[self.actuated_idx].copy()
+        """The actuated coordinates ``a`` read from ``q`` (21,).
+
+        Raises:
+            InputError: ``q`` is not 21 finite numbers.
+        """
+        return _vector(q, self.model.nq, "q")[self.actuated_idx].copy()
+
+    def as_configuration(self, q: object, what: str = "q") -> np.ndarray:
+        """``q`` validated: a float array of the model's ``nq`` (21) finite numbers.
+
+        Raises:
+            InputError: Anything else (an :class:`InputTypeError` for non-numbers).
+        """
+        return _vector(q, self.model.nq, what)
 
     @property
     def joint_names(self) -> tuple[str, ...]:
@@ -135,13 +155,25 @@ class DpraModel:
 
 
 def _vector(value: object, n: int, what: str) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(what, value, f"must be {n} numbers") from None
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
+    arr = real_array(value, what, f"{n} numbers")
+    if arr.shape != (n,):
+        raise InputError(what, value, f"must be {n} numbers, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
         raise InputError(what, value, f"must be {n} finite numbers")
     return arr
+
+
+def check_model(dm: object, what: str = "dm") -> DpraModel:
+    """``dm`` if it is a :class:`DpraModel`.
+
+    Raises:
+        InputTypeError: Anything else (build one with :func:`load`).
+    """
+    if not isinstance(dm, DpraModel):
+        raise InputTypeError(
+            what, dm, f"must be a DpraModel (from dpra_pin.load()), got {type(dm).__name__}"
+        )
+    return dm
 
 
 def _q_index(model: pin.Model, joint: str) -> int:
@@ -162,7 +194,7 @@ def load(params: Params | None = None) -> DpraModel:
     Returns:
         A :class:`DpraModel`.
     """
-    params = params if params is not None else load_params()
+    params = check_params(params if params is not None else load_params())
     urdf = urdf_string(params)
     model = pin.buildModelFromXML(urdf)
     visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)

@@ -29,6 +29,7 @@ T = TypeVar("T")
 __all__ = [
     "ACTUATOR_NAMES",
     "Params",
+    "check_params",
     "default_params_path",
     "load_params",
     "parse_overrides",
@@ -311,6 +312,24 @@ def _check_range(name: str, value: float, spec: Mapping[str, object]) -> None:
     raise ParameterError(name, value, f"must be in {left}{lo_s}, {hi_s}{right}")
 
 
+def check_params(params: object, what: str = "params") -> Params:
+    """``params`` if it is a :class:`Params`.
+
+    Raises:
+        InputTypeError: Anything else (``None``, a path, a mapping: build one with
+            :func:`load_params`).
+    """
+    if not isinstance(params, Params):
+        from .errors import InputTypeError
+
+        raise InputTypeError(
+            what,
+            params,
+            f"must be a dpra_pin.params.Params (from load_params), got {type(params).__name__}",
+        )
+    return params
+
+
 def per_params_cache(factory: Callable[[Params], T]) -> Callable[[Params], T]:
     """Cache ``factory(params)`` per :class:`Params` object, keyed by identity.
 
@@ -329,10 +348,7 @@ def per_params_cache(factory: Callable[[Params], T]) -> Callable[[Params], T]:
         k = store.get(id(params))
         if k is not None and k.params is params:
             return k
-        if not isinstance(params, Params):
-            from .errors import InputError
-
-            raise InputError("params", params, "must be a dpra_pin.params.Params")
+        check_params(params)
         if len(store) > 64:
             store.clear()
         k = factory(params)
@@ -458,6 +474,8 @@ def load_params(
     values = _read_yaml(default_params_path())
     if path is not None:
         values.update(_read_yaml(path))
+    if overrides is not None and not isinstance(overrides, Mapping):
+        raise ParameterError("overrides", overrides, "must be a mapping of name: value")
     if overrides:
         values.update(overrides)
     return Params.from_mapping(values)

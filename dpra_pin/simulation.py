@@ -24,9 +24,11 @@ from .errors import InputError, OutOfStrokeError
 from .files import check_output_dir, save_figure
 from .jacobians import velocity_jacobian
 from .kinematics import direct_kinematics, inverse_kinematics, leg_joints_batch
+from .kinematics.inputs import as_vector
 from .limits import LIMIT_NAMES, LIMIT_TOLERANCE, limit_margins
-from .params import ACTUATOR_NAMES, Params
+from .params import ACTUATOR_NAMES, Params, check_params
 from .trajectory import write_trajectory_csv
+from .validation import check_bool, check_instance, check_real, real_array
 
 __all__ = [
     "PAPER_PERIODS",
@@ -41,6 +43,15 @@ __all__ = [
 
 #: The paper's cycle times (Table 1): full and simplified Jacobian, s.
 PAPER_PERIODS = {"full": 7.64e-3, "simplified": 4.3e-3}
+#: Range of the control period (s).
+MIN_PERIOD, MAX_PERIOD = 1e-6, 0.1
+#: Most control cycles one simulation runs (~0.1 ms each here: 1e6 take about two
+#: minutes and 200 MB).
+MAX_CYCLES = 1_000_000
+#: Ranges of a :class:`LinePath`: coordinates (m), cruise speed (m/s), ramp time (s).
+MAX_COORDINATE = 100.0
+MIN_SPEED, MAX_SPEED = 1e-4, 10.0
+MIN_ACCEL_TIME, MAX_ACCEL_TIME = 1e-4, 100.0
 
 
 class WorkspaceExitError(OutOfStrokeError):
@@ -82,10 +93,26 @@ class LinePath:
     rotation: tuple = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
     def __post_init__(self) -> None:
-        for name in ("speed", "accel_time"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                raise InputError(name, v, "must be a positive number")
+        for name in ("start", "end"):
+            v = as_vector(getattr(self, name), 3, name)
+            if np.max(np.abs(v)) > MAX_COORDINATE:
+                raise InputError(
+                    name, tuple(v), f"coordinates must be within +-{MAX_COORDINATE:g} m"
+                )
+            object.__setattr__(self, name, tuple(v.tolist()))
+        check_real(self.speed, "speed", MIN_SPEED, MAX_SPEED, unit="m/s")
+        check_real(self.accel_time, "accel_time", MIN_ACCEL_TIME, MAX_ACCEL_TIME, unit="s")
+        object.__setattr__(self, "speed", float(self.speed))
+        object.__setattr__(self, "accel_time", float(self.accel_time))
+        R = real_array(self.rotation, "rotation", "a 3x3 rotation matrix")
+        if (
+            R.shape != (3, 3)
+            or not np.all(np.isfinite(R))
+            or np.max(np.abs(R.T @ R - np.eye(3))) > 1e-9
+            or np.linalg.det(R) < 0
+        ):
+            raise InputError("rotation", self.rotation, "must be a 3x3 rotation matrix")
+        object.__setattr__(self, "rotation", tuple(tuple(r) for r in R.tolist()))
         if not self.length > 0:
             raise InputError("end", self.end, "must differ from start")
         if self.speed * self.accel_time > self.length:
@@ -262,7 +289,8 @@ def simulate(
         params: Design parameters.
         path: The tool path; ``None`` is the paper's experiment (:class:`LinePath`).
         jacobian: ``"full"`` or ``"simplified"``.
-        period: Control period T (s), in (1e-6, 0.1].
+        period: Control period T (s), in (1e-6, 0.1], and at most :data:`MAX_CYCLES`
+            periods along the path.
         delay: Apply each command one period late.
 
     Returns:
@@ -274,11 +302,20 @@ def simulate(
         WorkspaceExitError: A step would take an actuator out of its stroke; raised
             before that step.
     """
+    check_params(params)
     path = path if path is not None else LinePath()
-    if not (isinstance(period, (int, float)) and math.isfinite(period) and 1e-6 < period <= 0.1):
-        raise InputError("period", period, "must be in (1e-6, 0.1] s")
+    check_instance(path, LinePath, "path", "a LinePath")
+    period = check_real(period, "period", MIN_PERIOD, MAX_PERIOD, low_open=True, unit="s")
+    delay = check_bool(delay, "delay")
     jac = _jacobian_function(jacobian)
     n = math.ceil(path.duration / period - 1e-9)
+    if n > MAX_CYCLES:
+        raise InputError(
+            "period",
+            period,
+            f"gives {n:.3g} control cycles over the {path.duration:.4g} s path (limit "
+            f"{MAX_CYCLES:.3g}): use a period of at least {path.duration / MAX_CYCLES:.3g} s",
+        )
     times = np.arange(n + 1) * period
     desired = path.position(times)
     R_d = np.array(path.rotation)
@@ -307,10 +344,14 @@ def simulate(
         applied = pending if delay else cmd
         pending = cmd
         a_next = a + period * applied
-        out = np.flatnonzero((a_next < low) | (a_next > high))
-        if out.size:
-            violations = [(ACTUATOR_NAMES[i], a_next[i], low[i], high[i]) for i in out]
-            raise WorkspaceExitError(violations, float(times[k + 1]), positions[k])
+        if not np.all((a_next >= low) & (a_next <= high)):
+            out = np.flatnonzero(
+                (a_next < low - LIMIT_TOLERANCE) | (a_next > high + LIMIT_TOLERANCE)
+            )
+            if out.size:
+                violations = [(ACTUATOR_NAMES[i], a_next[i], low[i], high[i]) for i in out]
+                raise WorkspaceExitError(violations, float(times[k + 1]), positions[k])
+            a_next = np.clip(a_next, low, high)  # within LIMIT_TOLERANCE of a stroke end
         commands[k] = applied
         a = a_next
     return SimulationResult(

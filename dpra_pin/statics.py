@@ -48,10 +48,29 @@ from .jacobians import (
     closed_loop_jacobians,
 )
 from .kinematics import inverse_kinematics, leg_joints
-from .model import DpraModel
+from .model import DpraModel, check_model
 from .params import ACTUATOR_NAMES
+from .validation import (
+    check_bool,
+    check_int,
+    check_real,
+    collect_condition_warnings,
+    real_array,
+    require_finite,
+    warn_condition,
+)
+
+#: Largest magnitude of each component of a tool force (N) and moment (N m), and the
+#: largest payload (kg): far beyond the robot (its drives give 2.7 kN), small enough that
+#: every load computed from them is finite.
+MAX_FORCE = 1e7
+MAX_MOMENT = 1e7
+MAX_PAYLOAD = 1e4
 
 __all__ = [
+    "MAX_FORCE",
+    "MAX_MOMENT",
+    "MAX_PAYLOAD",
     "LoadCaseResult",
     "StaticsResult",
     "drive_use",
@@ -98,26 +117,19 @@ class StaticsResult:
         return tuple(n for n, u in zip(ACTUATOR_NAMES, self.drive_use, strict=True) if u > 1.0)
 
 
-def _vec3(name: str, value: object) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "expected 3 numbers") from None
+def _vec3(name: str, value: object, bound: float | None = None, unit: str = "") -> np.ndarray:
+    arr = real_array(value, name, "3 numbers")
     if arr.shape != (3,):
         raise InputError(name, value, f"expected 3 numbers, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise InputError(name, value, "must be finite")
+    if bound is not None and np.max(np.abs(arr)) > bound:
+        raise InputError(name, value, f"each component must be within +-{bound:g} {unit}")
     return arr
 
 
 def _payload(value: object) -> float:
-    try:
-        m = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InputError("payload", value, "expected a mass in kg") from None
-    if not (math.isfinite(m) and m >= 0.0):
-        raise InputError("payload", value, "must be a finite mass >= 0 kg")
-    return m
+    return check_real(value, "payload", 0.0, MAX_PAYLOAD, unit="kg")
 
 
 def motor_torques(params, tau_a: np.ndarray) -> np.ndarray:
@@ -165,16 +177,25 @@ def static_forces(
         The :class:`StaticsResult`.
 
     Raises:
-        InputError: Malformed ``q``, force, moment or payload; ``q`` not closed.
+        InputError: Malformed ``q``, force, moment or payload (components beyond
+            :data:`MAX_FORCE`, :data:`MAX_MOMENT`, a payload beyond :data:`MAX_PAYLOAD`);
+            ``q`` not closed.
         SingularityError: A singular configuration.
+        NumericalError: Loads that are not finite.
+
+    Warns:
+        IllConditionedWarning: ``J_closed`` has a condition number above
+            :data:`~dpra_pin.validation.WARN_CONDITION` (1e3): loads near a singularity.
     """
-    f = _vec3("force", force)
-    m = _vec3("moment", moment)
+    check_model(dm)
+    f = _vec3("force", force, MAX_FORCE, "N")
+    m = _vec3("moment", moment, MAX_MOMENT, "N m")
     mp = _payload(payload)
+    gravity = check_bool(gravity, "gravity")
     if data is None or cdatas is None:
         data, cdatas = dm.create_data()
     cl = closed_loop_jacobians(dm, q, data, cdatas, threshold=threshold)
-    qv = np.asarray(q, dtype=float)
+    qv = dm.as_configuration(q)
     model = dm.model
     g_vec = np.asarray(model.gravity.linear, dtype=float)
     w = np.concatenate((f + mp * g_vec, m))
@@ -187,6 +208,8 @@ def static_forces(
         x = np.linalg.solve(M, g - cl.J_tool.T @ w)
     except np.linalg.LinAlgError:
         raise SingularityError("[S^T K^T]", math.inf, threshold) from None
+    require_finite(x, "static loads", "the configuration is (near) singular")
+    warn_condition("J_closed (da -> tool twist)", np.linalg.cond(cl.J_closed))
     tau_a = x[:6]
     return StaticsResult(
         actuator_forces=tau_a[:5].copy(),
@@ -309,39 +332,39 @@ def load_case_along_path(
         InputError: Bad arguments.
         UnreachablePoseError, OutOfStrokeError: A point of the path is not reachable.
     """
-    p0, p1 = _vec3("start", start), _vec3("end", end)
-    R = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
-    if not isinstance(n_points, int) or n_points < 2:
-        raise InputError("n_points", n_points, "must be an integer >= 2")
-    for name, v in (("force", force), ("moment", moment)):
-        if not (math.isfinite(float(v)) and float(v) >= 0.0):
-            raise InputError(name, v, "must be a finite magnitude >= 0")
+    check_model(dm)
+    p0, p1 = _vec3("start", start, 100.0, "m"), _vec3("end", end, 100.0, "m")
+    R = np.eye(3) if rotation is None else real_array(rotation, "rotation", "a 3x3 matrix")
+    n_points = check_int(n_points, "n_points", 2, 100_000)
+    force = check_real(force, "force", 0.0, MAX_FORCE, unit="N")
+    moment = check_real(moment, "moment", 0.0, MAX_MOMENT, unit="N m")
     data, cdatas = dm.create_data()
     ez = np.array([0.0, 0.0, 1.0])
     pos = np.linspace(p0, p1, n_points)
     acts, base, worst, nominal = [], [], [], []
-    for x in pos:
-        q = _path_configuration(dm, pin.SE3(R, x))
-        s0 = static_forces(dm, q, payload=payload, gravity=gravity, data=data, cdatas=cdatas)
-        Jc = s0.J_closed
-        worst.append(
-            np.abs(s0.tau_a)
-            + force * np.linalg.norm(Jc[:3], axis=0)
-            + moment * np.linalg.norm(Jc[3:], axis=0)
-        )
-        sn = static_forces(
-            dm,
-            q,
-            force=force * ez,
-            moment=moment * ez,
-            payload=payload,
-            gravity=gravity,
-            data=data,
-            cdatas=cdatas,
-        )
-        acts.append(q[dm.actuated_idx])
-        base.append(s0.tau_a)
-        nominal.append(sn.tau_a)
+    with collect_condition_warnings("along the path"):
+        for x in pos:
+            q = _path_configuration(dm, pin.SE3(R, x))
+            s0 = static_forces(dm, q, payload=payload, gravity=gravity, data=data, cdatas=cdatas)
+            Jc = s0.J_closed
+            worst.append(
+                np.abs(s0.tau_a)
+                + force * np.linalg.norm(Jc[:3], axis=0)
+                + moment * np.linalg.norm(Jc[3:], axis=0)
+            )
+            sn = static_forces(
+                dm,
+                q,
+                force=force * ez,
+                moment=moment * ez,
+                payload=payload,
+                gravity=gravity,
+                data=data,
+                cdatas=cdatas,
+            )
+            acts.append(q[dm.actuated_idx])
+            base.append(s0.tau_a)
+            nominal.append(sn.tau_a)
     worst_a = np.array(worst)
     nominal_a = np.array(nominal)
     return LoadCaseResult(

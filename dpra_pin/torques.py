@@ -22,7 +22,6 @@ passive joint limit) or ask the drives for more than their rated speed.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,13 +39,22 @@ from .dynamics import (
 from .errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
 from .files import atomic_write, check_output_dir
 from .limits import check_limits
-from .model import DpraModel
+from .model import DpraModel, check_model
 from .params import ACTUATOR_NAMES, Params
-from .simulation import LinePath, WorkspaceExitError
-from .statics import drive_use, static_forces
+from .simulation import MAX_SPEED, MIN_SPEED, LinePath, WorkspaceExitError
+from .statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, drive_use, static_forces
+from .validation import (
+    check_instance,
+    check_int,
+    check_real,
+    collect_condition_warnings,
+    real_array,
+)
 
 __all__ = [
     "DEFAULT_POINTS",
+    "MAX_POINTS",
+    "MIN_POINTS",
     "PAPER_FORCE",
     "PAPER_MAX_MOTOR_TORQUE",
     "PAPER_MOMENT",
@@ -67,7 +75,8 @@ PAPER_MOMENT = (0.0, 0.0, 60.0)
 PAPER_PAYLOAD = 50.0
 #: Points evaluated along a trajectory by default, whatever its duration.
 DEFAULT_POINTS = 300
-_MIN_POINTS, _MAX_POINTS = 3, 100_000
+#: Range of the number of instants evaluated (about 1 ms each).
+MIN_POINTS, MAX_POINTS = 3, 100_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,11 +156,7 @@ class TorqueProfile:
 
 
 def _check_points(points: object) -> int:
-    if isinstance(points, bool) or not isinstance(points, (int, np.integer)):
-        raise InputError("points", points, f"must be an integer in [{_MIN_POINTS}, {_MAX_POINTS}]")
-    if not _MIN_POINTS <= points <= _MAX_POINTS:
-        raise InputError("points", points, f"must be in [{_MIN_POINTS}, {_MAX_POINTS}]")
-    return int(points)
+    return check_int(points, "points", MIN_POINTS, MAX_POINTS)
 
 
 def _check_limits_at(dm: DpraModel, q: np.ndarray, t: float, position: np.ndarray) -> None:
@@ -198,18 +203,13 @@ def _loads(
 
 
 def _load_case(force: object, moment: object, payload: object) -> tuple:
-    f = np.asarray(force, dtype=float)
-    m = np.asarray(moment, dtype=float)
-    if f.shape != (3,) or not np.all(np.isfinite(f)):
-        raise InputError("force", force, "expected 3 finite numbers (N)")
-    if m.shape != (3,) or not np.all(np.isfinite(m)):
-        raise InputError("moment", moment, "expected 3 finite numbers (N m)")
-    try:
-        mp = float(payload)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InputError("payload", payload, "expected a mass in kg") from None
-    if not (math.isfinite(mp) and mp >= 0):
-        raise InputError("payload", payload, "must be a finite mass >= 0 kg")
+    f = real_array(force, "force", "3 numbers (N)")
+    m = real_array(moment, "moment", "3 numbers (N m)")
+    if f.shape != (3,) or not np.all(np.isfinite(f)) or np.max(np.abs(f)) > MAX_FORCE:
+        raise InputError("force", force, f"expected 3 finite numbers within +-{MAX_FORCE:g} N")
+    if m.shape != (3,) or not np.all(np.isfinite(m)) or np.max(np.abs(m)) > MAX_MOMENT:
+        raise InputError("moment", moment, f"expected 3 finite numbers within +-{MAX_MOMENT:g} N m")
+    mp = check_real(payload, "payload", 0.0, MAX_PAYLOAD, unit="kg")
     return f, m, mp
 
 
@@ -241,7 +241,9 @@ def torques_along_path(
         WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
         DriveSpeedError: An actuator would be faster than its drive allows.
     """
+    check_model(dm)
     path = path if path is not None else LinePath()
+    check_instance(path, LinePath, "path", "a LinePath")
     n = _check_points(points)
     f, m, mp = _load_case(force, moment, payload)
     dyn = closed_loop_dynamics(dm, payload=mp)
@@ -278,7 +280,8 @@ def torques_along_path(
         states.append(st)
     rates = np.array([st.da for st in states])
     _check_speeds(dm, times, rates, path.speed)
-    loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
+    with collect_condition_warnings("along the path"):
+        loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
     return _profile(dm, times, states, loads, path.speed, f, m, mp, "path")
 
 
@@ -317,21 +320,22 @@ def torques_along_trajectory(
         UnreachablePoseError: A row beyond a passive joint limit.
         DriveSpeedError: An actuator would be faster than its drive allows.
     """
-    t = np.asarray(times, dtype=float)
-    A = np.asarray(actuators, dtype=float)
+    check_model(dm)
+    t = real_array(times, "times", "an (N,) array of times (s)")
+    A = real_array(actuators, "actuators", "an (N, 6) array of actuator values")
     if t.ndim != 1 or A.shape != (t.size, 6):
         raise InputError("trajectory", A.shape, f"expected ({t.size}, 6) actuators for the times")
-    if t.size < _MIN_POINTS:
-        raise InputError("trajectory", t.size, f"needs at least {_MIN_POINTS} rows")
+    if t.size < MIN_POINTS:
+        raise InputError("trajectory", t.size, f"needs at least {MIN_POINTS} rows")
     if not np.all(np.isfinite(t)) or not np.all(np.diff(t) > 0):
         raise InputError("times", "t", "must be finite and increase strictly")
     n = _check_points(points)
     if n > t.size:
         raise InputError("points", n, f"at most the {t.size} rows of the trajectory")
-    if speed is not None and not (
-        isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0
-    ):
-        raise InputError("speed", speed, "must be a positive tool speed in m/s")
+    if speed is not None:
+        speed = check_real(speed, "speed", MIN_SPEED, MAX_SPEED, unit="m/s")
+    if not np.all(np.isfinite(A)):
+        raise InputError("actuators", "A", "must be finite")
     f, m, mp = _load_case(force, moment, payload)
     dA = np.gradient(A, t, axis=0, edge_order=2)
     ddA = np.gradient(dA, t, axis=0, edge_order=2)
@@ -359,7 +363,8 @@ def torques_along_trajectory(
     sample_t = (t[rows] - t[0]) / scale
     rates = np.array([st.da for st in states])
     _check_speeds(dm, sample_t, rates, peak * scale)
-    loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
+    with collect_condition_warnings("along the trajectory"):
+        loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
     return _profile(dm, sample_t, states, loads, peak * scale, f, m, mp, source)
 
 

@@ -17,11 +17,15 @@ from pathlib import Path
 import numpy as np
 
 from .closed_loop import check_actuators
-from .errors import InputError, OutOfStrokeError
+from .errors import InputError, InputTypeError, OutOfStrokeError
 from .files import atomic_write
-from .params import ACTUATOR_NAMES, Params
+from .params import ACTUATOR_NAMES, Params, check_params
+from .validation import real_array
 
-__all__ = ["read_actuator_csv", "write_trajectory_csv"]
+__all__ = ["MAX_CSV_BYTES", "read_actuator_csv", "write_trajectory_csv"]
+
+#: Largest trajectory file read (bytes): about 500 000 rows of full-precision floats.
+MAX_CSV_BYTES = 64 << 20
 
 
 def write_trajectory_csv(
@@ -41,11 +45,17 @@ def write_trajectory_csv(
     Raises:
         InputError: The file cannot be written.
     """
+    t = real_array(times, "times", "an (N,) array of times (s)")
+    A = real_array(actuators, "actuators", "an (N, 6) array of actuator values")
+    if t.ndim != 1 or A.shape != (t.size, 6):
+        raise InputError("actuators", A.shape, f"expected ({t.size}, 6) for the {t.size} times")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(A))):
+        raise InputError("trajectory", "(times, actuators)", "must be finite")
     buffer = io.StringIO(newline="")
     writer = csv.writer(buffer)
     writer.writerow(["t", *ACTUATOR_NAMES])
-    for t, a in zip(times, actuators, strict=True):
-        writer.writerow([repr(float(t)), *(repr(float(x)) for x in a)])
+    for tk, a in zip(t.tolist(), A.tolist(), strict=True):
+        writer.writerow([repr(tk), *(repr(x) for x in a)])
     path = atomic_write(path, buffer.getvalue(), "csv")
     return path
 
@@ -66,18 +76,38 @@ def read_actuator_csv(
     Returns:
         ``(t, A)``: the times (N,) or ``None``, and the actuators (N, 6).
 
+    A file whose last line has no line end is refused as truncated (an interrupted copy
+    or write): every file :func:`write_trajectory_csv` writes ends with one.
+
     Raises:
-        InputError: Unreadable file, bad header, wrong column count, non-numbers.
+        InputError: Unreadable, larger than :data:`MAX_CSV_BYTES`, not UTF-8, truncated,
+            bad header, wrong column count, non-numbers.
         OutOfStrokeError: Some row outside the strokes (the row is named).
     """
+    if isinstance(path, bytes) or not isinstance(path, (str, os.PathLike)) or not str(path):
+        raise InputTypeError("CSV", path, "must be the path of a CSV file")
+    if params is not None:
+        check_params(params)
     what = f"CSV {os.fspath(path)}"
     try:
-        with open(path, newline="") as fh:
-            rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
+        with open(path, "rb") as fh:
+            raw = fh.read(MAX_CSV_BYTES + 1)
     except OSError as exc:
-        raise InputError(what, path, f"cannot read: {exc.strerror}") from None
-    except (UnicodeDecodeError, csv.Error) as exc:
-        raise InputError(what, path, f"not a CSV file: {exc}") from None
+        raise InputError(what, str(path), f"cannot read: {exc.strerror}") from None
+    if len(raw) > MAX_CSV_BYTES:
+        raise InputError(what, str(path), f"is larger than {MAX_CSV_BYTES} bytes")
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(what, str(path), "is not UTF-8 text") from None
+    if text and not text.endswith(("\n", "\r")):
+        raise InputError(what, str(path), "its last line has no line end: the file looks truncated")
+    try:
+        rows = [
+            r for r in csv.reader(io.StringIO(text, newline="")) if r and any(c.strip() for c in r)
+        ]
+    except csv.Error as exc:
+        raise InputError(what, str(path), f"not a CSV file: {exc}") from None
     if not rows:
         raise InputError(what, path, "no rows")
     header = [c.strip() for c in rows[0]]

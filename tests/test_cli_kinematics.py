@@ -80,7 +80,7 @@ def test_dk_human_table(capsys, params):
     [
         (["dk", "1", "1", "1"], "required: L4, L5, THETA6"),
         (["dk", "0.9", "0.9", "0.9", "0.7", "0.7", "0", "7"], "unrecognized arguments"),
-        (["dk", "0.9", "0.9", "nan", "0.7", "0.7", "0"], "non-finite value for L3"),
+        (["dk", "0.9", "0.9", "nan", "0.7", "0.7", "0"], "L3: 'nan': must be a finite number"),
         (["dk", "0.9", "0.9", "0.9", "0.9", "0.7", "0"], "L4 = 0.9 is 0.1 above its range"),
         (["dk", "0.9", "0.9", "0.9", "0.7", "0.7", "4"], "theta6 = 4"),
         (["dk", "0.754", "0.754", "1.128", "0.7", "0.7", "0"], "no assembly"),
@@ -88,7 +88,7 @@ def test_dk_human_table(capsys, params):
         (["ik", "0", "0", "-1", "0", "0", "0"], "unreachable"),
         (["ik", "0", "0", "1.7", "0", "2.5", "0"], "unreachable"),
         (["ik", "0", "0", "inf", "0", "0", "0"], "finite"),
-        (["check", "--samples", "0"], "at least 1"),
+        (["check", "--samples", "0"], "must be an integer in [1, 100000]"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(argv, words, capsys):

@@ -89,7 +89,7 @@ def test_residual_is_the_tip_anchor_gap(dm, params, rng):
         ([0.9, 0.9, np.nan, 0.7, 0.7, 0], InputError, "non-finite value for L3"),
         ([0.9, 0.9, 1.2, 0.7, 0.7, 0], OutOfStrokeError, "L3 = 1.2 is 0.072 above"),
         ([0.9, 0.9, 0.9, 0.6, 0.7, 0], OutOfStrokeError, "L4 = 0.6 is 0.03 below"),
-        ("abc", InputError, "expected 6 numbers"),
+        ("abc", InputError, "must be 6 numbers"),
     ],
 )
 def test_bad_actuators(dm, a, error, words):

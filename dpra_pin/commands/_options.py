@@ -1,4 +1,11 @@
-"""Options shared by the ``dpra`` subcommands: design parameters, actuator values, JSON.
+"""Options shared by the ``dpra`` subcommands: design parameters, actuator values, JSON,
+and the one parser of numbers, counts and seeds with their bounds.
+
+Every number on the command line goes through :func:`number` (any float form, ``-2e-1``
+and ``-1.73e-17`` included, finite only) or a bounded variant (:func:`real`,
+:func:`count`, :func:`seed`), so a bad value is one argparse error line naming the option
+and the allowed range. :data:`NEGATIVE_NUMBER` is what the parser takes for a negative
+number rather than an option (argparse's own pattern misses exponents).
 
 The subcommands import these from here, and :mod:`dpra_pin.cli` imports the subcommands:
 no import circle.
@@ -8,23 +15,113 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import re
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from ..closed_loop import check_actuators
+from ..errors import NumericalError
 from ..params import ACTUATOR_NAMES, Params, load_params, parse_overrides
+from ..validation import MAX_SEED
 
 __all__ = [
+    "NEGATIVE_NUMBER",
     "actuators_from_args",
     "add_actuators",
     "add_numbers",
     "add_params_options",
+    "count",
     "emit_json",
     "get_numbers",
+    "number",
     "params_from_args",
+    "real",
+    "seed",
 ]
+
+#: A command-line word that is a negative number (so a value, not an option): every
+#: float form, ``-2e-1``, ``-1.73e-17``, ``-.5``, ``-1_000``, and ``-inf`` / ``-nan``
+#: (refused by :func:`number` with a clear message rather than as unknown options).
+NEGATIVE_NUMBER = re.compile(
+    r"^-(?:(?:\d[\d_]*(?:\.[\d_]*)?|\.\d[\d_]*)(?:[eE][-+]?\d+)?|inf|infinity|nan)$",
+    re.IGNORECASE,
+)
+
+
+def number(text: str) -> float:
+    """A finite float from any of Python's float forms (``1``, ``-2e-1``, ``.5``).
+
+    Raises:
+        argparse.ArgumentTypeError: Not a number, or NaN/inf.
+    """
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number")
+    return value
+
+
+def _span(low, high, low_open, high_open, unit) -> str:
+    left = "(" if low_open or low is None else "["
+    right = ")" if high_open or high is None else "]"
+    lo = "-inf" if low is None else f"{low:g}"
+    hi = "inf" if high is None else f"{high:g}"
+    return f"{left}{lo}, {hi}{right}" + (f" {unit}" if unit else "")
+
+
+def real(
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
+    unit: str = "",
+) -> Callable[[str], float]:
+    """An argparse ``type``: a finite float within the bounds (the range is named)."""
+    span = _span(low, high, low_open, high_open, unit)
+
+    def parse(text: str) -> float:
+        value = number(text)
+        if (low is not None and (value < low or (low_open and value == low))) or (
+            high is not None and (value > high or (high_open and value == high))
+        ):
+            raise argparse.ArgumentTypeError(f"{text}: must be in {span}")
+        return value
+
+    parse.__name__ = "number"
+    return parse
+
+
+def count(low: int, high: int, span: str | None = None) -> Callable[[str], int]:
+    """An argparse ``type``: an integer in ``[low, high]`` (``1e3`` is read as 1000).
+
+    ``span`` words the range in the message (default ``"in [low, high]"``).
+    """
+    span = span or f"in [{low}, {high}]"
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            as_float = number(text)
+            if not as_float.is_integer():
+                raise argparse.ArgumentTypeError(f"{text}: must be an integer") from None
+            value = int(as_float)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{text}: must be an integer {span}")
+        return value
+
+    parse.__name__ = "integer"
+    return parse
+
+
+#: The argparse ``type`` of ``--seed``: an integer in [0, 2^63 - 1].
+seed = count(0, MAX_SEED, ">= 0 (at most 2^63 - 1)")
 
 
 def add_params_options(parser: argparse.ArgumentParser) -> None:
@@ -52,7 +149,7 @@ def params_from_args(args: argparse.Namespace) -> Params:
 def add_numbers(parser: argparse.ArgumentParser, names: Sequence[str], help: str) -> None:
     """Add one float positional per name (so a missing one is named in the error)."""
     for name in names:
-        parser.add_argument(name, type=float, metavar=name.upper(), help=help)
+        parser.add_argument(name, type=number, metavar=name.upper(), help=help)
 
 
 def get_numbers(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
@@ -77,7 +174,7 @@ def add_actuators(parser, option: str | None = None) -> None:
         parser.add_argument(
             option,
             nargs=6,
-            type=float,
+            type=number,
             dest="actuators",
             metavar=tuple(n.upper() for n in ACTUATOR_NAMES),
             help=_ACTUATOR_HELP,
@@ -101,5 +198,33 @@ def actuators_from_args(args: argparse.Namespace, params: Params) -> np.ndarray 
 
 
 def emit_json(data: object) -> None:
-    """Write ``data`` as JSON to stdout."""
-    sys.stdout.write(json.dumps(data, indent=2) + "\n")
+    """Write ``data`` as JSON to stdout: strict JSON, never NaN or Infinity.
+
+    Raises:
+        NumericalError: Some value is not finite (the first one is named by its key).
+    """
+    try:
+        text = json.dumps(data, indent=2, allow_nan=False)
+    except ValueError:
+        raise NumericalError(
+            "JSON output",
+            f"{_first_non_finite(data, '') or 'a value'} is not finite (no NaN or inf in JSON)",
+        ) from None
+    sys.stdout.write(text + "\n")
+
+
+def _first_non_finite(data: object, path: str) -> str:
+    """The key path of the first non-finite float in ``data`` (``""`` if none)."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return path or "a value"
+    if isinstance(data, dict):
+        items = data.items()
+    elif isinstance(data, (list, tuple)):
+        items = enumerate(data)
+    else:
+        return ""
+    for key, value in items:
+        found = _first_non_finite(value, f"{path}.{key}" if path else str(key))
+        if found:
+            return found
+    return ""

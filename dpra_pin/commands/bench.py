@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ._options import add_params_options, emit_json, params_from_args
+from ._options import add_params_options, emit_json, params_from_args, seed
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -19,7 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "kinematics throughput. Takes about a minute (--quick: seconds).",
     )
     parser.add_argument("--quick", action="store_true", help="few repetitions (smoke run)")
-    parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    parser.add_argument("--seed", type=seed, default=0, help="random seed, >= 0 (0)")
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run)

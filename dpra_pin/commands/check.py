@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import InputError
-from ._options import add_params_options, emit_json, params_from_args
+from ..checks import DEFAULT_COND_THRESHOLD, MAX_CHECK_SAMPLES
+from ._options import add_params_options, count, emit_json, params_from_args, real, seed
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -19,12 +19,17 @@ def register(sub: argparse._SubParsersAction) -> None:
         "samples; print the worst errors with their tolerances. Exit status 1 if any "
         "check exceeds its tolerance.",
     )
-    parser.add_argument("--samples", type=int, default=1000, help="random samples (1000)")
-    parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    parser.add_argument(
+        "--samples",
+        type=count(1, MAX_CHECK_SAMPLES),
+        default=1000,
+        help=f"random samples, 1 to {MAX_CHECK_SAMPLES} (1000)",
+    )
+    parser.add_argument("--seed", type=seed, default=0, help="random seed, >= 0 (0)")
     parser.add_argument(
         "--cond-threshold",
-        type=float,
-        default=1e3,
+        type=real(1.0, 1e16, low_open=True),
+        default=DEFAULT_COND_THRESHOLD,
         metavar="C",
         help="flag configurations whose Jacobian condition number exceeds C (1000)",
     )
@@ -38,10 +43,6 @@ def run(args: argparse.Namespace) -> int:
     from ..checks import format_report, run_checks
     from ..model import load
 
-    if args.samples < 1:
-        raise InputError("--samples", args.samples, "must be at least 1")
-    if not args.cond_threshold > 1:
-        raise InputError("--cond-threshold", args.cond_threshold, "must be greater than 1")
     dm = load(params_from_args(args))
     report = run_checks(dm, args.samples, args.seed, cond_threshold=args.cond_threshold)
     if args.json:

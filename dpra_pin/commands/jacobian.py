@@ -17,13 +17,15 @@ from ..jacobians import (
 )
 from ..model import load
 from ..params import ACTUATOR_NAMES
-from ..statics import static_forces
+from ..statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, static_forces
+from ..validation import warn_condition
 from ._options import (
     actuators_from_args,
     add_actuators,
     add_params_options,
     emit_json,
     params_from_args,
+    real,
 )
 
 _ROWS = ("dL1", "dL2", "dL3", "dL4", "dL5", "dtheta6")
@@ -85,7 +87,7 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--force",
         nargs=3,
-        type=float,
+        type=real(-MAX_FORCE, MAX_FORCE, unit="N"),
         metavar=("FX", "FY", "FZ"),
         default=[0.0, 0.0, 0.0],
         help="force on the tool at O6 by the environment, world axes (N)",
@@ -93,13 +95,17 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--moment",
         nargs=3,
-        type=float,
+        type=real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
         metavar=("MX", "MY", "MZ"),
         default=[0.0, 0.0, 0.0],
         help="moment on the tool by the environment, world axes (N m)",
     )
     parser.add_argument(
-        "--payload", type=float, default=0.0, metavar="KG", help="point mass at O6 (kg)"
+        "--payload",
+        type=real(0.0, MAX_PAYLOAD, unit="kg"),
+        default=0.0,
+        metavar="KG",
+        help=f"point mass at O6 (kg, 0 to {MAX_PAYLOAD:g})",
     )
     parser.add_argument(
         "--no-gravity",
@@ -129,6 +135,7 @@ def run_jacobian(args: argparse.Namespace) -> int:
     else:
         J = closed_loop_jacobians(dm, dm.configuration(theta, legs)).J_inverse
     cond = float(np.linalg.cond(J))
+    warn_condition("the Jacobian", cond)
     if args.json:
         emit_json(
             {

@@ -5,7 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ._options import add_params_options, params_from_args
+from ..files import check_output_file
+from ..mjcf import MAX_TIMESTEP, MIN_TIMESTEP
+from ..statics import MAX_PAYLOAD
+from ._options import add_params_options, params_from_args, real
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -28,10 +31,18 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="position servos (default) or force/torque motors limited to the drives' ratings",
     )
     parser.add_argument(
-        "--payload", type=float, default=0.0, metavar="KG", help="point mass on the tool (kg)"
+        "--payload",
+        type=real(0.0, MAX_PAYLOAD, unit="kg"),
+        default=0.0,
+        metavar="KG",
+        help=f"point mass on the tool (kg, 0 to {MAX_PAYLOAD:g})",
     )
     parser.add_argument(
-        "--timestep", type=float, default=1e-3, metavar="S", help="time step (s, default 0.001)"
+        "--timestep",
+        type=real(MIN_TIMESTEP, MAX_TIMESTEP, unit="s"),
+        default=1e-3,
+        metavar="S",
+        help=f"time step (s, {MIN_TIMESTEP:g} to {MAX_TIMESTEP:g}, default 0.001)",
     )
     add_params_options(parser)
     parser.set_defaults(func=run)
@@ -41,6 +52,8 @@ def run(args: argparse.Namespace) -> int:
     """Write the MJCF to ``--output`` (atomically; "wrote FILE" on stderr) or stdout."""
     from ..mjcf import MujocoSettings, mjcf_string, write_mjcf
 
+    if args.output:
+        check_output_file(args.output, "-o")
     params = params_from_args(args)
     kwargs = {
         "actuators": args.actuators,

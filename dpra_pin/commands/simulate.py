@@ -5,19 +5,26 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import InputError
-from ._options import add_params_options, emit_json, params_from_args
+from ..files import check_output_dir, check_output_file
+from ..simulation import MAX_PERIOD, MIN_PERIOD
+from ._options import add_params_options, emit_json, params_from_args, real
+
+_period_number = real(MIN_PERIOD, MAX_PERIOD, low_open=True, unit="s")
 
 
 def _period(text: str) -> float | str:
     if text == "measured":
         return text
     try:
-        return float(text)
+        float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"invalid period {text!r}: a number of seconds or 'measured'"
         ) from None
+    try:
+        return _period_number(text)
+    except argparse.ArgumentTypeError as exc:
+        raise argparse.ArgumentTypeError(f"{exc} (a number of seconds, or 'measured')") from None
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -56,6 +63,10 @@ def run(args: argparse.Namespace) -> int:
     from ..benchmark import measure_cycle
     from ..simulation import deviation_table, plot_simulation, simulate, write_csv
 
+    if args.csv:
+        check_output_file(args.csv, "--csv")
+    if args.plots:
+        check_output_dir(args.plots, "--plots")
     params = params_from_args(args)
     period = args.period
     if period == "measured":
@@ -63,10 +74,7 @@ def run(args: argparse.Namespace) -> int:
     result = simulate(params, jacobian=args.jacobian, period=period, delay=args.delay)
     out = result.summary()
     if args.csv:
-        try:
-            write_csv(result, args.csv)
-        except OSError as exc:
-            raise InputError("--csv", args.csv, f"cannot write: {exc.strerror}") from None
+        write_csv(result, args.csv)
         out["csv"] = args.csv
     if args.plots:
         out["plots"] = [str(p) for p in plot_simulation(result, args.plots)]

@@ -10,12 +10,27 @@ import sys
 from ..errors import InputError
 from ..files import check_output_dir
 from ..params import ACTUATOR_NAMES
-from ._options import add_params_options, emit_json, params_from_args
+from ..simulation import (
+    MAX_ACCEL_TIME,
+    MAX_COORDINATE,
+    MAX_SPEED,
+    MIN_ACCEL_TIME,
+    MIN_SPEED,
+)
+from ..statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
+from ._options import add_params_options, count, emit_json, params_from_args, real
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``torques`` subcommand."""
-    from ..torques import DEFAULT_POINTS, PAPER_FORCE, PAPER_MOMENT, PAPER_PAYLOAD
+    from ..torques import (
+        DEFAULT_POINTS,
+        MAX_POINTS,
+        MIN_POINTS,
+        PAPER_FORCE,
+        PAPER_MOMENT,
+        PAPER_PAYLOAD,
+    )
 
     parser = sub.add_parser(
         "torques",
@@ -28,7 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--speed",
-        type=float,
+        type=real(MIN_SPEED, MAX_SPEED, unit="m/s"),
         default=None,
         metavar="M_S",
         help="cruise speed of the tool (m/s; default the path's 0.2); with --csv the "
@@ -36,7 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--points",
-        type=int,
+        type=count(MIN_POINTS, MAX_POINTS),
         default=DEFAULT_POINTS,
         metavar="N",
         help=f"instants evaluated along the motion (default {DEFAULT_POINTS})",
@@ -45,12 +60,22 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--csv", metavar="FILE", help="actuator trajectory t,L1..theta6 (s, m, rad)"
     )
     parser.add_argument(
-        "--start", nargs=3, type=float, metavar=("X", "Y", "Z"), help="path start O6 (m)"
+        "--start",
+        nargs=3,
+        type=real(-MAX_COORDINATE, MAX_COORDINATE, unit="m"),
+        metavar=("X", "Y", "Z"),
+        help="path start O6 (m)",
     )
-    parser.add_argument("--end", nargs=3, type=float, metavar=("X", "Y", "Z"), help="path end (m)")
+    parser.add_argument(
+        "--end",
+        nargs=3,
+        type=real(-MAX_COORDINATE, MAX_COORDINATE, unit="m"),
+        metavar=("X", "Y", "Z"),
+        help="path end (m)",
+    )
     parser.add_argument(
         "--accel-time",
-        type=float,
+        type=real(MIN_ACCEL_TIME, MAX_ACCEL_TIME, unit="s"),
         default=None,
         metavar="S",
         help="duration of each speed ramp (s; default 0.1)",
@@ -58,7 +83,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--force",
         nargs=3,
-        type=float,
+        type=real(-MAX_FORCE, MAX_FORCE, unit="N"),
         metavar=("FX", "FY", "FZ"),
         default=list(PAPER_FORCE),
         help="force on the tool at O6 by the environment, world axes (N; default 0 0 300)",
@@ -66,14 +91,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--moment",
         nargs=3,
-        type=float,
+        type=real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
         metavar=("MX", "MY", "MZ"),
         default=list(PAPER_MOMENT),
         help="moment on the tool by the environment, world axes (N m; default 0 0 60)",
     )
     parser.add_argument(
         "--payload",
-        type=float,
+        type=real(0.0, MAX_PAYLOAD, unit="kg"),
         default=PAPER_PAYLOAD,
         metavar="KG",
         help=f"point mass at O6 (kg; default {PAPER_PAYLOAD:g})",
@@ -106,8 +131,6 @@ def run(args: argparse.Namespace) -> int:
     from ..model import load
     from ..torques import plot_torques, torques_along_path, torques_along_trajectory
 
-    if args.speed is not None and not args.speed > 0:
-        raise InputError("--speed", args.speed, "must be a positive tool speed in m/s")
     if args.plots:
         check_output_dir(args.plots, "--plots")
     dm = load(params_from_args(args))

@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from ..description import urdf_string, write_urdf
+from ..files import check_output_file
 from ._options import add_params_options, params_from_args
 
 
@@ -24,6 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Write the URDF to ``--output`` (atomically; "wrote FILE" on stderr) or stdout."""
+    if args.output:
+        check_output_file(args.output, "-o")
     params = params_from_args(args)
     if args.output:
         path = write_urdf(args.output, params)

@@ -7,7 +7,18 @@ import sys
 import time
 
 from ..errors import InputError
-from ._options import actuators_from_args, add_actuators, add_params_options, params_from_args
+from ..files import atomic_write, check_output_file
+from ..viewer.scene import MAX_DT, MIN_DT
+from ..viewer.screenshot import MAX_SIZE, MIN_SIZE
+from ._options import (
+    actuators_from_args,
+    add_actuators,
+    add_params_options,
+    count,
+    number,
+    params_from_args,
+    real,
+)
 
 #: Time step of ``--animate`` when neither ``--dt`` nor a ``t`` column gives one, s.
 DEFAULT_DT = 0.05
@@ -28,7 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     where.add_argument(
         "--pose",
         nargs=6,
-        type=float,
+        type=number,
         metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
         help="tool pose: position of O6 (m) and roll-pitch-yaw (rad), by inverse kinematics",
     )
@@ -54,17 +65,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--dt",
-        type=float,
+        type=real(MIN_DT, MAX_DT, unit="s"),
         metavar="S",
-        help=f"animation time step, s (default: from the t column, else {DEFAULT_DT})",
+        help=f"animation time step, s, {MIN_DT:g} to {MAX_DT:g} (default: from the t column, "
+        f"else {DEFAULT_DT})",
     )
     parser.add_argument(
         "--size",
         nargs=2,
-        type=int,
+        type=count(MIN_SIZE, MAX_SIZE),
         default=(1024, 768),
         metavar=("W", "H"),
-        help="screenshot size in pixels (default: 1024 768)",
+        help=f"screenshot size in pixels, {MIN_SIZE} to {MAX_SIZE} each (default: 1024 768)",
     )
     parser.add_argument(
         "--collisions",
@@ -92,8 +104,6 @@ def _trajectory(args: argparse.Namespace, params, home):
 
     from ..viewer import demo_trajectory, read_actuator_csv
 
-    if args.dt is not None and not (np.isfinite(args.dt) and args.dt > 0):
-        raise InputError("--dt", args.dt, "expected a positive time step in s")
     if args.animate == "demo":
         dt = args.dt if args.dt is not None else DEFAULT_DT
         return demo_trajectory(params, home, dt=dt), dt
@@ -118,9 +128,11 @@ def run(args: argparse.Namespace) -> int:
     from ..model import load
     from ..viewer import find_chromium, show
 
+    if args.html:
+        check_output_file(args.html, "--html")
+    if args.screenshot:
+        check_output_file(args.screenshot, "--screenshot")
     params = params_from_args(args)
-    if args.size[0] <= 0 or args.size[1] <= 0:
-        raise InputError("--size", args.size, "expected positive pixel counts")
     if args.screenshot:
         find_chromium()  # fail before starting anything
     dm = load(params)
@@ -155,11 +167,7 @@ def run(args: argparse.Namespace) -> int:
         if args.html or args.screenshot:
             html = dv.static_html()
             if args.html:
-                try:
-                    with open(args.html, "w", encoding="utf-8") as fh:
-                        fh.write(html)
-                except OSError as exc:
-                    raise InputError("--html", args.html, f"cannot write: {exc.strerror}") from None
+                atomic_write(args.html, html, "--html")
             if args.screenshot:
                 dv.screenshot(args.screenshot, html=html, size=tuple(args.size))
             return 0

@@ -8,7 +8,20 @@ import sys
 import time
 
 from ..errors import InputError
-from ._options import add_params_options, emit_json, params_from_args
+from ..files import check_output_dir
+from ..workspace.grid import (
+    MAX_ANGLE_STEP,
+    MAX_SECTION_STEP,
+    MAX_STEP,
+    MIN_ANGLE_STEP,
+    MIN_SECTION_STEP,
+    MIN_STEP,
+)
+from ._options import add_params_options, emit_json, number, params_from_args, real
+
+#: Most voxels a run sweeps without --allow-long (each of the two sweeps, DPRA and
+#: Stewart, takes about 2 us a voxel with the interference check: ~1 min each).
+MAX_QUICK_VOXELS = 30_000_000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -26,31 +39,39 @@ def register(sub: argparse._SubParsersAction) -> None:
         "definition). SI units.",
     )
     parser.add_argument(
-        "--step", type=float, default=0.01, metavar="M", help="voxel edge (m), default 0.01"
+        "--step",
+        type=real(MIN_STEP, MAX_STEP, unit="m"),
+        default=0.01,
+        metavar="M",
+        help=f"voxel edge (m, {MIN_STEP:g} to {MAX_STEP:g}), default 0.01",
     )
     parser.add_argument(
-        "--z", type=float, default=0.83, metavar="M", help="height of the section (m), 0.83"
+        "--z", type=number, default=0.83, metavar="M", help="height of the section (m), 0.83"
     )
     parser.add_argument(
-        "--section-step", type=float, default=0.002, metavar="M", help="pixel edge (m), 0.002"
+        "--section-step",
+        type=real(MIN_SECTION_STEP, MAX_SECTION_STEP, unit="m"),
+        default=0.002,
+        metavar="M",
+        help=f"pixel edge (m, {MIN_SECTION_STEP:g} to {MAX_SECTION_STEP:g}), 0.002",
     )
     parser.add_argument(
         "--angle-step",
-        type=float,
+        type=real(MIN_ANGLE_STEP, MAX_ANGLE_STEP, unit="rad"),
         default=math.radians(0.25),
         metavar="RAD",
         help="pixel edge of the orientational grids (rad), 0.25 deg",
     )
     parser.add_argument(
         "--beta-b",
-        type=float,
+        type=real(0.0, math.radians(60.0), unit="rad"),
         default=math.radians(15.0),
         metavar="RAD",
         help="Stewart layout: half angle of a base anchor pair (rad), 15 deg",
     )
     parser.add_argument(
         "--beta-p",
-        type=float,
+        type=real(0.0, math.radians(60.0), unit="rad"),
         default=math.radians(15.0),
         metavar="RAD",
         help="Stewart layout: half angle of a platform anchor pair (rad), 15 deg",
@@ -62,20 +83,36 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="also the sections with the joint limits (the volumes and orientational "
         "workspaces with limits and interference-free are always reported)",
     )
+    parser.add_argument(
+        "--allow-long",
+        action="store_true",
+        help=f"sweep more than {MAX_QUICK_VOXELS:.0e} voxels (a step below about 6 mm): "
+        "the run may take many minutes or hours",
+    )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run)
 
 
-def _deg(pair) -> list[float]:
-    return [math.degrees(v) for v in pair]
+def _pair(pair) -> list[float] | None:
+    """A range as a list, or ``None`` (JSON null) for the range of an empty region."""
+    return None if any(math.isnan(v) for v in pair) else list(pair)
+
+
+def _deg(pair) -> list[float] | None:
+    return None if _pair(pair) is None else [math.degrees(v) for v in pair]
+
+
+def _range_text(pair, unit: str = "deg") -> str:
+    """``"a .. b deg"``, or ``"empty"``."""
+    return "empty" if pair is None else f"{pair[0]:.2f} .. {pair[1]:.2f} {unit}"
 
 
 def _orient(o) -> dict:
     a, b = o.names
     return {
-        f"{a}_range": list(o.a_range),
-        f"{b}_range": list(o.b_range),
+        f"{a}_range": _pair(o.a_range),
+        f"{b}_range": _pair(o.b_range),
         f"{a}_range_deg": _deg(o.a_range),
         f"{b}_range_deg": _deg(o.b_range),
         "area_rad2": o.area,
@@ -89,35 +126,52 @@ def run(args: argparse.Namespace) -> int:
     """Compute and print (or emit as JSON) the workspace figures."""
     from .. import workspace as ws
 
-    step = ws.check_step(args.step, "--step")
-    if step > 0.25:
-        raise InputError("--step", step, "is too coarse (must be <= 0.25 m)")
-    z = args.z
-    if not math.isfinite(z):
-        raise InputError("--z", z, "must be finite")
-    ws.check_step(args.section_step, "--section-step", minimum=2e-4)
-    ws.check_step(args.angle_step, "--angle-step", minimum=math.radians(0.01))
+    step, z = args.step, args.z
     layout = ws.StewartLayout(beta_B=args.beta_b, beta_P=args.beta_p)
+    if args.plots:
+        check_output_dir(args.plots, "--plots")
     params = params_from_args(args)
+    box = ws.positional_box(params)
+    voxels = math.prod(
+        ws.cell_centres(a, b, step).size for a, b in zip(box.lo, box.hi, strict=True)
+    )
+    if voxels > MAX_QUICK_VOXELS and not args.allow_long:
+        raise InputError(
+            "--step",
+            step,
+            f"gives {voxels:.3g} voxels per sweep (more than {MAX_QUICK_VOXELS:.3g}: many "
+            "minutes); give a larger step or --allow-long",
+        )
 
     def bar(label):
         return None if args.json else ws.Progress(label)
 
     t0 = time.perf_counter()
     p1 = bar("DPRA positional")
-    full, lim, free = ws.positional_workspace(params, step, progress=p1, interference=True)
-    if p1:
-        p1.close()
+    try:
+        full, lim, free = ws.positional_workspace(params, step, progress=p1, interference=True)
+    finally:
+        if p1:
+            p1.close()
+    if full.sweep.counts[0] == 0:
+        raise InputError(
+            "params",
+            "(the values given)",
+            "the positional workspace is empty: no Platform-1 "
+            "position has L1..L3 within their strokes",
+        )
     sec = ws.positional_section(params, z, args.section_step)
     orient = ws.orientational_workspace(params, step=args.angle_step)
     lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
     free_or = ws.orientational_workspace(params, step=args.angle_step, interference=True)
     p2 = bar("Stewart positional")
-    sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
-        params, layout, step, progress=p2, interference=True
-    )
-    if p2:
-        p2.close()
+    try:
+        sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
+            params, layout, step, progress=p2, interference=True
+        )
+    finally:
+        if p2:
+            p2.close()
     sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
     sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
     sp_lor = ws.stewart_orientational_workspace(params, layout, step=args.angle_step, limits=True)
@@ -140,8 +194,8 @@ def run(args: argparse.Namespace) -> int:
         "width_limits_m": lim.width,
         "height_interference_free_m": free.height,
         "width_interference_free_m": free.width,
-        "extent_lo_m": full.lo.tolist(),
-        "extent_hi_m": full.hi.tolist(),
+        "extent_lo_m": _pair(full.lo.tolist()),
+        "extent_hi_m": _pair(full.hi.tolist()),
         "orientational": _orient(orient),
         "orientational_limits": _orient(lim_or),
         "orientational_interference_free": _orient(free_or),
@@ -186,17 +240,15 @@ def run(args: argparse.Namespace) -> int:
         f"  sweep    {sweep.n_points} voxels in {sweep.elapsed:.2f} s "
         f"({sweep.points_per_second / 1e6:.2f} M points/s)",
         "DPRA orientational workspace (theta4, theta5; L4, L5 in stroke):",
-        "  theta4 {:.2f} .. {:.2f} deg, theta5 {:.2f} .. {:.2f} deg".format(
-            *o["theta4_range_deg"], *o["theta5_range_deg"]
-        ),
+        f"  theta4 {_range_text(o['theta4_range_deg'])}, "
+        f"theta5 {_range_text(o['theta5_range_deg'])}",
         f"  area {o['area_rad2']:.4f} rad^2, largest centred square +-"
         f"{o['half_square_deg']:.2f} deg",
         f"Stewart platform (beta_B {math.degrees(layout.beta_B):.1f} deg, "
         f"beta_P {math.degrees(layout.beta_P):.1f} deg):",
         f"  volume   {sp_full.volume:.4f} m^3    section area {sp_sec.area:.4f} m^2",
-        "  alpha {:.2f} .. {:.2f} deg, beta {:.2f} .. {:.2f} deg, area {:.4f} rad^2".format(
-            *so["alpha_range_deg"], *so["beta_range_deg"], so["area_rad2"]
-        ),
+        f"  alpha {_range_text(so['alpha_range_deg'])}, beta "
+        f"{_range_text(so['beta_range_deg'])}, area {so['area_rad2']:.4f} rad^2",
     ]
     fo, sfo = (
         out["orientational_interference_free"],
@@ -205,11 +257,10 @@ def run(args: argparse.Namespace) -> int:
     lines += [
         "with every joint limit / interference-free (limits and no collision):",
         f"  DPRA volume {lim.volume:.4f} / {free.volume:.4f} m^3 (height {free.height:.3f} m, "
-        f"width {free.width:.3f} m); theta4 {fo['theta4_range_deg'][0]:.2f} .. "
-        f"{fo['theta4_range_deg'][1]:.2f} deg, centred square +-{fo['half_square_deg']:.2f} deg",
+        f"width {free.width:.3f} m); theta4 {_range_text(fo['theta4_range_deg'])}, "
+        f"centred square +-{fo['half_square_deg']:.2f} deg",
         f"  Stewart volume {sp_lim.volume:.4f} / {sp_free.volume:.4f} m^3; beta "
-        f"{sfo['beta_range_deg'][0]:.2f} .. {sfo['beta_range_deg'][1]:.2f} deg, centred "
-        f"square +-{sfo['half_square_deg']:.2f} deg",
+        f"{_range_text(sfo['beta_range_deg'])}, centred square +-{sfo['half_square_deg']:.2f} deg",
     ]
     if args.limits:
         lines.append(f"  DPRA section area with limits {out['section']['area_limits_m2']:.4f} m^2")

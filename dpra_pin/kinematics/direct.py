@@ -22,9 +22,17 @@ import pinocchio as pin
 from ..errors import ConvergenceError, InputError, NoAssemblyError, OutOfStrokeError
 from ..limits import LimitReport, check_limits
 from ..params import Params
+from ..validation import check_bool
 from .constraints import FIRST, SECOND, Mechanism
 from .geometry import KinematicConstants, constants, leg_joints, tool_pose
-from .inputs import as_matrix, as_vector, raise_out_of_stroke, stroke_violations
+from .inputs import (
+    as_matrix,
+    as_vector,
+    clip_strokes,
+    clip_strokes_array,
+    raise_out_of_stroke,
+    stroke_violations,
+)
 from .newton import (
     DEFAULT_FTOL,
     DEFAULT_MAX_ITER,
@@ -32,6 +40,7 @@ from .newton import (
     FALLBACK_MIN_ITER,
     BatchStop,
     ScalarStop,
+    check_solver_options,
     line_search,
 )
 from .xp import ARRAY, SCALAR
@@ -326,8 +335,12 @@ def direct_kinematics(
         and low[4] <= a4 <= high[4]
         and low[5] <= t6 <= high[5]
     ):
-        raise_out_of_stroke(low, high, av)
+        raise_out_of_stroke(low, high, av)  # returns if within the slack: clip
+        av = clip_strokes(low, high, av)
+        a0, a1, a2, a3, a4, t6 = av
     newton = _method(method)
+    if tol is not DEFAULT_TOL or ftol is not DEFAULT_FTOL or max_iter is not DEFAULT_MAX_ITER:
+        tol, ftol, max_iter = check_solver_options(tol, ftol, max_iter)
     w1 = w2 = None
     if initial is not None:
         x = _initial(initial)
@@ -405,15 +418,18 @@ def direct_kinematics_batch(
     """
     newton = _method(method)
     k = constants(params)
+    tol, ftol, max_iter = check_solver_options(tol, ftol, max_iter)
+    check_strokes = check_bool(check_strokes, "check_strokes")
     A = as_matrix(A, 6, "A")
     N = A.shape[0]
     if check_strokes:
-        out = (params.stroke_low > A) | (params.stroke_high < A)
-        if out.any():
-            row = int(np.nonzero(out.any(axis=1))[0][0])
+        clipped, within = clip_strokes_array(params.stroke_low, params.stroke_high, A)
+        if not within.all():
+            row = int(np.flatnonzero(~within)[0])
             exc = OutOfStrokeError(stroke_violations(k.low, k.high, A[row].tolist()))
             exc.sample = row
             raise exc
+        A = clipped
     X = np.empty((5, N))
     its = np.empty((2, N), dtype=np.int64)
     res = np.empty((2, N))

@@ -23,8 +23,9 @@ import pinocchio as pin
 
 from ..errors import InputError, OutOfStrokeError, UnreachablePoseError
 from ..params import Params
+from ..validation import check_bool, real_array, reduce_angle
 from .geometry import KinematicConstants, constants, leg_terms, leg_vectors
-from .inputs import as_matrix, as_vector, stroke_violations
+from .inputs import as_matrix, as_vector, clip_strokes, clip_strokes_array, stroke_violations
 from .xp import ARRAY, SCALAR
 
 __all__ = [
@@ -38,6 +39,8 @@ __all__ = [
 
 _HALF_PI = 0.5 * math.pi
 _TWO_PI = 2.0 * math.pi
+#: Largest deviation from orthonormality (``max |R^T R - I|``) of a pose's rotation.
+ROTATION_TOLERANCE = 1e-9
 
 
 def central_from_pose(xp, k: KinematicConstants, p, R) -> tuple:
@@ -99,15 +102,12 @@ def _pose_parts(pose: object) -> tuple[np.ndarray, np.ndarray]:
                 "pose", pose, "must be a pin.SE3 or a (position (3,), rotation (3, 3)) pair"
             ) from None
         p = as_vector(p_in, 3, "pose position")
-        try:
-            R = np.asarray(R_in, dtype=float)
-        except (TypeError, ValueError):
-            raise InputError("pose rotation", R_in, "must be a 3x3 matrix") from None
+        R = real_array(R_in, "pose rotation", "a 3x3 matrix")
         if R.shape != (3, 3):
             raise InputError("pose rotation", R_in, f"must have shape (3, 3), got {R.shape}")
     if not (np.all(np.isfinite(p)) and np.all(np.isfinite(R))):
         raise InputError("pose", pose, "must be finite")
-    if np.max(np.abs(R.T @ R - np.eye(3))) > 1e-9 or np.linalg.det(R) < 0:
+    if np.max(np.abs(R.T @ R - np.eye(3))) > ROTATION_TOLERANCE or np.linalg.det(R) < 0:
         raise InputError("pose rotation", R, "must be a rotation matrix (orthonormal, det +1)")
     return p, R
 
@@ -118,16 +118,19 @@ def pose_from_xyzrpy(x: float, y: float, z: float, roll: float, pitch: float, ya
     Args:
         x, y, z: Position of the tool point O6 in {0} (m).
         roll, pitch, yaw: ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (rad), via
-            ``pin.rpy.rpyToMatrix``.
+            ``pin.rpy.rpyToMatrix``; each is first reduced to ``(-pi, pi]`` and must be
+            at most :data:`~dpra_pin.validation.MAX_ANGLE` (1000 rad) in magnitude.
 
     Returns:
         ``pin.SE3``.
 
     Raises:
-        InputError: A non-finite value.
+        InputError: A non-finite value, or an angle beyond 1000 rad (a typo: its
+            reduction would lose precision).
     """
-    v = as_vector([x, y, z, roll, pitch, yaw], 6, "xyzrpy")
-    return pin.SE3(pin.rpy.rpyToMatrix(float(v[3]), float(v[4]), float(v[5])), v[:3].copy())
+    v = as_vector([x, y, z], 3, "position")
+    rpy = [reduce_angle(a, n) for a, n in ((roll, "roll"), (pitch, "pitch"), (yaw, "yaw"))]
+    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), v.copy())
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,16 +168,20 @@ def inverse_kinematics(
         OutOfStrokeError: With ``check_strokes``, one entry per actuator out of stroke.
     """
     k = constants(params)
+    check_strokes = check_bool(check_strokes, "check_strokes")
     p, R = _pose_parts(pose)
     theta, checks, lengths = central_from_pose(SCALAR, k, p.tolist(), R.ravel().tolist())
     for reason, margin, value in checks:
         if not margin > 0.0:
             raise UnreachablePoseError(reason, value)
     a = [*lengths, theta[5]]
+    if not math.isfinite(sum(a) + sum(theta)):
+        raise UnreachablePoseError("the position is too far away (the legs overflow)", a)
     if check_strokes:
         viol = stroke_violations(k.low, k.high, a)
         if viol:
             raise OutOfStrokeError(viol)
+        a = clip_strokes(k.low, k.high, a)  # within LIMIT_TOLERANCE of a stroke end
     return InverseKinematicsResult(np.array(a), np.array(theta))
 
 
@@ -204,24 +211,38 @@ def inverse_kinematics_batch(
     Args:
         params: Design parameters.
         positions: Tool points O6 in {0}, shape (N, 3) (m).
-        rotations: Tool orientations R6, shape (N, 3, 3) (assumed orthonormal).
+        rotations: Tool orientations R6, shape (N, 3, 3): rotation matrices
+            (orthonormal to ``ROTATION_TOLERANCE``, det +1).
 
     Returns:
-        Actuators, central joints and the ``reachable`` / ``in_stroke`` masks.
+        Actuators, central joints and the ``reachable`` / ``in_stroke`` masks. Actuators
+        within :data:`~dpra_pin.limits.LIMIT_TOLERANCE` of a stroke end count as in
+        stroke and are clipped onto it.
 
     Raises:
-        InputError: Wrong shapes or non-finite values.
+        InputError: Wrong shapes, non-finite values, or a matrix that is not a rotation
+            (the first such row is named).
     """
     P = as_matrix(positions, 3, "positions")
-    try:
-        R = np.asarray(rotations, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError("rotations", rotations, "must be an (N, 3, 3) array") from None
+    R = real_array(rotations, "rotations", "an (N, 3, 3) array")
     if R.shape != (P.shape[0], 3, 3):
-        raise InputError("rotations", rotations, f"must have shape ({P.shape[0]}, 3, 3)")
+        raise InputError(
+            "rotations", rotations, f"must have shape ({P.shape[0]}, 3, 3), got {R.shape}"
+        )
     if not np.all(np.isfinite(R)):
         raise InputError("rotations", rotations, "must be finite")
-    with np.errstate(invalid="ignore"):
+    if R.size:
+        err = np.abs(np.einsum("nji,njk->nik", R, R) - np.eye(3)).max(axis=(1, 2))
+        bad = (err > ROTATION_TOLERANCE) | (np.linalg.det(R) < 0)
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            raise InputError(
+                "rotations",
+                R[row],
+                "must be rotation matrices (orthonormal, det +1); row "
+                f"{row} is not (max |R^T R - I| = {err[row]:.3g})",
+            )
+    with np.errstate(invalid="ignore", over="ignore"):
         theta, checks, lengths = central_from_pose(
             ARRAY, constants(params), P.T, R.reshape(-1, 9).T
         )
@@ -230,7 +251,10 @@ def inverse_kinematics_batch(
             reach &= margin > 0.0
         th = np.stack(theta, axis=1)
         act = np.stack([*lengths, theta[5]], axis=1)
+        reach &= np.all(np.isfinite(act), axis=1) & np.all(np.isfinite(th), axis=1)
         th[~reach] = np.nan
         act[~reach] = np.nan
-        in_stroke = reach & np.all((act >= params.stroke_low) & (act <= params.stroke_high), 1)
+        clipped, within = clip_strokes_array(params.stroke_low, params.stroke_high, act)
+        in_stroke = reach & within
+        act[in_stroke] = clipped[in_stroke]
     return BatchInverseKinematics(act, th, reach, in_stroke)

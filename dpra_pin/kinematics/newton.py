@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..validation import check_int, check_real
 from .xp import ARRAY, SCALAR
 
 if TYPE_CHECKING:
@@ -45,6 +46,7 @@ __all__ = [
     "BatchStop",
     "Probe",
     "ScalarStop",
+    "check_solver_options",
     "line_search",
     "step_ends",
 ]
@@ -64,6 +66,26 @@ MAX_STEP = 1.0
 FALLBACK_MIN_ITER = 100
 #: The batch iteration drops its stopped rows when at most this fraction is left open.
 COMPRESS = 0.5
+#: Ranges of the solver options: below ``MIN_TOL`` (``MIN_FTOL``) the steps (residuals)
+#: are rounding noise and the iteration could not stop; above ``MAX_TOL`` it stops far
+#: from the solution; ``MAX_ITER`` bounds the work.
+MIN_TOL, MAX_TOL = 1e-15, 1e-3
+MIN_FTOL, MAX_FTOL = 1e-15, 1e-3
+MAX_ITER = 10_000
+
+
+def check_solver_options(tol: object, ftol: object, max_iter: object) -> tuple[float, float, int]:
+    """``(tol, ftol, max_iter)`` validated: ``tol`` in [MIN_TOL, MAX_TOL] (m or rad),
+    ``ftol`` in [MIN_FTOL, MAX_FTOL] (m^2), ``max_iter`` an integer in [1, MAX_ITER].
+
+    Raises:
+        InputError: A value of the wrong type or out of range.
+    """
+    return (
+        check_real(tol, "tol", MIN_TOL, MAX_TOL),
+        check_real(ftol, "ftol", MIN_FTOL, MAX_FTOL),
+        check_int(max_iter, "max_iter", 1, MAX_ITER),
+    )
 
 
 def step_ends(size, prev, tol):

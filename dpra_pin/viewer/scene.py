@@ -22,7 +22,6 @@ Chromium.
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 import weakref
 from collections.abc import Sequence
@@ -44,8 +43,9 @@ from ..closed_loop import (
 from ..collision import Clearance, clearance, make_geometry_data
 from ..errors import InputError, OutOfStrokeError
 from ..home import home_configuration
-from ..model import DpraModel, load
-from ..params import Params
+from ..model import DpraModel, check_model, load
+from ..params import Params, check_params
+from ..validation import check_bool, check_int, check_real, real_array
 from .screenshot import screenshot_html
 from .server import MeshcatServer, connect, start_server, stop_process
 
@@ -56,6 +56,10 @@ __all__ = [
     "DEFAULT_CAMERA_TARGET",
     "FRAME_NAMES",
     "GROUND_PATH",
+    "MAX_DEMO_DURATION",
+    "MAX_DT",
+    "MAX_FRAMES",
+    "MIN_DT",
     "ROOT",
     "DpraViewer",
     "demo_trajectory",
@@ -85,6 +89,12 @@ COLLISION_COLOR = (1.0, 0.0, 0.0, 1.0)
 _AXIS_LENGTH = 0.2
 #: The floor grid (z = 0, 3 m x 3 m, 0.25 m spacing).
 GROUND_PATH = "ground"
+#: Range of an animation's time step (s) and its largest number of frames (each one a
+#: closed-loop solve and a meshcat keyframe).
+MIN_DT, MAX_DT = 1e-3, 10.0
+MAX_FRAMES = 20_000
+#: Longest demo trajectory (s).
+MAX_DEMO_DURATION = 600.0
 
 
 def _floor_grid(half: float = 1.5, step: float = 0.25) -> mg.PointsGeometry:
@@ -105,8 +115,25 @@ def demo_trajectory(
 
     Legs 1-3 rise and tilt the first platform, legs 4-5 tilt the second one and theta6
     rolls the tool; amplitudes stay well inside the strokes.
+
+    Args:
+        params: Design parameters.
+        home: The actuators to start and end at, within the strokes.
+        duration: Length of the motion (s), in (0, MAX_DEMO_DURATION].
+        dt: Time step (s), in [MIN_DT, MAX_DT], at most ``duration``, and at most
+            :data:`MAX_FRAMES` rows.
+
+    Raises:
+        InputError: A bad ``home``, ``duration`` or ``dt``.
     """
-    home = np.asarray(home, dtype=float)
+    check_params(params)
+    home = check_actuators(params, home)
+    duration = check_real(duration, "duration", 0.0, MAX_DEMO_DURATION, low_open=True, unit="s")
+    dt = check_real(dt, "dt", MIN_DT, min(MAX_DT, duration), unit="s")
+    if duration / dt + 1 > MAX_FRAMES:
+        raise InputError(
+            "dt", dt, f"gives more than {MAX_FRAMES} frames over {duration:g} s: use a larger dt"
+        )
     t = np.arange(0.0, duration + 0.5 * dt, dt)
     s = np.sin(np.pi * t / duration) ** 2  # 0 -> 1 -> 0, zero slope at both ends
     w = 2.0 * np.pi * t / duration
@@ -203,9 +230,7 @@ class DpraViewer:
 
     def display(self, q: Sequence[float]) -> None:
         """Display configuration ``q`` (21,) as given (it should close the loops)."""
-        q = np.asarray(q, dtype=float)
-        if q.shape != (self.dm.model.nq,) or not np.all(np.isfinite(q)):
-            raise InputError("q", q, f"expected {self.dm.model.nq} finite numbers")
+        q = self.dm.as_configuration(q)
         self.viz.display(q)
         for path, T in self._anchor_transforms(q).items():
             self.viewer[path].set_transform(T)
@@ -266,11 +291,14 @@ class DpraViewer:
             OutOfStrokeError: Some row outside the strokes (the row is named).
             ConvergenceError: A row whose loops do not close.
         """
-        A = np.asarray(actuator_trajectory, dtype=float)
-        if A.ndim != 2 or A.shape[1] != 6 or A.shape[0] < 1:
-            raise InputError("actuator trajectory", A.shape, "expected shape (N, 6), N >= 1")
-        if not (math.isfinite(dt) and dt > 0):
-            raise InputError("dt", dt, "expected a positive time step in s")
+        A = real_array(actuator_trajectory, "actuator trajectory", "an (N, 6) array")
+        if A.ndim != 2 or A.shape[1] != 6 or not 1 <= A.shape[0] <= MAX_FRAMES:
+            raise InputError(
+                "actuator trajectory", A.shape, f"expected shape (N, 6), 1 <= N <= {MAX_FRAMES}"
+            )
+        dt = check_real(dt, "dt", 0.0, MAX_DT, low_open=True, unit="s")
+        play = check_bool(play, "play")
+        repetitions = check_int(repetitions, "repetitions", 1, 1_000_000)
         data, cdatas = self.dm.create_data()
         qs = np.empty((A.shape[0], self.dm.model.nq))
         q = self._q if np.any(self._q) else None
@@ -425,11 +453,11 @@ def show(
     """
     if q is not None and actuators is not None:
         raise InputError("q, actuators", (q, actuators), "give one of them, not both")
-    dm = dm if dm is not None else load()
+    dm = check_model(dm if dm is not None else load())
+    frames = check_bool(frames, "frames")
+    anchors = check_bool(anchors, "anchors")
     if q is not None:
-        q = np.asarray(q, dtype=float)
-        if q.shape != (dm.model.nq,) or not np.all(np.isfinite(q)):
-            raise InputError("q", q, f"expected {dm.model.nq} finite numbers")
+        q = dm.as_configuration(q)
         gap = float(closure_distances(dm, q).max())
         if gap > 1e-6:
             raise InputError(

@@ -11,9 +11,22 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..errors import BrowserNotFoundError, ViewerError
+from ..errors import BrowserNotFoundError, InputError, ViewerError
+from ..files import check_output_file
+from ..validation import check_int, check_real
 
-__all__ = ["CHROMIUM_FLAGS", "CHROMIUM_NAMES", "find_chromium", "screenshot_html", "screenshot_url"]
+__all__ = [
+    "CHROMIUM_FLAGS",
+    "CHROMIUM_NAMES",
+    "MAX_SIZE",
+    "MIN_SIZE",
+    "find_chromium",
+    "screenshot_html",
+    "screenshot_url",
+]
+
+#: Range of a screenshot's width and height (pixels).
+MIN_SIZE, MAX_SIZE = 16, 4096
 
 #: Executables tried, in order, after the environment variable ``DPRA_CHROMIUM``.
 CHROMIUM_NAMES: tuple[str, ...] = ("chromium", "chromium-browser", "google-chrome")
@@ -66,18 +79,71 @@ def screenshot_url(
     """Load ``url`` in headless Chromium and write a PNG screenshot.
 
     A fresh temporary profile is used and removed; Chromium is killed (its whole
-    process group) after ``timeout`` seconds.
+    process group) after ``timeout`` seconds. The PNG is rendered to a temporary file in
+    the target's folder and renamed over ``path`` only once it is complete, so an
+    existing file survives a failure or an interrupt.
+
+    Args:
+        url: The page.
+        path: The PNG to write (its folder is created).
+        size: Window size in pixels (width, height), each in [MIN_SIZE, MAX_SIZE].
+        timeout: Seconds before Chromium is killed, in (0, 3600].
+        virtual_time_ms: Chromium's ``--virtual-time-budget``, in [0, 600000].
+        extra_flags: More Chromium flags.
 
     Raises:
+        InputError: A bad path, size, timeout or time budget.
         BrowserNotFoundError: No Chromium.
-        ViewerError: Chromium failed, timed out or wrote no PNG.
+        ViewerError: Chromium failed, timed out or wrote no PNG (its log is the
+            exception's ``log`` attribute, not part of the message).
     """
+    out = check_output_file(path, "screenshot").resolve()
+    try:
+        width, height = size
+    except (TypeError, ValueError):
+        raise InputError("size", size, "must be (width, height) in pixels") from None
+    width = check_int(width, "width", MIN_SIZE, MAX_SIZE)
+    height = check_int(height, "height", MIN_SIZE, MAX_SIZE)
+    timeout = check_real(timeout, "timeout", 0.0, 3600.0, low_open=True, unit="s")
+    virtual_time_ms = check_int(virtual_time_ms, "virtual_time_ms", 0, 600_000)
     exe = find_chromium()
-    out = Path(path).resolve()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with contextlib.suppress(FileNotFoundError):
-        out.unlink()
-    width, height = (int(v) for v in size)
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".png", dir=out.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        log, returncode = _run_chromium(
+            exe, url, tmp, width, height, timeout, virtual_time_ms, extra_flags
+        )
+        if tmp.stat().st_size == 0:
+            error = ViewerError("screenshot", f"Chromium (exit {returncode}) wrote no PNG")
+            error.log = log
+            raise error
+        with open(tmp, "rb") as fh:
+            if fh.read(8) != b"\x89PNG\r\n\x1a\n":
+                raise ViewerError("screenshot", "Chromium wrote a file that is not a PNG")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, out.stat().st_mode & 0o7777 if out.exists() else 0o666 & ~umask)
+        os.replace(tmp, out)
+    except OSError as exc:
+        raise ViewerError("screenshot", f"cannot write {out}: {exc.strerror}") from None
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
+    return out
+
+
+def _run_chromium(
+    exe: str,
+    url: str,
+    out: Path,
+    width: int,
+    height: int,
+    timeout: float,
+    virtual_time_ms: int,
+    extra_flags: Sequence[str],
+) -> tuple[str, int]:
+    """Run headless Chromium writing its screenshot to ``out``: ``(log, exit status)``."""
     with tempfile.TemporaryDirectory(prefix="dpra-chromium-") as profile:
         cmd = [
             exe,
@@ -106,16 +172,7 @@ def screenshot_url(
         finally:
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(proc.pid, signal.SIGKILL)  # helpers left behind, if any
-    if not out.is_file() or out.stat().st_size == 0:
-        tail = log.decode("utf-8", "replace").strip().splitlines()[-2:]
-        raise ViewerError(
-            "screenshot",
-            f"Chromium (exit {proc.returncode}) wrote no PNG to {out}: " + " | ".join(tail),
-        )
-    with open(out, "rb") as fh:
-        if fh.read(8) != b"\x89PNG\r\n\x1a\n":
-            raise ViewerError("screenshot", f"{out} is not a PNG")
-    return out
+    return log.decode("utf-8", "replace"), proc.returncode
 
 
 def screenshot_html(

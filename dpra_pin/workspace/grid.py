@@ -13,13 +13,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..validation import check_real, real_array
 
 __all__ = [
     "CHUNK_POINTS",
     "DEFAULT_ANGLE_STEP",
     "DEFAULT_SECTION_STEP",
     "DEFAULT_STEP",
+    "MAX_ANGLE_STEP",
     "MAX_POINTS",
+    "MAX_SECTION_PIXELS",
+    "MAX_SECTION_STEP",
+    "MAX_STEP",
+    "MIN_ANGLE_STEP",
+    "MIN_SECTION_STEP",
     "MIN_STEP",
     "Box",
     "Progress",
@@ -52,9 +59,19 @@ DEFAULT_SECTION_STEP = 0.002
 DEFAULT_ANGLE_STEP = math.radians(0.25)
 
 
-#: Smallest accepted voxel or pixel edge (m); below it a sweep of the DPRA's box takes
-#: hours.
+#: Smallest accepted voxel edge (m); below it a sweep of the DPRA's box takes hours.
 MIN_STEP = 1e-3
+#: Largest accepted voxel edge (m): a coarser grid has too few voxels across the
+#: workspace (about 1.5 m wide) for a volume or an extent.
+MAX_STEP = 0.25
+#: Range of the pixel edge of a section (m).
+MIN_SECTION_STEP, MAX_SECTION_STEP = 2e-4, 0.05
+#: Largest number of pixels in a section (its arrays are held whole, ~130 bytes a pixel:
+#: 1 mm pixels over the default half width, 4.7 M, take ~15 s and 0.6 GB).
+MAX_SECTION_PIXELS = 5_000_000
+#: Range of the pixel edge of the orientational grids (rad): 0.01 deg to 5 deg (at
+#: least 36 pixels across the +-90 deg of an angle).
+MIN_ANGLE_STEP, MAX_ANGLE_STEP = math.radians(0.01), math.radians(5.0)
 
 
 #: Largest number of grid points a single sweep may have.
@@ -101,37 +118,37 @@ class Progress:
             self.stream.flush()
 
 
-def check_step(step: float, what: str = "step", minimum: float = MIN_STEP) -> float:
-    """Validate a grid step: finite, positive and not absurdly small.
+def check_step(
+    step: float, what: str = "step", minimum: float = MIN_STEP, maximum: float = MAX_STEP
+) -> float:
+    """Validate a grid step: a finite number in ``[minimum, maximum]``.
 
     Raises:
-        InputError: The step is not a finite number >= ``minimum``.
+        InputError: Not a number, or out of range (the range is named).
     """
-    try:
-        value = float(step)
-    except (TypeError, ValueError):
-        raise InputError(what, step, "must be a number") from None
-    if not math.isfinite(value) or value <= 0.0:
-        raise InputError(what, step, "must be a finite number > 0")
-    if value < minimum:
-        raise InputError(what, step, f"is absurdly small (must be >= {minimum:g})")
-    return value
+    return check_real(step, what, minimum, maximum)
 
 
 def finite_number(value: float, what: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(what, value, "must be a number") from None
-    if not math.isfinite(v):
-        raise InputError(what, value, "must be finite")
-    return v
+    """``value`` as a finite float.
+
+    Raises:
+        InputError: Not a real number, or not finite.
+    """
+    return check_real(value, what)
 
 
 def as_points(points: object) -> np.ndarray:
-    P = np.asarray(points, dtype=float)
+    """Points as a finite float array (N, 3).
+
+    Raises:
+        InputError: Wrong shape, not real numbers, or not finite.
+    """
+    P = real_array(points, "points", "an (N, 3) array of numbers")
     if P.ndim != 2 or P.shape[1] != 3:
         raise InputError("points", points, f"must have shape (N, 3), got {P.shape}")
+    if not np.all(np.isfinite(P)):
+        raise InputError("points", points, "must be finite")
     return P
 
 
@@ -289,7 +306,7 @@ def pixel_grid(half_width: float, step: float):
 
 
 def angle_grid(step: float, half: float = _HALF_PI):
-    step = check_step(step, "angle step", minimum=math.radians(0.01))
+    step = check_step(step, "angle step", MIN_ANGLE_STEP, MAX_ANGLE_STEP)
     n = 2 * math.ceil(half / step)  # even: no pixel centre on +-half or at 0 exactly
     c = (np.arange(n) - 0.5 * (n - 1)) * step
     c = c[np.abs(c) < half]

@@ -10,8 +10,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import InputError
 from ..params import Params
-from .grid import Box, VoxelCount, check_step, finite_number, half_square, level_curves, pixel_grid
+from ..validation import check_real
+from .grid import (
+    MAX_SECTION_PIXELS,
+    MAX_SECTION_STEP,
+    MIN_SECTION_STEP,
+    Box,
+    VoxelCount,
+    check_step,
+    finite_number,
+    half_square,
+    level_curves,
+    pixel_grid,
+)
 
 __all__ = [
     "OrientationalWorkspace",
@@ -126,9 +139,19 @@ class Section:
 
 def section_points(params: Params, z: float, step: float, half_width: float | None):
     z = finite_number(z, "z")
-    step = check_step(step, "section step", minimum=2e-4)
+    step = check_step(step, "section step", MIN_SECTION_STEP, MAX_SECTION_STEP)
     if half_width is None:
         half_width = positional_box(params).hi[0]
+    half_width = check_real(half_width, "half_width", step, 100.0, unit="m")
+    pixels = (2 * math.ceil(half_width / step)) ** 2
+    if pixels > MAX_SECTION_PIXELS:
+        raise InputError(
+            "section step",
+            step,
+            f"gives {pixels:.3g} pixels over the half width {half_width:.4g} m (limit "
+            f"{MAX_SECTION_PIXELS:.3g}): use a step of at least "
+            f"{2 * half_width / math.sqrt(MAX_SECTION_PIXELS):.2g} m",
+        )
     xs, ys = pixel_grid(half_width, step)
     X, Y = np.meshgrid(xs, ys)
     P = np.stack([X.ravel(), Y.ravel(), np.full(X.size, z)], axis=1)
