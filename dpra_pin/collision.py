@@ -29,7 +29,8 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import InputError
-from .model import DpraModel
+from .model import DpraModel, check_model
+from .validation import MAX_ANGLE, real_array
 
 __all__ = [
     "GJK_TOLERANCE",
@@ -109,9 +110,8 @@ def clearance(
     Raises:
         InputError: ``q`` is not 21 finite numbers.
     """
-    qv = np.asarray(q, dtype=float)
-    if qv.shape != (dm.model.nq,) or not np.all(np.isfinite(qv)):
-        raise InputError("q", q, f"expected {dm.model.nq} finite numbers")
+    check_model(dm)
+    qv = dm.as_configuration(q)
     data = data if data is not None else dm.model.createData()
     gd = geometry_data if geometry_data is not None else make_geometry_data(dm)
     pin.computeDistances(dm.model, data, dm.collision_model, gd, qv)
@@ -411,8 +411,8 @@ class BatchCollision:
             Exact (to rounding) where :attr:`exact` and below ``cutoff``; negative values
             are a penetration measure whose sign, not size, matches coal's.
         """
-        qv = np.asarray(q, dtype=float)
-        if qv.ndim != 2 or qv.shape[1] != self.dm.model.nq or not np.all(np.isfinite(qv)):
+        qv = real_array(q, "q", f"an (N, {self.dm.model.nq}) array")
+        if qv.ndim != 2 or qv.shape[1] != self.dm.model.nq or not np.all(np.abs(qv) <= MAX_ANGLE):
             raise InputError("q", q, f"must be finite, of shape (N, {self.dm.model.nq})")
         R, p = self.joint_placements(qv)
         # a pair whose relative placement no varying coordinate changes is computed once

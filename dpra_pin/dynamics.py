@@ -65,9 +65,17 @@ from .closed_loop import check_actuators, solve_closed_loop
 from .errors import InputError, SingularityError
 from .jacobians import DEFAULT_THRESHOLD
 from .kinematics import inverse_kinematics, leg_joints
-from .model import DpraModel
+from .model import DpraModel, check_model
 from .params import Params
-from .statics import motor_torques
+from .statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, motor_torques
+from .validation import (
+    check_bool,
+    check_instance,
+    check_int,
+    check_real,
+    real_array,
+    require_finite,
+)
 
 __all__ = [
     "DEFAULT_BAUMGARTE",
@@ -95,6 +103,14 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 #: gains react to the O(dt^2) gaps of RK4's intermediate stages and cost accuracy
 #: (1e4, 2e2: 2e-8 m of actuator error after 0.5 s at dt = 2 ms, against 6e-13 m here).
 DEFAULT_BAUMGARTE = (1.0e2, 2.0e1)
+#: Bounds of the motion inputs: actuator rates (m/s, rad/s) and accelerations (m/s^2,
+#: rad/s^2), joint velocities (21,), and the integration of :func:`simulate_dynamics`
+#: (longest duration, s; time-step range, s; most steps).
+MAX_RATE = 1e3
+MAX_ACCELERATION = 1e6
+MAX_DURATION = 1e3
+MIN_DT, MAX_DT = 1e-6, 1.0
+MAX_STEPS = 100_000
 
 
 # ------------------------------------------------------------------------------------
@@ -206,8 +222,13 @@ def closed_loop_dynamics(
     Raises:
         InputError: A negative or non-finite payload or gain.
     """
-    mp = _nonnegative("payload", payload)
-    kp, kd = (_nonnegative(n, v) for n, v in zip(("Kp", "Kd"), baumgarte, strict=True))
+    check_model(dm)
+    mp = check_real(payload, "payload", 0.0, MAX_PAYLOAD, unit="kg")
+    rotor_inertia = check_bool(rotor_inertia, "rotor_inertia")
+    gains = real_array(baumgarte, "baumgarte", "2 numbers (Kp, Kd)")
+    if gains.shape != (2,):
+        raise InputError("baumgarte", baumgarte, "must be 2 numbers (Kp, Kd)")
+    kp, kd = (check_real(float(v), n, 0.0, 1e8) for n, v in zip(("Kp", "Kd"), gains, strict=True))
     model = pin.Model(dm.model)
     arm = reflected_inertias(dm.params) if rotor_inertia else np.zeros(6)
     armature = np.zeros(model.nv)
@@ -235,30 +256,28 @@ def closed_loop_dynamics(
     return ClosedLoopDynamics(dm, model, mp, arm, pairs, rigid, (kp, kd))
 
 
-def _nonnegative(name: str, value: object) -> float:
-    try:
-        x = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InputError(name, value, "expected a number") from None
-    if not (math.isfinite(x) and x >= 0.0):
-        raise InputError(name, value, "must be a finite number >= 0")
-    return x
-
-
-def _vec(name: str, value: object, n: int, unit: str) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(name, value, f"expected {n} numbers ({unit})") from None
+def _vec(name: str, value: object, n: int, unit: str, bound: float) -> np.ndarray:
+    arr = real_array(value, name, f"{n} numbers ({unit})")
     if arr.shape != (n,):
         raise InputError(name, value, f"expected {n} numbers ({unit}), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(name, value, "must be finite")
+    if not np.all(np.abs(arr) <= bound):
+        raise InputError(name, value, f"must be finite, each within +-{bound:g} {unit}")
     return arr
 
 
 def _wrench(force: object, moment: object) -> np.ndarray:
-    return np.concatenate((_vec("force", force, 3, "N"), _vec("moment", moment, 3, "N m")))
+    return np.concatenate(
+        (_vec("force", force, 3, "N", MAX_FORCE), _vec("moment", moment, 3, "N m", MAX_MOMENT))
+    )
+
+
+def _dyn_ws(dyn: object, ws: object) -> DynamicsWorkspace:
+    """Check the dynamic model and return the workspace (a new one for ``None``)."""
+    check_instance(dyn, ClosedLoopDynamics, "dyn", "a ClosedLoopDynamics (closed_loop_dynamics)")
+    if ws is None:
+        return dyn.create_workspace()
+    check_instance(ws, DynamicsWorkspace, "ws", "a DynamicsWorkspace (create_workspace)")
+    return ws
 
 
 # ------------------------------------------------------------------------------------
@@ -454,10 +473,12 @@ def closed_loop_state(
         ConvergenceError: The loops do not close.
         SingularityError: ``K_p`` singular (a forward-kinematic singularity).
     """
-    ws = ws if ws is not None else dyn.create_workspace()
+    ws = _dyn_ws(dyn, ws)
     a = check_actuators(dyn.params, a)
-    da = _vec("da", da, 6, "m/s, rad/s")
-    dda = _vec("dda", dda, 6, "m/s^2, rad/s^2")
+    da = _vec("da", da, 6, "m/s, rad/s", MAX_RATE)
+    dda = _vec("dda", dda, 6, "m/s^2, rad/s^2", MAX_ACCELERATION)
+    if q0 is not None:
+        q0 = dyn.dm.as_configuration(q0, "q0")
     warm = q0 if q0 is not None else ws.q_warm
     sol = solve_closed_loop(dyn.dm, a, warm, data=ws.kin_data, cdatas=ws.kin_cdatas)
     return _state(dyn, ws, sol.q, da=da, dda=dda, threshold=threshold, closure_error=sol.residual)
@@ -487,9 +508,9 @@ def tool_state(
         UnreachablePoseError, OutOfStrokeError: The pose cannot be reached.
         SingularityError: A singular configuration.
     """
-    ws = ws if ws is not None else dyn.create_workspace()
-    twist = _vec("twist", twist, 6, "m/s, rad/s")
-    acc = _vec("acceleration", acceleration, 6, "m/s^2, rad/s^2")
+    ws = _dyn_ws(dyn, ws)
+    twist = _vec("twist", twist, 6, "m/s, rad/s", MAX_RATE)
+    acc = _vec("acceleration", acceleration, 6, "m/s^2, rad/s^2", MAX_ACCELERATION)
     theta = inverse_kinematics(dyn.params, pose).central_joints
     q = dyn.dm.configuration(theta, leg_joints(dyn.params, theta))
     return _state(dyn, ws, q, twist=twist, accel=acc, threshold=threshold)
@@ -560,14 +581,19 @@ def inverse_dynamics(
     Raises:
         InputError: A malformed force or moment.
     """
-    ws = ws if ws is not None else dyn.create_workspace()
+    ws = _dyn_ws(dyn, ws)
+    check_instance(state, ClosedLoopState, "state", "a ClosedLoopState (closed_loop_state)")
     w = _wrench(force, moment)
     model, dm = dyn.model, dyn.dm
     tau = np.array(pin.rnea(model, ws.data, state.q, state.dq, state.ddq))
     A = np.zeros((model.nv, model.nv))
     A[dm.actuated_idx, np.arange(6)] = 1.0
     A[:, 6:] = state.K.T
-    x = np.linalg.solve(A, tau - state.J_tool.T @ w)
+    try:
+        x = np.linalg.solve(A, tau - state.J_tool.T @ w)
+    except np.linalg.LinAlgError:
+        raise SingularityError("[S^T K^T]", math.inf, DEFAULT_THRESHOLD) from None
+    require_finite(x, "inverse dynamics", "the motion is too fast or near a singularity")
     tau_a = x[:6].copy()
     rotor = dyn.armature * state.dda
     loads = tau_a - rotor
@@ -591,7 +617,9 @@ def mechanical_energy(
     Pinocchio's ``computeKineticEnergy`` (``dq^T M dq / 2``, armature included) and
     ``computePotentialEnergy`` (``-sum m_i g . c_i``, zero at the height of O0).
     """
-    ws = ws if ws is not None else dyn.create_workspace()
+    ws = _dyn_ws(dyn, ws)
+    q = dyn.dm.as_configuration(q)
+    dq = _vec("dq", dq, dyn.model.nv, "m/s, rad/s", MAX_RATE)
     kinetic = pin.computeKineticEnergy(dyn.model, ws.data, q, dq)
     potential = pin.computePotentialEnergy(dyn.model, ws.data, q)
     return float(kinetic), float(potential)
@@ -643,10 +671,14 @@ def forward_dynamics(
         ws: Workspace to reuse.
         accuracy, max_iter: Settings of Pinocchio's proximal solver.
     """
-    ws = ws if ws is not None else dyn.create_workspace()
+    ws = _dyn_ws(dyn, ws)
     model, dm, data = dyn.model, dyn.dm, ws.data
-    tau_a = _vec("tau_a", tau_a, 6, "N, N m")
+    q = dm.as_configuration(q)
+    dq = _vec("dq", dq, model.nv, "m/s, rad/s", MAX_RATE)
+    tau_a = _vec("tau_a", tau_a, 6, "N, N m", MAX_FORCE)
     w = _wrench(force, moment)
+    accuracy = check_real(accuracy, "accuracy", 0.0, 1e-3, low_open=True)
+    max_iter = check_int(max_iter, "max_iter", 1, 10_000)
     tau = np.zeros(model.nv)
     tau[dm.actuated_idx] = tau_a
     if np.any(w):
@@ -657,6 +689,7 @@ def forward_dynamics(
     ddq = pin.constraintDynamics(
         model, data, q, dq, tau, dyn.rigid_constraints, ws.rigid_datas, settings
     )
+    require_finite(ddq, "forward dynamics", "the loads or the velocities are too large")
     return ForwardStep(np.array(ddq), np.array(data.lambda_c), int(settings.iter))
 
 
@@ -736,23 +769,27 @@ def simulate_dynamics(
         OutOfStrokeError: An actuator leaves its stroke (with ``project``).
         ConvergenceError: The projection fails.
     """
-    ws = ws if ws is not None else dyn.create_workspace()
+    ws = _dyn_ws(dyn, ws)
     model, dm = dyn.model, dyn.dm
-    duration, dt = _nonnegative("duration", duration), _nonnegative("dt", dt)
-    if not (duration > 0 and dt > 0):
-        raise InputError("dt", dt, "the duration and the step must be > 0 s")
-    q = _vec("q0", q0, model.nq, "m, rad").copy()
-    dq = _vec("dq0", dq0, model.nv, "m/s, rad/s").copy()
+    duration = check_real(duration, "duration", 0.0, MAX_DURATION, low_open=True, unit="s")
+    dt = check_real(dt, "dt", MIN_DT, MAX_DT, unit="s")
+    if duration / dt > MAX_STEPS:
+        raise InputError(
+            "dt", dt, f"gives more than {MAX_STEPS} steps over {duration:g} s: use a larger dt"
+        )
+    project = check_bool(project, "project")
+    q = dm.as_configuration(q0, "q0").copy()
+    dq = _vec("dq0", dq0, model.nv, "m/s, rad/s", MAX_RATE).copy()
     if callable(tau_a):
         tau_fn = tau_a
     else:
-        const = _vec("tau_a", tau_a, 6, "N, N m")
+        const = _vec("tau_a", tau_a, 6, "N, N m", MAX_FORCE)
 
         def tau_fn(t: float, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
             return const
 
     def accel(t: float, q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        tau = np.asarray(tau_fn(t, q, dq), dtype=float)
+        tau = _vec("tau_a(t, q, dq)", tau_fn(t, q, dq), 6, "N, N m", MAX_FORCE)
         step = forward_dynamics(dyn, q, dq, tau, force=force, moment=moment, ws=ws)
         return step.ddq, tau
 

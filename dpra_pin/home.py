@@ -13,9 +13,10 @@ import math
 import numpy as np
 
 from .closed_loop import ClosedLoopSolution, closure_distances
+from .errors import ParameterError
 from .kinematics import leg_joints
-from .model import DpraModel, load
-from .params import Params, load_params
+from .model import DpraModel, check_model, load
+from .params import Params, check_params, load_params
 
 __all__ = ["home_actuators", "home_central_joints", "home_configuration"]
 
@@ -28,10 +29,20 @@ def home_central_joints(params: Params | None = None) -> np.ndarray:
     d_z^2) - cp)^2`` (Eq. 12-13) gives
     ``theta3 = sqrt((cp + sqrt(L1^2 - d_x^2))^2 - d_y^2) - cp``.
     """
-    p = params if params is not None else load_params()
+    p = check_params(params if params is not None else load_params())
     target = 0.5 * (p.L13_min + p.L13_max)
     dx, dy, _ = p.platform1_anchors[0] - p.base1_anchors[0]
-    theta3 = math.sqrt((p.cp + math.sqrt(target**2 - dx**2)) ** 2 - dy**2) - p.cp
+    inner = target**2 - dx**2
+    outer = (p.cp + math.sqrt(max(inner, 0.0))) ** 2 - dy**2
+    theta3 = math.sqrt(max(outer, 0.0)) - p.cp
+    if inner <= 0.0 or outer <= 0.0 or not theta3 > 0.0:
+        raise ParameterError(
+            "L13_min, L13_max",
+            (p.L13_min, p.L13_max),
+            f"the mid-stroke length {target:.6g} m of legs 1-3 cannot reach Platform-1 "
+            f"upright above Base-1 (anchors rB1 = {p.rB1:g} m, rP1 = {p.rP1:g} m): no home "
+            "configuration",
+        )
     return np.array([0.0, 0.0, theta3, 0.0, 0.0, 0.0])
 
 
@@ -42,7 +53,10 @@ def home_actuators(params: Params | None = None, *, dm: DpraModel | None = None)
         params: Design parameters (``None``: defaults); ignored when ``dm`` is given.
         dm: A loaded model, whose parameters are used.
     """
-    p = dm.params if dm is not None else (params if params is not None else load_params())
+    if dm is not None:
+        p = check_model(dm).params
+    else:
+        p = check_params(params if params is not None else load_params())
     return np.array([*leg_joints(p, home_central_joints(p))[:, 2], 0.0])
 
 
@@ -51,7 +65,7 @@ def home_configuration(dm: DpraModel | None = None) -> ClosedLoopSolution:
 
     ``iterations`` is 0: nothing is iterated, the legs follow from the central joints.
     """
-    dm = dm if dm is not None else load()
+    dm = check_model(dm if dm is not None else load())
     theta = home_central_joints(dm.params)
     q = dm.configuration(theta, leg_joints(dm.params, theta))
     return ClosedLoopSolution(q=q, iterations=0, residual=float(closure_distances(dm, q).max()))

@@ -18,7 +18,7 @@ import pinocchio as pin
 from .description import ClosureSpec, load_closures, srdf_string, urdf_string
 from .errors import InputError, InputTypeError
 from .params import Params, check_params, load_params
-from .validation import real_array
+from .validation import MAX_ANGLE, real_array
 
 __all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "check_model", "load"]
 
@@ -111,12 +111,16 @@ class DpraModel:
         return _vector(q, self.model.nq, "q")[self.actuated_idx].copy()
 
     def as_configuration(self, q: object, what: str = "q") -> np.ndarray:
-        """``q`` validated: a float array of the model's ``nq`` (21) finite numbers.
+        """``q`` validated: a float array of the model's ``nq`` (21) finite numbers, each
+        within +-MAX_ANGLE (1000 rad or m).
 
         Raises:
             InputError: Anything else (an :class:`InputTypeError` for non-numbers).
         """
-        return _vector(q, self.model.nq, what)
+        qv = _vector(q, self.model.nq, what)
+        if not np.all(np.abs(qv) <= MAX_ANGLE):
+            raise InputError(what, q, f"each joint must be within +-{MAX_ANGLE:g} (rad, m)")
+        return qv
 
     @property
     def joint_names(self) -> tuple[str, ...]:

@@ -416,11 +416,13 @@ def _read_yaml(path: object) -> dict:
         raise ParameterError("params", path, "must be the path of a YAML file")
     path = Path(path)
     try:
-        if path.stat().st_size > MAX_PARAMS_FILE:
+        with path.open("rb") as fh:  # at most the limit: a device like /dev/zero never ends
+            raw = fh.read(MAX_PARAMS_FILE + 1)
+        if len(raw) > MAX_PARAMS_FILE:
             raise ParameterError(
                 "params", str(path), f"is larger than {MAX_PARAMS_FILE} bytes: not a parameter file"
             )
-        text = path.read_bytes().decode("utf-8")
+        text = raw.decode("utf-8")
     except OSError as exc:
         raise ParameterError("params", str(path), f"cannot read: {exc.strerror}") from None
     except UnicodeDecodeError:

@@ -15,7 +15,7 @@ import pinocchio as pin
 from ..closed_loop import constraint_jacobian
 from ..errors import InputError
 from ..kinematics import direct_kinematics
-from ..model import DpraModel
+from ..model import DpraModel, check_model
 from .common import DEFAULT_THRESHOLD, condition_2, require_conditioned
 
 __all__ = ["ClosedLoopJacobians", "closed_loop_jacobians", "configuration_from_actuators"]
@@ -43,15 +43,7 @@ class ClosedLoopJacobians:
 
 
 def _q(dm: DpraModel, q: object) -> np.ndarray:
-    try:
-        arr = np.asarray(q, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError("q", q, f"expected {dm.model.nq} numbers") from None
-    if arr.shape != (dm.model.nq,):
-        raise InputError("q", q, f"expected shape ({dm.model.nq},), got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError("q", q, "must be finite")
-    return arr
+    return dm.as_configuration(q)
 
 
 def closed_loop_jacobians(
@@ -81,6 +73,7 @@ def closed_loop_jacobians(
         SingularityError: ``K_p`` (a forward-kinematic singularity) or ``J_closed``
             (an inverse-kinematic one) is singular or too ill-conditioned.
     """
+    check_model(dm)
     q = _q(dm, q)
     if data is None or cdatas is None:
         data, cdatas = dm.create_data()

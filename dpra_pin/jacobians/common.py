@@ -18,11 +18,13 @@ import math
 import numpy as np
 
 from ..errors import InputError, SingularityError
+from ..validation import MAX_ANGLE, check_real, real_array
 
 __all__ = [
     "DEFAULT_THRESHOLD",
     "as_legs",
     "as_theta",
+    "check_threshold",
     "condition_1",
     "condition_2",
     "legs_list",
@@ -56,14 +58,11 @@ def as_theta(theta: object) -> np.ndarray:
         InputError: Not 6 finite numbers.
     """
     if type(theta) is not np.ndarray or theta.dtype != np.float64:
-        try:
-            theta = np.asarray(theta, dtype=float)
-        except (TypeError, ValueError):
-            raise InputError("theta", theta, "expected 6 numbers (theta1..theta6)") from None
+        theta = real_array(theta, "theta", "6 numbers (theta1..theta6)")
     if theta.shape != (6,):
         raise InputError("theta", theta, f"expected shape (6,), got {theta.shape}")
-    if not _isfinite(float(theta.sum())):
-        raise InputError("theta", theta, "must be finite")
+    if not np.all(np.abs(theta) <= MAX_ANGLE):
+        raise InputError("theta", theta, f"must be finite, each within +-{MAX_ANGLE:g} (rad, m)")
     return theta
 
 
@@ -74,14 +73,11 @@ def as_legs(legs: object) -> np.ndarray:
         InputError: Not a (5, 3) array of finite numbers.
     """
     if type(legs) is not np.ndarray or legs.dtype != np.float64:
-        try:
-            legs = np.asarray(legs, dtype=float)
-        except (TypeError, ValueError):
-            raise InputError("legs", legs, "expected a (5, 3) array of (u1, u2, L)") from None
+        legs = real_array(legs, "legs", "a (5, 3) array of (u1, u2, L)")
     if legs.shape != (5, 3):
         raise InputError("legs", legs, f"expected shape (5, 3) of (u1, u2, L), got {legs.shape}")
-    if not _isfinite(float(legs.sum())):
-        raise InputError("legs", legs, "must be finite")
+    if not np.all(np.abs(legs) <= MAX_ANGLE):
+        raise InputError("legs", legs, f"must be finite, each within +-{MAX_ANGLE:g} (rad, m)")
     return legs
 
 
@@ -143,9 +139,27 @@ def condition_2(M: np.ndarray) -> float:
     return math.inf if s[-1] <= 0.0 else float(s[0] / s[-1])
 
 
+def check_threshold(threshold: object) -> float:
+    """A condition-number threshold: a real number >= 1 (``inf``: nothing is singular
+    but an exactly singular matrix).
+
+    Raises:
+        InputError: Anything else (an :class:`InputTypeError` for a non-number).
+    """
+    if isinstance(threshold, float) and threshold == math.inf:
+        return threshold
+    return check_real(threshold, "threshold", 1.0)
+
+
 def require_conditioned(name: str, condition: float, threshold: float) -> None:
     """Raise :class:`SingularityError` for ``name`` unless ``condition <= threshold``
-    (NaN counts as singular)."""
-    if not condition <= threshold:
+    (NaN counts as singular); a ``threshold`` that is not a number >= 1 is an
+    :class:`InputError` instead (checked only then, so the guard costs one comparison)."""
+    try:
+        ok = condition <= threshold
+    except TypeError:
+        ok = False
+    if not ok:
+        threshold = check_threshold(threshold)
         c = condition if _isfinite(condition) else math.inf
         raise SingularityError(name, c, threshold)

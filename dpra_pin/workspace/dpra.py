@@ -12,8 +12,10 @@ import numpy as np
 from ..collision import BatchCollision
 from ..errors import InputError
 from ..kinematics import leg_joints_batch, leg_lengths_batch
+from ..kinematics.inputs import as_vector
 from ..limits import within_limits
-from ..params import Params
+from ..params import Params, check_params
+from ..validation import check_bool
 from .grid import (
     CHUNK_POINTS,
     DEFAULT_ANGLE_STEP,
@@ -22,7 +24,6 @@ from .grid import (
     angle_grid,
     as_points,
     check_step,
-    finite_number,
     level_curves,
     voxel_count,
 )
@@ -66,6 +67,7 @@ def central_from_platform1_batch(params: Params, points: np.ndarray):
         ``|t1| < 90 deg`` (``O3_z > 0``) and ``|t2| < 90 deg`` (``n > cp``), which also
         gives ``t3 > 0``.
     """
+    check_params(params)
     P = as_points(points)
     x, y, z = P[:, 0], P[:, 1], P[:, 2]
     n = np.hypot(y, z)
@@ -100,6 +102,7 @@ def positional_mask(
     Returns:
         Boolean mask (N,), or (N, 2) or (N, 3) with ``both``.
     """
+    check_params(params)
     P = as_points(points)
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
@@ -148,7 +151,9 @@ def positional_workspace(
     Raises:
         InputError: A bad ``step``.
     """
+    check_params(params)
     step = check_step(step)
+    interference = check_bool(interference, "interference")
     collision = collision_model(params) if interference else None
     sweep = voxel_count(
         lambda p: positional_mask(params, p, both=True, collision=collision),
@@ -187,6 +192,7 @@ def positional_section(
     Raises:
         InputError: Non-finite ``z`` or a bad ``step``.
     """
+    check_params(params)
     z, step, xs, ys, P = section_points(params, z, step, half_width)
     shape = (ys.size, xs.size)
     mask = np.zeros(P.shape[0], dtype=bool)
@@ -229,9 +235,14 @@ def orientational_workspace(
     Raises:
         InputError: A bad ``step`` or ``theta123``.
     """
-    t123 = [finite_number(v, "theta123") for v in theta123]
-    if len(t123) != 3:
-        raise InputError("theta123", theta123, "must be 3 numbers")
+    check_params(params)
+    t123 = as_vector(theta123, 3, "theta123").tolist()
+    if not (all(abs(v) < _HALF_PI for v in t123[:2]) and 0.0 < t123[2] <= 100.0):
+        raise InputError(
+            "theta123", theta123, "needs |theta1|, |theta2| < 90 deg and 0 < theta3 <= 100 m"
+        )
+    limits = check_bool(limits, "limits")
+    interference = check_bool(interference, "interference")
     step, c = angle_grid(step)
     A, Bm = np.meshgrid(c, c)
     theta = np.zeros((A.size, 6))

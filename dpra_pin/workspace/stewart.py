@@ -14,7 +14,7 @@ from ..collision import segment_distance
 from ..errors import InputError
 from ..kinematics.geometry import leg_terms
 from ..kinematics.xp import ARRAY
-from ..params import Params
+from ..params import Params, check_params
 from .grid import (
     CHUNK_POINTS,
     DEFAULT_ANGLE_STEP,
@@ -99,6 +99,7 @@ class StewartLayout:
 
 def stewart_anchors(params: Params, layout: StewartLayout) -> tuple[np.ndarray, np.ndarray]:
     """Base anchors in {0} and platform anchors in the platform frame, each (6, 3)."""
+    check_params(params)
     base, plat = [], []
     sixty = math.radians(60.0)
     for k in range(3):
@@ -193,6 +194,7 @@ def stewart_legs(
         positions: Platform centres O3, (N, 3) (m).
         rotations: Platform orientations (N, 3, 3); ``None`` is the identity.
     """
+    check_params(params)
     P = as_points(positions)
     base, plat = stewart_anchors(params, layout)
     if rotations is None:
@@ -230,6 +232,7 @@ def stewart_leg_lengths(
     Returns:
         ``(L (N, 6), valid (N, 6))``.
     """
+    check_params(params)
     legs = stewart_legs(params, layout, positions, rotations)
     valid = legs.valid.copy()
     if u_limit is not None:
@@ -254,6 +257,7 @@ def stewart_positional_mask(
     ``both`` returns every mask: strokes, limits and (with ``interference``)
     interference-free, (N, 2) or (N, 3).
     """
+    check_params(params)
     P = as_points(points)
     out = np.zeros((P.shape[0], 3 if interference else 2), dtype=bool)
     base = stewart_anchors(params, layout)[0]
@@ -287,6 +291,7 @@ def stewart_positional_workspace(
         ``(strokes_only, with_leg_limits)`` from one sweep of :func:`positional_box`,
         and ``interference_free`` (no two legs touching) third with ``interference``.
     """
+    check_params(params)
     layout = StewartLayout() if layout is None else layout
     step = check_step(step)
     sweep = voxel_count(
@@ -312,6 +317,7 @@ def stewart_positional_section(
     With ``limits`` the leg universal-joint angles must be within ``leg_u_limit``; the
     curves S_i min / S_i max are those of the strokes in either case.
     """
+    check_params(params)
     layout = StewartLayout() if layout is None else layout
     z, step, xs, ys, P = section_points(params, z, step, half_width)
     shape = (ys.size, xs.size)
@@ -338,6 +344,7 @@ def stewart_centre(params: Params, layout: StewartLayout | None = None, step: fl
         ``(0, 0, z_c)`` (m), ``z_c`` the middle of the inside part of the z axis (zero
         orientation), scanned at ``step``.
     """
+    check_params(params)
     layout = StewartLayout() if layout is None else layout
     zs = np.arange(step, positional_box(params).hi[2], step)
     P = np.stack([np.zeros_like(zs), np.zeros_like(zs), zs], axis=1)
@@ -370,6 +377,7 @@ def stewart_orientational_workspace(
             spherical joints within ``sph13_cone_limit``.
         interference: Also require that no two legs touch (implies ``limits``).
     """
+    check_params(params)
     layout = StewartLayout() if layout is None else layout
     c0 = stewart_centre(params, layout) if centre is None else np.asarray(centre, float)
     if c0.shape != (3,) or not np.all(np.isfinite(c0)):
