@@ -13,6 +13,7 @@ Seeded (``derandomize``, no database); the number of calls is printed at the end
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 import warnings
@@ -235,10 +236,8 @@ def test_fuzz_pose_from_xyzrpy(xyzrpy):
 def test_fuzz_kinematic_jacobians(params, theta, threshold, kind):
     call(dpra_pin.kin_center, params, theta)
     legs = None
-    try:
+    with contextlib.suppress(DpraError):
         legs = leg_joints(P, theta)
-    except DpraError:
-        pass
     call(dpra_pin.paper_jacobian, params, theta, legs, threshold=threshold)
     call(dpra_pin.simplified_jacobian, params, theta, legs, threshold=threshold)
     call(dpra_pin.velocity_jacobian, params, theta, kind, threshold=threshold)
