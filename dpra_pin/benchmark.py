@@ -314,7 +314,11 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
 
 
 def run_benchmark(
-    params: Params | None = None, *, quick: bool = False, seed: int = 0
+    params: Params | None = None,
+    *,
+    quick: bool = False,
+    seed: int = 0,
+    progress: Callable[[float], None] | None = None,
 ) -> BenchmarkReport:
     """Time every step of Table 1, whole cycles, Pinocchio baselines and the batch DK.
 
@@ -322,7 +326,9 @@ def run_benchmark(
         params: Design parameters (``None``: defaults).
         quick: Few configurations and repetitions, a small batch (a smoke run).
         seed: Seed of the configurations.
+        progress: Called with the fraction of the benchmark done.
     """
+    done = progress if progress is not None else (lambda fraction: None)
     from .closed_loop import solve_closed_loop
     from .jacobians import closed_loop_jacobians
     from .kinematics import direct_kinematics_batch
@@ -335,6 +341,7 @@ def run_benchmark(
     A = sample_actuators(p, n_cfg, rng)
     rows = _table_rows(p, A, reps)
     by_name = {r["name"]: r for r in rows}
+    done(0.25)
 
     # whole cycles, each at a new configuration (p99 from the same samples)
     cycles = {}
@@ -344,6 +351,7 @@ def run_benchmark(
             name = f"{kind}, {'paper_jacobian pieces' if inspectable else 'velocity_jacobian'}"
             cycles[name] = {"median_us": c.median_s * 1e6, "p99_us": c.p99_s * 1e6}
     c = measure_tracking_cycle(p, n_cycle)
+    done(0.55)
     cycles["full, velocity_jacobian, warm DK (1 kHz path)"] = {
         "median_us": c.median_s * 1e6,
         "p99_us": c.p99_s * 1e6,
@@ -392,6 +400,7 @@ def run_benchmark(
         ),
     }
 
+    done(0.75)
     # the two methods side by side: scalar cold and warm, iterations, batch
     Ab = sample_actuators(p, n_batch, np.random.default_rng(seed + 2))
     methods = {}
@@ -424,6 +433,7 @@ def run_benchmark(
     t0 = time.perf_counter()
     direct_kinematics_batch(p, Ab)
     batch = n_batch / (time.perf_counter() - t0)
+    done(1.0)
     return BenchmarkReport(
         rows=rows,
         total_full_us=by_name["total full"]["median_us"],

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -354,6 +355,7 @@ def run_checks(
     *,
     cond_threshold: float = DEFAULT_COND_THRESHOLD,
     coal_samples: int = 200,
+    progress: Callable[[float], None] | None = None,
 ) -> CheckReport:
     """Run every closed-loop check.
 
@@ -365,10 +367,12 @@ def run_checks(
         cond_threshold: Configurations whose Jacobian ``J`` has a larger 2-norm
             condition number are counted as (near-)singular and fail the check.
         coal_samples: How many of the samples compare the batch distances with coal.
+        progress: Called with the fraction of the checks done.
 
     Returns:
         The :class:`CheckReport`.
     """
+    done = progress if progress is not None else (lambda fraction: None)
     rng = np.random.default_rng(seed)
     A = sample_actuators(dm.params, samples, rng)
     home = home_actuators(dm=dm)
@@ -380,17 +384,22 @@ def run_checks(
     pose_rows, pose_stats = _pose_rows(dm, A)
     rows += pose_rows
     stats.update(pose_stats)
+    done(0.3)
     rows += _round_trip_rows(dm, A[: max(1, samples // 2)])
     rows += _batch_rows(dm, A[: max(1, samples // 4)])
+    done(0.4)
     conv_rows, conv_stats = _convergence(dm, A, levels=5 if samples >= 100 else 3)
     rows += conv_rows
     stats.update(conv_stats)
+    done(0.55)
     jac_rows, jac_stats = _jacobian_rows(dm, A, rng, cond_threshold)
     rows += jac_rows
     stats.update(jac_stats)
+    done(0.75)
     feas_rows, feas_stats = _feasibility_rows(dm, A, min(samples, coal_samples))
     rows += feas_rows
     stats.update(feas_stats)
+    done(1.0)
     return CheckReport(tuple(rows), stats, samples, seed)
 
 

@@ -14,6 +14,7 @@ R = I, at 200 mm/s with 0.1 s of acceleration and of deceleration.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,8 +24,14 @@ import pinocchio as pin
 from .errors import InputError, OutOfStrokeError
 from .files import check_output_dir, save_figure
 from .jacobians import velocity_jacobian
-from .kinematics import direct_kinematics, inverse_kinematics, leg_joints_batch
+from .kinematics import (
+    central_frames_batch,
+    direct_kinematics,
+    inverse_kinematics,
+    leg_joints_batch,
+)
 from .limits import LIMIT_NAMES, LIMIT_TOLERANCE, limit_margins
+from .model import CENTRAL_JOINTS, LEG_JOINTS
 from .params import ACTUATOR_NAMES, Params
 from .trajectory import write_trajectory_csv
 
@@ -213,13 +220,13 @@ class SimulationResult:
         return limit_margins(self.params, th, leg_joints_batch(self.params, th))
 
     def summary(self) -> dict:
-        """JSON-ready figures of the run."""
+        """JSON-ready figures of the run, SI (the units are in ``units``)."""
         margins = self.limit_margins.min(axis=0)
         speed = self.speed_use
         return {
-            "max_deviation_mm": self.max_deviation_mm,
-            "rms_deviation_mm": self.rms_deviation_mm,
-            "max_tracking_error_mm": float(self.tracking_error.max() * 1e3),
+            "max_deviation_m": float(self.deviation.max()),
+            "rms_deviation_m": float(np.sqrt(np.mean(self.deviation**2))),
+            "max_tracking_error_m": float(self.tracking_error.max()),
             "max_orientation_error_rad": float(self.orientation_errors.max()),
             "period_s": self.period,
             "jacobian": self.jacobian,
@@ -230,7 +237,34 @@ class SimulationResult:
             "within_limits": bool(margins.min() >= -LIMIT_TOLERANCE),
             "min_limit_margin": float(margins.min()),
             "min_limit_margin_joint": LIMIT_NAMES[int(np.argmin(margins))],
+            "units": {
+                "max_deviation_m": "m",
+                "rms_deviation_m": "m",
+                "max_tracking_error_m": "m",
+                "max_orientation_error_rad": "rad",
+                "period_s": "s",
+                "speed_use": "largest commanded |da/dt| / drive speed limit, L1..L5, theta6",
+                "min_limit_margin": "rad (m for theta3 and the strokes)",
+            },
         }
+
+    def joint_columns(self) -> dict[str, np.ndarray]:
+        """The tool pose and every joint at each t_k, as named columns (SI).
+
+        ``x, y, z`` of O6 (m), ``roll, pitch, yaw`` of R6 (rad; Pinocchio's
+        ``R = Rz(yaw) Ry(pitch) Rx(roll)``), then the 21 joints of the open tree by their
+        URDF names (rad, m for the prismatic joints): what drives the URDF elsewhere.
+        """
+        th = self.central_joints
+        legs = leg_joints_batch(self.params, th)
+        R6 = central_frames_batch(self.params, th)["R6"]
+        rpy = np.array([pin.rpy.matrixToRpy(R) for R in R6])
+        cols = dict(zip(("x", "y", "z"), self.positions.T, strict=True))
+        cols |= dict(zip(("roll", "pitch", "yaw"), rpy.T, strict=True))
+        cols |= {name: th[:, k] for k, name in enumerate(CENTRAL_JOINTS)}
+        for i, names in enumerate(LEG_JOINTS):
+            cols |= {name: legs[:, i, j] for j, name in enumerate(names)}
+        return cols
 
 
 def _jacobian_function(kind: str):
@@ -330,35 +364,52 @@ def simulate(
 
 
 def write_csv(result: SimulationResult, path: str | Path) -> Path:
-    """Write the actuator trajectory as CSV: ``t,L1,L2,L3,L4,L5,theta6`` (s, m, rad).
+    """Write the trajectory as CSV: ``t,L1,L2,L3,L4,L5,theta6`` (s, m, rad), then the
+    tool pose and the 21 joints (:meth:`SimulationResult.joint_columns`).
 
     ``dpra view --animate FILE`` plays it (:mod:`dpra_pin.trajectory`).
     """
-    return write_trajectory_csv(result.times, result.actuators, path)
+    return write_trajectory_csv(result.times, result.actuators, path, result.joint_columns())
 
 
 def deviation_table(
-    params: Params, own_periods: dict[str, float] | None = None, path: LinePath | None = None
+    params: Params,
+    own_periods: dict[str, float] | None = None,
+    path: LinePath | None = None,
+    *,
+    progress: Callable[[float], None] | None = None,
 ) -> list[dict]:
     """Path deviation for each Jacobian, control period and delay.
 
     The periods are the paper's cycle times (7.64 ms, 4.3 ms) and, when given,
     this implementation's own measured cycle time per Jacobian (``own_periods``).
 
+    Args:
+        params: Design parameters.
+        own_periods: This implementation's cycle time per Jacobian kind (s).
+        path: The tool path (default :class:`LinePath`).
+        progress: Called with the fraction of the control cycles simulated.
+
     Returns:
         One :meth:`SimulationResult.summary` per run, with a ``period_label``.
     """
     periods = [("paper full (7.64 ms)", PAPER_PERIODS["full"])]
     periods.append(("paper simplified (4.3 ms)", PAPER_PERIODS["simplified"]))
-    rows = []
+    runs = []
     for kind in ("full", "simplified"):
-        runs = list(periods)
-        if own_periods and kind in own_periods:
-            runs.append((f"own {kind} cycle", own_periods[kind]))
-        for label, period in runs:
-            for delay in (False, True):
-                s = simulate(params, path, jacobian=kind, period=period, delay=delay).summary()
-                rows.append({"period_label": label, **s})
+        for label, period in periods + (
+            [(f"own {kind} cycle", own_periods[kind])]
+            if own_periods and kind in own_periods
+            else []
+        ):
+            runs += [(kind, label, period, delay) for delay in (False, True)]
+    weights = np.cumsum([1.0 / period for _, _, period, _ in runs])
+    rows = []
+    for (kind, label, period, delay), w in zip(runs, weights, strict=True):
+        s = simulate(params, path, jacobian=kind, period=period, delay=delay).summary()
+        rows.append({"period_label": label, **s})
+        if progress is not None:
+            progress(w / weights[-1])
     return rows
 
 

@@ -11,7 +11,7 @@ import csv
 import io
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +25,10 @@ __all__ = ["read_actuator_csv", "write_trajectory_csv"]
 
 
 def write_trajectory_csv(
-    times: Sequence[float], actuators: np.ndarray, path: str | os.PathLike
+    times: Sequence[float],
+    actuators: np.ndarray,
+    path: str | os.PathLike,
+    columns: Mapping[str, np.ndarray] | None = None,
 ) -> Path:
     """Write ``t,L1,..,theta6`` rows (floats in ``repr`` precision), atomically
     (:func:`dpra_pin.files.atomic_write`).
@@ -34,6 +37,8 @@ def write_trajectory_csv(
         times: The instants (s), shape (N,).
         actuators: The actuator vectors (m, rad), shape (N, 6).
         path: The file to write.
+        columns: More named columns of N values each (e.g. the tool pose and the
+            joints), after the actuators; :func:`read_actuator_csv` skips them.
 
     Returns:
         The path written.
@@ -43,9 +48,11 @@ def write_trajectory_csv(
     """
     buffer = io.StringIO(newline="")
     writer = csv.writer(buffer)
-    writer.writerow(["t", *ACTUATOR_NAMES])
-    for t, a in zip(times, actuators, strict=True):
-        writer.writerow([repr(float(t)), *(repr(float(x)) for x in a)])
+    extra = dict(columns or {})
+    writer.writerow(["t", *ACTUATOR_NAMES, *extra])
+    values = np.column_stack([np.asarray(actuators, dtype=float), *extra.values()])
+    for t, row in zip(times, values, strict=True):
+        writer.writerow([repr(float(t)), *(repr(float(x)) for x in row)])
     path = atomic_write(path, buffer.getvalue(), "csv")
     return path
 

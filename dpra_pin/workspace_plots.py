@@ -7,7 +7,7 @@ without suffix) and returns the two paths. Axes are in mm and degrees.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -268,8 +268,12 @@ def plot_all(
     section_step: float = ws.DEFAULT_SECTION_STEP,
     angle_step: float = ws.DEFAULT_ANGLE_STEP,
     cloud_step: float = 0.025,
+    progress: Callable[[float], None] | None = None,
 ) -> list[Path]:
-    """Every workspace figure into ``out_dir``; returns the written paths."""
+    """Every workspace figure into ``out_dir``; returns the written paths.
+
+    ``progress`` is called with the fraction of the figures written.
+    """
     layout = ws.StewartLayout() if layout is None else layout
     out_dir = Path(out_dir)
     sec = ws.positional_section(params, z, section_step)
@@ -280,20 +284,26 @@ def plot_all(
     base_sp = ws.stewart_anchors(params, layout)[0]
     positions = [(0.0, 0.0, 0.9), (0.35, -0.2, 0.8), (-0.3, 0.4, 1.05)]
     orients = [ws.orientational_workspace(params, t, angle_step) for t in positions]
+    jobs = [
+        lambda: plot_section(sec, out_dir / "dpra_section", params.base1_anchors),
+        lambda: plot_orientational(orient, out_dir / "dpra_orientational"),
+        lambda: plot_positional_cloud(params, out_dir / "dpra_positional_3d", cloud_step),
+        lambda: plot_decoupling(orients, out_dir / "dpra_decoupling"),
+        lambda: plot_section(sp_sec, out_dir / "stewart_section", base_sp),
+        lambda: plot_orientational(sp_or, out_dir / "stewart_orientational"),
+        lambda: plot_stewart_comparison(
+            sec,
+            sp_sec,
+            orient,
+            sp_or,
+            out_dir / "dpra_vs_stewart",
+            dpra_anchors=params.base1_anchors,
+            sp_anchors=base_sp,
+        ),
+    ]
     paths = []
-    paths += plot_section(sec, out_dir / "dpra_section", params.base1_anchors)
-    paths += plot_orientational(orient, out_dir / "dpra_orientational")
-    paths += plot_positional_cloud(params, out_dir / "dpra_positional_3d", cloud_step)
-    paths += plot_decoupling(orients, out_dir / "dpra_decoupling")
-    paths += plot_section(sp_sec, out_dir / "stewart_section", base_sp)
-    paths += plot_orientational(sp_or, out_dir / "stewart_orientational")
-    paths += plot_stewart_comparison(
-        sec,
-        sp_sec,
-        orient,
-        sp_or,
-        out_dir / "dpra_vs_stewart",
-        dpra_anchors=params.base1_anchors,
-        sp_anchors=base_sp,
-    )
+    for k, job in enumerate(jobs):
+        paths += job()
+        if progress is not None:
+            progress((k + 1) / len(jobs))
     return paths

@@ -16,8 +16,8 @@ for kind, period in PAPER_PERIODS.items():  # each Jacobian at the paper's cycle
     result = simulate(params, jacobian=kind, period=period)
     s = result.summary()
     print(
-        f"{kind:<10} T = {period * 1e3:.2f} ms: path deviation max {s['max_deviation_mm']:.3f} mm,"
-        f" RMS {s['rms_deviation_mm']:.3f} mm"
+        f"{kind:<10} T = {period * 1e3:.2f} ms: path deviation max "
+        f"{s['max_deviation_m'] * 1e3:.3f} mm, RMS {s['rms_deviation_m'] * 1e3:.3f} mm"
     )
     plot_simulation(result, out)
 write_csv(simulate(params), out / "trajectory.csv")  # full Jacobian, 1 ms

@@ -4,9 +4,12 @@ import csv
 import json
 
 import numpy as np
+import pinocchio as pin
 import pytest
+from reference import central_chain
 
 from dpra_pin.cli import main
+from dpra_pin.closed_loop import closure_distances
 from dpra_pin.errors import InputError
 from dpra_pin.jacobians import paper_jacobian
 from dpra_pin.kinematics import direct_kinematics, inverse_kinematics
@@ -116,13 +119,24 @@ def test_bad_simulation_input(params):
         LinePath(speed=-1.0)
 
 
-def test_csv_round_trip(full_1ms, tmp_path):
-    f = write_csv(full_1ms, tmp_path / "traj.csv")
+def test_csv_round_trip(full_1ms, tmp_path, dm, params):
+    f = write_csv(full_1ms, tmp_path / "out" / "traj.csv")  # the folder is created
     rows = list(csv.reader(f.open()))
-    assert rows[0] == ["t", "L1", "L2", "L3", "L4", "L5", "theta6"]
+    assert rows[0][:7] == ["t", "L1", "L2", "L3", "L4", "L5", "theta6"]
+    assert rows[0][7:13] == ["x", "y", "z", "roll", "pitch", "yaw"]
+    assert set(rows[0][13:]) == set(dm.joint_names)
     data = np.array(rows[1:], dtype=float)
-    np.testing.assert_array_equal(data[:, 1:], full_1ms.actuators)
+    np.testing.assert_array_equal(data[:, 1:7], full_1ms.actuators)
     np.testing.assert_array_equal(data[:, 0], full_1ms.times)
+    # the joint columns pose the open tree: its loops close and its tool is the pose
+    col = {name: k for k, name in enumerate(rows[0])}
+    for row in data[:: len(data) // 5]:
+        q = dm.q_from_joint_values({n: row[col[n]] for n in dm.joint_names})
+        assert closure_distances(dm, q).max() < 1e-12
+        tool = central_chain(params, q[dm.central_idx])["tool"]
+        np.testing.assert_allclose(row[[col["x"], col["y"], col["z"]]], tool[1], atol=1e-12)
+        R = pin.rpy.rpyToMatrix(row[col["roll"]], row[col["pitch"]], row[col["yaw"]])
+        np.testing.assert_allclose(R, tool[0], atol=1e-12)
 
 
 def test_cli_simulate_json(tmp_path, capsys):
@@ -131,7 +145,7 @@ def test_cli_simulate_json(tmp_path, capsys):
     argv += ["--plots", str(tmp_path / "plots")]
     assert main(argv) == 0
     out = json.loads(capsys.readouterr().out)
-    for key in ("max_deviation_mm", "rms_deviation_mm", "period_s", "jacobian", "cycles"):
+    for key in ("max_deviation_m", "rms_deviation_m", "period_s", "jacobian", "cycles", "units"):
         assert key in out
     assert out["period_s"] == 0.005 and out["cycles"] == 1220
     assert csv_path.exists() and len(out["plots"]) == 2

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..progress import ProgressBar
 from ._options import add_params_options, emit_json, params_from_args
 
 
@@ -16,7 +17,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Medians over many calls at seeded random feasible configurations, in "
         "microseconds, beside the paper's milliseconds; Pinocchio's closed-loop solve "
         "(warm and cold) and Jacobian as baselines in the same run; batch direct "
-        "kinematics throughput. Takes about a minute (--quick: seconds).",
+        "kinematics throughput. Takes about 20 s (--quick: a few seconds); a progress bar on "
+        "stderr shows how far it is.",
     )
     parser.add_argument("--quick", action="store_true", help="few repetitions (smoke run)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
@@ -29,7 +31,10 @@ def run(args: argparse.Namespace) -> int:
     """Run the benchmark and print it."""
     from ..benchmark import format_report, run_benchmark
 
-    report = run_benchmark(params_from_args(args), quick=args.quick, seed=args.seed)
+    with ProgressBar("dpra bench", enabled=not args.json) as bar:
+        report = run_benchmark(
+            params_from_args(args), quick=args.quick, seed=args.seed, progress=bar
+        )
     if args.json:
         emit_json(report.as_dict())
     else:

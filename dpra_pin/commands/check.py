@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from ..errors import InputError
+from ..progress import ProgressBar
 from ._options import add_params_options, emit_json, params_from_args
 
 
@@ -43,7 +44,10 @@ def run(args: argparse.Namespace) -> int:
     if not args.cond_threshold > 1:
         raise InputError("--cond-threshold", args.cond_threshold, "must be greater than 1")
     dm = load(params_from_args(args))
-    report = run_checks(dm, args.samples, args.seed, cond_threshold=args.cond_threshold)
+    with ProgressBar("dpra check", enabled=not args.json) as bar:
+        report = run_checks(
+            dm, args.samples, args.seed, cond_threshold=args.cond_threshold, progress=bar
+        )
     if args.json:
         emit_json(report.as_dict())
     else:

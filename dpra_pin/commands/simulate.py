@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import InputError
+from ..files import check_output_dir, check_output_file
+from ..progress import ProgressBar
 from ._options import add_params_options, emit_json, params_from_args
 
 
@@ -60,19 +61,27 @@ def run(args: argparse.Namespace) -> int:
     period = args.period
     if period == "measured":
         period = measure_cycle(params, args.jacobian).median_s
+    if args.csv:
+        check_output_file(args.csv, "--csv")
+    if args.plots:
+        check_output_dir(args.plots, "--plots")
     result = simulate(params, jacobian=args.jacobian, period=period, delay=args.delay)
     out = result.summary()
+    written = []
     if args.csv:
-        try:
-            write_csv(result, args.csv)
-        except OSError as exc:
-            raise InputError("--csv", args.csv, f"cannot write: {exc.strerror}") from None
+        written.append(write_csv(result, args.csv))
         out["csv"] = args.csv
     if args.plots:
-        out["plots"] = [str(p) for p in plot_simulation(result, args.plots)]
+        plots = plot_simulation(result, args.plots)
+        written += plots
+        out["plots"] = [str(p) for p in plots]
     if args.table:
-        own = {k: measure_cycle(params, k).median_s for k in ("full", "simplified")}
-        out["table"] = deviation_table(params, own)
+        with ProgressBar("dpra simulate --table", enabled=not args.json) as bar:
+            own = {k: measure_cycle(params, k).median_s for k in ("full", "simplified")}
+            bar(0.02)
+            out["table"] = deviation_table(params, own, progress=bar.part(0.02, 1.0))
+    for path in written:
+        sys.stderr.write(f"wrote {path}\n")
     if out["over_speed_limit"] or not out["within_limits"]:
         sys.stderr.write(
             "dpra simulate: warning: "
@@ -94,10 +103,10 @@ def run(args: argparse.Namespace) -> int:
     lines = [
         f"velocity control, {out['jacobian']} Jacobian, period {out['period_s'] * 1e3:.4g} ms"
         f"{', one-period delay' if out['delay'] else ''}: {out['cycles']} cycles",
-        f"path deviation: max {out['max_deviation_mm']:.4f} mm, "
-        f"RMS {out['rms_deviation_mm']:.4f} mm",
-        f"tracking error (vs the timed profile): max {out['max_tracking_error_mm']:.4f} mm; "
-        f"orientation error max {out['max_orientation_error_rad']:.3g} rad",
+        f"path deviation: max {out['max_deviation_m'] * 1e3:.4f} mm, "
+        f"RMS {out['rms_deviation_m'] * 1e3:.4f} mm",
+        f"tracking error (vs the timed profile): max {out['max_tracking_error_m'] * 1e3:.4f} "
+        f"mm; orientation error max {out['max_orientation_error_rad']:.3g} rad",
         "largest commanded speed / drive speed limit: "
         + ", ".join(f"{u * 100:.0f} %" for u in out["speed_use"])
         + " (L1..L5, theta6)",
@@ -105,17 +114,25 @@ def run(args: argparse.Namespace) -> int:
         f"margin {out['min_limit_margin']:.4g} ({out['min_limit_margin_joint']})",
     ]
     if "table" in out:
-        lines.append("")
-        lines.append(f"{'jacobian':<11}{'period':<28}{'delay':<7}{'max mm':>9}{'RMS mm':>9}")
-        for row in out["table"]:
-            label = f"{row['period_label']} {row['period_s'] * 1e3:.3g} ms"
-            lines.append(
-                f"{row['jacobian']:<11}{label:<28}"
-                f"{'yes' if row['delay'] else 'no':<7}{row['max_deviation_mm']:>9.4f}"
-                f"{row['rms_deviation_mm']:>9.4f}"
+        table = [
+            (
+                row["jacobian"],
+                f"{row['period_label']}, {row['period_s'] * 1e3:.3g} ms",
+                "yes" if row["delay"] else "no",
+                f"{row['max_deviation_m'] * 1e3:.4f}",
+                f"{row['rms_deviation_m'] * 1e3:.4f}",
             )
-    for key in ("csv", "plots"):
-        if key in out:
-            lines.append(f"{key}: {out[key]}")
+            for row in out["table"]
+        ]
+        head = ("jacobian", "period", "delay", "max (mm)", "RMS (mm)")
+        widths = [max(len(r[k]) for r in [head, *table]) for k in range(5)]
+        lines.append("")
+        for r in [head, *table]:
+            lines.append(
+                "  ".join(
+                    v.ljust(w) if k < 3 else v.rjust(w)
+                    for k, (v, w) in enumerate(zip(r, widths, strict=True))
+                )
+            )
     sys.stdout.write("\n".join(lines) + "\n")
     return 0

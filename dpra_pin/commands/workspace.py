@@ -8,6 +8,7 @@ import sys
 import time
 
 from ..errors import InputError
+from ..progress import ProgressBar
 from ._options import add_params_options, emit_json, params_from_args
 
 
@@ -100,30 +101,35 @@ def run(args: argparse.Namespace) -> int:
     layout = ws.StewartLayout(beta_B=args.beta_b, beta_P=args.beta_p)
     params = params_from_args(args)
 
-    def bar(label):
-        return None if args.json else ws.Progress(label)
-
     t0 = time.perf_counter()
-    p1 = bar("DPRA positional")
-    full, lim, free = ws.positional_workspace(params, step, progress=p1, interference=True)
-    if p1:
-        p1.close()
-    sec = ws.positional_section(params, z, args.section_step)
-    orient = ws.orientational_workspace(params, step=args.angle_step)
-    lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
-    free_or = ws.orientational_workspace(params, step=args.angle_step, interference=True)
-    p2 = bar("Stewart positional")
-    sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
-        params, layout, step, progress=p2, interference=True
-    )
-    if p2:
-        p2.close()
-    sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
-    sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
-    sp_lor = ws.stewart_orientational_workspace(params, layout, step=args.angle_step, limits=True)
-    sp_for = ws.stewart_orientational_workspace(
-        params, layout, step=args.angle_step, interference=True
-    )
+    with ProgressBar("dpra workspace", enabled=not args.json) as bar:
+        full, lim, free = ws.positional_workspace(
+            params, step, progress=bar.part(0.0, 0.55, "DPRA positional"), interference=True
+        )
+        bar.part(0.55, 0.6, "DPRA section")
+        sec = ws.positional_section(params, z, args.section_step)
+        bar.part(0.6, 0.7, "DPRA orientational")
+        orient = ws.orientational_workspace(params, step=args.angle_step)
+        lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
+        free_or = ws.orientational_workspace(params, step=args.angle_step, interference=True)
+        sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
+            params,
+            layout,
+            step,
+            progress=bar.part(0.7, 0.85, "Stewart positional"),
+            interference=True,
+        )
+        bar.part(0.85, 0.9, "Stewart section")
+        sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
+        bar.part(0.9, 1.0, "Stewart orientational")
+        sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
+        sp_lor = ws.stewart_orientational_workspace(
+            params, layout, step=args.angle_step, limits=True
+        )
+        sp_for = ws.stewart_orientational_workspace(
+            params, layout, step=args.angle_step, interference=True
+        )
+        bar(1.0)
     sweep = full.sweep
 
     def ratio(a, b):
@@ -172,7 +178,11 @@ def run(args: argparse.Namespace) -> int:
     if args.plots:
         from ..workspace_plots import plot_all
 
-        out["plots"] = [str(p) for p in plot_all(params, args.plots, layout=layout, z=z)]
+        with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
+            written = plot_all(params, args.plots, layout=layout, z=z, progress=bar)
+        out["plots"] = [str(p) for p in written]
+        for path in written:
+            sys.stderr.write(f"wrote {path}\n")
     out["total_time_s"] = time.perf_counter() - t0
     if args.json:
         emit_json(out)

@@ -5,7 +5,6 @@ largest centred square of a region, a progress bar and the checks of grid steps.
 from __future__ import annotations
 
 import math
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,7 +21,6 @@ __all__ = [
     "MAX_POINTS",
     "MIN_STEP",
     "Box",
-    "Progress",
     "VoxelCount",
     "angle_grid",
     "as_points",
@@ -63,42 +61,6 @@ MAX_POINTS = 6_000_000_000
 
 #: Points evaluated at once: bounds the temporaries to a few hundred MB.
 CHUNK_POINTS = 1 << 19
-
-
-class Progress:
-    """A one-line progress bar on stderr, shown only once a sweep has run ``delay`` s.
-
-    Call it with the fraction done (0..1); :meth:`close` ends the line if one was drawn.
-    """
-
-    def __init__(self, label: str, *, delay: float = 1.0, stream=None, width: int = 30):
-        self.label = label
-        self.delay = delay
-        self.stream = sys.stderr if stream is None else stream
-        self.width = width
-        self.start = time.perf_counter()
-        self.shown = False
-        self._last = -1.0
-
-    def __call__(self, fraction: float) -> None:
-        now = time.perf_counter()
-        elapsed = now - self.start
-        if elapsed < self.delay or (now - self._last < 0.1 and fraction < 1.0):
-            return
-        self._last = now
-        n = round(self.width * min(max(fraction, 0.0), 1.0))
-        eta = elapsed * (1.0 - fraction) / fraction if fraction > 0 else float("nan")
-        self.stream.write(
-            f"\r{self.label} [{'#' * n}{'.' * (self.width - n)}] {100 * fraction:5.1f}% "
-            f"{elapsed:6.1f} s, eta {eta:6.1f} s"
-        )
-        self.stream.flush()
-        self.shown = True
-
-    def close(self) -> None:
-        if self.shown:
-            self.stream.write("\n")
-            self.stream.flush()
 
 
 def check_step(step: float, what: str = "step", minimum: float = MIN_STEP) -> float:
