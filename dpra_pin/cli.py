@@ -33,8 +33,28 @@ __all__ = [
 ]
 
 
+class _HelpFormatter(argparse.HelpFormatter):
+    """Help with the default of every option that has one (unless its text gives it)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if (
+            "default" in text
+            or default in (None, False, argparse.SUPPRESS)
+            or default == []
+            or action.option_strings == []
+        ):
+            return text
+        return f"{text} (default: %(default)s)"
+
+
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose usage errors are one line on stderr, exit status 2."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("formatter_class", _HelpFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
@@ -44,7 +64,11 @@ def build_parser() -> argparse.ArgumentParser:
     """The ``dpra`` parser with every subcommand."""
     parser = _Parser(
         prog="dpra",
-        description="Double Parallel Robot Arm (Lee and Park 1998) with Pinocchio. SI units.",
+        description="Double Parallel Robot Arm (Lee and Park 1998) with Pinocchio. SI units "
+        "(m, rad, N, N m, kg) in and out; human tables add mm and degrees.",
+        epilog="environment: DPRA_CHROMIUM=/path/to/chromium selects the browser of "
+        "'dpra view --screenshot' (default: chromium, chromium-browser or google-chrome on "
+        "PATH). Progress bars go to stderr when it is a terminal, never with --json.",
     )
     parser.add_argument("--version", action="version", version=f"dpra_pin {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)

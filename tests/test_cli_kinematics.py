@@ -32,8 +32,18 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
         "method",
         "within_limits",
         "limit_violations",
+        "iterations_per_mechanism",
+        "joints",
+        "units",
     }
     assert out["within_limits"] is True and out["limit_violations"] == []
+    # every joint of the open tree, by name: the central ones are the reference chain's
+    assert len(out["joints"]) == 21
+    np.testing.assert_allclose([out["joints"][f"theta{k}"] for k in range(1, 7)], th, atol=1e-9)
+    legs = leg_joint_angles(params, th)
+    for i in range(5):
+        for j, kind in enumerate(("u1", "u2", "prismatic")):
+            assert out["joints"][f"leg{i + 1}_{kind}"] == pytest.approx(legs[i, j], abs=1e-9)
     R, O = central_chain(params, th)["tool"]
     np.testing.assert_allclose(out["position"], O, atol=1e-10)
     np.testing.assert_allclose(out["rotation"], R, atol=1e-10)

@@ -236,11 +236,12 @@ def test_read_actuator_csv(tmp_path, params):
         read_actuator_csv(tmp_path / "missing.csv", params)
 
 
-def test_cli_view_writes_html_and_prints_the_url(tmp_path, capsys):
-    out = tmp_path / "view.html"
+def test_cli_view_writes_html_and_prints_no_dead_url(tmp_path, capsys):
+    out = tmp_path / "sub" / "view.html"  # the folder is created
     assert main(["view", "--actuators", *map(str, OTHER), "--html", str(out)]) == 0
-    stdout = capsys.readouterr().out.strip().splitlines()
-    assert len(stdout) == 1 and stdout[0].startswith("http://127.0.0.1:")
+    cap = capsys.readouterr()
+    assert "http" not in cap.out  # the server is gone when the command returns
+    assert cap.err.strip() == f"wrote {out}"
     assert "/meshcat/dpra/anchors/base_2_anchor_5" in {
         c.get("path") for c in scene_commands(out.read_text())
     }
@@ -366,7 +367,7 @@ def test_colliding_links_are_drawn_red(dm, tmp_path, capsys):
     argv = ["view", "--actuators", *COLLIDING, "--collisions", "--html", str(out)]
     assert main(argv) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[1].startswith("colliding pairs (drawn red): ") and "central_guide" in lines[1]
+    assert lines[0].startswith("colliding pairs (drawn red): ") and "central_guide" in lines[0]
     red = {
         c["path"].split("/")[-1]
         for c in scene_commands(out.read_text())

@@ -49,10 +49,20 @@ def params_from_args(args: argparse.Namespace) -> Params:
     return load_params(getattr(args, "params", None), overrides)
 
 
-def add_numbers(parser: argparse.ArgumentParser, names: Sequence[str], help: str) -> None:
-    """Add one float positional per name (so a missing one is named in the error)."""
-    for name in names:
-        parser.add_argument(name, type=float, metavar=name.upper(), help=help)
+def add_numbers(
+    parser: argparse.ArgumentParser, names: Sequence[str], help: str | Sequence[str]
+) -> None:
+    """Add one float positional per name (so a missing one is named in the error).
+
+    Args:
+        parser: The subcommand's parser.
+        names: The positionals' names (their metavar is the name in capitals).
+        help: One help text for each name, or one text shown once for all of them.
+    """
+    helps = [help] * len(names) if isinstance(help, str) else list(help)
+    for k, name in enumerate(names):
+        text = helps[k] if not isinstance(help, str) or k == 0 else argparse.SUPPRESS
+        parser.add_argument(name, type=float, metavar=name.upper(), help=text)
 
 
 def get_numbers(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
@@ -61,6 +71,7 @@ def get_numbers(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
 
 
 _ACTUATOR_HELP = "leg lengths L1..L5 (m), roll theta6 (rad)"
+_ACTUATOR_HELPS = [f"length of leg {i} (m)" for i in range(1, 6)] + ["roll theta6 (rad)"]
 
 
 def add_actuators(parser, option: str | None = None) -> None:
@@ -72,7 +83,7 @@ def add_actuators(parser, option: str | None = None) -> None:
             optional flag (e.g. ``"--actuators"``) taking the six values.
     """
     if option is None:
-        add_numbers(parser, ACTUATOR_NAMES, _ACTUATOR_HELP)
+        add_numbers(parser, ACTUATOR_NAMES, _ACTUATOR_HELPS)
     else:
         parser.add_argument(
             option,

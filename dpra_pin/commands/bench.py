@@ -20,8 +20,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "kinematics throughput. Takes about 20 s (--quick: a few seconds); a progress bar on "
         "stderr shows how far it is.",
     )
-    parser.add_argument("--quick", action="store_true", help="few repetitions (smoke run)")
-    parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    parser.add_argument(
+        "--quick", action="store_true", help="few repetitions: a smoke run of a few seconds"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="random seed of the configurations")
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run)

@@ -20,14 +20,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         "samples; print the worst errors with their tolerances. Exit status 1 if any "
         "check exceeds its tolerance.",
     )
-    parser.add_argument("--samples", type=int, default=1000, help="random samples (1000)")
-    parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    parser.add_argument(
+        "--samples", type=int, default=1000, help="random configurations within the joint limits"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="random seed of the configurations")
     parser.add_argument(
         "--cond-threshold",
         type=float,
         default=1e3,
         metavar="C",
-        help="flag configurations whose Jacobian condition number exceeds C (1000)",
+        help="fail configurations whose Jacobian condition number exceeds C",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)

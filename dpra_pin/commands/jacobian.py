@@ -68,7 +68,7 @@ def register_jacobian(sub: argparse._SubParsersAction) -> None:
         help="full: paper Eq. 28; simplified: paper Eq. 28' (offsets neglected); "
         "pinocchio: inv(J_tool G) from the constraint Jacobian (default: full)",
     )
-    parser.add_argument("--json", action="store_true", help="JSON output")
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run_jacobian)
 
@@ -88,7 +88,7 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
         type=float,
         metavar=("FX", "FY", "FZ"),
         default=[0.0, 0.0, 0.0],
-        help="force on the tool at O6 by the environment, world axes (N)",
+        help="force on the tool at O6 by the environment, world axes (N; default 0 0 0)",
     )
     parser.add_argument(
         "--moment",
@@ -96,7 +96,7 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
         type=float,
         metavar=("MX", "MY", "MZ"),
         default=[0.0, 0.0, 0.0],
-        help="moment on the tool by the environment, world axes (N m)",
+        help="moment on the tool by the environment, world axes (N m; default 0 0 0)",
     )
     parser.add_argument(
         "--payload", type=float, default=0.0, metavar="KG", help="point mass at O6 (kg)"
@@ -106,7 +106,7 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="no gravity: map the tool wrench alone (no link weights, no --payload)",
     )
-    parser.add_argument("--json", action="store_true", help="JSON output")
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run_statics)
 

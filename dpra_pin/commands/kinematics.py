@@ -28,13 +28,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     dk = sub.add_parser(
         "dk",
         help="direct kinematics: actuators -> tool pose",
-        description="Tool pose (frame {6}) from the actuators, by the paper's method "
-        "(constant-Jacobian Newton on the GC equations) or by Pinocchio's closed-loop "
-        "solve. The residual is the largest leg-length (paper) or tip-to-anchor "
-        "(Pinocchio) error, m.",
+        description="Tool pose (frame {6}: position of O6 in m, rotation, roll-pitch-yaw in "
+        "rad with Pinocchio's convention R = Rz(yaw) Ry(pitch) Rx(roll)) from the "
+        "actuators, by the paper's method (constant-Jacobian Newton on the GC equations, "
+        "Eq. 18) or by Pinocchio's closed-loop solve, with the central joints and (in "
+        "--json) all 21 joints by name. The residual is the largest leg-length (paper) or "
+        "tip-to-anchor (Pinocchio) error, m; the iterations are those of both mechanisms. "
+        "A warning on stderr when the solution breaks a joint limit.",
     )
     add_actuators(dk)
-    dk.add_argument("--method", choices=("paper", "pinocchio"), default="paper")
+    dk.add_argument(
+        "--method",
+        choices=("paper", "pinocchio"),
+        default="paper",
+        help="the paper's direct kinematics or Pinocchio's closed-loop Newton",
+    )
     dk.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(dk)
     dk.set_defaults(func=run_dk)
@@ -45,7 +53,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Actuators for a tool pose: position of O6 (m) and roll-pitch-yaw "
         "(rad, Pinocchio's rpy convention R = Rz(yaw) Ry(pitch) Rx(roll)), closed form.",
     )
-    add_numbers(ik, POSE_NAMES, "tool position x, y, z (m), roll, pitch, yaw (rad)")
+    add_numbers(
+        ik,
+        POSE_NAMES,
+        [f"tool point O6, {c} (m)" for c in "xyz"]
+        + [f"{n} of the tool frame (rad)" for n in ("roll", "pitch", "yaw")],
+    )
     ik.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(ik)
     ik.set_defaults(func=run_ik)
@@ -60,6 +73,8 @@ def solve_dk(dm, a: np.ndarray, method: str) -> dict:
     if method == "paper":
         res = direct_kinematics(dm.params, a)
         pose, central, limits = res.pose, res.central_joints, res.limits
+        q = dm.configuration(central, res.leg_joints)
+        per_mechanism = list(res.iterations)
         iterations = int(sum(res.iterations))
         residual = float(np.abs(leg_lengths(dm.params, central) - res.actuators[:5]).max())
         label = f"paper ({res.method})"
@@ -70,6 +85,7 @@ def solve_dk(dm, a: np.ndarray, method: str) -> dict:
         pose = data.oMf[dm.tool_frame]
         central = sol.q[dm.central_idx]
         limits = check_limits(dm.params, central, sol.q[dm.leg_idx])
+        q, per_mechanism = sol.q, None
         iterations, residual, label = sol.iterations, sol.residual, "pinocchio"
     return {
         "position": pose.translation.tolist(),
@@ -82,6 +98,17 @@ def solve_dk(dm, a: np.ndarray, method: str) -> dict:
         "method": label,
         "within_limits": limits.within_limits,
         "limit_violations": list(limits.violations),
+        "iterations_per_mechanism": per_mechanism,
+        "joints": dm.joint_values(q),
+        "units": {
+            "position": "m",
+            "rpy": "rad, R = Rz(yaw) Ry(pitch) Rx(roll)",
+            "central_joints": "rad (theta3: m)",
+            "actuators": "m (theta6: rad)",
+            "residual": "m",
+            "joints": "rad (prismatic joints: m)",
+            "iterations": "total; iterations_per_mechanism: legs 1-3, legs 4-5 (paper only)",
+        },
     }
 
 
@@ -141,8 +168,24 @@ def run_ik(args: argparse.Namespace) -> int:
     if not np.all(np.isfinite(pose)):
         raise InputError("pose", pose, "X Y Z ROLL PITCH YAW must be finite")
     params = params_from_args(args)
+    from ..kinematics import leg_joints
+    from ..model import CENTRAL_JOINTS, LEG_JOINTS
+
     res = inverse_kinematics(params, pose_from_xyzrpy(*pose))
-    out = {"actuators": res.actuators.tolist(), "central_joints": res.central_joints.tolist()}
+    legs = leg_joints(params, res.central_joints)
+    joints = dict(zip(CENTRAL_JOINTS, res.central_joints.tolist(), strict=True))
+    for names, values in zip(LEG_JOINTS, legs.tolist(), strict=True):
+        joints |= dict(zip(names, values, strict=True))
+    out = {
+        "actuators": res.actuators.tolist(),
+        "central_joints": res.central_joints.tolist(),
+        "joints": joints,
+        "units": {
+            "actuators": "m (theta6: rad)",
+            "central_joints": "rad (theta3: m)",
+            "joints": "rad (prismatic joints: m)",
+        },
+    }
     if args.json:
         emit_json(out)
         return 0

@@ -31,13 +31,18 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(-0.6, 0, 1.7) -> (0.6, 0, 1.7) m, R = I, 200 mm/s with 0.1 s ramps. Reports the "
         "path deviation (distance of O6 from the line).",
     )
-    parser.add_argument("--jacobian", choices=("full", "simplified"), default="full")
+    parser.add_argument(
+        "--jacobian",
+        choices=("full", "simplified"),
+        default="full",
+        help="the control loop's Jacobian: the paper's full (Eq. 28) or simplified (Eq. 28')",
+    )
     parser.add_argument(
         "--period",
         type=_period,
         default=1e-3,
         metavar="S",
-        help="control period in s (default 0.001), or 'measured': this machine's median cycle time",
+        help="control period (s), or 'measured': this machine's median cycle time",
     )
     parser.add_argument("--delay", action="store_true", help="apply each command one period late")
     parser.add_argument(
@@ -46,7 +51,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
     )
     parser.add_argument("--plots", metavar="DIR", help="write Fig. 13/14-like PNGs to DIR")
-    parser.add_argument("--csv", metavar="FILE", help="write the actuator trajectory (CSV)")
+    parser.add_argument(
+        "--csv",
+        metavar="FILE",
+        help="write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
+        "yaw and the 21 joints by name (s, m, rad); 'dpra view --animate FILE' plays it",
+    )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run)

@@ -7,6 +7,8 @@ import sys
 import time
 
 from ..errors import InputError
+from ..files import atomic_write, check_output_file
+from ..progress import ProgressBar
 from ._options import actuators_from_args, add_actuators, add_params_options, params_from_args
 
 #: Time step of ``--animate`` when neither ``--dt`` nor a ``t`` column gives one, s.
@@ -20,8 +22,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="show the robot in a meshcat viewer; write HTML or a PNG",
         description="Start a meshcat server on 127.0.0.1, display the DPRA in the "
         "closed-loop configuration of the given actuators (or pose; default: home), print "
-        "the viewer URL and serve until Ctrl-C. With --html, --screenshot or --no-wait, "
-        "write the files and exit. SI units (m, rad).",
+        "the viewer URL and serve until Ctrl-C; links in collision are drawn red. With "
+        "--html, --screenshot or --no-wait: write the files (wrote FILE on stderr) and "
+        "exit, printing no URL (the server stops with the command). SI units (m, rad).",
     )
     where = parser.add_mutually_exclusive_group()
     add_actuators(where, "--actuators")
@@ -45,7 +48,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="draw the loop-closure anchors (default: yes)",
     )
     parser.add_argument("--html", metavar="FILE", help="write a self-contained HTML file")
-    parser.add_argument("--screenshot", metavar="FILE.png", help="render a PNG (headless Chromium)")
+    parser.add_argument(
+        "--screenshot",
+        metavar="FILE.png",
+        help="render a PNG with headless Chromium (DPRA_CHROMIUM=/path selects the browser)",
+    )
     parser.add_argument(
         "--animate",
         metavar="FILE.csv|demo",
@@ -72,7 +79,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="list the colliding link pairs of the displayed configuration (they are "
         "drawn red in any case) and the smallest distance between links",
     )
-    parser.add_argument("--no-wait", action="store_true", help="exit instead of serving")
+    parser.add_argument(
+        "--no-wait",
+        action="store_true",
+        help="build the scene, write the files asked for and exit (no server is kept)",
+    )
     add_params_options(parser)
     parser.set_defaults(func=run)
 
@@ -123,6 +134,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--size", args.size, "expected positive pixel counts")
     if args.screenshot:
         find_chromium()  # fail before starting anything
+        check_output_file(args.screenshot, "--screenshot")
+    if args.html:
+        check_output_file(args.html, "--html")
     dm = load(params)
     home = home_configuration(dm).q
     animation = _trajectory(args, params, dm.actuators(home)) if args.animate else None
@@ -134,8 +148,8 @@ def run(args: argparse.Namespace) -> int:
         dv = show(dm, actuators=a, frames=args.frames, anchors=args.anchors)
     else:
         dv = show(dm, home, frames=args.frames, anchors=args.anchors)
+    serving = not (args.html or args.screenshot or args.no_wait)
     try:
-        sys.stdout.write(dv.url + "\n")
         c = dv.collisions
         if args.collisions:
             pairs = ", ".join(" - ".join(p) for p in c.colliding_pairs) or "none"
@@ -151,21 +165,21 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.flush()
         if animation is not None:
             traj, dt = animation
-            dv.animate(traj, dt, repetitions=1000 if args.animate == "demo" else 1)
-        if args.html or args.screenshot:
-            html = dv.static_html()
+            with ProgressBar("dpra view: closing the loops of the animation") as bar:
+                dv.animate(
+                    traj, dt, repetitions=1000 if args.animate == "demo" else 1, progress=bar
+                )
+        if not serving:
+            html = dv.static_html() if args.html or args.screenshot else None
             if args.html:
-                try:
-                    with open(args.html, "w", encoding="utf-8") as fh:
-                        fh.write(html)
-                except OSError as exc:
-                    raise InputError("--html", args.html, f"cannot write: {exc.strerror}") from None
+                sys.stderr.write(f"wrote {atomic_write(args.html, html, '--html')}\n")
             if args.screenshot:
-                dv.screenshot(args.screenshot, html=html, size=tuple(args.size))
+                path = dv.screenshot(args.screenshot, html=html, size=tuple(args.size))
+                sys.stderr.write(f"wrote {path}\n")
             return 0
-        if args.no_wait:
-            return 0
-        sys.stderr.write("serving the viewer; press Ctrl-C to stop\n")
+        sys.stdout.write(dv.url + "\n")
+        sys.stdout.flush()
+        sys.stderr.write("serving the viewer at the URL above; press Ctrl-C to stop\n")
         try:
             while dv.server is None or dv.server.process.poll() is None:
                 time.sleep(0.5)

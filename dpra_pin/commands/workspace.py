@@ -26,35 +26,37 @@ def register(sub: argparse._SubParsersAction) -> None:
         "interference-free (limits and no collision among the links, the paper's "
         "definition). SI units.",
     )
+    parser.add_argument("--step", type=float, default=0.01, metavar="M", help="voxel edge (m)")
     parser.add_argument(
-        "--step", type=float, default=0.01, metavar="M", help="voxel edge (m), default 0.01"
+        "--z", type=float, default=0.83, metavar="M", help="height of the section (m)"
     )
     parser.add_argument(
-        "--z", type=float, default=0.83, metavar="M", help="height of the section (m), 0.83"
-    )
-    parser.add_argument(
-        "--section-step", type=float, default=0.002, metavar="M", help="pixel edge (m), 0.002"
+        "--section-step",
+        type=float,
+        default=0.002,
+        metavar="M",
+        help="pixel edge of the sections (m)",
     )
     parser.add_argument(
         "--angle-step",
         type=float,
         default=math.radians(0.25),
         metavar="RAD",
-        help="pixel edge of the orientational grids (rad), 0.25 deg",
+        help="pixel edge of the orientational grids (rad; default 0.004363 = 0.25 deg)",
     )
     parser.add_argument(
         "--beta-b",
         type=float,
         default=math.radians(15.0),
         metavar="RAD",
-        help="Stewart layout: half angle of a base anchor pair (rad), 15 deg",
+        help="Stewart layout: half angle of a base anchor pair (rad; default 0.2618 = 15 deg)",
     )
     parser.add_argument(
         "--beta-p",
         type=float,
         default=math.radians(15.0),
         metavar="RAD",
-        help="Stewart layout: half angle of a platform anchor pair (rad), 15 deg",
+        help="Stewart layout: half angle of a platform anchor pair (rad; default 0.2618 = 15 deg)",
     )
     parser.add_argument("--plots", metavar="DIR", help="write PNG and SVG plots to DIR")
     parser.add_argument(

@@ -25,7 +25,7 @@ import contextlib
 import math
 import os
 import weakref
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import meshcat
@@ -76,7 +76,7 @@ ANCHOR_NAMES: tuple[str, ...] = (
 )
 #: Default camera: the point looked at and the camera position, world frame (z up), m.
 DEFAULT_CAMERA_TARGET: tuple[float, float, float] = (0.0, 0.0, 0.95)
-DEFAULT_CAMERA_POSITION: tuple[float, float, float] = (1.55, 1.05, 1.4)
+DEFAULT_CAMERA_POSITION: tuple[float, float, float] = (1.3, 0.9, 1.35)
 
 _ANCHOR_RADIUS = 0.03
 _ANCHOR_COLOR = 0xFFD400  # yellow: no robot material has this hue
@@ -245,6 +245,7 @@ class DpraViewer:
         *,
         play: bool = True,
         repetitions: int = 1,
+        progress: Callable[[float], None] | None = None,
     ) -> np.ndarray:
         """Record a meshcat animation of an actuator trajectory.
 
@@ -257,6 +258,7 @@ class DpraViewer:
             dt: Time between rows, s.
             play: Start playing when a page loads.
             repetitions: How many times the clip plays.
+            progress: Called with the fraction of the rows closed and recorded.
 
         Returns:
             The closed configurations, (N, 21).
@@ -283,11 +285,15 @@ class DpraViewer:
                 ) from None
             q = solve_closed_loop(self.dm, a, q, data=data, cdatas=cdatas).q
             qs[k] = q
+            if progress is not None and k % 16 == 0:
+                progress(0.8 * k / len(A))
         anim = meshcat.animation.Animation(default_framerate=1.0 / dt)
         for k, qk in enumerate(qs):
             with anim.at_frame(self.viewer, k) as frame:
                 for path, T in self._transforms(qk).items():
                     frame[path].set_transform(T)
+        if progress is not None:
+            progress(0.9)
         self.display(qs[0])
         self.viewer.set_animation(anim, play=play, repetitions=repetitions)
         return qs

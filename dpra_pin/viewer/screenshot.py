@@ -118,6 +118,10 @@ def screenshot_url(
     return out
 
 
+# meshcat's "Open Controls" panel (dat.GUI) has no place in a picture of the robot
+_HIDE_CONTROLS = "<style>.dg { display: none !important; }</style>\n"
+
+
 def screenshot_html(
     html: str,
     path: str | os.PathLike,
@@ -134,7 +138,7 @@ def screenshot_html(
     """
     with tempfile.TemporaryDirectory(prefix="dpra-html-") as tmp:
         page = Path(tmp) / "scene.html"
-        page.write_text(html, encoding="utf-8")
+        page.write_text(_HIDE_CONTROLS + html, encoding="utf-8")
         return screenshot_url(
             page.as_uri(), path, size, timeout=timeout, virtual_time_ms=virtual_time_ms
         )
