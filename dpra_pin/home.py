@@ -1,4 +1,4 @@
-"""The home configuration of geometry.md, in closed form.
+"""The home configuration of docs/geometry.md, in closed form.
 
 theta1 = theta2 = theta4 = theta5 = theta6 = 0 and theta3 such that L1 = L2 =
 (L13_min + L13_max) / 2 (mid-stroke; 941 mm with the paper's strokes). The other leg

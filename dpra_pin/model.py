@@ -21,7 +21,7 @@ from .params import Params, load_params
 
 __all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "load"]
 
-#: The central axis joints theta1..theta6 (geometry.md).
+#: The central axis joints theta1..theta6 (docs/geometry.md).
 CENTRAL_JOINTS: tuple[str, ...] = tuple(f"theta{k}" for k in range(1, 7))
 #: The joints of each leg, in chain order: (u1, u2, prismatic), legs 1..5.
 LEG_JOINTS: tuple[tuple[str, str, str], ...] = tuple(

@@ -35,7 +35,7 @@ __all__ = [
     "per_params_cache",
 ]
 
-#: Names of the actuated coordinates ``a``, in order (geometry.md).
+#: Names of the actuated coordinates ``a``, in order (docs/geometry.md).
 ACTUATOR_NAMES: tuple[str, ...] = ("L1", "L2", "L3", "L4", "L5", "theta6")
 
 _HALF_PI = math.pi / 2
@@ -78,7 +78,7 @@ def _mass() -> dict:
 
 @dataclass(frozen=True)
 class Params:
-    """DPRA design parameters (geometry.md), SI units.
+    """DPRA design parameters (docs/geometry.md), SI units.
 
     Attributes mirror the keys of ``dpra.yaml``; see that file for which values are
     the paper's and which are assumed. Build one with :func:`load_params`.
@@ -187,7 +187,7 @@ class Params:
                     "(the length of the leg rods)",
                 )
 
-    # --- derived quantities (the anchor points of geometry.md) -------------------------
+    # --- derived quantities (the anchor points of docs/geometry.md) -------------------------
 
     @cached_property
     def stroke_low(self) -> np.ndarray:

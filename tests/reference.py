@@ -1,7 +1,7 @@
-"""Independent reference formulas of geometry.md, written out for the tests only.
+"""Independent reference formulas of docs/geometry.md, written out for the tests only.
 
 Nothing here imports the library's kinematics: rotations are built from their matrix
-entries and the chains are composed step by step as geometry.md states them.
+entries and the chains are composed step by step as docs/geometry.md states them.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def Rz(a: float) -> np.ndarray:
 
 
 def anchors(p):
-    """B_i, p_i (legs 1-3) and b_i, p_i (legs 4-5) from geometry.md."""
+    """B_i, p_i (legs 1-3) and b_i, p_i (legs 4-5) from docs/geometry.md."""
     phi = [math.radians(120), math.radians(240), 0.0]
     B = [p.rB1 * np.array([math.cos(f), math.sin(f), 0.0]) for f in phi]
     P1 = [p.rP1 * np.array([math.cos(f), math.sin(f), 0.0]) for f in phi]
@@ -39,7 +39,7 @@ def anchors(p):
 
 
 def central_chain(p, th):
-    """Frames of the central axis (geometry.md steps 1-8): dict of (R, O)."""
+    """Frames of the central axis (docs/geometry.md steps 1-8): dict of (R, O)."""
     t1, t2, t3, t4, t5, t6 = th
     R3 = Rx(t1) @ Ry(t2)
     O3 = Rx(t1) @ (p.cp * EZ + Ry(t2) @ (t3 * EZ))
@@ -75,7 +75,7 @@ def leg_length(p, d):
 
 
 def leg_joint_angles(p, th):
-    """(u1, u2, L) of each leg, by inverting the leg chains of geometry.md."""
+    """(u1, u2, L) of each leg, by inverting the leg chains of docs/geometry.md."""
     out = []
     for i, d in enumerate(leg_vectors(p, th)):
         r = math.hypot(d[1], d[2]) - p.cp

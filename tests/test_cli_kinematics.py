@@ -80,7 +80,7 @@ def test_ik_json_matches_the_reference_legs(params, rng, capsys):
 def test_dk_human_table(capsys, params):
     assert main(["dk", "0.941", "0.941", "0.941242", "0.714898", "0.714898", "0"]) == 0
     out = capsys.readouterr().out
-    # geometry.md: O6_z = 1775.763 mm at home for h2 = 0; Base-2 lifts it by h2
+    # docs/geometry.md: O6_z = 1775.763 mm at home for h2 = 0; Base-2 lifts it by h2
     assert f"{1775.763 + params.h2 * 1e3:.3f}" in out
     assert "theta3" in out and "constant-jacobian" in out
 

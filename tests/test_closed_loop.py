@@ -24,7 +24,7 @@ def test_home_configuration_closes_and_matches_geometry_md(dm, params):
     a = dm.actuators(q)
     assert th[2] == pytest.approx(0.925763, abs=5e-7)
     np.testing.assert_allclose(a[:5], [0.941, 0.941, 0.941242, 0.714898, 0.714898], atol=5e-7)
-    # geometry.md: O6_z = 1775.763 mm for h2 = 0; Base-2 lifts the tool by h2
+    # docs/geometry.md: O6_z = 1775.763 mm for h2 = 0; Base-2 lifts the tool by h2
     tool_z = central_chain(params, th)["tool"][1][2]
     assert tool_z == pytest.approx(1.775763 + params.h2, abs=5e-7)
     sol = solve_closed_loop(dm, a)

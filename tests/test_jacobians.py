@@ -1,5 +1,5 @@
 """The paper's Jacobians (Eq. 19-30) against Pinocchio, finite differences and the
-reference chain formulas of geometry.md; singular configurations; bad input; the CLI."""
+reference chain formulas of docs/geometry.md; singular configurations; bad input; the CLI."""
 
 import json
 import math

@@ -1,6 +1,6 @@
 """Tests of dpra_pin.kinematics against independent computations.
 
-The reference chain (tests/reference.py) is written out from geometry.md with explicit
+The reference chain (tests/reference.py) is written out from docs/geometry.md with explicit
 elementary rotation matrices; it shares no code with the module under test.
 """
 
@@ -23,7 +23,7 @@ from dpra_pin.errors import (
 )
 from dpra_pin.params import load_params
 
-# --- independent reference (geometry.md, tests/reference.py) -------------------------
+# --- independent reference (docs/geometry.md, tests/reference.py) -------------------------
 
 rot_x, rot_y, rot_z = Rx, Ry, Rz
 
@@ -116,7 +116,7 @@ def test_home_configuration(params):
     assert L[2] == pytest.approx(0.941242, abs=5e-7)
     np.testing.assert_allclose(L[3:], 0.714898, atol=5e-7)
     O6 = pk.kin_center(params, th).O6
-    # geometry.md gives O6_z = 1775.763 mm for h2 = 0; Base-2 lifts the tool by h2
+    # docs/geometry.md gives O6_z = 1775.763 mm for h2 = 0; Base-2 lifts the tool by h2
     np.testing.assert_allclose(O6, [0.0, 0.0, 1.775763 + params.h2], atol=5e-7)
     # the DK of the home actuators returns home
     res = pk.direct_kinematics(params, [0.941, 0.941, L[2], L[3], L[4], 0.0])
@@ -131,7 +131,7 @@ def test_leg_lengths_and_joints_match_reference(params, samples):
         assert a[5] == th[5]
         q = pk.leg_joints(params, th)
         assert q.shape == (5, 3)
-        # rebuild each leg chain from its joints (geometry.md) and compare with d
+        # rebuild each leg chain from its joints (docs/geometry.md) and compare with d
         for i, d in enumerate(ref_leg_vectors(params, th)):
             u1, u2, L = q[i]
             if i < 3:

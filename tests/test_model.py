@@ -1,4 +1,4 @@
-"""Pinocchio's model against the chain formulas of geometry.md (tests/reference.py)."""
+"""Pinocchio's model against the chain formulas of docs/geometry.md (tests/reference.py)."""
 
 import numpy as np
 import pinocchio as pin

@@ -9,7 +9,7 @@ from dpra_pin.params import default_params_path, load_params, parse_overrides
 
 
 def test_defaults_are_the_paper_values_in_si(params):
-    # geometry.md table, mm and degrees converted here
+    # docs/geometry.md table, mm and degrees converted here
     assert params.rB1 == pytest.approx(250e-3)
     assert params.rP1 == pytest.approx(80e-3)
     assert params.rB2 == pytest.approx(80e-3)
@@ -20,7 +20,7 @@ def test_defaults_are_the_paper_values_in_si(params):
     assert (params.L13_min, params.L13_max) == pytest.approx((0.754, 1.128))
     assert (params.L45_min, params.L45_max) == pytest.approx((0.630, 0.800))
     assert (params.theta6_min, params.theta6_max) == pytest.approx((-math.pi, math.pi))
-    assert (params.l2, params.d6) == pytest.approx((0.710, 0.100))  # assumed (geometry.md)
+    assert (params.l2, params.d6) == pytest.approx((0.710, 0.100))  # assumed (docs/geometry.md)
 
 
 def test_yaml_file_is_the_source(params):

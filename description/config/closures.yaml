@@ -1,4 +1,4 @@
-# Loop closures of the open-tree DPRA URDF (geometry.md): each of the five spherical
+# Loop closures of the open-tree DPRA URDF (docs/geometry.md): each of the five spherical
 # joints is cut; its centre is the frame leg{i}_tip on the leg and an anchor frame on
 # the platform or base it attaches to. type 3D: the two points coincide, rotation free.
 actuated_joints: [leg1_prismatic, leg2_prismatic, leg3_prismatic, leg4_prismatic, leg5_prismatic, theta6]

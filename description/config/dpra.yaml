@@ -1,7 +1,7 @@
 # DPRA design parameters: the one source of truth, read by the xacro (load_yaml)
 # and by dpra_pin.params. SI units: metres, radians, kilograms.
 #   paper   = Lee and Park (1998), section 5
-#   assumed = not published; the value fixed by geometry.md or chosen here
+#   assumed = not published; the value fixed by docs/geometry.md or chosen here
 # Every key can be overridden: `dpra urdf --set cp=0.03` or `--params my.yaml`.
 
 # --- leg anchors (paper) ---

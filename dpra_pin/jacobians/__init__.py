@@ -1,7 +1,7 @@
 """Jacobians of the DPRA: the paper's motor-vector Jacobian, its simplified form, and
 Pinocchio's closed-loop Jacobian, with singularity measures.
 
-Conventions (geometry.md, "Velocities"):
+Conventions (docs/geometry.md, "Velocities"):
 
 * A **twist** is ``(v, w)``, linear first: ``v`` the velocity of a named point, ``w``
   the angular velocity, both in **world axes** ({0}). For the tool this is Pinocchio's

@@ -46,7 +46,7 @@ def _column(R: tuple, j: int) -> tuple:
 class JacobianGeometry:
     """Points and axes of the central axis and the legs at one configuration.
 
-    Central axis (geometry.md): ``R3 = Rx(t1) Ry(t2)`` with axes ``x3``, ``y1`` (the
+    Central axis (docs/geometry.md): ``R3 = Rx(t1) Ry(t2)`` with axes ``x3``, ``y1`` (the
     theta2 and theta4 axes are parallel), ``z3``; ``R5 = Rx(t1) Ry(t2 + t4) Rx(t5)``
     with axes ``x4`` (theta5), ``y5``, ``z5`` (theta6). Joint axes ``a1 = x0`` through O0,
     ``a2 = y1`` through ``A1 = O3 - t3 z3``, ``a3 = z3`` (prismatic), ``a4 = y1`` through

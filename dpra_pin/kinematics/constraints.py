@@ -4,7 +4,7 @@ method on them, and the initial values from the simplified DPRA (paper section 3
 For each leg the GC equation is ``cf_i = L(d_i)^2 - L_i^2`` (m^2) with ``d_i`` the leg
 vector of :func:`~dpra_pin.kinematics.geometry.leg_vectors` and
 ``L(d)^2 = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2`` (Eq. 12-13 and 17, in the form of
-geometry.md). The two mechanisms are written out with the mirror symmetry of their
+docs/geometry.md). The two mechanisms are written out with the mirror symmetry of their
 anchors (legs 1 and 2 are mirror images in the x-z plane and leg 3 lies on the x axis;
 legs 4 and 5 are mirror images), so that legs of a pair share their terms; their
 Jacobians are analytic. :func:`iterate_first` and :func:`iterate_second` hold them, each

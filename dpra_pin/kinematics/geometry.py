@@ -1,4 +1,4 @@
-"""The geometry of the DPRA: the central chain and the legs (geometry.md; paper Eq. 1-3,
+"""The geometry of the DPRA: the central chain and the legs (docs/geometry.md; paper Eq. 1-3,
 6-8, 12, 14-16).
 
 Each formula is written once over a function namespace ``xp`` (:mod:`.xp`: floats or
@@ -13,7 +13,7 @@ numpy arrays) and wrapped by the public functions below:
   the leg length ``L(d)`` (Eq. 12) and :func:`leg_terms` with the two universal-joint
   angles.
 
-Frames, axes and signs are those of geometry.md: {0} the world (Base-1), {3}
+Frames, axes and signs are those of docs/geometry.md: {0} the world (Base-1), {3}
 Platform-1, {2} Base-2 (rigid with Platform-1), {5} Platform-2, {6} the tool. Lengths
 in m, angles in rad. The anchors ``B_i``, ``p_i``, ``b_i`` of
 :class:`~dpra_pin.params.Params` lie in the ``z = 0`` planes of their frames.
@@ -63,7 +63,7 @@ class KinematicConstants:
         legs45: ``(b_x, b_y, p_x, p_y)`` of legs 4-5: ``b_i`` in {2}, ``p_i`` in {5}.
         B123, p123, b45, p45: The same anchors as 3-tuples (``z = 0``).
         first: ``(cp, p_x, B_x, p_y, B_y, K, G, H, p3_x, B3_x)``, leg 1's anchors (leg 2 is
-            its mirror image in the x-z plane, leg 3 lies on the x axis: geometry.md's
+            its mirror image in the x-z plane, leg 3 lies on the x axis: docs/geometry.md's
             phi = 120, 240, 0 deg) with ``K = p_y^2 + B_y^2``, ``G = 2 p_y B_y``,
             ``H = 2 B_y``: the terms the GC equations of legs 1-3 share.
         second: ``(l2, cp, b_x, b_y, p_x, p_y, K, G, H)``, leg 4's anchors (leg 5 is its mirror
@@ -149,14 +149,14 @@ constants = per_params_cache(KinematicConstants)
 
 
 # ------------------------------------------------------------------------------------
-# the central chain (geometry.md steps 1-8)
+# the central chain (docs/geometry.md steps 1-8)
 # ------------------------------------------------------------------------------------
 
 
 def rotation(xp, s1, c1, sa, ca, s5, c5, s6, c6) -> tuple:
     """``Rx(t1) Ry(a) Rx(t5) Rz(t6)`` (row-major 9-tuple) from the sines and cosines.
 
-    With ``a = t2 + t4`` this is ``R6`` (geometry.md: ``R6 = Rx(t1) Ry(t2 + t4) Rx(t5)
+    With ``a = t2 + t4`` this is ``R6`` (docs/geometry.md: ``R6 = Rx(t1) Ry(t2 + t4) Rx(t5)
     Rz(t6)``); ``R5`` has ``t6 = 0`` and ``R3 = Rx(t1) Ry(t2)`` has ``a = t2``,
     ``t5 = t6 = 0``.
     """
@@ -207,7 +207,7 @@ def tool_pose(xp, k: KinematicConstants, t1, t2, t3, t4, t5, t6) -> tuple:
 def frames(xp, k: KinematicConstants, t1, t2, t3, t4, t5, t6) -> dict:
     """Every frame of the central chain in {0}: points (3-tuples) and rotations (9-tuples).
 
-    Keys ``O2, O3, O4, O5, O6`` and ``R3, R5, R6`` (``R2 = R3``), geometry.md steps 1-8.
+    Keys ``O2, O3, O4, O5, O6`` and ``R3, R5, R6`` (``R2 = R3``), docs/geometry.md steps 1-8.
     """
     s1, c1, s2, c2 = xp.sin(t1), xp.cos(t1), xp.sin(t2), xp.cos(t2)
     b = t2 + t4
@@ -231,7 +231,7 @@ def frames(xp, k: KinematicConstants, t1, t2, t3, t4, t5, t6) -> dict:
 
 @dataclass(frozen=True, eq=False)
 class CentralFrames:
-    """Frames of the central axis (geometry.md, steps 1-8), all in {0}.
+    """Frames of the central axis (docs/geometry.md, steps 1-8), all in {0}.
 
     Attributes:
         O0: Centre of Base-1, the world origin (m), shape (3,).
@@ -264,7 +264,7 @@ class CentralFrames:
 def kin_center(params: Params, theta: Sequence[float] | np.ndarray) -> CentralFrames:
     """Forward kinematics of the central axis, ``Kin_center`` (Eq. 1-3, 7, 14).
 
-    The chain of geometry.md: ``R3 = Rx(t1) Ry(t2)``,
+    The chain of docs/geometry.md: ``R3 = Rx(t1) Ry(t2)``,
     ``O3 = Rx(t1) (cp ez + Ry(t2) t3 ez)`` (Eq. 7), ``O2 = O3 + R3 h2 ez``,
     ``O4 = O2 + R3 l2 ez``, ``R5 = R3 Ry(t4) Rx(t5)``, ``O5 = O4 + R3 Ry(t4) cp ez``
     (Eq. 14), ``R6 = R5 Rz(t6)``, ``O6 = O5 + R6 d6 ez``.
@@ -331,7 +331,7 @@ def leg_vectors(xp, k: KinematicConstants, t1, t2, t3, t4, t5) -> list[tuple]:
 
 def leg_length(xp, cp: float, d: tuple) -> tuple:
     """``(L, e)``: the leg length ``L(d) = sqrt(d_x^2 + e^2)`` of a leg vector ``d`` with
-    ``e = sqrt(d_y^2 + d_z^2) - cp`` (geometry.md, Eq. 12).
+    ``e = sqrt(d_y^2 + d_z^2) - cp`` (docs/geometry.md, Eq. 12).
 
     ``e`` is ``L cos(u2)``: positive while the second U-joint angle is inside (-90, 90)
     deg, the root that makes the kinematics unique.
@@ -341,7 +341,7 @@ def leg_length(xp, cp: float, d: tuple) -> tuple:
 
 
 def leg_terms(xp, cp: float, d: tuple, first: bool) -> tuple:
-    """``(u1, u2, L, e)`` of one leg from its vector ``d`` (geometry.md, Eq. 12).
+    """``(u1, u2, L, e)`` of one leg from its vector ``d`` (docs/geometry.md, Eq. 12).
 
     ``L`` and ``e`` are those of :func:`leg_length`. Legs 1-3 (``first``):
     ``d = Rx(u1) (cp ez + Ry(u2) L ez)``, ``u1 = atan2(-d_y, d_z)``, ``u2 = atan2(d_x,
@@ -392,7 +392,7 @@ def leg_joints_batch(params: Params, theta: np.ndarray) -> np.ndarray:
 
 
 def leg_lengths(params: Params, theta: Sequence[float] | np.ndarray) -> np.ndarray:
-    """Leg lengths ``L1..L5`` from the central joints (geometry.md's ``L(d)``, Eq. 12).
+    """Leg lengths ``L1..L5`` from the central joints (docs/geometry.md's ``L(d)``, Eq. 12).
 
     Args:
         params: Design parameters.

@@ -1,6 +1,6 @@
 """The exact closed-form inverse kinematics of the DPRA, for one pose or N at once.
 
-Derivation (geometry.md): ``O5 = O6 - R6 d6 ez``. By the chain,
+Derivation (docs/geometry.md): ``O5 = O6 - R6 d6 ez``. By the chain,
 ``O5 = Rx(t1) [cp ez + (t3 + h2 + l2) Ry(t2) ez + cp Ry(t2 + t4) ez]`` and the bracket
 has a zero y component, so ``t1 = atan2(-O5_y, O5_z)`` (this needs ``O5_z > 0``, i.e.
 ``|t1| < 90 deg``). Next ``M = Rx(t1)^T R6 = Ry(alpha) Rx(t5) Rz(t6)`` with
