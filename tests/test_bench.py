@@ -3,10 +3,13 @@ is asserted)."""
 
 import json
 
+import pytest
+
 from dpra_pin.benchmark import PAPER_TABLE_MS
 from dpra_pin.cli import main
 
 
+@pytest.mark.slow
 def test_bench_quick_json(capsys):
     assert main(["bench", "--quick", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

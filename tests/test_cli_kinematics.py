@@ -109,6 +109,7 @@ def test_bad_input_is_one_line_exit_2(argv, words, capsys):
     assert "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_check_passes_and_reports_json(capsys):
     assert main(["check", "--samples", "40", "--seed", "3", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -119,6 +120,7 @@ def test_check_passes_and_reports_json(capsys):
     assert "grid_iterations_max" in out["stats"]
 
 
+@pytest.mark.slow
 def test_check_fails_when_a_tolerance_is_broken(dm, monkeypatch, capsys):
     import dpra_pin.checks as checks
 
@@ -134,6 +136,7 @@ def test_check_fails_when_a_tolerance_is_broken(dm, monkeypatch, capsys):
     assert not run_checks(dm, 5).passed
 
 
+@pytest.mark.slow
 def test_check_flags_ill_conditioned_configurations(capsys):
     # cond(J) of the DPRA is about 14-31 across the workspace (dpra check's stats): a
     # threshold of 10 must flag configurations and fail

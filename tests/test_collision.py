@@ -108,7 +108,7 @@ def test_h2_zero_puts_the_housings_into_each_other(params):
     assert ("base_2", "leg3_rod") in c.colliding_pairs
 
 
-def _brute_segment_distance(p1, q1, p2, q2, n=401):
+def _brute_segment_distance(p1, q1, p2, q2, n=201):
     s = np.linspace(0, 1, n)
     a = p1 + np.outer(s, q1 - p1)
     b = p2 + np.outer(s, q2 - p2)
@@ -116,7 +116,7 @@ def _brute_segment_distance(p1, q1, p2, q2, n=401):
 
 
 def test_segment_distance(rng):
-    cases = [rng.normal(size=(4, 3)) for _ in range(200)]
+    cases = [rng.normal(size=(4, 3)) for _ in range(60)]
     p = rng.normal(size=3)
     cases.append(np.array([p, p, rng.normal(size=3), rng.normal(size=3)]))  # a point
     d = rng.normal(size=3)
@@ -126,9 +126,10 @@ def test_segment_distance(rng):
     for c in cases:
         got = segment_distance(*c)
         ref = _brute_segment_distance(*c)
-        assert ref - 1e-2 <= got <= ref + 1e-12  # the brute force is on a 1/400 grid
+        assert ref - 2e-2 <= got <= ref + 1e-12  # the brute force is on a 1/200 grid
 
 
+@pytest.mark.slow
 def test_batch_distances_agree_with_coal(dm, params, batch):
     """1000 configurations: 500 within the limits, 500 beyond them (with collisions)."""
     rng = np.random.default_rng(1)

@@ -35,6 +35,9 @@ from dpra_pin.viewer import (
     show,
 )
 
+#: Every test here starts a meshcat server (or a browser): the quick subset skips them.
+pytestmark = pytest.mark.slow
+
 REPO = Path(__file__).resolve().parent.parent
 CHROMIUM = os.environ.get("DPRA_CHROMIUM") or next(
     (shutil.which(n) for n in CHROMIUM_NAMES if shutil.which(n)), None
@@ -285,6 +288,7 @@ def test_find_chromium_raises_when_absent(monkeypatch, tmp_path):
         find_chromium()
 
 
+@pytest.mark.browser
 def test_example_script_runs(tmp_path):
     proc = subprocess.run(
         [sys.executable, str(REPO / "examples" / "view_robot.py"), str(tmp_path)],

@@ -134,6 +134,7 @@ def test_inside_points_pass_the_inverse_kinematics_and_just_outside_fail(params,
     assert n_out >= 20
 
 
+@pytest.mark.slow
 def test_volume_converges_and_limits_shrink_it(params):
     """The error against the 1 cm sweep decreases with the step (lattice noise ~0.1 %)."""
     ref, lim = ws.positional_workspace(params, 0.01)
@@ -281,6 +282,7 @@ def test_interference_free_volumes_nest_and_see_collisions(params):
     assert lim0.volume > 0.2 and free0.volume == 0.0
 
 
+@pytest.mark.slow
 def test_interference_mask_agrees_with_coal(params):
     """With the joint limits opened up to nearly 90 deg, the leg cylinders hit the central
     guide at the rim of the workspace: the batch verdicts of the positional mask match
