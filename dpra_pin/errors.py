@@ -18,6 +18,7 @@ __all__ = [
     "OutOfStrokeError",
     "ParameterError",
     "SamplingError",
+    "SchedulerError",
     "SingularityError",
     "UnreachablePoseError",
 ]
@@ -164,6 +165,22 @@ class SamplingError(DpraError, RuntimeError):
             f"({requested} wanted): the design leaves (almost) no workspace; check the "
             "strokes and the joint limits"
         )
+
+
+class SchedulerError(DpraError, ConnectionError):
+    """A Dask scheduler that cannot be reached, or that has no workers, in time.
+
+    Attributes:
+        address: The scheduler's address as given.
+        timeout: Seconds waited.
+        reason: What went wrong.
+    """
+
+    def __init__(self, address: str, timeout: float, reason: str) -> None:
+        self.address = address
+        self.timeout = timeout
+        self.reason = reason
+        super().__init__(f"scheduler {address!r}: {reason} (waited {timeout:g} s)")
 
 
 class SingularityError(DpraError, ArithmeticError):

@@ -53,6 +53,7 @@ __all__ = [
     "load_case_along_path",
     "motor_torques",
     "static_forces",
+    "worst_case_loads",
 ]
 
 
@@ -187,6 +188,31 @@ def static_forces(
     )
 
 
+def worst_case_loads(result: StaticsResult, force: float, moment: float) -> np.ndarray:
+    """Largest ``|tau_a|`` (6,) over all directions of a tool force and moment.
+
+    The actuator loads are affine in the wrench at O6, ``tau_a = tau_0 - J_closed^T w``
+    (``tau_0`` = ``result.tau_a``, from gravity, payload and any wrench already in
+    ``result``), so the largest ``|tau_a_i|`` over ``|f| = force`` and ``|m| = moment``
+    is ``|tau_0_i| + force |J_closed[:3, i]| + moment |J_closed[3:, i]|`` (force along
+    ``-sign(tau_0_i) J_closed[:3, i]``, moment likewise); each actuator has its own worst
+    directions.
+
+    Args:
+        result: The loads at one configuration (:func:`static_forces`).
+        force, moment: Magnitudes (N, N m), >= 0.
+
+    Returns:
+        (6,) N for legs 1-5, N m for the roll joint.
+    """
+    Jc = result.J_closed
+    return (
+        np.abs(result.tau_a)
+        + force * np.linalg.norm(Jc[:3], axis=0)
+        + moment * np.linalg.norm(Jc[3:], axis=0)
+    )
+
+
 # ------------------------------------------------------------------------------------
 # the paper's load case along the velocity-control path
 # ------------------------------------------------------------------------------------
@@ -260,12 +286,10 @@ def load_case_along_path(
     The paper gives a grinding force of 300 N and a moment of 60 N m with a 50 kg
     payload, but not their directions. Two cases are computed at each point:
 
-    * **worst case**: the actuator loads are affine in the wrench,
-      ``tau_a = tau_0 - J_closed^T w`` (``tau_0`` from gravity and payload), so the
-      largest ``|tau_a_i|`` over all force and moment directions of the given magnitudes
-      is ``|tau_0_i| + F |J_closed[:3, i]| + M |J_closed[3:, i]|`` (force along
-      ``-sign(tau_0_i) J_closed[:3, i]``, moment likewise); each actuator gets its own
-      worst directions.
+    * **worst case** (:func:`worst_case_loads`): the largest ``|tau_a_i|`` over all
+      force and moment directions of the given magnitudes,
+      ``|tau_0_i| + F |J_closed[:3, i]| + M |J_closed[3:, i]|``, each actuator with its
+      own worst directions.
     * **nominal**: the workpiece pushes the tool up, ``f = +F ez``, and the wheel's
       reaction moment is about the tool axis, ``m = +M ez`` (R = I here).
 
@@ -296,12 +320,7 @@ def load_case_along_path(
     for x in pos:
         q = _path_configuration(dm, pin.SE3(R, x))
         s0 = static_forces(dm, q, payload=payload, gravity=gravity, data=data, cdatas=cdatas)
-        Jc = s0.J_closed
-        worst.append(
-            np.abs(s0.tau_a)
-            + force * np.linalg.norm(Jc[:3], axis=0)
-            + moment * np.linalg.norm(Jc[3:], axis=0)
-        )
+        worst.append(worst_case_loads(s0, force, moment))
         sn = static_forces(
             dm,
             q,

@@ -6,7 +6,7 @@ parsed arguments and returning the exit status.
 
 from __future__ import annotations
 
-from . import bench, check, jacobian, kinematics, simulate, urdf, view, workspace
+from . import bench, check, jacobian, kinematics, simulate, sweep, urdf, view, workspace
 
 #: The registration functions, in the order ``dpra --help`` lists them.
 REGISTRY = [
@@ -17,5 +17,6 @@ REGISTRY = [
     view.register,
     simulate.register,
     workspace.register,
+    sweep.register,
     bench.register,
 ]

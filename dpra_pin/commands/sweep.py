@@ -1,0 +1,250 @@
+"""``dpra sweep``: workspace, conditioning and loads of many designs, locally or on Dask."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+from ..cli import add_params_options, emit_json, params_from_args
+from ..errors import InputError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``sweep`` subcommand."""
+    parser = sub.add_parser(
+        "sweep",
+        help="design sweep: workspace, conditioning, loads of many designs (local or Dask)",
+        description="Evaluate a grid (--vary NAME=START:STOP:COUNT, repeatable) or a seeded "
+        "random sample (--samples N within the --vary ranges) of designs: positional "
+        "volume (strokes only, with joint limits), orientational area and largest centred "
+        "square, median and worst condition number of J and the worst leg motor torque "
+        "for the paper's load case (300 N, 60 N m, 50 kg) at seeded workspace points. "
+        "Writes a table (CSV, and Parquet with pyarrow) as results arrive, and plots. "
+        "Runs on local worker processes (all cores) or a Dask scheduler. SI units.",
+    )
+    parser.add_argument(
+        "--vary",
+        action="append",
+        default=[],
+        metavar="NAME=START:STOP:COUNT",
+        help="a parameter and its grid (repeatable); with --samples COUNT may be left out",
+    )
+    parser.add_argument(
+        "--samples", type=int, metavar="N", help="N random designs within the ranges"
+    )
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed of the sample and of the points (0)"
+    )
+    parser.add_argument(
+        "--step", type=float, default=0.01, metavar="M", help="voxel edge (m), default 0.01"
+    )
+    parser.add_argument(
+        "--angle-step",
+        type=float,
+        default=math.radians(0.25),
+        metavar="RAD",
+        help="pixel edge of the orientational grid (rad), 0.25 deg",
+    )
+    parser.add_argument(
+        "--points",
+        type=int,
+        default=200,
+        metavar="N",
+        help="workspace points per design for cond(J) and the torques (200)",
+    )
+    parser.add_argument(
+        "-o", "--output", default="sweep.csv", metavar="FILE", help="the table (sweep.csv)"
+    )
+    parser.add_argument(
+        "--plots",
+        metavar="DIR",
+        help="folder of the plots (default: the table's name with _plots)",
+    )
+    parser.add_argument("--no-plots", action="store_true", help="write no plots")
+    parser.add_argument(
+        "--resume", action="store_true", help="keep the designs already in the table"
+    )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="local worker processes (default: all cores; 0: in this process)",
+    )
+    parser.add_argument(
+        "--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786"
+    )
+    parser.add_argument(
+        "--timeout",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="seconds to wait for the scheduler and its first worker (10)",
+    )
+    parser.add_argument(
+        "--bench",
+        action="store_true",
+        help="measure designs/s in this process, on 1 and 2 local workers (and on "
+        "--scheduler) and the per-task overhead; writes no table",
+    )
+    parser.add_argument(
+        "--repeats", type=int, default=3, metavar="N", help="--bench: runs per figure (3)"
+    )
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_params_options(parser)
+    parser.set_defaults(func=run)
+
+
+def _designs(args: argparse.Namespace):
+    from ..sweep import VaryRange, design_grid, design_samples
+
+    if not args.vary:
+        raise InputError("--vary", None, "give at least one NAME=START:STOP:COUNT")
+    sample = args.samples is not None
+    ranges = [VaryRange.parse(v, need_count=not sample) for v in args.vary]
+    if sample:
+        return ranges, design_samples(ranges, args.samples, args.seed)
+    return ranges, design_grid(ranges)
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _design_json(r) -> dict:
+    d: dict = {"design": r.index, **r.values}
+    d.update({k: _finite_or_none(v) for k, v in r.metrics.items()})
+    d["time_s"] = _finite_or_none(r.seconds)
+    if r.error:
+        d["error"] = r.error
+        d["error_kind"] = r.error_kind
+    return d
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sweep (or its benchmark) and report."""
+    from .. import sweep as sw
+    from .. import sweep_table as tb
+
+    t0 = time.perf_counter()
+    settings = sw.SweepSettings(
+        step=args.step, angle_step=args.angle_step, points=args.points, seed=args.seed
+    )
+    ranges, designs = _designs(args)
+    names = [r.name for r in ranges]
+    base = params_from_args(args)
+    if args.repeats < 1:
+        raise InputError("--repeats", args.repeats, "must be >= 1")
+    if args.bench:
+        return _bench(args, base, settings, designs)
+    workers = args.workers
+    quiet = args.json or not sys.stderr.isatty()
+    if args.scheduler is None and workers is None and not sw.dask_available():
+        workers = 0
+        if not args.json:
+            sys.stderr.write(
+                "dpra sweep: Dask distributed is not installed: running in this process "
+                "(pip install 'dpra_pin[dask]' for parallel sweeps)\n"
+            )
+    config = sw.config_fingerprint(base, names, settings)
+    columns = tb.table_columns(names)
+    output = Path(args.output)
+    done = tb.resumed_results(output, designs, names, config) if args.resume else {}
+    with tb.TableWriter(output, columns, append=args.resume) as writer:
+
+        def record(result) -> None:
+            writer.append(tb.result_row(result, settings, config))
+
+        new = sw.run_sweep(
+            designs,
+            base,
+            settings,
+            workers=workers,
+            scheduler=args.scheduler,
+            timeout=args.timeout,
+            skip=done,
+            on_result=record,
+            progress=not quiet,
+        )
+    results = sorted([*done.values(), *new], key=lambda r: r.index)
+    rows = [tb.result_row(r, settings, config) for r in results]
+    files = [tb.write_csv(output, columns, rows)]
+    if tb.parquet_available():
+        files.append(tb.write_parquet(output.with_suffix(".parquet"), columns, rows))
+    if not args.no_plots:
+        from ..sweep_plots import plot_sweep
+
+        folder = Path(args.plots) if args.plots else output.with_name(output.stem + "_plots")
+        files += plot_sweep(results, folder, base=base)
+    return _report(args, results, names, len(done), files, time.perf_counter() - t0)
+
+
+def _report(args, results, names, n_resumed, files, seconds) -> int:
+    from ..sweep_analysis import main_effects, pareto_designs
+
+    front = pareto_designs(results)
+    effects = main_effects(results, names)
+    failed = [r for r in results if not r.ok]
+    if args.json:
+        emit_json(
+            {
+                "designs": [_design_json(r) for r in results],
+                "seconds": seconds,
+                "varied": names,
+                "failed": len(failed),
+                "resumed": n_resumed,
+                "pareto": [r.index for r, f in zip(results, front, strict=True) if f],
+                "effects": {
+                    k: {n: _finite_or_none(v) for n, v in e.items()} for k, e in effects.items()
+                },
+                "files": [str(f) for f in files],
+            }
+        )
+        return 0
+    n = len(results)
+    lines = [
+        f"{n} designs ({n_resumed} from the table, {len(failed)} failed) in {seconds:.1f} s",
+    ]
+    for r in failed[:5]:
+        values = ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
+        lines.append(f"  failed: {values}: {r.error}")
+    if len(failed) > 5:
+        lines.append(f"  ... and {len(failed) - 5} more (see the table)")
+    lines.append(
+        f"Pareto front (volume, orientational area up; median cond(J) down): "
+        f"{int(front.sum())} designs"
+    )
+    for r, f in zip(results, front, strict=True):
+        if f:
+            m = r.metrics
+            values = ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
+            lines.append(
+                f"  {values}: volume {m['positional_volume_m3']:.4f} m^3, area "
+                f"{m['orientational_area_rad2']:.4f} rad^2, cond {m['jacobian_cond_median']:.2f}"
+            )
+    lines.append("main effects (range of the mean over each parameter / mean):")
+    for k, e in effects.items():
+        lines.append(f"  {k:32s} " + "  ".join(f"{name} {100 * v:6.1f} %" for name, v in e.items()))
+    lines += [f"wrote {f}" for f in files]
+    sys.stdout.write("\n".join(lines) + "\n")
+    return 0
+
+
+def _bench(args, base, settings, designs) -> int:
+    from ..sweep_bench import benchmark_sweep, format_benchmark
+
+    report = benchmark_sweep(
+        designs,
+        base,
+        settings,
+        scheduler=args.scheduler,
+        timeout=args.timeout,
+        repeats=args.repeats,
+    )
+    if args.json:
+        emit_json(report)
+    else:
+        sys.stdout.write(format_benchmark(report) + "\n")
+    return 0

@@ -1,0 +1,101 @@
+"""Analysis of a design sweep: the Pareto front and the main effects of the parameters.
+
+Both take the :class:`~dpra_pin.sweep.DesignResult` list of
+:func:`~dpra_pin.sweep.run_sweep`; failed designs and NaN metrics are left out.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from .errors import InputError
+from .sweep import METRICS, DesignResult
+
+__all__ = ["PARETO_OBJECTIVES", "main_effects", "pareto_designs", "pareto_front"]
+
+_METRIC_KEYS = tuple(k for k, _ in METRICS)
+
+
+def pareto_front(values: object, maximize: Sequence[bool]) -> np.ndarray:
+    """The non-dominated rows of ``values`` (n, k): a boolean mask (n,).
+
+    Row ``a`` dominates row ``b`` when it is at least as good in every column and
+    better in one (larger where ``maximize[j]``, smaller otherwise). Rows with a NaN
+    are never on the front and dominate nothing.
+
+    Raises:
+        InputError: ``values`` not 2D, or ``maximize`` of another length.
+    """
+    v = np.array(values, dtype=float, ndmin=2)
+    if v.ndim != 2 or v.shape[1] != len(maximize):
+        raise InputError("values", v.shape, f"must be (n, {len(maximize)})")
+    sign = np.where(np.asarray(maximize, dtype=bool), 1.0, -1.0)
+    g = v * sign  # larger is better in every column
+    valid = ~np.isnan(g).any(axis=1)
+    front = valid.copy()
+    gv = g[valid]
+    for i in np.flatnonzero(valid):
+        ge = np.all(gv >= g[i], axis=1)
+        gt = np.any(gv > g[i], axis=1)
+        if np.any(ge & gt):
+            front[i] = False
+    return front
+
+
+#: The objectives of :func:`pareto_designs`: ``(metric, maximize)``.
+PARETO_OBJECTIVES: tuple[tuple[str, bool], ...] = (
+    ("positional_volume_m3", True),
+    ("orientational_area_rad2", True),
+    ("jacobian_cond_median", False),
+)
+
+
+def pareto_designs(
+    results: Sequence[DesignResult],
+    objectives: Sequence[tuple[str, bool]] = PARETO_OBJECTIVES,
+) -> np.ndarray:
+    """Mask (n,) of the results on the Pareto front of ``objectives`` (default: largest
+    positional volume and orientational area, smallest median condition number)."""
+    v = [[r.metrics.get(k, math.nan) for k, _ in objectives] for r in results]
+    return pareto_front(
+        np.array(v, dtype=float).reshape(len(results), len(objectives)), [m for _, m in objectives]
+    )
+
+
+def main_effects(
+    results: Sequence[DesignResult], names: Sequence[str], bins: int = 5
+) -> dict[str, dict[str, float]]:
+    """How much each varied parameter moves each metric: ``{metric: {name: effect}}``.
+
+    The effect of ``name`` on a metric is the range (max - min) of the metric's mean
+    over the designs sharing a value of ``name`` (its main effect, averaged over the
+    other parameters), divided by the metric's mean over all designs. Parameters with
+    more than 25 distinct values (a random sample) are grouped into ``bins`` quantile
+    bins. Failed designs and non-finite values are left out; NaN when fewer than two
+    groups remain.
+    """
+    out: dict[str, dict[str, float]] = {}
+    for key in _METRIC_KEYS:
+        y = np.array([r.metrics.get(key, math.nan) for r in results], dtype=float)
+        ok = np.isfinite(y)
+        out[key] = {}
+        for name in names:
+            x = np.array([r.values[name] for r in results], dtype=float)[ok]
+            yk = y[ok]
+            if yk.size == 0 or np.mean(yk) == 0.0:
+                out[key][name] = math.nan
+                continue
+            levels = np.unique(x)
+            if levels.size > 25:
+                edges = np.quantile(x, np.linspace(0.0, 1.0, bins + 1))
+                group = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, bins - 1)
+            else:
+                group = np.searchsorted(levels, x)
+            means = [yk[group == g].mean() for g in np.unique(group)]
+            out[key][name] = (
+                float((max(means) - min(means)) / abs(np.mean(yk))) if len(means) > 1 else math.nan
+            )
+    return out
