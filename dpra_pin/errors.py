@@ -179,8 +179,8 @@ class SchedulerError(DpraError, ConnectionError):
     def __init__(self, address: str, timeout: float, reason: str) -> None:
         self.address = address
         self.timeout = timeout
-        self.reason = reason
-        super().__init__(f"scheduler {address!r}: {reason} (waited {timeout:g} s)")
+        self.reason = " ".join(str(reason).split())  # one line
+        super().__init__(f"scheduler {address!r}: {self.reason} (waited {timeout:g} s)")
 
 
 class SingularityError(DpraError, ArithmeticError):

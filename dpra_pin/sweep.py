@@ -74,6 +74,7 @@ __all__ = [
     "dask_client",
     "design_grid",
     "design_metrics",
+    "design_points",
     "design_samples",
     "evaluate_design",
     "run_sweep",
@@ -203,9 +204,10 @@ class VaryRange:
 
 def _number(name: str, text: str) -> float:
     try:
-        return _finite(float(text), name)
+        x = float(text)
     except ValueError:
         raise InputError(name, text, f"{text!r} is not a number (SI units)") from None
+    return _finite(x, name)
 
 
 def _check_names(ranges: Sequence[VaryRange]) -> list[str]:
@@ -365,6 +367,22 @@ def _cond(J: np.ndarray) -> float:
     return c if math.isfinite(c) else math.inf
 
 
+def design_points(params: Params, settings: SweepSettings) -> np.ndarray:
+    """The workspace points of a design's conditioning and loads: ``settings.points``
+    central-joint vectors theta1..theta6 within every joint limit, shape (points, 6).
+
+    Drawn by :func:`dpra_pin.sampling.sample_central_joints` from a generator seeded by
+    ``settings.seed`` alone, so every design sees the same random numbers.
+
+    Raises:
+        SamplingError: The design has (almost) no configuration within the limits.
+    """
+    from .sampling import sample_central_joints
+
+    rng = np.random.default_rng(np.random.SeedSequence(settings.seed, spawn_key=(1,)))
+    return sample_central_joints(params, settings.points, rng)
+
+
 def design_metrics(
     params: Params, settings: SweepSettings, out: dict[str, float] | None = None
 ) -> dict[str, float]:
@@ -387,7 +405,6 @@ def design_metrics(
     from .jacobians import velocity_jacobian
     from .model import load
     from .paper_kinematics import leg_joints_batch
-    from .sampling import sample_central_joints
     from .statics import motor_torques, static_forces, worst_case_loads
     from .workspace import orientational_workspace, positional_workspace
 
@@ -399,8 +416,7 @@ def design_metrics(
     orient = orientational_workspace(params, step=settings.angle_step)
     out["orientational_area_rad2"] = orient.area
     out["orientational_half_square_rad"] = orient.half_square
-    rng = np.random.default_rng(np.random.SeedSequence(settings.seed, spawn_key=(1,)))
-    theta = sample_central_joints(params, settings.points, rng)
+    theta = design_points(params, settings)
     legs = leg_joints_batch(params, theta)
     conds = []
     for th in theta:
@@ -499,6 +515,44 @@ def _check_workers(workers: object) -> int:
     return int(workers)
 
 
+def _check_address(address: str) -> None:
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        scheme, loc = parse_address(address)
+        if scheme in ("tcp", "tls"):
+            parse_host_port(loc)
+    except ValueError as exc:
+        raise InputError(
+            "scheduler", address, f"{exc}; expected an address such as tcp://host:8786"
+        ) from None
+
+
+def _probe(address: str, timeout: float) -> None:
+    """Connect to the scheduler and shake hands within ``timeout`` s, or raise.
+
+    ``distributed.Client`` waits without a time limit for the handshake of a server that
+    accepts the connection but does not answer; this bounds it. Run on a thread of its
+    own, so it works when the caller has an event loop running (a notebook).
+    """
+    import asyncio
+    from concurrent.futures import ThreadPoolExecutor
+
+    from distributed.comm import connect
+
+    async def shake() -> None:
+        comm = await connect(address, timeout=timeout)
+        await comm.close()
+
+    with ThreadPoolExecutor(1) as pool:
+        try:
+            pool.submit(asyncio.run, asyncio.wait_for(shake(), timeout)).result()
+        except TimeoutError:
+            raise SchedulerError(address, timeout, "does not answer") from None
+        except OSError as exc:
+            raise SchedulerError(address, timeout, f"does not answer ({exc})") from None
+
+
 @contextlib.contextmanager
 def dask_client(
     workers: int | None = None,
@@ -522,10 +576,12 @@ def dask_client(
         address = str(scheduler).strip()
         if not address:
             raise InputError("scheduler", scheduler, "must be an address, e.g. tcp://host:8786")
+        _check_address(address)
+        _probe(address, timeout)
         try:
             client = distributed.Client(address, timeout=timeout, set_as_default=False)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise SchedulerError(address, timeout, f"no answer ({exc})") from None
+        except (OSError, TimeoutError) as exc:
+            raise SchedulerError(address, timeout, f"does not answer ({exc})") from None
         try:
             try:
                 client.wait_for_workers(1, timeout=timeout)
@@ -593,7 +649,7 @@ def _dask_results(client, designs, todo, base, settings) -> Iterator[DesignResul
         )
         futures[fut] = i
     try:
-        for fut in distributed.as_completed(futures):
+        for fut in distributed.as_completed(futures, loop=client.loop):
             i = futures.pop(fut)
             try:
                 result = fut.result()
@@ -661,12 +717,17 @@ def run_sweep(
     failed = 0
     with contextlib.ExitStack() as stack:
         if client is not None:
-            results: Iterator[DesignResult] = _dask_results(client, designs, todo, base, settings)
+            results: Iterator[DesignResult] = stack.enter_context(
+                contextlib.closing(_dask_results(client, designs, todo, base, settings))
+            )
         elif scheduler is None and _check_workers(workers) == 0:
             results = (evaluate_design(i, designs[i], base, settings) for i in todo)
         else:
             c = stack.enter_context(dask_client(workers, scheduler, timeout))
-            results = _dask_results(c, designs, todo, base, settings)
+            # closed before the client: cancels what is left while the client is up
+            results = stack.enter_context(
+                contextlib.closing(_dask_results(c, designs, todo, base, settings))
+            )
         bar = stack.enter_context(_progress_bar(len(todo), progress and bool(todo)))
         for result in results:
             out.append(result)

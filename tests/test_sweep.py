@@ -1,0 +1,347 @@
+"""Design sweeps in this process: designs, metrics against independent computations,
+failures as rows, the table (append, resume, Parquet), analysis, plots and the CLI."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import socket
+
+import numpy as np
+import pytest
+
+from dpra_pin import sweep as sw
+from dpra_pin import sweep_table as tb
+from dpra_pin.atomic import atomic_path
+from dpra_pin.cli import main
+from dpra_pin.errors import DpraError, InputError, ParameterError, SamplingError
+from dpra_pin.jacobians import condition_numbers
+from dpra_pin.limits import within_limits
+from dpra_pin.model import load
+from dpra_pin.paper_kinematics import leg_joints_batch
+from dpra_pin.params import load_params
+from dpra_pin.statics import motor_torques, static_forces
+from dpra_pin.sweep_analysis import main_effects, pareto_designs, pareto_front
+from dpra_pin.workspace import orientational_workspace, positional_workspace
+
+FAST = sw.SweepSettings(step=0.05, angle_step=math.radians(3.0), points=12, seed=3)
+FAST_ARGS = ["--step", "0.05", "--angle-step", str(math.radians(3.0)), "--points", "12"]
+FAST_ARGS += ["--seed", "3", "--workers", "0"]
+
+
+# --- designs ---------------------------------------------------------------------------
+
+
+def test_vary_parse_and_grid():
+    a = sw.VaryRange.parse("rB1=0.2:0.3:11")
+    b = sw.VaryRange.parse(" cp = 0.0:0.04:5".replace(" ", ""))
+    assert (a.name, a.start, a.stop, a.count) == ("rB1", 0.2, 0.3, 11)
+    grid = sw.design_grid([a, b])
+    assert len(grid) == 55
+    assert grid[0] == {"rB1": 0.2, "cp": 0.0} and grid[-1] == {"rB1": 0.3, "cp": 0.04}
+    assert grid[1] == {"rB1": 0.2, "cp": 0.01}  # the last range varies fastest
+    assert sorted({d["rB1"] for d in grid}) == pytest.approx(np.arange(11) * 0.01 + 0.2)
+    assert sw.design_grid([sw.VaryRange("l2", 0.7, 0.7, 1)]) == [{"l2": 0.7}]
+
+
+def test_samples_seeded_within_ranges():
+    ranges = [sw.VaryRange.parse("rB1=0.2:0.3", need_count=False), sw.VaryRange("cp", 0, 0.04)]
+    a = sw.design_samples(ranges, 200, seed=7)
+    assert a == sw.design_samples(ranges, 200, seed=7)
+    assert a != sw.design_samples(ranges, 200, seed=8)
+    x = np.array([[d["rB1"], d["cp"]] for d in a])
+    assert np.all((x >= [0.2, 0.0]) & (x <= [0.3, 0.04]))
+    assert x[:, 0].std() > 0.02  # spread over the range, not one point
+
+
+@pytest.mark.parametrize(
+    ("text", "error", "words"),
+    [
+        ("rBX=0.2:0.3:3", ParameterError, "unknown parameter"),
+        ("rB1=0.2:0.3:0", InputError, "COUNT"),
+        ("rB1=0.3:0.2:3", InputError, "must not exceed"),
+        ("rB1=0.2:0.3", InputError, "COUNT missing"),
+        ("rB1=0.2:x:3", InputError, "not a number"),
+        ("rB1=0.2:0.3:2.5", InputError, "COUNT"),
+        ("rB1=0.2:nan:3", InputError, "finite"),
+        ("rB1", InputError, "NAME=START:STOP:COUNT"),
+        ("rB1=0.2:0.2:3", InputError, "COUNT must be 1"),
+    ],
+)
+def test_vary_bad_input(text, error, words):
+    with pytest.raises(error, match=words) as info:
+        sw.VaryRange.parse(text)
+    assert isinstance(info.value, DpraError)
+
+
+def test_bad_designs_and_settings():
+    r = sw.VaryRange("rB1", 0.2, 0.3, 2)
+    with pytest.raises(InputError, match="twice"):
+        sw.design_grid([r, r])
+    with pytest.raises(InputError):
+        sw.design_grid([])
+    with pytest.raises(InputError, match="limit"):
+        sw.design_grid([sw.VaryRange("rB1", 0, 1, 1001), sw.VaryRange("cp", 0, 1, 1001)])
+    for bad in ({"step": 0}, {"step": 1.0}, {"points": 0}, {"seed": -1}, {"payload": -1}):
+        with pytest.raises(InputError):
+            sw.SweepSettings(**bad)
+
+
+# --- metrics -------------------------------------------------------------------------
+
+
+def test_metrics_match_independent_computations():
+    """Volumes by the workspace functions on Params built the CLI's way; cond(J) by
+    Pinocchio's condition_numbers (paper_jacobian + SVD); the worst motor torque by
+    solving the equilibrium with the explicit worst wrench of each leg."""
+    base = load_params()
+    r = sw.evaluate_design(4, {"rB1": 0.27, "cp": 0.03}, base, FAST)
+    assert r.ok and r.index == 4 and r.seconds > 0
+    p = load_params(overrides={"rB1": 0.27, "cp": 0.03})
+    full, lim = positional_workspace(p, FAST.step)
+    assert r.metrics["positional_volume_m3"] == full.volume
+    assert r.metrics["positional_volume_limits_m3"] == lim.volume
+    assert (
+        r.metrics["positional_volume_m3"]
+        != sw.evaluate_design(0, {}, base, FAST).metrics["positional_volume_m3"]
+    )
+    o = orientational_workspace(p, step=FAST.angle_step)
+    assert r.metrics["orientational_area_rad2"] == o.area
+    assert r.metrics["orientational_half_square_rad"] == o.half_square
+
+    theta = sw.design_points(p, FAST)
+    legs = leg_joints_batch(p, theta)
+    assert theta.shape == (FAST.points, 6) and np.all(within_limits(p, theta, legs))
+    dm = load(p)
+    conds = [
+        condition_numbers(dm, t, lg, threshold=np.inf).J for t, lg in zip(theta, legs, strict=True)
+    ]
+    assert r.metrics["jacobian_cond_median"] == pytest.approx(np.median(conds), rel=1e-9)
+    assert r.metrics["jacobian_cond_max"] == pytest.approx(max(conds), rel=1e-9)
+
+    worst = []
+    for t, lg in zip(theta, legs, strict=True):
+        q = dm.configuration(t, lg)
+        s0 = static_forces(dm, q, payload=50.0)
+        per_leg = []
+        for i in range(5):  # force and moment of the given size against leg i's load
+            col = s0.J_closed[:, i]
+            sgn = -np.sign(s0.tau_a[i])
+            f = sgn * 300.0 * col[:3] / np.linalg.norm(col[:3])
+            m = sgn * 60.0 * col[3:] / np.linalg.norm(col[3:])
+            s = static_forces(dm, q, force=f, moment=m, payload=50.0)
+            per_leg.append(abs(motor_torques(p, s.tau_a)[i]))
+        worst.append(max(per_leg))
+    assert r.metrics["motor_torque_max_Nm"] == pytest.approx(max(worst), rel=1e-9)
+    assert r.metrics["motor_torque_median_Nm"] == pytest.approx(np.median(worst), rel=1e-9)
+
+
+def test_failing_designs_are_rows():
+    bad = sw.evaluate_design(0, {"rB1": -0.1}, None, FAST)
+    assert bad.error_kind == "design" and "rB1" in bad.error and not bad.ok
+    assert all(math.isnan(v) for v in bad.metrics.values())
+    # strokes that leave almost no workspace: the volumes are there, the sampling fails
+    empty = sw.evaluate_design(1, {"L13_min": 1.1}, None, FAST)
+    assert empty.error_kind == "design" and "SamplingError" in empty.error
+    assert 0 <= empty.metrics["positional_volume_m3"] < 1e-3
+    assert math.isnan(empty.metrics["jacobian_cond_median"])
+    with pytest.raises(SamplingError):
+        sw.design_points(load_params(overrides={"L13_min": 1.1}), FAST)
+
+
+def test_run_sweep_serial_order_skip_and_callback():
+    designs = sw.design_grid([sw.VaryRange("cp", 0.0, 0.04, 3)])
+    seen = []
+    out = sw.run_sweep(designs, settings=FAST, workers=0, skip={1}, on_result=seen.append)
+    assert [r.index for r in out] == [0, 2] and seen == out
+    assert out[1].values == {"cp": 0.04}
+    with pytest.raises(InputError, match="every design"):
+        sw.run_sweep([{"cp": 0.0}, {"rB1": 0.2}], settings=FAST, workers=0)
+    with pytest.raises(InputError):
+        sw.run_sweep(designs, settings=FAST, workers=-1)
+
+
+# --- analysis ------------------------------------------------------------------------
+
+
+def test_pareto_front_against_brute_force(rng):
+    v = rng.normal(size=(60, 3))
+    v[5] = np.nan
+    v[7] = v[8]  # equal rows do not dominate each other
+    maximize = [True, False, True]
+    front = pareto_front(v, maximize)
+    g = v * np.array([1, -1, 1])
+    for i in range(60):
+        dominated = any(
+            np.all(g[j] >= g[i]) and np.any(g[j] > g[i]) for j in range(60) if j != i and j != 5
+        )
+        assert front[i] == (not dominated and i != 5)
+    assert front[7] == front[8]
+    with pytest.raises(InputError):
+        pareto_front(v, [True, False])
+
+
+def _result(i, values, **metrics):
+    m = dict.fromkeys((k for k, _ in sw.METRICS), 1.0)
+    m.update(metrics)
+    return sw.DesignResult(i, values, m, 0.1)
+
+
+def test_main_effects_and_pareto_designs():
+    res = [
+        _result(i, {"a": a, "b": b}, positional_volume_m3=1.0 + a, orientational_area_rad2=2.0)
+        for i, (a, b) in enumerate((a, b) for a in (0.0, 1.0) for b in (5.0, 6.0, 7.0))
+    ]
+    e = main_effects(res, ["a", "b"])
+    assert e["positional_volume_m3"]["a"] == pytest.approx(1.0 / 1.5)
+    assert e["positional_volume_m3"]["b"] == 0.0
+    assert e["orientational_area_rad2"] == {"a": 0.0, "b": 0.0}
+    # volume grows with a, everything else equal: only a = 1 is on the front
+    assert pareto_designs(res).tolist() == [False] * 3 + [True] * 3
+
+
+# --- table and files -----------------------------------------------------------------
+
+
+def test_atomic_path_keeps_the_old_file_on_error(tmp_path):
+    target = tmp_path / "t.txt"
+    target.write_text("old")
+    with pytest.raises(RuntimeError), atomic_path(target) as tmp:
+        tmp.write_text("half")
+        raise RuntimeError
+    assert target.read_text() == "old" and list(tmp_path.iterdir()) == [target]
+    with atomic_path(target) as tmp:
+        tmp.write_text("new")
+    assert target.read_text() == "new" and list(tmp_path.iterdir()) == [target]
+
+
+def test_table_round_trip_and_resume_checks(tmp_path):
+    designs = [{"cp": 0.01}, {"cp": 0.02}, {"cp": 0.03}]
+    cfg = sw.config_fingerprint(load_params(), ["cp"], FAST)
+    m = {k: 0.1 * j + 1.0 / 3.0 for j, (k, _) in enumerate(sw.METRICS)}
+    m["jacobian_cond_max"] = math.inf
+    ok = sw.DesignResult(0, designs[0], m, 0.5)
+    failed = sw.DesignResult(1, designs[1], dict.fromkeys(m, math.nan), 0.2, "boom", "design")
+    lost = sw.DesignResult(2, designs[2], dict.fromkeys(m, math.nan), math.nan, "gone", "worker")
+    cols = tb.table_columns(["cp"])
+    path = tmp_path / "t.csv"
+    with tb.TableWriter(path, cols) as w:
+        for r in (ok, failed, lost):
+            w.append(tb.result_row(r, FAST, cfg))
+    with path.open("a") as f:
+        f.write("3,0.04,0.5")  # a row cut short by a crash
+    done = tb.resumed_results(path, designs, ["cp"], cfg)
+    assert sorted(done) == [0, 1]  # the lost one is evaluated again
+    assert done[0].metrics == m and done[0].seconds == 0.5
+    assert done[1].error == "boom" and math.isnan(done[1].metrics["positional_volume_m3"])
+    with pytest.raises(InputError, match="other settings"):
+        tb.resumed_results(path, designs, ["cp"], "another")
+    with pytest.raises(InputError, match="not in this sweep"):
+        tb.resumed_results(path, designs[1:], ["cp"], cfg)
+    with pytest.raises(InputError, match="other columns"):
+        tb.resumed_results(path, [{"rB1": 0.2}], ["rB1"], cfg)
+    assert tb.resumed_results(tmp_path / "none.csv", designs, ["cp"], cfg) == {}
+
+
+def _rows(path):
+    with open(path) as f:
+        return [{k: v for k, v in row.items() if k != "time_s"} for row in csv.DictReader(f)]
+
+
+def test_cli_writes_table_parquet_plots_and_json(tmp_path, capsys):
+    out = tmp_path / "s.csv"
+    args = ["sweep", "--vary", "rB1=0.22:0.28:2", "--vary", "cp=0.0:0.04:2", "-o", str(out)]
+    assert main([*args, *FAST_ARGS]) == 0
+    text = capsys.readouterr()
+    assert f"wrote {out}" in text.out and text.err == ""  # no bar: stderr is no terminal
+    rows = _rows(out)
+    assert [r["design"] for r in rows] == ["0", "1", "2", "3"]
+    assert [(float(r["rB1"]), float(r["cp"])) for r in rows] == [
+        (0.22, 0.0),
+        (0.22, 0.04),
+        (0.28, 0.0),
+        (0.28, 0.04),
+    ]
+    assert all(r["error"] == "" for r in rows)
+    assert float(rows[0]["positional_volume_m3"]) > float(rows[2]["positional_volume_m3"])
+    pq = pytest.importorskip("pyarrow.parquet")
+    table = pq.read_table(out.with_suffix(".parquet")).to_pylist()
+    assert [t["positional_volume_m3"] for t in table] == [
+        float(r["positional_volume_m3"]) for r in rows
+    ]
+    plots = sorted(p.name for p in (tmp_path / "s_plots").iterdir())
+    assert "pareto.png" in plots and "metrics_rB1.png" in plots and "metrics_cp.svg" in plots
+    assert (tmp_path / "s_plots" / "pareto.png").read_bytes()[:4] == b"\x89PNG"
+    assert not [p for p in tmp_path.rglob(".*tmp*")]  # no temporary file left
+
+    assert main([*args, *FAST_ARGS, "--vary", "L13_min=0.754:1.1:2", "--json", "--no-plots"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert set(data) >= {"designs", "seconds"} and len(data["designs"]) == 8
+    d0 = data["designs"][0]
+    assert {"rB1", "cp", "L13_min", "positional_volume_m3", "jacobian_cond_median"} <= set(d0)
+    assert "error" not in d0
+    failed = [d for d in data["designs"] if "error" in d]
+    assert len(failed) == 4 and all(d["L13_min"] == 1.1 for d in failed)
+    assert all("SamplingError" in d["error"] for d in failed)
+
+
+def test_cli_interrupted_and_resumed(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "s.csv"
+    args = ["sweep", "--vary", "cp=0.0:0.04:5", "-o", str(out), "--no-plots", *FAST_ARGS]
+    real = sw.evaluate_design
+    calls = []
+
+    def interrupted(*a, **k):
+        calls.append(a[0])
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(*a, **k)
+
+    monkeypatch.setattr(sw, "evaluate_design", interrupted)
+    assert main(args) == 130
+    assert "interrupted" in capsys.readouterr().err
+    assert len(_rows(out)) == 2  # what finished is kept
+    calls.clear()
+    monkeypatch.setattr(sw, "evaluate_design", lambda *a, **k: calls.append(a[0]) or real(*a, **k))
+    assert main([*args, "--resume"]) == 0
+    assert calls == [2, 3, 4]  # only the designs not in the table
+    resumed = _rows(out)
+    monkeypatch.setattr(sw, "evaluate_design", real)
+    assert main([*args[:4], str(tmp_path / "fresh.csv"), *args[5:]]) == 0
+    assert resumed == _rows(tmp_path / "fresh.csv")
+    assert main([*args, "--step", "0.04", "--resume"]) == 2
+    assert "other settings" in capsys.readouterr().err
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--vary", "nope=0:1:2"], "unknown parameter"),
+        (["--vary", "cp=0:0.04:0"], "COUNT"),
+        (["--vary", "cp=0.04:0:3"], "must not exceed"),
+        (["--vary", "cp=0:0.04:3", "--step", "0"], "step"),
+        (["--vary", "cp=0:0.04:3", "--samples", "0"], "samples"),
+        ([], "--vary"),
+        (["--vary", "cp=0:0.04:3", "--timeout", "1", "--scheduler"], "scheduler"),
+    ],
+)
+def test_cli_bad_input(extra, words, tmp_path, capsys):
+    if extra and extra[-1] == "--scheduler":
+        extra = [*extra, f"tcp://127.0.0.1:{_free_port()}"]  # nobody listens there
+    assert main(["sweep", "-o", str(tmp_path / "x.csv"), *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and words in err and err.startswith("dpra sweep: error:")
+
+
+def test_progress_bar_counts_failures(capsys):
+    designs = [{"rB1": 0.25}, {"rB1": -1.0}]
+    sw.run_sweep(designs, settings=FAST, workers=0, progress=True)
+    err = capsys.readouterr().err
+    assert "2/2" in err and "failed 1" in err

@@ -1,0 +1,208 @@
+"""Design sweeps on a real Dask cluster: a ``dask scheduler`` and two ``dask worker``
+processes started here on 127.0.0.1 (random free ports). The results are identical to
+the run in this process, also when a worker is killed mid-task; a sweep killed with
+SIGKILL keeps its finished rows and ``--resume`` completes it."""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from dpra_pin import sweep as sw
+from dpra_pin.cli import main
+from dpra_pin.params import load_params
+
+distributed = pytest.importorskip("distributed")
+
+pytestmark = pytest.mark.slow
+
+SETTINGS = sw.SweepSettings(step=0.025, angle_step=math.radians(0.5), points=40, seed=11)
+# seven designs that evaluate, one with a parameter out of range, one with no
+# configuration within the limits
+DESIGNS = [
+    {"rB1": rb, "L13_min": lmin}
+    for rb, lmin in [
+        (0.22, 0.754),
+        (0.25, 0.754),
+        (0.28, 0.754),
+        (-0.1, 0.754),
+        (0.25, 0.70),
+        (0.25, 0.80),
+        (0.25, 1.10),
+        (0.30, 0.72),
+        (0.21, 0.76),
+    ]
+]
+DASK = Path(sys.executable).with_name("dask")
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _start_worker(address: str, name: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [
+            str(DASK),
+            "worker",
+            address,
+            "--name",
+            name,
+            "--nthreads",
+            "1",
+            "--no-nanny",
+            "--host",
+            "127.0.0.1",
+            "--no-dashboard",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """``(address, {pid: Popen})`` of a scheduler with two workers; stopped afterwards."""
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [
+        subprocess.Popen(
+            [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
+    try:
+        procs += [_start_worker(address, f"w{i}") for i in (1, 2)]
+        with distributed.Client(address, timeout=60, set_as_default=False) as c:
+            c.wait_for_workers(2, timeout=60)
+        yield address, procs
+    finally:  # the workers first, then the scheduler; each by its own process handle
+        for p in [*procs[1:], procs[0]]:
+            if p.poll() is None:
+                p.terminate()
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+
+
+@pytest.fixture(scope="module")
+def serial():
+    return sw.run_sweep(DESIGNS, load_params(), SETTINGS, workers=0)
+
+
+def _same(a, b) -> None:
+    assert [r.index for r in a] == [r.index for r in b]
+    for x, y in zip(a, b, strict=True):
+        assert x.values == y.values
+        assert (x.error, x.error_kind) == (y.error, y.error_kind)
+        for k, v in x.metrics.items():  # bit for bit (NaN where not computed)
+            assert v == y.metrics[k] or (math.isnan(v) and math.isnan(y.metrics[k])), k
+
+
+def test_scheduler_results_identical_to_serial(cluster, serial):
+    address, _ = cluster
+    assert [r.error_kind for r in serial].count("design") == 2
+    assert sum(r.ok for r in serial) == 7
+    remote = sw.run_sweep(DESIGNS, load_params(), SETTINGS, scheduler=address, timeout=20)
+    _same(remote, serial)
+
+
+def test_worker_killed_mid_task_costs_a_retry(cluster, serial):
+    address, procs = cluster
+    ours = {p.pid: p for p in procs}
+    killed = {}
+    with distributed.Client(address, timeout=20, set_as_default=False) as monitor:
+
+        def kill_a_busy_worker(result):
+            if killed:
+                return
+            deadline = time.monotonic() + 10
+            pid_of = monitor.run(os.getpid)  # {worker address: pid}
+            while time.monotonic() < deadline:  # a worker with a task of ours on it
+                busy = {w: keys for w, keys in monitor.processing().items() if keys}
+                for w, keys in busy.items():
+                    if pid_of.get(w) in ours:
+                        killed.update(pid=pid_of[w], tasks=len(keys), keys=list(keys))
+                        os.kill(pid_of[w], signal.SIGKILL)
+                        ours[pid_of[w]].wait(timeout=10)
+                        return
+                time.sleep(0.01)
+
+        remote = sw.run_sweep(
+            DESIGNS,
+            load_params(),
+            SETTINGS,
+            scheduler=address,
+            timeout=20,
+            on_result=kill_a_busy_worker,
+        )
+        assert killed and killed["tasks"] >= 1  # it was working on a design of ours
+        assert len(monitor.scheduler_info()["workers"]) == 1
+
+        # the scheduler's own log: each task of the dead worker went to processing again
+        def processing_count(keys, dask_scheduler=None) -> dict:  # sent by value
+            return {
+                k: sum(1 for e in dask_scheduler.story(k) if e[0] == k and e[2] == "processing")
+                for k in keys
+            }
+
+        story = monitor.run_on_scheduler(processing_count, killed["keys"])
+        assert all(n >= 2 for n in story.values()), story
+    _same(remote, serial)  # every design done once more elsewhere: nothing lost
+    procs.append(_start_worker(address, "w3"))  # for later tests
+
+
+def _rows(path: Path) -> list[dict]:
+    with path.open() as f:
+        return list(csv.DictReader(f))
+
+
+def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
+    address, _ = cluster
+    out = tmp_path / "s.csv"
+    args = ["sweep", "--vary", "rB1=0.21:0.29:9", "-o", str(out), "--no-plots"]
+    args += ["--step", "0.02", "--angle-step", str(math.radians(0.5)), "--points", "40"]
+    # killed with SIGKILL (no clean-up at all) after a few rows were written
+    proc = subprocess.Popen(
+        [str(Path(sys.executable).with_name("dpra")), *args, "--workers", "0"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (not out.exists() or len(_rows(out)) < 3):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=20)
+    kept = _rows(out)
+    assert 3 <= len(kept) < 9  # interrupted, and what finished is there
+    # resumed on the cluster: only the missing designs run there
+    assert main([*args, "--resume", "--scheduler", address, "--json"]) == 0
+    import json
+
+    data = json.loads(capsys.readouterr().out)
+    assert data["resumed"] == len(kept) and len(data["designs"]) == 9
+    full = _rows(out)
+    assert [r["design"] for r in full] == [str(i) for i in range(9)]
+    fresh = tmp_path / "fresh.csv"
+    assert main([*args[:4], str(fresh), *args[5:], "--workers", "0"]) == 0
+    capsys.readouterr()
+
+    def strip(rows):
+        return [{k: v for k, v in r.items() if k != "time_s"} for r in rows]
+
+    assert strip(full) == strip(_rows(fresh))
