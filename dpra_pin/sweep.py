@@ -7,16 +7,19 @@ A sweep varies some design parameters of :class:`~dpra_pin.params.Params` over a
 
 Metrics of a design (:data:`METRICS`, SI, units in the names):
 
-* ``positional_volume_m3``, ``positional_volume_limits_m3``: the positional workspace by
-  voxel counting, strokes only (the paper's definition) and with the passive joint
-  limits (:func:`dpra_pin.workspace.positional_workspace`);
-* ``orientational_area_rad2``, ``orientational_half_square_rad``: the ``(theta4,
-  theta5)`` region and the half width of its largest centred square
-  (:func:`dpra_pin.workspace.orientational_workspace`, strokes only);
+* ``positional_volume_m3``, ``positional_volume_limits_m3``,
+  ``positional_volume_interference_free_m3``: the positional workspace by voxel
+  counting (:func:`dpra_pin.workspace.positional_workspace`): strokes only (the paper's
+  definition), with every joint limit, and interference-free (limits and no collision
+  among the links, the paper's "excluding the regions of interferences");
+* ``orientational_area_rad2``, ``orientational_half_square_rad`` and their
+  ``_interference_free`` twins: the ``(theta4, theta5)`` region and the half width of
+  its largest centred square (:func:`dpra_pin.workspace.orientational_workspace`),
+  strokes only and interference-free;
 * ``jacobian_cond_median``, ``jacobian_cond_max``: the 2-norm condition number of the
   paper's velocity Jacobian ``J`` (:func:`dpra_pin.jacobians.velocity_jacobian`; twist
   ``(v, w)`` in m/s and rad/s to ``da/dt``) over ``points`` seeded configurations within
-  every joint limit (:func:`dpra_pin.sampling.sample_central_joints`; the same seed for
+  every joint limit and free of collisions (:func:`design_points`; the same seed for
   every design, so the designs are compared on common random numbers); ``inf`` at a
   singular point;
 * ``motor_torque_median_Nm``, ``motor_torque_max_Nm``: the largest ball-screw motor
@@ -24,6 +27,9 @@ Metrics of a design (:data:`METRICS`, SI, units in the names):
   the paper's load case (section 5, Fig. 15: 300 N and 60 N m at the tool in their
   worst directions, :func:`dpra_pin.statics.worst_case_loads`, a 50 kg payload and the
   robot's own weight).
+
+``SweepSettings(interference=False)`` skips the collision checks (about 20 times
+faster: the interference-free metrics are NaN and the points need only the limits).
 
 A design that fails (parameters out of range, no configuration within the limits) is
 a result with its ``error`` and whatever metrics were computed before the failure, not
@@ -60,7 +66,9 @@ from .errors import DpraError, InputError, ParameterError, SchedulerError, Singu
 from .params import Params, load_params
 
 __all__ = [
+    "DEFAULT_ANGLE_STEP",
     "DEFAULT_POINTS",
+    "DEFAULT_STEP",
     "DEFAULT_TIMEOUT",
     "ERROR_KINDS",
     "MAX_DESIGNS",
@@ -87,8 +95,11 @@ PARAMETER_NAMES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Para
 METRICS: tuple[tuple[str, str], ...] = (
     ("positional_volume_m3", "positional workspace volume, strokes only"),
     ("positional_volume_limits_m3", "positional workspace volume with the joint limits"),
+    ("positional_volume_interference_free_m3", "limits and no collision among the links"),
     ("orientational_area_rad2", "orientational workspace area (theta4, theta5)"),
     ("orientational_half_square_rad", "half width of the largest centred square"),
+    ("orientational_area_interference_free_rad2", "limits and no collision among the links"),
+    ("orientational_half_square_interference_free_rad", "the same, largest centred square"),
     ("jacobian_cond_median", "median 2-norm condition number of J"),
     ("jacobian_cond_max", "worst 2-norm condition number of J"),
     ("motor_torque_median_Nm", "median over the points of the largest leg motor torque"),
@@ -96,6 +107,10 @@ METRICS: tuple[tuple[str, str], ...] = (
 )
 _METRIC_KEYS = tuple(k for k, _ in METRICS)
 
+#: Default voxel edge of a sweep's positional workspace (m).
+DEFAULT_STEP = 0.02
+#: Default pixel edge of a sweep's orientational workspace (rad): 0.5 deg.
+DEFAULT_ANGLE_STEP = math.radians(0.5)
 #: Workspace points per design for the conditioning and the loads.
 DEFAULT_POINTS = 200
 #: Seconds to wait for a scheduler (and for its first worker).
@@ -270,10 +285,14 @@ class SweepSettings:
     """How each design is evaluated (the same for every design of a sweep).
 
     Attributes:
-        step: Voxel edge of the positional workspace (m), as ``dpra workspace --step``.
-        angle_step: Pixel edge of the orientational workspace (rad).
+        step: Voxel edge of the positional workspace (m), as ``dpra workspace --step``;
+            default 2 cm (the volume within 0.1 % of its converged value, and the
+            interference-free sweep ~2 s a design).
+        angle_step: Pixel edge of the orientational workspace (rad), default 0.5 deg.
         points: Seeded configurations for the conditioning and the loads.
         seed: Seed of those configurations (and of a random sample of designs).
+        interference: Compute the interference-free metrics, and draw the points free of
+            collisions (the costly part of a design).
         force, moment: The tool wrench's magnitudes (N, N m), in its worst directions.
         payload: Point mass at the tool (kg).
 
@@ -281,10 +300,11 @@ class SweepSettings:
         InputError: A value out of range.
     """
 
-    step: float = 0.01
-    angle_step: float = math.radians(0.25)
+    step: float = DEFAULT_STEP
+    angle_step: float = DEFAULT_ANGLE_STEP
     points: int = DEFAULT_POINTS
     seed: int = 0
+    interference: bool = True
     force: float = 300.0
     moment: float = 60.0
     payload: float = 50.0
@@ -302,6 +322,8 @@ class SweepSettings:
         if isinstance(p, bool) or not isinstance(p, (int, np.integer)) or not 1 <= p <= _MAX_POINTS:
             raise InputError("points", p, f"must be an integer in [1, {_MAX_POINTS}]")
         _seed(self.seed)
+        if not isinstance(self.interference, bool):
+            raise InputError("interference", self.interference, "must be True or False")
         for name in ("force", "moment", "payload"):
             v = _finite(getattr(self, name), name)
             if v < 0.0:
@@ -367,20 +389,32 @@ def _cond(J: np.ndarray) -> float:
     return c if math.isfinite(c) else math.inf
 
 
-def design_points(params: Params, settings: SweepSettings) -> np.ndarray:
+def design_points(params: Params, settings: SweepSettings, dm: object = None) -> np.ndarray:
     """The workspace points of a design's conditioning and loads: ``settings.points``
-    central-joint vectors theta1..theta6 within every joint limit, shape (points, 6).
+    central-joint vectors theta1..theta6 within every joint limit and, with
+    ``settings.interference``, free of collisions, shape (points, 6).
 
     Drawn by :func:`dpra_pin.sampling.sample_central_joints` from a generator seeded by
     ``settings.seed`` alone, so every design sees the same random numbers.
 
+    Args:
+        params: The design.
+        settings: Points, seed and whether to avoid collisions.
+        dm: The design's :class:`~dpra_pin.model.DpraModel` (built if ``None`` and
+            needed for the collisions).
+
     Raises:
-        SamplingError: The design has (almost) no configuration within the limits.
+        SamplingError: The design has (almost) no such configuration.
     """
+    from .collision import BatchCollision
+    from .model import load
     from .sampling import sample_central_joints
 
+    collision = None
+    if settings.interference:
+        collision = BatchCollision(load(params) if dm is None else dm)
     rng = np.random.default_rng(np.random.SeedSequence(settings.seed, spawn_key=(1,)))
-    return sample_central_joints(params, settings.points, rng)
+    return sample_central_joints(params, settings.points, rng, collision=collision)
 
 
 def design_metrics(
@@ -410,13 +444,21 @@ def design_metrics(
 
     if out is None:
         out = _nan_metrics()
-    full, lim = positional_workspace(params, settings.step)
-    out["positional_volume_m3"] = full.volume
-    out["positional_volume_limits_m3"] = lim.volume
+    free = settings.interference
+    volumes = positional_workspace(params, settings.step, interference=free)
+    out["positional_volume_m3"] = volumes[0].volume
+    out["positional_volume_limits_m3"] = volumes[1].volume
+    if free:
+        out["positional_volume_interference_free_m3"] = volumes[2].volume
     orient = orientational_workspace(params, step=settings.angle_step)
     out["orientational_area_rad2"] = orient.area
     out["orientational_half_square_rad"] = orient.half_square
-    theta = design_points(params, settings)
+    if free:
+        orient = orientational_workspace(params, step=settings.angle_step, interference=True)
+        out["orientational_area_interference_free_rad2"] = orient.area
+        out["orientational_half_square_interference_free_rad"] = orient.half_square
+    dm = load(params)
+    theta = design_points(params, settings, dm)
     legs = leg_joints_batch(params, theta)
     conds = []
     for th in theta:
@@ -426,7 +468,6 @@ def design_metrics(
             conds.append(math.inf)
     out["jacobian_cond_median"] = float(np.median(conds))
     out["jacobian_cond_max"] = float(np.max(conds))
-    dm = load(params)
     data, cdatas = dm.create_data()
     torques = []
     for th, lg in zip(theta, legs, strict=True):
@@ -562,7 +603,7 @@ def dask_client(
     """A :class:`distributed.Client` on the scheduler at ``scheduler``, or on a new local
     cluster of ``workers`` single-threaded worker processes (default all cores).
 
-    The local cluster listens on 127.0.0.1 only and is closed on exit; a remote
+    The local cluster listens on 127.0.0.1 only (random ports) and is closed on exit; a remote
     client is closed, its cluster left running.
 
     Raises:
@@ -599,7 +640,7 @@ def dask_client(
         threads_per_worker=1,
         processes=True,
         host="127.0.0.1",
-        dashboard_address=None,
+        dashboard_address="127.0.0.1:0",  # its HTTP server starts anyway: not on 8787
         silence_logs=logging.ERROR,
     )
     try:

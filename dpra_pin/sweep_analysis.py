@@ -14,7 +14,7 @@ import numpy as np
 from .errors import InputError
 from .sweep import METRICS, DesignResult
 
-__all__ = ["PARETO_OBJECTIVES", "main_effects", "pareto_designs", "pareto_front"]
+__all__ = ["dominating", "main_effects", "pareto_designs", "pareto_front", "pareto_objectives"]
 
 _METRIC_KEYS = tuple(k for k, _ in METRICS)
 
@@ -45,24 +45,58 @@ def pareto_front(values: object, maximize: Sequence[bool]) -> np.ndarray:
     return front
 
 
-#: The objectives of :func:`pareto_designs`: ``(metric, maximize)``.
-PARETO_OBJECTIVES: tuple[tuple[str, bool], ...] = (
-    ("positional_volume_m3", True),
-    ("orientational_area_rad2", True),
-    ("jacobian_cond_median", False),
-)
+def pareto_objectives(results: Sequence[DesignResult]) -> list[tuple[str, bool]]:
+    """The objectives of :func:`pareto_designs`: ``[(metric, maximize), ...]``.
+
+    The largest positional volume and orientational area (interference-free when the
+    sweep computed them, strokes only otherwise) and the smallest median condition
+    number of ``J``.
+    """
+
+    def usable(free: str, strokes: str) -> str:
+        ok = any(math.isfinite(r.metrics.get(free, math.nan)) for r in results)
+        return free if ok else strokes
+
+    return [
+        (usable("positional_volume_interference_free_m3", "positional_volume_m3"), True),
+        (usable("orientational_area_interference_free_rad2", "orientational_area_rad2"), True),
+        ("jacobian_cond_median", False),
+    ]
 
 
 def pareto_designs(
     results: Sequence[DesignResult],
-    objectives: Sequence[tuple[str, bool]] = PARETO_OBJECTIVES,
+    objectives: Sequence[tuple[str, bool]] | None = None,
 ) -> np.ndarray:
-    """Mask (n,) of the results on the Pareto front of ``objectives`` (default: largest
-    positional volume and orientational area, smallest median condition number)."""
+    """Mask (n,) of the results on the Pareto front of ``objectives`` (default
+    :func:`pareto_objectives`)."""
+    if objectives is None:
+        objectives = pareto_objectives(results)
     v = [[r.metrics.get(k, math.nan) for k, _ in objectives] for r in results]
     return pareto_front(
-        np.array(v, dtype=float).reshape(len(results), len(objectives)), [m for _, m in objectives]
+        np.array(v, dtype=float).reshape(len(results), len(objectives)),
+        [m for _, m in objectives],
     )
+
+
+def dominating(
+    results: Sequence[DesignResult],
+    index: int,
+    objectives: Sequence[tuple[str, bool]] | None = None,
+) -> list[int]:
+    """Positions in ``results`` of the designs that dominate ``results[index]``."""
+    if objectives is None:
+        objectives = pareto_objectives(results)
+    sign = np.array([1.0 if m else -1.0 for _, m in objectives])
+    g = np.array([[r.metrics.get(k, math.nan) for k, _ in objectives] for r in results])
+    g = g.reshape(len(results), len(objectives)) * sign
+    me = g[index]
+    if np.isnan(me).any():
+        return []
+    with np.errstate(invalid="ignore"):
+        ge = np.all(g >= me, axis=1)
+        gt = np.any(g > me, axis=1)
+    return [int(i) for i in np.flatnonzero(ge & gt)]
 
 
 def main_effects(

@@ -1,8 +1,8 @@
 """Plots of a design sweep (matplotlib, Agg): each metric against each varied parameter,
 the Pareto front, and the main effects.
 
-Every ``plot_*`` function writes PNG and SVG files atomically (temporary file, then
-rename) and returns their paths. Lengths are drawn in mm, angles in degrees, volumes in
+Every ``plot_*`` function writes a PNG file atomically (temporary file, then rename)
+and returns its path in a list. Lengths are drawn in mm, angles in degrees, volumes in
 m^3, the orientational area in deg^2.
 """
 
@@ -23,7 +23,7 @@ from matplotlib.lines import Line2D
 from .atomic import atomic_path
 from .params import Params
 from .sweep import METRICS, DesignResult
-from .sweep_analysis import PARETO_OBJECTIVES, main_effects, pareto_designs
+from .sweep_analysis import main_effects, pareto_designs, pareto_objectives
 
 __all__ = ["plot_effects", "plot_metrics", "plot_pareto", "plot_sweep"]
 
@@ -32,8 +32,19 @@ _DEG = 180.0 / math.pi
 _METRIC_DISPLAY: dict[str, tuple[float, str, str]] = {
     "positional_volume_m3": (1.0, "m^3", "positional volume"),
     "positional_volume_limits_m3": (1.0, "m^3", "positional volume, joint limits"),
+    "positional_volume_interference_free_m3": (1.0, "m^3", "positional volume, no interference"),
     "orientational_area_rad2": (_DEG**2, "deg^2", "orientational area"),
     "orientational_half_square_rad": (_DEG, "deg", "largest centred square, half width"),
+    "orientational_area_interference_free_rad2": (
+        _DEG**2,
+        "deg^2",
+        "orientational area, no interference",
+    ),
+    "orientational_half_square_interference_free_rad": (
+        _DEG,
+        "deg",
+        "centred square, no interference",
+    ),
     "jacobian_cond_median": (1.0, "", "cond(J), median"),
     "jacobian_cond_max": (1.0, "", "cond(J), worst"),
     "motor_torque_median_Nm": (1.0, "N m", "leg motor torque, median"),
@@ -84,15 +95,11 @@ def _metric(results: Sequence[DesignResult], key: str) -> np.ndarray:
 
 
 def _save(fig, stem: str | Path) -> list[Path]:
-    stem = Path(stem)
-    out = []
-    for ext in ("png", "svg"):
-        path = stem.with_suffix(f".{ext}")
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=110, bbox_inches="tight", format=ext)
-        out.append(path)
+    path = Path(stem).with_suffix(".png")
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
-    return out
+    return [path]
 
 
 def _is_base(results: Sequence[DesignResult], base: Params | None) -> np.ndarray:
@@ -122,7 +129,9 @@ def plot_metrics(
     coloured by the first other parameter; the design with ``base``'s values (the
     paper's) is a red star.
     """
-    keys = list(metrics) if metrics is not None else [k for k, _ in METRICS]
+    if metrics is None:  # those the sweep computed
+        metrics = [k for k, _ in METRICS if np.isfinite(_metric(results, k)).any()]
+    keys = list(metrics) or [METRICS[0][0]]
     names = list(results[0].values) if results else [name]
     others = [n for n in names if n != name]
     xs, xlabel = _param_display(name)
@@ -172,13 +181,15 @@ def plot_metrics(
 def plot_pareto(
     results: Sequence[DesignResult], stem: str | Path, *, base: Params | None = None
 ) -> list[Path]:
-    """The Pareto front of positional volume, orientational area and median cond(J).
+    """The Pareto front of positional volume, orientational area (interference-free when
+    computed) and median cond(J) (:func:`~dpra_pin.sweep_analysis.pareto_objectives`).
 
     Three panels (each pair of objectives); the designs on the three-objective front
     are ringed in black, the paper's design is a red star; colour = the third objective.
     """
-    keys = [k for k, _ in PARETO_OBJECTIVES]
-    front = pareto_designs(results)
+    objectives = pareto_objectives(results)
+    keys = [k for k, _ in objectives]
+    front = pareto_designs(results, objectives)
     is_base = _is_base(results, base)
     vals = {k: _metric(results, k) for k in keys}
     fig, axes = plt.subplots(1, 3, figsize=(16, 4.6), layout="constrained")

@@ -5,8 +5,9 @@ parameters by their :class:`~dpra_pin.params.Params` names (SI), the metrics of
 :data:`dpra_pin.sweep.METRICS` (units in the names), ``time_s`` (the design's wall
 time), ``error`` and ``error_kind`` (empty when the design succeeded), then the
 settings the row was computed with (``step_m``, ``angle_step_rad``, ``points``,
-``seed``) and ``config`` (:func:`dpra_pin.sweep.config_fingerprint`). An empty cell
-is a metric not computed; ``inf`` a singular configuration among the points.
+``seed``, ``interference`` 0 or 1) and ``config``
+(:func:`dpra_pin.sweep.config_fingerprint`). An empty cell is a metric not computed;
+``inf`` a singular configuration among the points.
 
 While a sweep runs, :class:`TableWriter` appends each row as it arrives and flushes it,
 so an interrupted sweep keeps every finished design; :func:`resumed_results` reads
@@ -39,9 +40,16 @@ __all__ = [
 ]
 
 #: The settings columns, after the results.
-SETTINGS_COLUMNS: tuple[str, ...] = ("step_m", "angle_step_rad", "points", "seed", "config")
+SETTINGS_COLUMNS: tuple[str, ...] = (
+    "step_m",
+    "angle_step_rad",
+    "points",
+    "seed",
+    "interference",
+    "config",
+)
 _METRIC_KEYS = tuple(k for k, _ in METRICS)
-_INT_COLUMNS = ("design", "points", "seed")
+_INT_COLUMNS = ("design", "points", "seed", "interference")
 _TEXT_COLUMNS = ("error", "error_kind", "config")
 #: Rows whose error is of these kinds are done; ``--resume`` evaluates the others
 #: (``"crash"``, ``"worker"``) again.
@@ -74,6 +82,7 @@ def result_row(result: DesignResult, settings: SweepSettings, config: str) -> di
         "angle_step_rad": settings.angle_step,
         "points": settings.points,
         "seed": settings.seed,
+        "interference": int(settings.interference),
         "config": config,
     }
 
@@ -256,7 +265,8 @@ def parquet_available() -> bool:
 def write_parquet(path: str | Path, columns: Sequence[str], rows: Sequence[Mapping]) -> Path:
     """Write the table as Parquet atomically (needs pyarrow); return ``path``.
 
-    Numbers are float64 (int64 for ``design``, ``points``, ``seed``), NaN where empty.
+    Numbers are float64 (int64 for ``design``, ``points``, ``seed``, ``interference``),
+    NaN where empty.
     """
     import pyarrow as pa
     import pyarrow.parquet as pq

@@ -15,6 +15,7 @@ from dpra_pin import sweep as sw
 from dpra_pin import sweep_table as tb
 from dpra_pin.atomic import atomic_path
 from dpra_pin.cli import main
+from dpra_pin.collision import clearance
 from dpra_pin.errors import DpraError, InputError, ParameterError, SamplingError
 from dpra_pin.jacobians import condition_numbers
 from dpra_pin.limits import within_limits
@@ -22,7 +23,13 @@ from dpra_pin.model import load
 from dpra_pin.paper_kinematics import leg_joints_batch
 from dpra_pin.params import load_params
 from dpra_pin.statics import motor_torques, static_forces
-from dpra_pin.sweep_analysis import main_effects, pareto_designs, pareto_front
+from dpra_pin.sweep_analysis import (
+    dominating,
+    main_effects,
+    pareto_designs,
+    pareto_front,
+    pareto_objectives,
+)
 from dpra_pin.workspace import orientational_workspace, positional_workspace
 
 FAST = sw.SweepSettings(step=0.05, angle_step=math.radians(3.0), points=12, seed=3)
@@ -99,9 +106,10 @@ def test_metrics_match_independent_computations():
     r = sw.evaluate_design(4, {"rB1": 0.27, "cp": 0.03}, base, FAST)
     assert r.ok and r.index == 4 and r.seconds > 0
     p = load_params(overrides={"rB1": 0.27, "cp": 0.03})
-    full, lim = positional_workspace(p, FAST.step)
+    full, lim, free = positional_workspace(p, FAST.step, interference=True)
     assert r.metrics["positional_volume_m3"] == full.volume
     assert r.metrics["positional_volume_limits_m3"] == lim.volume
+    assert r.metrics["positional_volume_interference_free_m3"] == free.volume
     assert (
         r.metrics["positional_volume_m3"]
         != sw.evaluate_design(0, {}, base, FAST).metrics["positional_volume_m3"]
@@ -109,11 +117,19 @@ def test_metrics_match_independent_computations():
     o = orientational_workspace(p, step=FAST.angle_step)
     assert r.metrics["orientational_area_rad2"] == o.area
     assert r.metrics["orientational_half_square_rad"] == o.half_square
+    o = orientational_workspace(p, step=FAST.angle_step, interference=True)
+    assert r.metrics["orientational_area_interference_free_rad2"] == o.area
+    assert r.metrics["orientational_half_square_interference_free_rad"] == o.half_square
 
     theta = sw.design_points(p, FAST)
     legs = leg_joints_batch(p, theta)
     assert theta.shape == (FAST.points, 6) and np.all(within_limits(p, theta, legs))
     dm = load(p)
+    # the points collide nowhere, by coal (not the batch distances that chose them)
+    assert all(
+        clearance(dm, dm.configuration(t, lg)).min_distance > 0
+        for t, lg in zip(theta, legs, strict=True)
+    )
     conds = [
         condition_numbers(dm, t, lg, threshold=np.inf).J for t, lg in zip(theta, legs, strict=True)
     ]
@@ -135,6 +151,20 @@ def test_metrics_match_independent_computations():
         worst.append(max(per_leg))
     assert r.metrics["motor_torque_max_Nm"] == pytest.approx(max(worst), rel=1e-9)
     assert r.metrics["motor_torque_median_Nm"] == pytest.approx(np.median(worst), rel=1e-9)
+
+
+def test_without_interference():
+    quick = sw.SweepSettings(
+        step=0.05, angle_step=math.radians(3.0), points=12, seed=3, interference=False
+    )
+    r = sw.evaluate_design(0, {"cp": 0.03}, None, quick)
+    full = sw.evaluate_design(0, {"cp": 0.03}, None, FAST)
+    assert r.ok and math.isnan(r.metrics["positional_volume_interference_free_m3"])
+    assert math.isnan(r.metrics["orientational_area_interference_free_rad2"])
+    assert r.metrics["positional_volume_limits_m3"] == full.metrics["positional_volume_limits_m3"]
+    assert sw.config_fingerprint(load_params(), ["cp"], quick) != sw.config_fingerprint(
+        load_params(), ["cp"], FAST
+    )
 
 
 def test_failing_designs_are_rows():
@@ -189,9 +219,21 @@ def _result(i, values, **metrics):
 
 
 def test_main_effects_and_pareto_designs():
+    nan = {
+        "positional_volume_interference_free_m3": math.nan,
+        "orientational_area_interference_free_rad2": math.nan,
+    }
     res = [
-        _result(i, {"a": a, "b": b}, positional_volume_m3=1.0 + a, orientational_area_rad2=2.0)
+        _result(
+            i, {"a": a, "b": b}, positional_volume_m3=1.0 + a, orientational_area_rad2=2.0, **nan
+        )
         for i, (a, b) in enumerate((a, b) for a in (0.0, 1.0) for b in (5.0, 6.0, 7.0))
+    ]
+    # no interference-free metrics: the strokes-only ones are the objectives
+    assert [k for k, _ in pareto_objectives(res)] == [
+        "positional_volume_m3",
+        "orientational_area_rad2",
+        "jacobian_cond_median",
     ]
     e = main_effects(res, ["a", "b"])
     assert e["positional_volume_m3"]["a"] == pytest.approx(1.0 / 1.5)
@@ -199,6 +241,13 @@ def test_main_effects_and_pareto_designs():
     assert e["orientational_area_rad2"] == {"a": 0.0, "b": 0.0}
     # volume grows with a, everything else equal: only a = 1 is on the front
     assert pareto_designs(res).tolist() == [False] * 3 + [True] * 3
+    assert dominating(res, 0) == [3, 4, 5] and dominating(res, 4) == []
+    free = [
+        _result(i, r.values, positional_volume_interference_free_m3=2.0 - r.values["a"])
+        for i, r in enumerate(res)
+    ]
+    assert pareto_objectives(free)[0] == ("positional_volume_interference_free_m3", True)
+    assert pareto_designs(free).tolist() == [True] * 3 + [False] * 3
 
 
 # --- table and files -----------------------------------------------------------------
@@ -271,11 +320,12 @@ def test_cli_writes_table_parquet_plots_and_json(tmp_path, capsys):
         float(r["positional_volume_m3"]) for r in rows
     ]
     plots = sorted(p.name for p in (tmp_path / "s_plots").iterdir())
-    assert "pareto.png" in plots and "metrics_rB1.png" in plots and "metrics_cp.svg" in plots
+    assert plots == ["effects.png", "metrics_cp.png", "metrics_rB1.png", "pareto.png"]
     assert (tmp_path / "s_plots" / "pareto.png").read_bytes()[:4] == b"\x89PNG"
     assert not [p for p in tmp_path.rglob(".*tmp*")]  # no temporary file left
 
-    assert main([*args, *FAST_ARGS, "--vary", "L13_min=0.754:1.1:2", "--json", "--no-plots"]) == 0
+    more = ["--vary", "L13_min=0.754:1.1:2", "--json", "--no-plots", "--no-interference"]
+    assert main([*args, *FAST_ARGS, *more]) == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data) >= {"designs", "seconds"} and len(data["designs"]) == 8
     d0 = data["designs"][0]
@@ -338,6 +388,18 @@ def test_cli_bad_input(extra, words, tmp_path, capsys):
     assert main(["sweep", "-o", str(tmp_path / "x.csv"), *extra]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and words in err and err.startswith("dpra sweep: error:")
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_cli_scheduler_that_accepts_but_never_answers(tmp_path, capsys):
+    with socket.socket() as silent:
+        silent.bind(("127.0.0.1", 0))
+        silent.listen(4)
+        address = f"tcp://127.0.0.1:{silent.getsockname()[1]}"
+        args = ["sweep", "--vary", "cp=0:0.04:3", "--scheduler", address, "--timeout", "1"]
+        assert main([*args, "-o", str(tmp_path / "x.csv")]) == 2
+    err = capsys.readouterr().err
+    assert err == f"dpra sweep: error: scheduler {address!r}: does not answer (waited 1 s)\n"
 
 
 def test_progress_bar_counts_failures(capsys):

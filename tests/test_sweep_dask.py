@@ -24,7 +24,7 @@ distributed = pytest.importorskip("distributed")
 
 pytestmark = pytest.mark.slow
 
-SETTINGS = sw.SweepSettings(step=0.025, angle_step=math.radians(0.5), points=40, seed=11)
+SETTINGS = sw.SweepSettings(step=0.04, angle_step=math.radians(1.0), points=40, seed=11)
 # seven designs that evaluate, one with a parameter out of range, one with no
 # configuration within the limits
 DESIGNS = [
@@ -177,6 +177,7 @@ def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
     out = tmp_path / "s.csv"
     args = ["sweep", "--vary", "rB1=0.21:0.29:9", "-o", str(out), "--no-plots"]
     args += ["--step", "0.02", "--angle-step", str(math.radians(0.5)), "--points", "40"]
+    args += ["--no-interference"]
     # killed with SIGKILL (no clean-up at all) after a few rows were written
     proc = subprocess.Popen(
         [str(Path(sys.executable).with_name("dpra")), *args, "--workers", "0"],
@@ -206,3 +207,27 @@ def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
         return [{k: v for k, v in r.items() if k != "time_s"} for r in rows]
 
     assert strip(full) == strip(_rows(fresh))
+
+
+def test_benchmark_runs_on_a_local_cluster_and_the_scheduler(cluster):
+    """The benchmark's figures exist and are consistent (not timed: never asserted
+    against a speed)."""
+    from dpra_pin.sweep_bench import benchmark_sweep, format_benchmark
+
+    address, _ = cluster
+    quick = sw.SweepSettings(step=0.1, angle_step=math.radians(5.0), points=5, seed=1)
+    report = benchmark_sweep(
+        DESIGNS[2:5],
+        load_params(),
+        quick,
+        workers=(1,),
+        scheduler=address,
+        repeats=1,
+        overhead_tasks=20,
+    )
+    for key in ("serial", "local_1", "scheduler"):
+        e = report[key]
+        assert e["failed"] == 1 and e["seconds"] > 0 and e["designs_per_s"] > 0
+    assert report["local_1"]["workers"] == 1 and report["scheduler"]["workers"] >= 1
+    assert report["scheduler"]["overhead"]["round_trip_s"] > 0
+    assert "dask scheduler" in format_benchmark(report)

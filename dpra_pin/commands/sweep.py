@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
 import time
@@ -19,11 +20,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="design sweep: workspace, conditioning, loads of many designs (local or Dask)",
         description="Evaluate a grid (--vary NAME=START:STOP:COUNT, repeatable) or a seeded "
         "random sample (--samples N within the --vary ranges) of designs: positional "
-        "volume (strokes only, with joint limits), orientational area and largest centred "
-        "square, median and worst condition number of J and the worst leg motor torque "
-        "for the paper's load case (300 N, 60 N m, 50 kg) at seeded workspace points. "
-        "Writes a table (CSV, and Parquet with pyarrow) as results arrive, and plots. "
-        "Runs on local worker processes (all cores) or a Dask scheduler. SI units.",
+        "volume (strokes only, with joint limits, interference-free), orientational area "
+        "and largest centred square (strokes only and interference-free), median and "
+        "worst condition number of J and the median and worst leg motor torque for the "
+        "paper's load case (300 N, 60 N m, 50 kg) at seeded workspace points. Writes a "
+        "table (CSV, and Parquet with pyarrow) as results arrive, and PNG plots. Runs on "
+        "local worker processes (all cores) or a Dask scheduler. SI units.",
     )
     parser.add_argument(
         "--vary",
@@ -39,14 +41,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--seed", type=int, default=0, help="seed of the sample and of the points (0)"
     )
     parser.add_argument(
-        "--step", type=float, default=0.01, metavar="M", help="voxel edge (m), default 0.01"
+        "--step", type=float, default=0.02, metavar="M", help="voxel edge (m), default 0.02"
     )
     parser.add_argument(
         "--angle-step",
         type=float,
-        default=math.radians(0.25),
+        default=math.radians(0.5),
         metavar="RAD",
-        help="pixel edge of the orientational grid (rad), 0.25 deg",
+        help="pixel edge of the orientational grid (rad), 0.5 deg",
+    )
+    parser.add_argument(
+        "--no-interference",
+        action="store_true",
+        help="skip the interference-free metrics (about 20x faster a design)",
     )
     parser.add_argument(
         "--points",
@@ -130,7 +137,11 @@ def run(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     settings = sw.SweepSettings(
-        step=args.step, angle_step=args.angle_step, points=args.points, seed=args.seed
+        step=args.step,
+        angle_step=args.angle_step,
+        points=args.points,
+        seed=args.seed,
+        interference=not args.no_interference,
     )
     ranges, designs = _designs(args)
     names = [r.name for r in ranges]
@@ -152,7 +163,11 @@ def run(args: argparse.Namespace) -> int:
     columns = tb.table_columns(names)
     output = Path(args.output)
     done = tb.resumed_results(output, designs, names, config) if args.resume else {}
-    with tb.TableWriter(output, columns, append=args.resume) as writer:
+    with contextlib.ExitStack() as stack:
+        client = None  # the engine first: a scheduler that does not answer writes no file
+        if args.scheduler is not None or workers != 0:
+            client = stack.enter_context(sw.dask_client(workers, args.scheduler, args.timeout))
+        writer = stack.enter_context(tb.TableWriter(output, columns, append=args.resume))
 
         def record(result) -> None:
             writer.append(tb.result_row(result, settings, config))
@@ -161,9 +176,8 @@ def run(args: argparse.Namespace) -> int:
             designs,
             base,
             settings,
-            workers=workers,
-            scheduler=args.scheduler,
-            timeout=args.timeout,
+            workers=0,
+            client=client,
             skip=done,
             on_result=record,
             progress=not quiet,
@@ -178,15 +192,30 @@ def run(args: argparse.Namespace) -> int:
 
         folder = Path(args.plots) if args.plots else output.with_name(output.stem + "_plots")
         files += plot_sweep(results, folder, base=base)
-    return _report(args, results, names, len(done), files, time.perf_counter() - t0)
+    return _report(args, results, names, base, len(done), files, time.perf_counter() - t0)
 
 
-def _report(args, results, names, n_resumed, files, seconds) -> int:
-    from ..sweep_analysis import main_effects, pareto_designs
+def _base_index(results, base) -> int | None:
+    b = base.as_dict()
+    for i, r in enumerate(results):
+        if all(math.isclose(v, b[n], rel_tol=1e-9, abs_tol=1e-12) for n, v in r.values.items()):
+            return i
+    return None
 
-    front = pareto_designs(results)
+
+def _values(r) -> str:
+    return ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
+
+
+def _report(args, results, names, base, n_resumed, files, seconds) -> int:
+    from ..sweep_analysis import dominating, main_effects, pareto_designs, pareto_objectives
+
+    objectives = pareto_objectives(results)
+    front = pareto_designs(results, objectives)
     effects = main_effects(results, names)
     failed = [r for r in results if not r.ok]
+    ib = _base_index(results, base)
+    beaten = dominating(results, ib, objectives) if ib is not None else []
     if args.json:
         emit_json(
             {
@@ -195,7 +224,10 @@ def _report(args, results, names, n_resumed, files, seconds) -> int:
                 "varied": names,
                 "failed": len(failed),
                 "resumed": n_resumed,
+                "pareto_objectives": [{"metric": k, "maximize": m} for k, m in objectives],
                 "pareto": [r.index for r, f in zip(results, front, strict=True) if f],
+                "base_design": None if ib is None else results[ib].index,
+                "base_dominated_by": [results[i].index for i in beaten],
                 "effects": {
                     k: {n: _finite_or_none(v) for n, v in e.items()} for k, e in effects.items()
                 },
@@ -204,29 +236,29 @@ def _report(args, results, names, n_resumed, files, seconds) -> int:
         )
         return 0
     n = len(results)
-    lines = [
-        f"{n} designs ({n_resumed} from the table, {len(failed)} failed) in {seconds:.1f} s",
-    ]
+    lines = [f"{n} designs ({n_resumed} from the table, {len(failed)} failed) in {seconds:.1f} s"]
     for r in failed[:5]:
-        values = ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
-        lines.append(f"  failed: {values}: {r.error}")
+        lines.append(f"  failed: {_values(r)}: {r.error}")
     if len(failed) > 5:
         lines.append(f"  ... and {len(failed) - 5} more (see the table)")
-    lines.append(
-        f"Pareto front (volume, orientational area up; median cond(J) down): "
-        f"{int(front.sum())} designs"
-    )
-    for r, f in zip(results, front, strict=True):
-        if f:
-            m = r.metrics
-            values = ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
-            lines.append(
-                f"  {values}: volume {m['positional_volume_m3']:.4f} m^3, area "
-                f"{m['orientational_area_rad2']:.4f} rad^2, cond {m['jacobian_cond_median']:.2f}"
-            )
+    (kv, _), (ka, _), (kc, _) = objectives
+    lines.append(f"Pareto front ({kv}, {ka} up; {kc} down): {int(front.sum())} of {n} designs")
+    shown = [r for r, f in zip(results, front, strict=True) if f]
+    for r in shown[:10]:
+        m = r.metrics
+        lines.append(f"  {_values(r)}: {m[kv]:.4f} m^3, {m[ka]:.4f} rad^2, cond {m[kc]:.2f}")
+    if len(shown) > 10:
+        lines.append(f"  ... and {len(shown) - 10} more (see the plots)")
+    if ib is not None:
+        verdict = (
+            "on the front"
+            if front[ib]
+            else f"dominated by {len(beaten)} designs, e.g. {_values(results[beaten[0]])}"
+        )
+        lines.append(f"the parameters' own design ({_values(results[ib])}): {verdict}")
     lines.append("main effects (range of the mean over each parameter / mean):")
     for k, e in effects.items():
-        lines.append(f"  {k:32s} " + "  ".join(f"{name} {100 * v:6.1f} %" for name, v in e.items()))
+        lines.append(f"  {k:48s} " + "  ".join(f"{name} {100 * v:6.1f} %" for name, v in e.items()))
     lines += [f"wrote {f}" for f in files]
     sys.stdout.write("\n".join(lines) + "\n")
     return 0
