@@ -15,6 +15,7 @@ from .errors import (
     NoAssemblyError,
     OutOfStrokeError,
     ParameterError,
+    SchedulerError,
     SingularityError,
     UnreachablePoseError,
 )
@@ -40,6 +41,7 @@ from .paper_kinematics import (
 from .params import ACTUATOR_NAMES, Params, load_params
 from .simulation import LinePath, simulate
 from .statics import static_forces
+from .sweep import run_sweep
 from .workspace import orientational_workspace, positional_workspace
 
 __all__ = [
@@ -58,6 +60,7 @@ __all__ = [
     "PaperJacobian",
     "ParameterError",
     "Params",
+    "SchedulerError",
     "SingularityError",
     "UnreachablePoseError",
     "__version__",
@@ -77,6 +80,7 @@ __all__ = [
     "pose_from_xyzrpy",
     "positional_workspace",
     "run_checks",
+    "run_sweep",
     "simplified_jacobian",
     "simulate",
     "solve_closed_loop",

@@ -12,10 +12,10 @@ Metrics of a design (:data:`METRICS`, SI, units in the names):
   counting (:func:`dpra_pin.workspace.positional_workspace`): strokes only (the paper's
   definition), with every joint limit, and interference-free (limits and no collision
   among the links, the paper's "excluding the regions of interferences");
-* ``orientational_area_rad2``, ``orientational_half_square_rad`` and their
-  ``_interference_free`` twins: the ``(theta4, theta5)`` region and the half width of
-  its largest centred square (:func:`dpra_pin.workspace.orientational_workspace`),
-  strokes only and interference-free;
+* ``orientational_area_rad2``, ``orientational_half_square_rad`` and their ``_limits``
+  and ``_interference_free`` twins: the ``(theta4, theta5)`` region and the half width
+  of its largest centred square (:func:`dpra_pin.workspace.orientational_workspace`),
+  strokes only, with every joint limit, and interference-free;
 * ``jacobian_cond_median``, ``jacobian_cond_max``: the 2-norm condition number of the
   paper's velocity Jacobian ``J`` (:func:`dpra_pin.jacobians.velocity_jacobian`; twist
   ``(v, w)`` in m/s and rad/s to ``da/dt``) over ``points`` seeded configurations within
@@ -98,6 +98,8 @@ METRICS: tuple[tuple[str, str], ...] = (
     ("positional_volume_interference_free_m3", "limits and no collision among the links"),
     ("orientational_area_rad2", "orientational workspace area (theta4, theta5)"),
     ("orientational_half_square_rad", "half width of the largest centred square"),
+    ("orientational_area_limits_rad2", "orientational area with the joint limits"),
+    ("orientational_half_square_limits_rad", "the same, largest centred square"),
     ("orientational_area_interference_free_rad2", "limits and no collision among the links"),
     ("orientational_half_square_interference_free_rad", "the same, largest centred square"),
     ("jacobian_cond_median", "median 2-norm condition number of J"),
@@ -453,6 +455,9 @@ def design_metrics(
     orient = orientational_workspace(params, step=settings.angle_step)
     out["orientational_area_rad2"] = orient.area
     out["orientational_half_square_rad"] = orient.half_square
+    orient = orientational_workspace(params, step=settings.angle_step, limits=True)
+    out["orientational_area_limits_rad2"] = orient.area
+    out["orientational_half_square_limits_rad"] = orient.half_square
     if free:
         orient = orientational_workspace(params, step=settings.angle_step, interference=True)
         out["orientational_area_interference_free_rad2"] = orient.area
@@ -635,22 +640,30 @@ def dask_client(
     n = _check_workers(workers)
     if n < 1:
         raise InputError("workers", n, "a local cluster needs at least 1 worker")
-    cluster = distributed.LocalCluster(
-        n_workers=n,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address="127.0.0.1:0",  # its HTTP server starts anyway: not on 8787
-        silence_logs=logging.ERROR,
-    )
-    try:
-        client = distributed.Client(cluster, set_as_default=False)
+    import dask
+
+    # Dask's nannies start workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc
+    # hand every freed numpy temporary back to the kernel: 4x the page faults and ~30 %
+    # more wall time a design here. Not for our workers (also when a nanny restarts one).
+    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    env.pop("MALLOC_TRIM_THRESHOLD_", None)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+        cluster = distributed.LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address="127.0.0.1:0",  # its HTTP server starts anyway: not on 8787
+            silence_logs=logging.ERROR,
+        )
         try:
-            yield client
+            client = distributed.Client(cluster, set_as_default=False)
+            try:
+                yield client
+            finally:
+                client.close()
         finally:
-            client.close()
-    finally:
-        cluster.close()
+            cluster.close()
 
 
 def _progress_bar(total: int, enabled: bool):

@@ -35,6 +35,8 @@ _METRIC_DISPLAY: dict[str, tuple[float, str, str]] = {
     "positional_volume_interference_free_m3": (1.0, "m^3", "positional volume, no interference"),
     "orientational_area_rad2": (_DEG**2, "deg^2", "orientational area"),
     "orientational_half_square_rad": (_DEG, "deg", "largest centred square, half width"),
+    "orientational_area_limits_rad2": (_DEG**2, "deg^2", "orientational area, joint limits"),
+    "orientational_half_square_limits_rad": (_DEG, "deg", "centred square, joint limits"),
     "orientational_area_interference_free_rad2": (
         _DEG**2,
         "deg^2",

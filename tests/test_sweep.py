@@ -117,6 +117,9 @@ def test_metrics_match_independent_computations():
     o = orientational_workspace(p, step=FAST.angle_step)
     assert r.metrics["orientational_area_rad2"] == o.area
     assert r.metrics["orientational_half_square_rad"] == o.half_square
+    o = orientational_workspace(p, step=FAST.angle_step, limits=True)
+    assert r.metrics["orientational_area_limits_rad2"] == o.area
+    assert r.metrics["orientational_half_square_limits_rad"] == o.half_square
     o = orientational_workspace(p, step=FAST.angle_step, interference=True)
     assert r.metrics["orientational_area_interference_free_rad2"] == o.area
     assert r.metrics["orientational_half_square_interference_free_rad"] == o.half_square
