@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
 
-from .atomic import atomic_path
+from .files import save_figure
 from .params import Params
 from .sweep import METRICS, DesignResult
 from .sweep_analysis import main_effects, pareto_designs, pareto_objectives
@@ -97,11 +97,10 @@ def _metric(results: Sequence[DesignResult], key: str) -> np.ndarray:
 
 
 def _save(fig, stem: str | Path) -> list[Path]:
-    path = Path(stem).with_suffix(".png")
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return [path]
+    try:
+        return [save_figure(fig, Path(stem).with_suffix(".png"), dpi=110)]
+    finally:
+        plt.close(fig)
 
 
 def _is_base(results: Sequence[DesignResult], base: Params | None) -> np.ndarray:

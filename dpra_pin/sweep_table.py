@@ -23,8 +23,8 @@ import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from .atomic import atomic_path, atomic_write_text
 from .errors import InputError
+from .files import atomic_write
 from .sweep import METRICS, DesignResult, SweepSettings
 
 __all__ = [
@@ -224,7 +224,7 @@ class TableWriter:
         self.columns = list(columns)
         header = _line(self.columns, {c: c for c in self.columns})
         if not (append and self.path.exists()):
-            atomic_write_text(self.path, header)
+            atomic_write(self.path, header, "table")
         else:
             text = self.path.read_text()
             if text and not text.endswith("\n"):  # a line cut short: end it
@@ -250,7 +250,7 @@ class TableWriter:
 def write_csv(path: str | Path, columns: Sequence[str], rows: Sequence[Mapping]) -> Path:
     """Write the table atomically (temporary file, then rename); return ``path``."""
     header = _line(columns, {c: c for c in columns})
-    return atomic_write_text(path, header + "".join(_line(columns, r) for r in rows))
+    return atomic_write(path, header + "".join(_line(columns, r) for r in rows), "table")
 
 
 def parquet_available() -> bool:
@@ -280,7 +280,6 @@ def write_parquet(path: str | Path, columns: Sequence[str], rows: Sequence[Mappi
             arrays[c] = pa.array([int(v) for v in values], type=pa.int64())
         else:
             arrays[c] = pa.array([float(v) for v in values], type=pa.float64())
-    path = Path(path)
-    with atomic_path(path) as tmp:
-        pq.write_table(pa.table(arrays), tmp)
-    return path
+    buffer = io.BytesIO()
+    pq.write_table(pa.table(arrays), buffer)
+    return atomic_write(path, buffer.getvalue(), "Parquet table")

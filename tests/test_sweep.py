@@ -13,7 +13,6 @@ import pytest
 
 from dpra_pin import sweep as sw
 from dpra_pin import sweep_table as tb
-from dpra_pin.atomic import atomic_path
 from dpra_pin.cli import main
 from dpra_pin.collision import clearance
 from dpra_pin.errors import DpraError, InputError, ParameterError, SamplingError
@@ -256,18 +255,6 @@ def test_main_effects_and_pareto_designs():
 # --- table and files -----------------------------------------------------------------
 
 
-def test_atomic_path_keeps_the_old_file_on_error(tmp_path):
-    target = tmp_path / "t.txt"
-    target.write_text("old")
-    with pytest.raises(RuntimeError), atomic_path(target) as tmp:
-        tmp.write_text("half")
-        raise RuntimeError
-    assert target.read_text() == "old" and list(tmp_path.iterdir()) == [target]
-    with atomic_path(target) as tmp:
-        tmp.write_text("new")
-    assert target.read_text() == "new" and list(tmp_path.iterdir()) == [target]
-
-
 def test_table_round_trip_and_resume_checks(tmp_path):
     designs = [{"cp": 0.01}, {"cp": 0.02}, {"cp": 0.03}]
     cfg = sw.config_fingerprint(load_params(), ["cp"], FAST)
@@ -306,7 +293,8 @@ def test_cli_writes_table_parquet_plots_and_json(tmp_path, capsys):
     args = ["sweep", "--vary", "rB1=0.22:0.28:2", "--vary", "cp=0.0:0.04:2", "-o", str(out)]
     assert main([*args, *FAST_ARGS]) == 0
     text = capsys.readouterr()
-    assert f"wrote {out}" in text.out and text.err == ""  # no bar: stderr is no terminal
+    wrote = [line for line in text.err.splitlines() if line.startswith("wrote ")]
+    assert f"wrote {out}" in wrote and len(wrote) == len(text.err.splitlines())  # no bar
     rows = _rows(out)
     assert [r["design"] for r in rows] == ["0", "1", "2", "3"]
     assert [(float(r["rB1"]), float(r["cp"])) for r in rows] == [

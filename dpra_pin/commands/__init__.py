@@ -12,8 +12,10 @@ from . import (
     clearance,
     jacobian,
     kinematics,
+    mjcf,
     simulate,
     sweep,
+    torques,
     urdf,
     view,
     workspace,
@@ -30,5 +32,7 @@ REGISTRY = [
     simulate.register,
     workspace.register,
     sweep.register,
+    torques.register,
+    mjcf.register,
     bench.register,
 ]

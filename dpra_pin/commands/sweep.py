@@ -11,6 +11,7 @@ from pathlib import Path
 
 from ..cli import add_params_options, emit_json, params_from_args
 from ..errors import InputError
+from ..files import check_output_dir, check_output_file
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -25,7 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "worst condition number of J and the median and worst leg motor torque for the "
         "paper's load case (300 N, 60 N m, 50 kg) at seeded workspace points. Writes a "
         "table (CSV, and Parquet with pyarrow) as results arrive, and PNG plots. Runs on "
-        "local worker processes (all cores) or a Dask scheduler. SI units.",
+        "local worker processes (all cores) or a Dask scheduler. SI units; 'wrote FILE' "
+        "on stderr for each file.",
     )
     parser.add_argument(
         "--vary",
@@ -161,7 +163,11 @@ def run(args: argparse.Namespace) -> int:
             )
     config = sw.config_fingerprint(base, names, settings)
     columns = tb.table_columns(names)
-    output = Path(args.output)
+    output = check_output_file(args.output, "--output")
+    folder = None
+    if not args.no_plots:  # bad paths fail now, not after the sweep
+        folder = Path(args.plots) if args.plots else output.with_name(output.stem + "_plots")
+        check_output_dir(folder, "--plots")
     done = tb.resumed_results(output, designs, names, config) if args.resume else {}
     with contextlib.ExitStack() as stack:
         client = None  # the engine first: a scheduler that does not answer writes no file
@@ -187,10 +193,9 @@ def run(args: argparse.Namespace) -> int:
     files = [tb.write_csv(output, columns, rows)]
     if tb.parquet_available():
         files.append(tb.write_parquet(output.with_suffix(".parquet"), columns, rows))
-    if not args.no_plots:
+    if folder is not None:
         from ..sweep_plots import plot_sweep
 
-        folder = Path(args.plots) if args.plots else output.with_name(output.stem + "_plots")
         files += plot_sweep(results, folder, base=base)
     return _report(args, results, names, base, len(done), files, time.perf_counter() - t0)
 
@@ -234,6 +239,7 @@ def _report(args, results, names, base, n_resumed, files, seconds) -> int:
                 "files": [str(f) for f in files],
             }
         )
+        _wrote(files)
         return 0
     n = len(results)
     lines = [f"{n} designs ({n_resumed} from the table, {len(failed)} failed) in {seconds:.1f} s"]
@@ -259,9 +265,14 @@ def _report(args, results, names, base, n_resumed, files, seconds) -> int:
     lines.append("main effects (range of the mean over each parameter / mean):")
     for k, e in effects.items():
         lines.append(f"  {k:48s} " + "  ".join(f"{name} {100 * v:6.1f} %" for name, v in e.items()))
-    lines += [f"wrote {f}" for f in files]
     sys.stdout.write("\n".join(lines) + "\n")
+    _wrote(files)
     return 0
+
+
+def _wrote(files) -> None:
+    for f in files:
+        sys.stderr.write(f"wrote {f}\n")
 
 
 def _bench(args, base, settings, designs) -> int:
