@@ -36,12 +36,13 @@ a result with its ``error`` and whatever metrics were computed before the failur
 a failed sweep.
 
 Execution (:func:`run_sweep`): in this process (``workers=0``), or through Dask
-``distributed`` (the optional extra ``dpra_pin[dask]``): a :class:`distributed.Client`
-on a local cluster of worker processes (``workers=N``, default all cores), or on the
-scheduler at ``scheduler=ADDRESS``. Both run the same code: one task per design,
-results taken as they complete. A worker that dies mid-task is replaced by the
-scheduler, which runs the task again on another worker (Dask's ``allowed-failures``,
-3 by default); only a task that kills its workers that often becomes an error row.
+``distributed`` (the optional extra ``dpra_pin[dask]``; :mod:`dpra_pin.dask_cluster`):
+a :class:`distributed.Client` on a local cluster of worker processes (``workers=N``,
+default all cores), or on the scheduler at ``scheduler=ADDRESS``. Both run the same
+code: one task per design, results taken as they complete. A worker that dies
+mid-task is replaced by the scheduler, which runs the task again on another worker
+(Dask's ``allowed-failures``, 3 by default); only a task that kills its workers that
+often becomes an error row.
 """
 
 from __future__ import annotations
@@ -51,9 +52,7 @@ import dataclasses
 import hashlib
 import itertools
 import json
-import logging
 import math
-import os
 import sys
 import time
 import uuid
@@ -62,7 +61,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import DpraError, InputError, ParameterError, SchedulerError, SingularityError
+from .dask_cluster import (
+    DEFAULT_TIMEOUT,
+    check_workers,
+    dask_available,
+    dask_client,
+    require_distributed,
+)
+from .errors import DpraError, InputError, ParameterError, SingularityError
 from .params import Params, load_params
 
 __all__ = [
@@ -115,8 +121,6 @@ DEFAULT_STEP = 0.02
 DEFAULT_ANGLE_STEP = math.radians(0.5)
 #: Workspace points per design for the conditioning and the loads.
 DEFAULT_POINTS = 200
-#: Seconds to wait for a scheduler (and for its first worker).
-DEFAULT_TIMEOUT = 10.0
 #: Largest number of designs in one sweep.
 MAX_DESIGNS = 1_000_000
 _MAX_POINTS = 100_000
@@ -522,150 +526,6 @@ def evaluate_design(
 # ------------------------------------------------------------------------------------
 
 
-def dask_available() -> bool:
-    """Whether Dask ``distributed`` (the extra ``dpra_pin[dask]``) is importable."""
-    try:
-        import distributed  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def _distributed():
-    try:
-        import distributed
-    except ImportError:
-        raise InputError(
-            "workers",
-            None,
-            "parallel sweeps need Dask distributed: pip install 'dpra_pin[dask]' "
-            "(or run in this process with workers=0, --workers 0)",
-        ) from None
-    return distributed
-
-
-def _check_timeout(timeout: object) -> float:
-    t = _finite(timeout, "timeout")
-    if not t > 0.0:
-        raise InputError("timeout", t, "must be > 0 s")
-    return t
-
-
-def _check_workers(workers: object) -> int:
-    if workers is None:
-        return os.cpu_count() or 1
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 0:
-        raise InputError("workers", workers, "must be an integer >= 0 (0: in this process)")
-    if workers > 512:
-        raise InputError("workers", workers, "must be at most 512")
-    return int(workers)
-
-
-def _check_address(address: str) -> None:
-    from distributed.comm.addressing import parse_address, parse_host_port
-
-    try:
-        scheme, loc = parse_address(address)
-        if scheme in ("tcp", "tls"):
-            parse_host_port(loc)
-    except ValueError as exc:
-        raise InputError(
-            "scheduler", address, f"{exc}; expected an address such as tcp://host:8786"
-        ) from None
-
-
-def _probe(address: str, timeout: float) -> None:
-    """Connect to the scheduler and shake hands within ``timeout`` s, or raise.
-
-    ``distributed.Client`` waits without a time limit for the handshake of a server that
-    accepts the connection but does not answer; this bounds it. Run on a thread of its
-    own, so it works when the caller has an event loop running (a notebook).
-    """
-    import asyncio
-    from concurrent.futures import ThreadPoolExecutor
-
-    from distributed.comm import connect
-
-    async def shake() -> None:
-        comm = await connect(address, timeout=timeout)
-        await comm.close()
-
-    with ThreadPoolExecutor(1) as pool:
-        try:
-            pool.submit(asyncio.run, asyncio.wait_for(shake(), timeout)).result()
-        except TimeoutError:
-            raise SchedulerError(address, timeout, "does not answer") from None
-        except OSError as exc:
-            raise SchedulerError(address, timeout, f"does not answer ({exc})") from None
-
-
-@contextlib.contextmanager
-def dask_client(
-    workers: int | None = None,
-    scheduler: str | None = None,
-    timeout: float = DEFAULT_TIMEOUT,
-) -> Iterator[object]:
-    """A :class:`distributed.Client` on the scheduler at ``scheduler``, or on a new local
-    cluster of ``workers`` single-threaded worker processes (default all cores).
-
-    The local cluster listens on 127.0.0.1 only (random ports) and is closed on exit; a remote
-    client is closed, its cluster left running.
-
-    Raises:
-        InputError: ``distributed`` not installed, or a bad ``workers``/``timeout``.
-        SchedulerError: The scheduler did not answer within ``timeout`` seconds, or had
-            no worker by then.
-    """
-    distributed = _distributed()
-    timeout = _check_timeout(timeout)
-    if scheduler is not None:
-        address = str(scheduler).strip()
-        if not address:
-            raise InputError("scheduler", scheduler, "must be an address, e.g. tcp://host:8786")
-        _check_address(address)
-        _probe(address, timeout)
-        try:
-            client = distributed.Client(address, timeout=timeout, set_as_default=False)
-        except (OSError, TimeoutError) as exc:
-            raise SchedulerError(address, timeout, f"does not answer ({exc})") from None
-        try:
-            try:
-                client.wait_for_workers(1, timeout=timeout)
-            except (OSError, TimeoutError) as exc:
-                raise SchedulerError(address, timeout, f"no worker joined ({exc})") from None
-            yield client
-        finally:
-            client.close()
-        return
-    n = _check_workers(workers)
-    if n < 1:
-        raise InputError("workers", n, "a local cluster needs at least 1 worker")
-    import dask
-
-    # Dask's nannies start workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc
-    # hand every freed numpy temporary back to the kernel: 4x the page faults and ~30 %
-    # more wall time a design here. Not for our workers (also when a nanny restarts one).
-    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
-    env.pop("MALLOC_TRIM_THRESHOLD_", None)
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
-        cluster = distributed.LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address="127.0.0.1:0",  # its HTTP server starts anyway: not on 8787
-            silence_logs=logging.ERROR,
-        )
-        try:
-            client = distributed.Client(cluster, set_as_default=False)
-            try:
-                yield client
-            finally:
-                client.close()
-        finally:
-            cluster.close()
-
-
 def _progress_bar(total: int, enabled: bool):
     from tqdm import tqdm
 
@@ -688,7 +548,7 @@ def _lost(index: int, values: Mapping[str, float], exc: BaseException) -> Design
 
 
 def _dask_results(client, designs, todo, base, settings) -> Iterator[DesignResult]:
-    distributed = _distributed()
+    distributed = require_distributed()
     token = uuid.uuid4().hex[:8]
     futures = {}
     for i in todo:
@@ -774,7 +634,7 @@ def run_sweep(
             results: Iterator[DesignResult] = stack.enter_context(
                 contextlib.closing(_dask_results(client, designs, todo, base, settings))
             )
-        elif scheduler is None and _check_workers(workers) == 0:
+        elif scheduler is None and check_workers(workers) == 0:
             results = (evaluate_design(i, designs[i], base, settings) for i in todo)
         else:
             c = stack.enter_context(dask_client(workers, scheduler, timeout))

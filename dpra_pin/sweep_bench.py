@@ -16,8 +16,9 @@ import statistics
 import time
 from collections.abc import Mapping, Sequence
 
+from .dask_cluster import DEFAULT_TIMEOUT, dask_client
 from .params import Params
-from .sweep import DEFAULT_TIMEOUT, SweepSettings, dask_client, evaluate_design, run_sweep
+from .sweep import SweepSettings, evaluate_design, run_sweep
 
 __all__ = ["benchmark_sweep", "format_benchmark", "noop_task"]
 

@@ -21,13 +21,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="design sweep: workspace, conditioning, loads of many designs (local or Dask)",
         description="Evaluate a grid (--vary NAME=START:STOP:COUNT, repeatable) or a seeded "
         "random sample (--samples N within the --vary ranges) of designs: positional "
-        "volume (strokes only, with joint limits, interference-free), orientational area "
-        "and largest centred square (strokes only and interference-free), median and "
-        "worst condition number of J and the median and worst leg motor torque for the "
-        "paper's load case (300 N, 60 N m, 50 kg) at seeded workspace points. Writes a "
-        "table (CSV, and Parquet with pyarrow) as results arrive, and PNG plots. Runs on "
-        "local worker processes (all cores) or a Dask scheduler. SI units; 'wrote FILE' "
-        "on stderr for each file.",
+        "volume and orientational area and largest centred square (strokes only, with "
+        "joint limits, interference-free), median and worst condition number of J and "
+        "the median and worst leg motor torque for the paper's load case (300 N, 60 N m, "
+        "50 kg) at seeded workspace points. Writes a table (CSV, and Parquet with "
+        "pyarrow) as results arrive, and PNG plots. Runs on local worker processes (all "
+        "cores) or a Dask scheduler. SI units; 'wrote FILE' on stderr for each file.",
     )
     parser.add_argument(
         "--vary",
