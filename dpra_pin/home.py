@@ -1,4 +1,4 @@
-"""The home configuration of geometry.md, in closed form.
+"""The home configuration of docs/geometry.md, in closed form.
 
 theta1 = theta2 = theta4 = theta5 = theta6 = 0 and theta3 such that L1 = L2 =
 (L13_min + L13_max) / 2 (mid-stroke; 941 mm with the paper's strokes). The other leg
@@ -13,8 +13,8 @@ import math
 import numpy as np
 
 from .closed_loop import ClosedLoopSolution, closure_distances
+from .kinematics import leg_joints
 from .model import DpraModel, load
-from .paper_kinematics import leg_joints
 from .params import Params, load_params
 
 __all__ = ["home_actuators", "home_central_joints", "home_configuration"]

@@ -34,7 +34,7 @@ gaps = [
     for c in dm.closures.closures
 ]
 q = dm.configuration(
-    dk.central_joints, dpra_pin.paper_kinematics.leg_joints(dm.params, dk.central_joints)
+    dk.central_joints, dpra_pin.kinematics.leg_joints(dm.params, dk.central_joints)
 )
 held = static_forces(dm, q).tau_a
 print(f"settled in {t:.2f} s; largest loop gap {max(gaps):.2e} m")

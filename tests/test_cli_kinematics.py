@@ -32,8 +32,18 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
         "method",
         "within_limits",
         "limit_violations",
+        "iterations_per_mechanism",
+        "joints",
+        "units",
     }
     assert out["within_limits"] is True and out["limit_violations"] == []
+    # every joint of the open tree, by name: the central ones are the reference chain's
+    assert len(out["joints"]) == 21
+    np.testing.assert_allclose([out["joints"][f"theta{k}"] for k in range(1, 7)], th, atol=1e-9)
+    legs = leg_joint_angles(params, th)
+    for i in range(5):
+        for j, kind in enumerate(("u1", "u2", "prismatic")):
+            assert out["joints"][f"leg{i + 1}_{kind}"] == pytest.approx(legs[i, j], abs=1e-9)
     R, O = central_chain(params, th)["tool"]
     np.testing.assert_allclose(out["position"], O, atol=1e-10)
     np.testing.assert_allclose(out["rotation"], R, atol=1e-10)
@@ -45,8 +55,10 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
 
 @pytest.mark.parametrize("method", ["paper", "pinocchio"])
 def test_dk_outside_the_limits_warns(method, capsys):
-    # Platform-1 below the base: another assembly mode (theta2 = -96.6 deg)
-    argv = ["dk", "0.754", "0.754", "1.1236142700649348", "0.7", "0.7", "0", "--json"]
+    # Platform-1 below the base: another assembly mode (theta2 = -96.5 deg)
+    # (issue 10's L3 = 1.1236142700649348 lies 4.4e-13 m beyond the fold where leg 3
+    # crosses its U-joint axis: whether a solver accepts it depends on the last bit)
+    argv = ["dk", "0.754", "0.754", "1.1236", "0.7", "0.7", "0", "--json"]
     assert main([*argv, "--method", method]) == 0
     cap = capsys.readouterr()
     out = json.loads(cap.out)
@@ -68,7 +80,7 @@ def test_ik_json_matches_the_reference_legs(params, rng, capsys):
 def test_dk_human_table(capsys, params):
     assert main(["dk", "0.941", "0.941", "0.941242", "0.714898", "0.714898", "0"]) == 0
     out = capsys.readouterr().out
-    # geometry.md: O6_z = 1775.763 mm at home for h2 = 0; Base-2 lifts it by h2
+    # docs/geometry.md: O6_z = 1775.763 mm at home for h2 = 0; Base-2 lifts it by h2
     assert f"{1775.763 + params.h2 * 1e3:.3f}" in out
     assert "theta3" in out and "constant-jacobian" in out
 

@@ -12,6 +12,7 @@ from reference import leg_joint_angles
 from dpra_pin.closed_loop import solve_closed_loop
 from dpra_pin.description import write_urdf
 from dpra_pin.errors import ConvergenceError, SamplingError
+from dpra_pin.kinematics import direct_kinematics, leg_joints_batch
 from dpra_pin.limits import (
     LIMIT_NAMES,
     check_limits,
@@ -19,7 +20,6 @@ from dpra_pin.limits import (
     spherical_cone_angles,
     within_limits,
 )
-from dpra_pin.paper_kinematics import direct_kinematics, leg_joints_batch
 from dpra_pin.sampling import sample_actuators, sample_central_joints
 
 
@@ -103,8 +103,10 @@ def test_sampler_gives_up_on_a_design_without_workspace(params):
 
 
 def test_direct_kinematics_reports_the_limits(params):
-    # the issue's example: Platform-1 below the base, theta2 = -96.6 deg
-    res = direct_kinematics(params, [0.754, 0.754, 1.1236142700649348, 0.7, 0.7, 0.0])
+    # the issue's example: Platform-1 below the base, theta2 = -96.5 deg
+    # (issue 10's L3 = 1.1236142700649348 lies 4.4e-13 m beyond the fold where leg 3
+    # crosses its U-joint axis: whether a solver accepts it depends on the last bit)
+    res = direct_kinematics(params, [0.754, 0.754, 1.1236, 0.7, 0.7, 0.0])
     assert not res.within_limits
     assert "theta2" in res.limits.violations
     a = sample_actuators(params, 200, np.random.default_rng(11))

@@ -19,6 +19,7 @@ from dpra_pin.dynamics import (  # noqa: E402
     inverse_dynamics,
 )
 from dpra_pin.home import home_actuators, home_configuration  # noqa: E402
+from dpra_pin.kinematics import direct_kinematics, leg_joints  # noqa: E402
 from dpra_pin.mjcf import (  # noqa: E402
     FRAME_SITES,
     MujocoSettings,
@@ -27,7 +28,6 @@ from dpra_pin.mjcf import (  # noqa: E402
     mujoco_indices,
     settle,
 )
-from dpra_pin.paper_kinematics import direct_kinematics, leg_joints  # noqa: E402
 from dpra_pin.sampling import sample_actuators  # noqa: E402
 from dpra_pin.statics import static_forces  # noqa: E402
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..cli import add_params_options, emit_json, params_from_args
 from ..errors import InputError
+from ..progress import ProgressBar
+from ._options import add_params_options, emit_json, params_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -19,14 +20,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         "samples; print the worst errors with their tolerances. Exit status 1 if any "
         "check exceeds its tolerance.",
     )
-    parser.add_argument("--samples", type=int, default=1000, help="random samples (1000)")
-    parser.add_argument("--seed", type=int, default=0, help="random seed (0)")
+    parser.add_argument(
+        "--samples", type=int, default=1000, help="random configurations within the joint limits"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="random seed of the configurations")
     parser.add_argument(
         "--cond-threshold",
         type=float,
         default=1e3,
         metavar="C",
-        help="flag configurations whose Jacobian condition number exceeds C (1000)",
+        help="fail configurations whose Jacobian condition number exceeds C",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
@@ -43,7 +46,10 @@ def run(args: argparse.Namespace) -> int:
     if not args.cond_threshold > 1:
         raise InputError("--cond-threshold", args.cond_threshold, "must be greater than 1")
     dm = load(params_from_args(args))
-    report = run_checks(dm, args.samples, args.seed, cond_threshold=args.cond_threshold)
+    with ProgressBar("dpra check", enabled=not args.json) as bar:
+        report = run_checks(
+            dm, args.samples, args.seed, cond_threshold=args.cond_threshold, progress=bar
+        )
     if args.json:
         emit_json(report.as_dict())
     else:

@@ -6,8 +6,13 @@ import argparse
 import math
 import sys
 
-from ..cli import add_numbers, add_params_options, emit_json, get_numbers, params_from_args
-from ..params import ACTUATOR_NAMES
+from ._options import (
+    actuators_from_args,
+    add_actuators,
+    add_params_options,
+    emit_json,
+    params_from_args,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "colliding pairs, and the margin of every passive joint to its limit (rad, or m "
         "for theta3), spherical-joint cones included. Negative margins are violations.",
     )
-    add_numbers(parser, ACTUATOR_NAMES, "leg lengths L1..L5 (m), roll theta6 (rad)")
+    add_actuators(parser)
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run)
@@ -29,13 +34,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the clearance and the limit margins."""
-    from ..closed_loop import check_actuators
     from ..collision import clearance
+    from ..kinematics import direct_kinematics
     from ..model import load
-    from ..paper_kinematics import direct_kinematics
 
     params = params_from_args(args)
-    a = check_actuators(params, get_numbers(args, ACTUATOR_NAMES))
+    a = actuators_from_args(args, params)
     dm = load(params)
     dk = direct_kinematics(params, a)
     c = clearance(dm, dm.configuration(dk.central_joints, dk.leg_joints))

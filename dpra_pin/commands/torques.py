@@ -7,10 +7,10 @@ import argparse
 import json
 import sys
 
-from ..cli import add_params_options, emit_json, params_from_args
 from ..errors import InputError
 from ..files import check_output_dir
 from ..params import ACTUATOR_NAMES
+from ._options import add_params_options, emit_json, params_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -115,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
     if args.csv:
         if args.start or args.end or args.accel_time is not None:
             raise InputError("--csv", args.csv, "takes no --start, --end or --accel-time")
-        from ..viewer import read_actuator_csv
+        from ..trajectory import read_actuator_csv
 
         t, A = read_actuator_csv(args.csv, dm.params)
         if t is None:

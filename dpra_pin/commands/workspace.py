@@ -7,8 +7,9 @@ import math
 import sys
 import time
 
-from ..cli import add_params_options, emit_json, params_from_args
 from ..errors import InputError
+from ..progress import ProgressBar
+from ._options import add_params_options, emit_json, params_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -25,35 +26,37 @@ def register(sub: argparse._SubParsersAction) -> None:
         "interference-free (limits and no collision among the links, the paper's "
         "definition). SI units.",
     )
+    parser.add_argument("--step", type=float, default=0.01, metavar="M", help="voxel edge (m)")
     parser.add_argument(
-        "--step", type=float, default=0.01, metavar="M", help="voxel edge (m), default 0.01"
+        "--z", type=float, default=0.83, metavar="M", help="height of the section (m)"
     )
     parser.add_argument(
-        "--z", type=float, default=0.83, metavar="M", help="height of the section (m), 0.83"
-    )
-    parser.add_argument(
-        "--section-step", type=float, default=0.002, metavar="M", help="pixel edge (m), 0.002"
+        "--section-step",
+        type=float,
+        default=0.002,
+        metavar="M",
+        help="pixel edge of the sections (m)",
     )
     parser.add_argument(
         "--angle-step",
         type=float,
         default=math.radians(0.25),
         metavar="RAD",
-        help="pixel edge of the orientational grids (rad), 0.25 deg",
+        help="pixel edge of the orientational grids (rad; default 0.004363 = 0.25 deg)",
     )
     parser.add_argument(
         "--beta-b",
         type=float,
         default=math.radians(15.0),
         metavar="RAD",
-        help="Stewart layout: half angle of a base anchor pair (rad), 15 deg",
+        help="Stewart layout: half angle of a base anchor pair (rad; default 0.2618 = 15 deg)",
     )
     parser.add_argument(
         "--beta-p",
         type=float,
         default=math.radians(15.0),
         metavar="RAD",
-        help="Stewart layout: half angle of a platform anchor pair (rad), 15 deg",
+        help="Stewart layout: half angle of a platform anchor pair (rad; default 0.2618 = 15 deg)",
     )
     parser.add_argument("--plots", metavar="DIR", help="write PNG and SVG plots to DIR")
     parser.add_argument(
@@ -100,30 +103,35 @@ def run(args: argparse.Namespace) -> int:
     layout = ws.StewartLayout(beta_B=args.beta_b, beta_P=args.beta_p)
     params = params_from_args(args)
 
-    def bar(label):
-        return None if args.json else ws.Progress(label)
-
     t0 = time.perf_counter()
-    p1 = bar("DPRA positional")
-    full, lim, free = ws.positional_workspace(params, step, progress=p1, interference=True)
-    if p1:
-        p1.close()
-    sec = ws.positional_section(params, z, args.section_step)
-    orient = ws.orientational_workspace(params, step=args.angle_step)
-    lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
-    free_or = ws.orientational_workspace(params, step=args.angle_step, interference=True)
-    p2 = bar("Stewart positional")
-    sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
-        params, layout, step, progress=p2, interference=True
-    )
-    if p2:
-        p2.close()
-    sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
-    sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
-    sp_lor = ws.stewart_orientational_workspace(params, layout, step=args.angle_step, limits=True)
-    sp_for = ws.stewart_orientational_workspace(
-        params, layout, step=args.angle_step, interference=True
-    )
+    with ProgressBar("dpra workspace", enabled=not args.json) as bar:
+        full, lim, free = ws.positional_workspace(
+            params, step, progress=bar.part(0.0, 0.55, "DPRA positional"), interference=True
+        )
+        bar.part(0.55, 0.6, "DPRA section")
+        sec = ws.positional_section(params, z, args.section_step)
+        bar.part(0.6, 0.7, "DPRA orientational")
+        orient = ws.orientational_workspace(params, step=args.angle_step)
+        lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
+        free_or = ws.orientational_workspace(params, step=args.angle_step, interference=True)
+        sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
+            params,
+            layout,
+            step,
+            progress=bar.part(0.7, 0.85, "Stewart positional"),
+            interference=True,
+        )
+        bar.part(0.85, 0.9, "Stewart section")
+        sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
+        bar.part(0.9, 1.0, "Stewart orientational")
+        sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
+        sp_lor = ws.stewart_orientational_workspace(
+            params, layout, step=args.angle_step, limits=True
+        )
+        sp_for = ws.stewart_orientational_workspace(
+            params, layout, step=args.angle_step, interference=True
+        )
+        bar(1.0)
     sweep = full.sweep
 
     def ratio(a, b):
@@ -172,7 +180,11 @@ def run(args: argparse.Namespace) -> int:
     if args.plots:
         from ..workspace_plots import plot_all
 
-        out["plots"] = [str(p) for p in plot_all(params, args.plots, layout=layout, z=z)]
+        with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
+            written = plot_all(params, args.plots, layout=layout, z=z, progress=bar)
+        out["plots"] = [str(p) for p in written]
+        for path in written:
+            sys.stderr.write(f"wrote {path}\n")
     out["total_time_s"] = time.perf_counter() - t0
     if args.json:
         emit_json(out)

@@ -22,20 +22,10 @@ Chromium.
 from __future__ import annotations
 
 import contextlib
-import csv
-import io
 import math
 import os
-import select
-import shutil
-import signal
-import subprocess
-import sys
-import tempfile
-import time
 import weakref
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import meshcat
@@ -45,34 +35,31 @@ import numpy as np
 import pinocchio as pin
 from pinocchio.visualize import MeshcatVisualizer
 
-from .closed_loop import (
+from ..closed_loop import (
     ClosedLoopSolution,
     check_actuators,
     closure_distances,
     solve_closed_loop,
 )
-from .collision import Clearance, clearance, make_geometry_data
-from .errors import BrowserNotFoundError, DpraError, InputError, OutOfStrokeError
-from .home import home_configuration
-from .model import DpraModel, load
-from .params import ACTUATOR_NAMES, Params
+from ..collision import Clearance, clearance, make_geometry_data
+from ..errors import InputError, OutOfStrokeError
+from ..home import home_configuration
+from ..model import DpraModel, load
+from ..params import Params
+from .screenshot import screenshot_html
+from .server import MeshcatServer, connect, start_server, stop_process
 
 __all__ = [
     "ANCHOR_NAMES",
-    "CHROMIUM_FLAGS",
+    "COLLISION_COLOR",
+    "DEFAULT_CAMERA_POSITION",
+    "DEFAULT_CAMERA_TARGET",
     "FRAME_NAMES",
     "GROUND_PATH",
     "ROOT",
     "DpraViewer",
-    "MeshcatServer",
-    "ViewerError",
     "demo_trajectory",
-    "find_chromium",
-    "read_actuator_csv",
-    "screenshot_html",
-    "screenshot_url",
     "show",
-    "start_server",
 ]
 
 #: Root node of the robot in the meshcat scene.
@@ -87,24 +74,9 @@ ANCHOR_NAMES: tuple[str, ...] = (
     "base_2_anchor_4",
     "base_2_anchor_5",
 )
-#: Executables tried, in order, after the environment variable ``DPRA_CHROMIUM``.
-CHROMIUM_NAMES: tuple[str, ...] = ("chromium", "chromium-browser", "google-chrome")
-#: Headless Chromium flags (software WebGL, no network chatter); see the Pinocchio notes.
-CHROMIUM_FLAGS: tuple[str, ...] = (
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--hide-scrollbars",
-)
 #: Default camera: the point looked at and the camera position, world frame (z up), m.
 DEFAULT_CAMERA_TARGET: tuple[float, float, float] = (0.0, 0.0, 0.95)
-DEFAULT_CAMERA_POSITION: tuple[float, float, float] = (1.55, 1.05, 1.4)
+DEFAULT_CAMERA_POSITION: tuple[float, float, float] = (1.3, 0.9, 1.35)
 
 _ANCHOR_RADIUS = 0.03
 _ANCHOR_COLOR = 0xFFD400  # yellow: no robot material has this hue
@@ -121,169 +93,6 @@ def _floor_grid(half: float = 1.5, step: float = 0.25) -> mg.PointsGeometry:
     for v in ticks:
         segments += [[v, -half, 0.0], [v, half, 0.0], [-half, v, 0.0], [half, v, 0.0]]
     return mg.PointsGeometry(np.array(segments, dtype=np.float32).T)
-
-
-class ViewerError(DpraError, RuntimeError):
-    """The meshcat server or the headless browser failed.
-
-    Attributes:
-        operation: What was attempted (``"meshcat server"``, ``"screenshot"``, ...).
-        reason: What went wrong.
-    """
-
-    def __init__(self, operation: str, reason: str) -> None:
-        self.operation = operation
-        self.reason = reason
-        super().__init__(f"{operation}: {reason}")
-
-
-# --- the meshcat server, bound to 127.0.0.1 on free ports -------------------------------
-
-
-@dataclass(frozen=True, eq=False)
-class MeshcatServer:
-    """A meshcat server subprocess started by :func:`start_server`.
-
-    Attributes:
-        process: The server process.
-        zmq_url: Where meshcat clients send commands (``tcp://127.0.0.1:<port>``).
-        web_url: The viewer page (``http://127.0.0.1:<port>/static/``).
-    """
-
-    process: subprocess.Popen
-    zmq_url: str
-    web_url: str
-
-    def stop(self, timeout: float = 5.0) -> None:
-        """Shut the server down (idempotent)."""
-        _stop_process(self.process, timeout)
-
-
-def _stop_process(proc: subprocess.Popen, timeout: float = 5.0) -> None:
-    if proc.poll() is None:
-        with contextlib.suppress(OSError):
-            proc.stdin.close()  # the server exits when its stdin closes
-        proc.terminate()
-        try:
-            proc.wait(timeout)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(timeout)
-    for stream in (proc.stdin, proc.stdout, proc.stderr):
-        if stream is not None:
-            with contextlib.suppress(OSError):
-                stream.close()
-
-
-def start_server(timeout: float = 30.0) -> MeshcatServer:
-    """Start a meshcat server listening on 127.0.0.1 only, on ports the OS chooses.
-
-    meshcat's own launcher binds the web server to every interface and probes fixed
-    ports from 6000/7000; this one binds the loopback interface on free ports, and the
-    server exits by itself when this process dies (its stdin closes).
-
-    Raises:
-        ViewerError: The server did not start within ``timeout`` seconds.
-    """
-    package_root = str(Path(__file__).resolve().parent.parent)
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [package_root, env.get("PYTHONPATH")]))
-    with tempfile.TemporaryFile() as errors:
-        proc = subprocess.Popen(
-            [sys.executable, "-u", "-c", "from dpra_pin.viewer import _serve; _serve()"],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=errors,
-            env=env,
-            start_new_session=True,
-        )
-        urls = _read_urls(proc, timeout)
-        if len(urls) < 2:
-            _stop_process(proc)
-            errors.seek(0)
-            tail = errors.read().decode("utf-8", "replace").strip().splitlines()[-3:]
-            detail = "; ".join(tail) or f"no URL within {timeout:g} s"
-            raise ViewerError("meshcat server", f"did not start ({detail})")
-    return MeshcatServer(process=proc, zmq_url=urls["zmq_url"], web_url=urls["web_url"])
-
-
-def _read_urls(proc: subprocess.Popen, timeout: float) -> dict[str, str]:
-    urls: dict[str, str] = {}
-    deadline = time.monotonic() + timeout
-    while len(urls) < 2:
-        left = deadline - time.monotonic()
-        if left <= 0 or proc.poll() is not None:
-            break
-        ready, _, _ = select.select([proc.stdout], [], [], left)
-        if not ready:
-            continue
-        line = proc.stdout.readline().decode("utf-8", "replace").strip()
-        key, _, value = line.partition("=")
-        if key in ("zmq_url", "web_url"):
-            urls[key] = value
-        elif not line and proc.poll() is not None:
-            break
-    return urls
-
-
-def _serve() -> None:  # pragma: no cover - runs in the server subprocess
-    """Entry point of the server subprocess started by :func:`start_server`."""
-    import threading
-
-    import tornado.httpserver
-    import tornado.netutil
-    import tornado.web
-    import zmq
-    from meshcat.servers import zmqserver as zs
-
-    class _LoopbackApp(tornado.web.Application):
-        bound_port = 0
-
-        def listen(self, port: int, address: str = "", **kwargs: object):  # type: ignore[override]
-            sockets = tornado.netutil.bind_sockets(port, address="127.0.0.1")
-            server = tornado.httpserver.HTTPServer(self, **kwargs)
-            server.add_sockets(sockets)
-            self.bound_port = sockets[0].getsockname()[1]
-            return server
-
-    class _LoopbackBridge(zs.ZMQWebSocketBridge):
-        def make_app(self):
-            return _LoopbackApp(
-                [
-                    (
-                        r"/static/(.*)",
-                        zs.StaticFileHandlerNoCache,
-                        {"path": zs.VIEWER_ROOT, "default_filename": zs.VIEWER_HTML},
-                    ),
-                    (r"/", zs.WebSocketHandler, {"bridge": self}),
-                ]
-            )
-
-        def setup_zmq(self, url):
-            sock, stream, _ = super().setup_zmq(url)
-            return sock, stream, sock.getsockopt_string(zmq.LAST_ENDPOINT)
-
-    bridge = _LoopbackBridge(zmq_url="tcp://127.0.0.1:*", host="127.0.0.1", port=0)
-    bridge.fileserver_port = bridge.app.bound_port
-    bridge.web_url = f"http://127.0.0.1:{bridge.fileserver_port}/static/"
-    out = sys.stdout
-    out.write(f"zmq_url={bridge.zmq_url}\nweb_url={bridge.web_url}\n")
-    out.flush()
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, 1)
-
-    def _exit_on_eof() -> None:
-        sys.stdin.buffer.read()
-        os._exit(0)
-
-    threading.Thread(target=_exit_on_eof, daemon=True).start()
-    with contextlib.suppress(KeyboardInterrupt):
-        bridge.run()
-
-
-def _connect(zmq_url: str) -> meshcat.Visualizer:
-    with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL
-        return meshcat.Visualizer(zmq_url=zmq_url)
 
 
 # --- configurations ------------------------------------------------------------------------
@@ -310,92 +119,6 @@ def demo_trajectory(
     traj[:, 4] -= 0.5 * half45 * s * np.sin(w)
     traj[:, 5] += 0.8 * s * np.sin(w)
     return traj
-
-
-def read_actuator_csv(
-    path: str | os.PathLike, params: Params | None = None
-) -> tuple[np.ndarray | None, np.ndarray]:
-    """Read actuator vectors from a CSV file.
-
-    Columns ``L1, L2, L3, L4, L5, theta6`` (m, rad), optionally preceded by a time
-    column ``t`` (s). A header row is optional; with one, columns are taken by name
-    (extra columns are ignored), without one the file has 6 or 7 columns.
-
-    Args:
-        path: The CSV file.
-        params: When given, every row is checked against the strokes.
-
-    Returns:
-        ``(t, A)``: the times (N,) or ``None``, and the actuators (N, 6).
-
-    Raises:
-        InputError: Unreadable file, bad header, wrong column count, non-numbers.
-        OutOfStrokeError: Some row outside the strokes (the row is named).
-    """
-    what = f"CSV {os.fspath(path)}"
-    try:
-        with open(path, newline="") as fh:
-            rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
-    except OSError as exc:
-        raise InputError(what, path, f"cannot read: {exc.strerror}") from None
-    except (UnicodeDecodeError, csv.Error) as exc:
-        raise InputError(what, path, f"not a CSV file: {exc}") from None
-    if not rows:
-        raise InputError(what, path, "no rows")
-    header = [c.strip() for c in rows[0]]
-    first_line = 1
-    if not all(_is_number(c) for c in header):
-        missing = [n for n in ACTUATOR_NAMES if n not in header]
-        if missing:
-            raise InputError(
-                what, header, "header lacks column(s) " + ", ".join(missing) + " (need L1..theta6)"
-            )
-        cols = [header.index(n) for n in ACTUATOR_NAMES]
-        t_col = header.index("t") if "t" in header else None
-        rows, first_line = rows[1:], 2
-        if not rows:
-            raise InputError(what, path, "a header and no data")
-    else:
-        if len(header) not in (6, 7):
-            raise InputError(
-                what, header, f"expected 6 columns (L1..theta6) or 7 (t, L1..), got {len(header)}"
-            )
-        t_col = 0 if len(header) == 7 else None
-        cols = list(range(len(header) - 6, len(header)))
-    width = len(rows[0]) if first_line == 1 else len(header)
-    values = np.empty((len(rows), 7))
-    for k, row in enumerate(rows):
-        line = first_line + k
-        if len(row) != width:
-            raise InputError(what, row, f"line {line}: {len(row)} columns, expected {width}")
-        try:
-            picked = [float(row[c]) for c in ([t_col] if t_col is not None else []) + cols]
-        except ValueError:
-            raise InputError(what, row, f"line {line}: not a number") from None
-        if not all(math.isfinite(v) for v in picked):
-            raise InputError(what, row, f"line {line}: non-finite value")
-        values[k, 7 - len(picked) :] = picked
-    A = values[:, 1:]
-    t = values[:, 0].copy() if t_col is not None else None
-    if t is not None and t.size > 1 and not np.all(np.diff(t) > 0):
-        raise InputError(what, path, "the time column t must increase strictly")
-    if params is not None:
-        for k, a in enumerate(A):
-            try:
-                check_actuators(params, a)
-            except OutOfStrokeError as exc:
-                raise OutOfStrokeError(
-                    [(f"{n} (line {first_line + k})", *rest) for n, *rest in exc.violations]
-                ) from None
-    return t, A
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 # --- the viewer -----------------------------------------------------------------------------
@@ -430,7 +153,7 @@ class DpraViewer:
         self.frames = frames
         self.anchors = anchors
         self._server = server
-        self._finalizer = weakref.finalize(self, _stop_process, server.process) if server else None
+        self._finalizer = weakref.finalize(self, stop_process, server.process) if server else None
         self._q = np.zeros(dm.model.nq)
         self._frame_ids = [dm.frame_id(n) for n in FRAME_NAMES]
         self._anchor_ids = [dm.frame_id(n) for n in ANCHOR_NAMES]
@@ -522,6 +245,7 @@ class DpraViewer:
         *,
         play: bool = True,
         repetitions: int = 1,
+        progress: Callable[[float], None] | None = None,
     ) -> np.ndarray:
         """Record a meshcat animation of an actuator trajectory.
 
@@ -534,6 +258,7 @@ class DpraViewer:
             dt: Time between rows, s.
             play: Start playing when a page loads.
             repetitions: How many times the clip plays.
+            progress: Called with the fraction of the rows closed and recorded.
 
         Returns:
             The closed configurations, (N, 21).
@@ -560,11 +285,15 @@ class DpraViewer:
                 ) from None
             q = solve_closed_loop(self.dm, a, q, data=data, cdatas=cdatas).q
             qs[k] = q
+            if progress is not None and k % 16 == 0:
+                progress(0.8 * k / len(A))
         anim = meshcat.animation.Animation(default_framerate=1.0 / dt)
         for k, qk in enumerate(qs):
             with anim.at_frame(self.viewer, k) as frame:
                 for path, T in self._transforms(qk).items():
                     frame[path].set_transform(T)
+        if progress is not None:
+            progress(0.9)
         self.display(qs[0])
         self.viewer.set_animation(anim, play=play, repetitions=repetitions)
         return qs
@@ -722,7 +451,7 @@ def show(
             server = start_server()
             zmq_url = server.zmq_url
         try:
-            viewer = _connect(zmq_url)
+            viewer = connect(zmq_url)
         except Exception:
             if server is not None:
                 server.stop()
@@ -735,114 +464,3 @@ def show(
             server.stop()
         raise
     return dv
-
-
-# --- headless Chromium ----------------------------------------------------------------------
-
-
-def find_chromium() -> str:
-    """The Chromium executable: ``$DPRA_CHROMIUM``, else the first of
-    :data:`CHROMIUM_NAMES` on ``PATH``.
-
-    Raises:
-        BrowserNotFoundError: None found.
-    """
-    tried = []
-    env = os.environ.get("DPRA_CHROMIUM")
-    if env:
-        tried.append(f"$DPRA_CHROMIUM={env}")
-        found = shutil.which(env)
-        if found:
-            return found
-    for name in CHROMIUM_NAMES:
-        tried.append(name)
-        found = shutil.which(name)
-        if found:
-            return found
-    raise BrowserNotFoundError(tried)
-
-
-def screenshot_url(
-    url: str,
-    path: str | os.PathLike,
-    size: tuple[int, int] = (1024, 768),
-    *,
-    timeout: float = 60.0,
-    virtual_time_ms: int = 5000,
-    extra_flags: Sequence[str] = (),
-) -> Path:
-    """Load ``url`` in headless Chromium and write a PNG screenshot.
-
-    A fresh temporary profile is used and removed; Chromium is killed (its whole
-    process group) after ``timeout`` seconds.
-
-    Raises:
-        BrowserNotFoundError: No Chromium.
-        ViewerError: Chromium failed, timed out or wrote no PNG.
-    """
-    exe = find_chromium()
-    out = Path(path).resolve()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with contextlib.suppress(FileNotFoundError):
-        out.unlink()
-    width, height = (int(v) for v in size)
-    with tempfile.TemporaryDirectory(prefix="dpra-chromium-") as profile:
-        cmd = [
-            exe,
-            *CHROMIUM_FLAGS,
-            f"--user-data-dir={profile}",
-            f"--window-size={width},{height}",
-            f"--virtual-time-budget={int(virtual_time_ms)}",
-            *extra_flags,
-            f"--screenshot={out}",
-            url,
-        ]
-        proc = subprocess.Popen(
-            cmd,
-            stdin=subprocess.DEVNULL,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
-        try:
-            log, _ = proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-            raise ViewerError("screenshot", f"Chromium timed out after {timeout:g} s") from None
-        finally:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(proc.pid, signal.SIGKILL)  # helpers left behind, if any
-    if not out.is_file() or out.stat().st_size == 0:
-        tail = log.decode("utf-8", "replace").strip().splitlines()[-2:]
-        raise ViewerError(
-            "screenshot",
-            f"Chromium (exit {proc.returncode}) wrote no PNG to {out}: " + " | ".join(tail),
-        )
-    with open(out, "rb") as fh:
-        if fh.read(8) != b"\x89PNG\r\n\x1a\n":
-            raise ViewerError("screenshot", f"{out} is not a PNG")
-    return out
-
-
-def screenshot_html(
-    html: str,
-    path: str | os.PathLike,
-    size: tuple[int, int] = (1024, 768),
-    *,
-    timeout: float = 60.0,
-    virtual_time_ms: int = 5000,
-) -> Path:
-    """Render an HTML page (e.g. :meth:`DpraViewer.static_html`) to a PNG.
-
-    Raises:
-        BrowserNotFoundError: No Chromium.
-        ViewerError: Chromium failed, timed out or wrote no PNG.
-    """
-    with tempfile.TemporaryDirectory(prefix="dpra-html-") as tmp:
-        page = Path(tmp) / "scene.html"
-        page.write_text(html, encoding="utf-8")
-        return screenshot_url(
-            page.as_uri(), path, size, timeout=timeout, virtual_time_ms=virtual_time_ms
-        )
