@@ -9,9 +9,9 @@ import sys
 import time
 from pathlib import Path
 
-from ..cli import add_params_options, emit_json, params_from_args
 from ..errors import InputError
 from ..files import check_output_dir, check_output_file
+from ._options import add_params_options, emit_json, params_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
