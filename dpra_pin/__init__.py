@@ -25,6 +25,7 @@ from .errors import (
     NoAssemblyError,
     OutOfStrokeError,
     ParameterError,
+    SchedulerError,
     SingularityError,
     UnreachablePoseError,
 )
@@ -51,6 +52,7 @@ from .model import DpraModel, load
 from .params import ACTUATOR_NAMES, Params, load_params
 from .simulation import LinePath, simulate
 from .statics import static_forces
+from .sweep import run_sweep
 from .torques import torques_along_path, torques_along_trajectory
 from .workspace import orientational_workspace, positional_workspace
 
@@ -72,6 +74,7 @@ __all__ = [
     "PaperJacobian",
     "ParameterError",
     "Params",
+    "SchedulerError",
     "SingularityError",
     "UnreachablePoseError",
     "__version__",
@@ -96,6 +99,7 @@ __all__ = [
     "pose_from_xyzrpy",
     "positional_workspace",
     "run_checks",
+    "run_sweep",
     "simplified_jacobian",
     "simulate",
     "simulate_dynamics",

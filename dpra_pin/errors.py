@@ -19,6 +19,7 @@ __all__ = [
     "OutOfStrokeError",
     "ParameterError",
     "SamplingError",
+    "SchedulerError",
     "SingularityError",
     "UnreachablePoseError",
     "ViewerError",
@@ -197,6 +198,22 @@ class SamplingError(DpraError, RuntimeError):
             f"({requested} wanted): the design leaves (almost) no workspace; check the "
             "strokes and the joint limits"
         )
+
+
+class SchedulerError(DpraError, ConnectionError):
+    """A Dask scheduler that cannot be reached, or that has no workers, in time.
+
+    Attributes:
+        address: The scheduler's address as given.
+        timeout: Seconds waited.
+        reason: What went wrong.
+    """
+
+    def __init__(self, address: str, timeout: float, reason: str) -> None:
+        self.address = address
+        self.timeout = timeout
+        self.reason = " ".join(str(reason).split())  # one line
+        super().__init__(f"scheduler {address!r}: {self.reason} (waited {timeout:g} s)")
 
 
 class SingularityError(DpraError, ArithmeticError):
