@@ -366,3 +366,18 @@ def test_stewart_cone_limit_is_what_cuts_its_workspace(params):
     assert free.volume <= lim.volume < u_only.volume
     o = ws.stewart_orientational_workspace(params, layout, step=math.radians(2), limits=True)
     assert max(abs(v) for v in o.b_range) < math.radians(50)
+
+
+def test_the_three_orientational_workspaces_at_once(params):
+    step = math.radians(3.0)
+    for many, one in (
+        (ws.orientational_workspaces(params, step=step), ws.orientational_workspace),
+        (ws.stewart_orientational_workspaces(params, step=step), None),
+    ):
+        for o, kw in zip(many, ({}, {"limits": True}, {"interference": True}), strict=True):
+            ref = (
+                one(params, step=step, **kw)
+                if one
+                else ws.stewart_orientational_workspace(params, step=step, **kw)
+            )
+            np.testing.assert_array_equal(o.mask, ref.mask)

@@ -111,9 +111,7 @@ def run(args: argparse.Namespace) -> int:
         bar.part(0.55, 0.6, "DPRA section")
         sec = ws.positional_section(params, z, args.section_step)
         bar.part(0.6, 0.7, "DPRA orientational")
-        orient = ws.orientational_workspace(params, step=args.angle_step)
-        lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
-        free_or = ws.orientational_workspace(params, step=args.angle_step, interference=True)
+        orient, lim_or, free_or = ws.orientational_workspaces(params, step=args.angle_step)
         sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
             params,
             layout,
@@ -124,12 +122,8 @@ def run(args: argparse.Namespace) -> int:
         bar.part(0.85, 0.9, "Stewart section")
         sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
         bar.part(0.9, 1.0, "Stewart orientational")
-        sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
-        sp_lor = ws.stewart_orientational_workspace(
-            params, layout, step=args.angle_step, limits=True
-        )
-        sp_for = ws.stewart_orientational_workspace(
-            params, layout, step=args.angle_step, interference=True
+        sp_orient, sp_lor, sp_for = ws.stewart_orientational_workspaces(
+            params, layout, step=args.angle_step
         )
         bar(1.0)
     sweep = full.sweep

@@ -41,6 +41,7 @@ __all__ = [
     "central_from_platform1_batch",
     "collision_model",
     "orientational_workspace",
+    "orientational_workspaces",
     "positional_mask",
     "positional_section",
     "positional_workspace",
@@ -206,6 +207,50 @@ def positional_section(
     return Section(z, step, xs, ys, mask, float(mask.sum()) * step * step, lengths, curves)
 
 
+def _orientational_masks(params: Params, theta123, step: float, interference: bool):
+    """The grid, leg lengths and masks (strokes, limits, interference-free or ``None``)
+    of the orientational workspace at ``theta123``."""
+    t123 = [finite_number(v, "theta123") for v in theta123]
+    if len(t123) != 3:
+        raise InputError("theta123", theta123, "must be 3 numbers")
+    step, c = angle_grid(step)
+    A, Bm = np.meshgrid(c, c)
+    theta = np.zeros((A.size, 6))
+    theta[:, :3] = t123
+    theta[:, 3] = A.ravel()
+    theta[:, 4] = Bm.ravel()
+    legs = leg_joints_batch(params, theta)
+    L = legs[:, 3:, 2].T.copy()
+    positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
+    L[~positive] = np.nan
+    strokes = np.all(positive & (params.L45_min <= L) & (params.L45_max >= L), axis=0)
+    limits = strokes.copy()
+    limits[strokes] = within_limits(params, theta[strokes], legs[strokes])
+    free = None
+    if interference:
+        free = limits.copy()
+        if free.any():
+            bc = collision_model(params)
+            free[free] = bc.collision_free(bc.dm.configuration(theta[free], legs[free]))
+    return t123, step, c, A.shape, L, (strokes, limits, free)
+
+
+def _orientational(params, t123, step, c, shape, L, mask) -> OrientationalWorkspace:
+    return orientational_result(
+        ("theta4", "theta5"),
+        step,
+        c,
+        c,
+        mask.reshape(shape),
+        L.reshape(2, *shape),
+        params.L45_min,
+        params.L45_max,
+        t123,
+        "DPRA",
+        first=4,
+    )
+
+
 def orientational_workspace(
     params: Params,
     theta123: Sequence[float] = (0.0, 0.0, 0.9),
@@ -229,36 +274,19 @@ def orientational_workspace(
     Raises:
         InputError: A bad ``step`` or ``theta123``.
     """
-    t123 = [finite_number(v, "theta123") for v in theta123]
-    if len(t123) != 3:
-        raise InputError("theta123", theta123, "must be 3 numbers")
-    step, c = angle_grid(step)
-    A, Bm = np.meshgrid(c, c)
-    theta = np.zeros((A.size, 6))
-    theta[:, :3] = t123
-    theta[:, 3] = A.ravel()
-    theta[:, 4] = Bm.ravel()
-    legs = leg_joints_batch(params, theta)
-    L = legs[:, 3:, 2].T.copy()
-    positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
-    L[~positive] = np.nan
-    ok = np.all(positive & (params.L45_min <= L) & (params.L45_max >= L), axis=0)
-    if limits or interference:
-        ok &= within_limits(params, theta, legs)
-    if interference and ok.any():
-        dm = collision_model(params)
-        ok[ok] = dm.collision_free(dm.dm.configuration(theta[ok], legs[ok]))
-    shape = A.shape
-    return orientational_result(
-        ("theta4", "theta5"),
-        step,
-        c,
-        c,
-        ok.reshape(shape),
-        L.reshape(2, *shape),
-        params.L45_min,
-        params.L45_max,
-        t123,
-        "DPRA",
-        first=4,
+    t123, step, c, shape, L, (s, lim, free) = _orientational_masks(
+        params, theta123, step, interference
     )
+    mask = free if interference else lim if limits else s
+    return _orientational(params, t123, step, c, shape, L, mask)
+
+
+def orientational_workspaces(
+    params: Params,
+    theta123: Sequence[float] = (0.0, 0.0, 0.9),
+    step: float = DEFAULT_ANGLE_STEP,
+) -> tuple[OrientationalWorkspace, OrientationalWorkspace, OrientationalWorkspace]:
+    """The three orientational workspaces of :func:`orientational_workspace` (strokes
+    only, with limits, interference-free) from one computation of the grid."""
+    t123, step, c, shape, L, masks = _orientational_masks(params, theta123, step, True)
+    return tuple(_orientational(params, t123, step, c, shape, L, m) for m in masks)

@@ -46,6 +46,7 @@ __all__ = [
     "stewart_leg_lengths",
     "stewart_legs",
     "stewart_orientational_workspace",
+    "stewart_orientational_workspaces",
     "stewart_positional_mask",
     "stewart_positional_section",
     "stewart_positional_workspace",
@@ -347,6 +348,49 @@ def stewart_centre(params: Params, layout: StewartLayout | None = None, step: fl
     return np.array([0.0, 0.0, 0.5 * (zs[m].min() + zs[m].max())])
 
 
+def _stewart_orientational_masks(params, layout, centre, step, interference: bool):
+    layout = StewartLayout() if layout is None else layout
+    c0 = stewart_centre(params, layout) if centre is None else np.asarray(centre, float)
+    if c0.shape != (3,) or not np.all(np.isfinite(c0)):
+        raise InputError("centre", centre, "must be 3 finite numbers")
+    step, c = angle_grid(step)
+    A, Bm = np.meshgrid(c, c)
+    al, be = A.ravel(), Bm.ravel()
+    lengths = np.empty((6, al.size))
+    masks = np.zeros((3, al.size), dtype=bool)
+    n = CHUNK_POINTS // 8
+    for lo in range(0, al.size, n):
+        sl = slice(lo, min(al.size, lo + n))
+        P = np.broadcast_to(c0, (al[sl].size, 3))
+        R = yaw_pitch(al[sl], be[sl])
+        legs = stewart_legs(params, layout, P, R)
+        L, valid = legs.lengths.copy(), legs.valid
+        strokes = np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), axis=1)
+        limits = strokes & legs.within_limits(params)
+        free = limits.copy()
+        if interference and free.any():
+            free[free] = stewart_legs(params, layout, P[free], R[free]).clearance(params) > 0
+        masks[:, sl] = strokes, limits, free
+        L[~valid] = np.nan
+        lengths[:, sl] = L.T
+    return c0, step, c, A.shape, lengths, masks
+
+
+def _stewart_orientational(params, c0, step, c, shape, lengths, mask) -> OrientationalWorkspace:
+    return orientational_result(
+        ("alpha", "beta"),
+        step,
+        c,
+        c,
+        mask.reshape(shape),
+        lengths.reshape(6, *shape),
+        params.L13_min,
+        params.L13_max,
+        tuple(c0),
+        "Stewart",
+    )
+
+
 def stewart_orientational_workspace(
     params: Params,
     layout: StewartLayout | None = None,
@@ -370,40 +414,22 @@ def stewart_orientational_workspace(
             spherical joints within ``sph13_cone_limit``.
         interference: Also require that no two legs touch (implies ``limits``).
     """
-    layout = StewartLayout() if layout is None else layout
-    c0 = stewart_centre(params, layout) if centre is None else np.asarray(centre, float)
-    if c0.shape != (3,) or not np.all(np.isfinite(c0)):
-        raise InputError("centre", centre, "must be 3 finite numbers")
-    step, c = angle_grid(step)
-    A, Bm = np.meshgrid(c, c)
-    al, be = A.ravel(), Bm.ravel()
-    lengths = np.empty((6, al.size))
-    ok = np.zeros(al.size, dtype=bool)
-    n = CHUNK_POINTS // 8
-    for lo in range(0, al.size, n):
-        sl = slice(lo, min(al.size, lo + n))
-        P = np.broadcast_to(c0, (al[sl].size, 3))
-        R = yaw_pitch(al[sl], be[sl])
-        legs = stewart_legs(params, layout, P, R)
-        L, valid = legs.lengths.copy(), legs.valid
-        good = np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), axis=1)
-        if limits or interference:
-            good &= legs.within_limits(params)
-        if interference and good.any():
-            good[good] = stewart_legs(params, layout, P[good], R[good]).clearance(params) > 0
-        ok[sl] = good
-        L[~valid] = np.nan
-        lengths[:, sl] = L.T
-    shape = A.shape
-    return orientational_result(
-        ("alpha", "beta"),
-        step,
-        c,
-        c,
-        ok.reshape(shape),
-        lengths.reshape(6, *shape),
-        params.L13_min,
-        params.L13_max,
-        tuple(c0),
-        "Stewart",
+    c0, step, c, shape, lengths, masks = _stewart_orientational_masks(
+        params, layout, centre, step, interference
     )
+    mask = masks[2] if interference else masks[1] if limits else masks[0]
+    return _stewart_orientational(params, c0, step, c, shape, lengths, mask)
+
+
+def stewart_orientational_workspaces(
+    params: Params,
+    layout: StewartLayout | None = None,
+    centre: Sequence[float] | None = None,
+    step: float = DEFAULT_ANGLE_STEP,
+) -> tuple[OrientationalWorkspace, OrientationalWorkspace, OrientationalWorkspace]:
+    """The three yaw-pitch workspaces (strokes only, with limits, interference-free) of
+    :func:`stewart_orientational_workspace` from one computation of the grid."""
+    c0, step, c, shape, lengths, masks = _stewart_orientational_masks(
+        params, layout, centre, step, True
+    )
+    return tuple(_stewart_orientational(params, c0, step, c, shape, lengths, m) for m in masks)
