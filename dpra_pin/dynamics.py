@@ -65,6 +65,7 @@ from .closed_loop import check_actuators, solve_closed_loop
 from .errors import InputError, SingularityError
 from .jacobians import DEFAULT_THRESHOLD
 from .kinematics import inverse_kinematics, leg_joints
+from .kinematics.inputs import as_vector
 from .model import DpraModel
 from .params import Params
 from .statics import motor_torques
@@ -246,15 +247,7 @@ def _nonnegative(name: str, value: object) -> float:
 
 
 def _vec(name: str, value: object, n: int, unit: str) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(name, value, f"expected {n} numbers ({unit})") from None
-    if arr.shape != (n,):
-        raise InputError(name, value, f"expected {n} numbers ({unit}), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(name, value, "must be finite")
-    return arr
+    return as_vector(value, n, f"{name} ({unit})")
 
 
 def _wrench(force: object, moment: object) -> np.ndarray:

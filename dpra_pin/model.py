@@ -17,6 +17,7 @@ import pinocchio as pin
 
 from .description import ClosureSpec, load_closures, srdf_string, urdf_string
 from .errors import InputError
+from .kinematics.inputs import as_vector
 from .params import Params, load_params
 
 __all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "load"]
@@ -112,7 +113,7 @@ class DpraModel:
         Raises:
             InputError: ``q`` is not 21 finite numbers.
         """
-        qv = _vector(q, self.model.nq, "q")
+        qv = as_vector(q, self.model.nq, "q")
         return {name: float(qv[k]) for k, name in enumerate(self.joint_names)}
 
     def q_from_joint_values(self, values: Mapping[str, object]) -> np.ndarray:
@@ -131,17 +132,7 @@ class DpraModel:
         missing = [n for n in names if n not in values]
         if missing:
             raise InputError("joint values", missing, "missing joints: " + ", ".join(missing))
-        return _vector([values[n] for n in names], self.model.nq, "joint values")
-
-
-def _vector(value: object, n: int, what: str) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(what, value, f"must be {n} numbers") from None
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-        raise InputError(what, value, f"must be {n} finite numbers")
-    return arr
+        return as_vector([values[n] for n in names], self.model.nq, "joint values")
 
 
 def _q_index(model: pin.Model, joint: str) -> int:
