@@ -175,7 +175,15 @@ def run(args: argparse.Namespace) -> int:
         from ..workspace_plots import plot_all
 
         with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
-            written = plot_all(params, args.plots, layout=layout, z=z, progress=bar)
+            written = plot_all(
+                params,
+                args.plots,
+                layout=layout,
+                z=z,
+                section_step=args.section_step,
+                angle_step=args.angle_step,
+                progress=bar,
+            )
         out["plots"] = [str(p) for p in written]
         for path in written:
             sys.stderr.write(f"wrote {path}\n")
