@@ -65,6 +65,7 @@ from .closed_loop import check_actuators, solve_closed_loop
 from .errors import InputError, SingularityError
 from .jacobians import DEFAULT_THRESHOLD
 from .kinematics import inverse_kinematics, leg_joints
+from .kinematics.inputs import as_vector
 from .model import DpraModel, check_model
 from .params import Params
 from .statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, motor_torques
@@ -257,11 +258,9 @@ def closed_loop_dynamics(
 
 
 def _vec(name: str, value: object, n: int, unit: str, bound: float) -> np.ndarray:
-    arr = real_array(value, name, f"{n} numbers ({unit})")
-    if arr.shape != (n,):
-        raise InputError(name, value, f"expected {n} numbers ({unit}), got shape {arr.shape}")
+    arr = as_vector(value, n, f"{name} ({unit})")
     if not np.all(np.abs(arr) <= bound):
-        raise InputError(name, value, f"must be finite, each within +-{bound:g} {unit}")
+        raise InputError(name, value, f"each component must be within +-{bound:g} {unit}")
     return arr
 
 

@@ -17,12 +17,13 @@ import pinocchio as pin
 
 from .description import ClosureSpec, load_closures, srdf_string, urdf_string
 from .errors import InputError, InputTypeError
+from .kinematics.inputs import as_vector
 from .params import Params, check_params, load_params
 from .validation import MAX_ANGLE, real_array
 
 __all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "check_model", "load"]
 
-#: The central axis joints theta1..theta6 (geometry.md).
+#: The central axis joints theta1..theta6 (docs/geometry.md).
 CENTRAL_JOINTS: tuple[str, ...] = tuple(f"theta{k}" for k in range(1, 7))
 #: The joints of each leg, in chain order: (u1, u2, prismatic), legs 1..5.
 LEG_JOINTS: tuple[tuple[str, str, str], ...] = tuple(
@@ -108,7 +109,7 @@ class DpraModel:
         Raises:
             InputError: ``q`` is not 21 finite numbers.
         """
-        return _vector(q, self.model.nq, "q")[self.actuated_idx].copy()
+        return as_vector(q, self.model.nq, "q")[self.actuated_idx].copy()
 
     def as_configuration(self, q: object, what: str = "q") -> np.ndarray:
         """``q`` validated: a float array of the model's ``nq`` (21) finite numbers, each
@@ -117,7 +118,7 @@ class DpraModel:
         Raises:
             InputError: Anything else (an :class:`InputTypeError` for non-numbers).
         """
-        qv = _vector(q, self.model.nq, what)
+        qv = as_vector(q, self.model.nq, what)
         if not np.all(np.abs(qv) <= MAX_ANGLE):
             raise InputError(what, q, f"each joint must be within +-{MAX_ANGLE:g} (rad, m)")
         return qv
@@ -136,7 +137,7 @@ class DpraModel:
         Raises:
             InputError: ``q`` is not 21 finite numbers.
         """
-        qv = _vector(q, self.model.nq, "q")
+        qv = as_vector(q, self.model.nq, "q")
         return {name: float(qv[k]) for k, name in enumerate(self.joint_names)}
 
     def q_from_joint_values(self, values: Mapping[str, object]) -> np.ndarray:
@@ -155,16 +156,7 @@ class DpraModel:
         missing = [n for n in names if n not in values]
         if missing:
             raise InputError("joint values", missing, "missing joints: " + ", ".join(missing))
-        return _vector([values[n] for n in names], self.model.nq, "joint values")
-
-
-def _vector(value: object, n: int, what: str) -> np.ndarray:
-    arr = real_array(value, what, f"{n} numbers")
-    if arr.shape != (n,):
-        raise InputError(what, value, f"must be {n} numbers, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(what, value, f"must be {n} finite numbers")
-    return arr
+        return as_vector([values[n] for n in names], self.model.nq, "joint values")
 
 
 def check_model(dm: object, what: str = "dm") -> DpraModel:

@@ -11,7 +11,7 @@ import csv
 import io
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +29,10 @@ MAX_CSV_BYTES = 64 << 20
 
 
 def write_trajectory_csv(
-    times: Sequence[float], actuators: np.ndarray, path: str | os.PathLike
+    times: Sequence[float],
+    actuators: np.ndarray,
+    path: str | os.PathLike,
+    columns: Mapping[str, np.ndarray] | None = None,
 ) -> Path:
     """Write ``t,L1,..,theta6`` rows (floats in ``repr`` precision), atomically
     (:func:`dpra_pin.files.atomic_write`).
@@ -38,6 +41,8 @@ def write_trajectory_csv(
         times: The instants (s), shape (N,).
         actuators: The actuator vectors (m, rad), shape (N, 6).
         path: The file to write.
+        columns: More named columns of N values each (e.g. the tool pose and the
+            joints), after the actuators; :func:`read_actuator_csv` skips them.
 
     Returns:
         The path written.
@@ -53,9 +58,14 @@ def write_trajectory_csv(
         raise InputError("trajectory", "(times, actuators)", "must be finite")
     buffer = io.StringIO(newline="")
     writer = csv.writer(buffer)
-    writer.writerow(["t", *ACTUATOR_NAMES])
-    for tk, a in zip(t.tolist(), A.tolist(), strict=True):
-        writer.writerow([repr(tk), *(repr(x) for x in a)])
+    extra = dict(columns or {})
+    writer.writerow(["t", *ACTUATOR_NAMES, *extra])
+    columns_in = [real_array(c, f"column {k}", "N numbers") for k, c in extra.items()]
+    if any(c.shape != t.shape or not np.all(np.isfinite(c)) for c in columns_in):
+        raise InputError("columns", list(extra), f"each must be {t.size} finite numbers")
+    values = np.column_stack([A, *columns_in])
+    for tk, row in zip(t.tolist(), values.tolist(), strict=True):
+        writer.writerow([repr(tk), *(repr(x) for x in row)])
     path = atomic_write(path, buffer.getvalue(), "csv")
     return path
 

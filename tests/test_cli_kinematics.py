@@ -32,8 +32,18 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
         "method",
         "within_limits",
         "limit_violations",
+        "iterations_per_mechanism",
+        "joints",
+        "units",
     }
     assert out["within_limits"] is True and out["limit_violations"] == []
+    # every joint of the open tree, by name: the central ones are the reference chain's
+    assert len(out["joints"]) == 21
+    np.testing.assert_allclose([out["joints"][f"theta{k}"] for k in range(1, 7)], th, atol=1e-9)
+    legs = leg_joint_angles(params, th)
+    for i in range(5):
+        for j, kind in enumerate(("u1", "u2", "prismatic")):
+            assert out["joints"][f"leg{i + 1}_{kind}"] == pytest.approx(legs[i, j], abs=1e-9)
     R, O = central_chain(params, th)["tool"]
     np.testing.assert_allclose(out["position"], O, atol=1e-10)
     np.testing.assert_allclose(out["rotation"], R, atol=1e-10)
@@ -70,7 +80,7 @@ def test_ik_json_matches_the_reference_legs(params, rng, capsys):
 def test_dk_human_table(capsys, params):
     assert main(["dk", "0.941", "0.941", "0.941242", "0.714898", "0.714898", "0"]) == 0
     out = capsys.readouterr().out
-    # geometry.md: O6_z = 1775.763 mm at home for h2 = 0; Base-2 lifts it by h2
+    # docs/geometry.md: O6_z = 1775.763 mm at home for h2 = 0; Base-2 lifts it by h2
     assert f"{1775.763 + params.h2 * 1e3:.3f}" in out
     assert "theta3" in out and "constant-jacobian" in out
 
@@ -99,6 +109,7 @@ def test_bad_input_is_one_line_exit_2(argv, words, capsys):
     assert "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_check_passes_and_reports_json(capsys):
     assert main(["check", "--samples", "40", "--seed", "3", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -109,6 +120,7 @@ def test_check_passes_and_reports_json(capsys):
     assert "grid_iterations_max" in out["stats"]
 
 
+@pytest.mark.slow
 def test_check_fails_when_a_tolerance_is_broken(dm, monkeypatch, capsys):
     import dpra_pin.checks as checks
 
@@ -124,6 +136,7 @@ def test_check_fails_when_a_tolerance_is_broken(dm, monkeypatch, capsys):
     assert not run_checks(dm, 5).passed
 
 
+@pytest.mark.slow
 def test_check_flags_ill_conditioned_configurations(capsys):
     # cond(J) of the DPRA is about 14-31 across the workspace (dpra check's stats): a
     # threshold of 10 must flag configurations and fail

@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from ..checks import DEFAULT_COND_THRESHOLD, MAX_CHECK_SAMPLES
+from ..progress import ProgressBar
 from ._options import add_params_options, count, emit_json, params_from_args, real, seed
 
 
@@ -23,15 +24,17 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--samples",
         type=count(1, MAX_CHECK_SAMPLES),
         default=1000,
-        help=f"random samples, 1 to {MAX_CHECK_SAMPLES} (1000)",
+        help=f"random configurations within the joint limits, 1 to {MAX_CHECK_SAMPLES}",
     )
-    parser.add_argument("--seed", type=seed, default=0, help="random seed, >= 0 (0)")
+    parser.add_argument(
+        "--seed", type=seed, default=0, help="random seed of the configurations, >= 0"
+    )
     parser.add_argument(
         "--cond-threshold",
         type=real(1.0, 1e16, low_open=True),
         default=DEFAULT_COND_THRESHOLD,
         metavar="C",
-        help="flag configurations whose Jacobian condition number exceeds C (1000)",
+        help="fail configurations whose Jacobian condition number exceeds C",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
@@ -44,7 +47,10 @@ def run(args: argparse.Namespace) -> int:
     from ..model import load
 
     dm = load(params_from_args(args))
-    report = run_checks(dm, args.samples, args.seed, cond_threshold=args.cond_threshold)
+    with ProgressBar("dpra check", enabled=not args.json) as bar:
+        report = run_checks(
+            dm, args.samples, args.seed, cond_threshold=args.cond_threshold, progress=bar
+        )
     if args.json:
         emit_json(report.as_dict())
     else:

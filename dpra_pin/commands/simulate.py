@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from ..files import check_output_dir, check_output_file
+from ..progress import ProgressBar
 from ..simulation import MAX_PERIOD, MIN_PERIOD
 from ._options import add_params_options, emit_json, params_from_args, real
 
@@ -37,13 +38,18 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(-0.6, 0, 1.7) -> (0.6, 0, 1.7) m, R = I, 200 mm/s with 0.1 s ramps. Reports the "
         "path deviation (distance of O6 from the line).",
     )
-    parser.add_argument("--jacobian", choices=("full", "simplified"), default="full")
+    parser.add_argument(
+        "--jacobian",
+        choices=("full", "simplified"),
+        default="full",
+        help="the control loop's Jacobian: the paper's full (Eq. 28) or simplified (Eq. 28')",
+    )
     parser.add_argument(
         "--period",
         type=_period,
         default=1e-3,
         metavar="S",
-        help="control period in s (default 0.001), or 'measured': this machine's median cycle time",
+        help="control period (s), or 'measured': this machine's median cycle time",
     )
     parser.add_argument("--delay", action="store_true", help="apply each command one period late")
     parser.add_argument(
@@ -52,7 +58,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
     )
     parser.add_argument("--plots", metavar="DIR", help="write Fig. 13/14-like PNGs to DIR")
-    parser.add_argument("--csv", metavar="FILE", help="write the actuator trajectory (CSV)")
+    parser.add_argument(
+        "--csv",
+        metavar="FILE",
+        help="write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
+        "yaw and the 21 joints by name (s, m, rad); 'dpra view --animate FILE' plays it",
+    )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
     parser.set_defaults(func=run)
@@ -73,14 +84,21 @@ def run(args: argparse.Namespace) -> int:
         period = measure_cycle(params, args.jacobian).median_s
     result = simulate(params, jacobian=args.jacobian, period=period, delay=args.delay)
     out = result.summary()
+    written = []
     if args.csv:
-        write_csv(result, args.csv)
+        written.append(write_csv(result, args.csv))
         out["csv"] = args.csv
     if args.plots:
-        out["plots"] = [str(p) for p in plot_simulation(result, args.plots)]
+        plots = plot_simulation(result, args.plots)
+        written += plots
+        out["plots"] = [str(p) for p in plots]
     if args.table:
-        own = {k: measure_cycle(params, k).median_s for k in ("full", "simplified")}
-        out["table"] = deviation_table(params, own)
+        with ProgressBar("dpra simulate --table", enabled=not args.json) as bar:
+            own = {k: measure_cycle(params, k).median_s for k in ("full", "simplified")}
+            bar(0.02)
+            out["table"] = deviation_table(params, own, progress=bar.part(0.02, 1.0))
+    for path in written:
+        sys.stderr.write(f"wrote {path}\n")
     if out["over_speed_limit"] or not out["within_limits"]:
         sys.stderr.write(
             "dpra simulate: warning: "
@@ -102,10 +120,10 @@ def run(args: argparse.Namespace) -> int:
     lines = [
         f"velocity control, {out['jacobian']} Jacobian, period {out['period_s'] * 1e3:.4g} ms"
         f"{', one-period delay' if out['delay'] else ''}: {out['cycles']} cycles",
-        f"path deviation: max {out['max_deviation_mm']:.4f} mm, "
-        f"RMS {out['rms_deviation_mm']:.4f} mm",
-        f"tracking error (vs the timed profile): max {out['max_tracking_error_mm']:.4f} mm; "
-        f"orientation error max {out['max_orientation_error_rad']:.3g} rad",
+        f"path deviation: max {out['max_deviation_m'] * 1e3:.4f} mm, "
+        f"RMS {out['rms_deviation_m'] * 1e3:.4f} mm",
+        f"tracking error (vs the timed profile): max {out['max_tracking_error_m'] * 1e3:.4f} "
+        f"mm; orientation error max {out['max_orientation_error_rad']:.3g} rad",
         "largest commanded speed / drive speed limit: "
         + ", ".join(f"{u * 100:.0f} %" for u in out["speed_use"])
         + " (L1..L5, theta6)",
@@ -113,17 +131,25 @@ def run(args: argparse.Namespace) -> int:
         f"margin {out['min_limit_margin']:.4g} ({out['min_limit_margin_joint']})",
     ]
     if "table" in out:
-        lines.append("")
-        lines.append(f"{'jacobian':<11}{'period':<28}{'delay':<7}{'max mm':>9}{'RMS mm':>9}")
-        for row in out["table"]:
-            label = f"{row['period_label']} {row['period_s'] * 1e3:.3g} ms"
-            lines.append(
-                f"{row['jacobian']:<11}{label:<28}"
-                f"{'yes' if row['delay'] else 'no':<7}{row['max_deviation_mm']:>9.4f}"
-                f"{row['rms_deviation_mm']:>9.4f}"
+        table = [
+            (
+                row["jacobian"],
+                f"{row['period_label']}, {row['period_s'] * 1e3:.3g} ms",
+                "yes" if row["delay"] else "no",
+                f"{row['max_deviation_m'] * 1e3:.4f}",
+                f"{row['rms_deviation_m'] * 1e3:.4f}",
             )
-    for key in ("csv", "plots"):
-        if key in out:
-            lines.append(f"{key}: {out[key]}")
+            for row in out["table"]
+        ]
+        head = ("jacobian", "period", "delay", "max (mm)", "RMS (mm)")
+        widths = [max(len(r[k]) for r in [head, *table]) for k in range(5)]
+        lines.append("")
+        for r in [head, *table]:
+            lines.append(
+                "  ".join(
+                    v.ljust(w) if k < 3 else v.rjust(w)
+                    for k, (v, w) in enumerate(zip(r, widths, strict=True))
+                )
+            )
     sys.stdout.write("\n".join(lines) + "\n")
     return 0

@@ -9,6 +9,7 @@ import time
 
 from ..errors import InputError
 from ..files import check_output_dir
+from ..progress import ProgressBar
 from ..workspace.grid import (
     MAX_ANGLE_STEP,
     MAX_SECTION_STEP,
@@ -43,38 +44,38 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=real(MIN_STEP, MAX_STEP, unit="m"),
         default=0.01,
         metavar="M",
-        help=f"voxel edge (m, {MIN_STEP:g} to {MAX_STEP:g}), default 0.01",
+        help=f"voxel edge (m, {MIN_STEP:g} to {MAX_STEP:g})",
     )
     parser.add_argument(
-        "--z", type=number, default=0.83, metavar="M", help="height of the section (m), 0.83"
+        "--z", type=number, default=0.83, metavar="M", help="height of the section (m)"
     )
     parser.add_argument(
         "--section-step",
         type=real(MIN_SECTION_STEP, MAX_SECTION_STEP, unit="m"),
         default=0.002,
         metavar="M",
-        help=f"pixel edge (m, {MIN_SECTION_STEP:g} to {MAX_SECTION_STEP:g}), 0.002",
+        help=f"pixel edge of the sections (m, {MIN_SECTION_STEP:g} to {MAX_SECTION_STEP:g})",
     )
     parser.add_argument(
         "--angle-step",
         type=real(MIN_ANGLE_STEP, MAX_ANGLE_STEP, unit="rad"),
         default=math.radians(0.25),
         metavar="RAD",
-        help="pixel edge of the orientational grids (rad), 0.25 deg",
+        help="pixel edge of the orientational grids (rad; default 0.004363 = 0.25 deg)",
     )
     parser.add_argument(
         "--beta-b",
         type=real(0.0, math.radians(60.0), unit="rad"),
         default=math.radians(15.0),
         metavar="RAD",
-        help="Stewart layout: half angle of a base anchor pair (rad), 15 deg",
+        help="Stewart layout: half angle of a base anchor pair (rad; default 0.2618 = 15 deg)",
     )
     parser.add_argument(
         "--beta-p",
         type=real(0.0, math.radians(60.0), unit="rad"),
         default=math.radians(15.0),
         metavar="RAD",
-        help="Stewart layout: half angle of a platform anchor pair (rad), 15 deg",
+        help="Stewart layout: half angle of a platform anchor pair (rad; default 0.2618 = 15 deg)",
     )
     parser.add_argument("--plots", metavar="DIR", help="write PNG and SVG plots to DIR")
     parser.add_argument(
@@ -143,41 +144,36 @@ def run(args: argparse.Namespace) -> int:
             "minutes); give a larger step or --allow-long",
         )
 
-    def bar(label):
-        return None if args.json else ws.Progress(label)
-
     t0 = time.perf_counter()
-    p1 = bar("DPRA positional")
-    try:
-        full, lim, free = ws.positional_workspace(params, step, progress=p1, interference=True)
-    finally:
-        if p1:
-            p1.close()
-    if full.sweep.counts[0] == 0:
-        raise InputError(
-            "params",
-            "(the values given)",
-            "the positional workspace is empty: no Platform-1 "
-            "position has L1..L3 within their strokes",
+    with ProgressBar("dpra workspace", enabled=not args.json) as bar:
+        full, lim, free = ws.positional_workspace(
+            params, step, progress=bar.part(0.0, 0.55, "DPRA positional"), interference=True
         )
-    sec = ws.positional_section(params, z, args.section_step)
-    orient = ws.orientational_workspace(params, step=args.angle_step)
-    lim_or = ws.orientational_workspace(params, step=args.angle_step, limits=True)
-    free_or = ws.orientational_workspace(params, step=args.angle_step, interference=True)
-    p2 = bar("Stewart positional")
-    try:
+        if full.sweep.counts[0] == 0:
+            raise InputError(
+                "params",
+                "(the values given)",
+                "the positional workspace is empty: no Platform-1 position has L1..L3 "
+                "within their strokes",
+            )
+        bar.part(0.55, 0.6, "DPRA section")
+        sec = ws.positional_section(params, z, args.section_step)
+        bar.part(0.6, 0.7, "DPRA orientational")
+        orient, lim_or, free_or = ws.orientational_workspaces(params, step=args.angle_step)
         sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
-            params, layout, step, progress=p2, interference=True
+            params,
+            layout,
+            step,
+            progress=bar.part(0.7, 0.85, "Stewart positional"),
+            interference=True,
         )
-    finally:
-        if p2:
-            p2.close()
-    sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
-    sp_orient = ws.stewart_orientational_workspace(params, layout, step=args.angle_step)
-    sp_lor = ws.stewart_orientational_workspace(params, layout, step=args.angle_step, limits=True)
-    sp_for = ws.stewart_orientational_workspace(
-        params, layout, step=args.angle_step, interference=True
-    )
+        bar.part(0.85, 0.9, "Stewart section")
+        sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
+        bar.part(0.9, 1.0, "Stewart orientational")
+        sp_orient, sp_lor, sp_for = ws.stewart_orientational_workspaces(
+            params, layout, step=args.angle_step
+        )
+        bar(1.0)
     sweep = full.sweep
 
     def ratio(a, b):
@@ -226,7 +222,19 @@ def run(args: argparse.Namespace) -> int:
     if args.plots:
         from ..workspace_plots import plot_all
 
-        out["plots"] = [str(p) for p in plot_all(params, args.plots, layout=layout, z=z)]
+        with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
+            written = plot_all(
+                params,
+                args.plots,
+                layout=layout,
+                z=z,
+                section_step=args.section_step,
+                angle_step=args.angle_step,
+                progress=bar,
+            )
+        out["plots"] = [str(p) for p in written]
+        for path in written:
+            sys.stderr.write(f"wrote {path}\n")
     out["total_time_s"] = time.perf_counter() - t0
     if args.json:
         emit_json(out)

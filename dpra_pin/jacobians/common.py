@@ -85,7 +85,9 @@ def theta_list(theta: object) -> list:
     """:func:`as_theta` as a list of floats (fast for a float array, the usual input)."""
     if type(theta) is np.ndarray and theta.dtype == np.float64 and theta.shape == (6,):
         t = theta.tolist()
-        if _isfinite(t[0] + t[1] + t[2] + t[3] + t[4] + t[5]):
+        if _isfinite(t[0] + t[1] + t[2] + t[3] + t[4] + t[5]) and (
+            -MAX_ANGLE <= min(t) and max(t) <= MAX_ANGLE
+        ):
             return t
     return as_theta(theta).tolist()
 
@@ -94,7 +96,9 @@ def legs_list(legs: object) -> list:
     """:func:`as_legs` as a list of five ``[u1, u2, L]``."""
     if type(legs) is np.ndarray and legs.dtype == np.float64 and legs.shape == (5, 3):
         lg = legs.tolist()
-        if _isfinite(sum(lg[0]) + sum(lg[1]) + sum(lg[2]) + sum(lg[3]) + sum(lg[4])):
+        if _isfinite(sum(lg[0]) + sum(lg[1]) + sum(lg[2]) + sum(lg[3]) + sum(lg[4])) and all(
+            -MAX_ANGLE <= min(r) and max(r) <= MAX_ANGLE for r in lg
+        ):
             return lg
     return as_legs(legs).tolist()
 
