@@ -78,6 +78,7 @@ __all__ = [
     "DEFAULT_TIMEOUT",
     "ERROR_KINDS",
     "MAX_DESIGNS",
+    "MAX_POINTS",
     "METRICS",
     "PARAMETER_NAMES",
     "DesignResult",
@@ -123,7 +124,7 @@ DEFAULT_ANGLE_STEP = math.radians(0.5)
 DEFAULT_POINTS = 200
 #: Largest number of designs in one sweep.
 MAX_DESIGNS = 1_000_000
-_MAX_POINTS = 100_000
+MAX_POINTS = 100_000
 _MAX_STEP = 0.25  # m, as ``dpra workspace``
 
 #: ``DesignResult.error_kind`` values: the design itself failed (a DpraError, such as
@@ -276,9 +277,9 @@ def design_samples(ranges: Sequence[VaryRange], n: int, seed: int = 0) -> list[d
 
 
 def _seed(seed: object) -> int:
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError("seed", seed, "must be an integer >= 0")
-    return int(seed)
+    from .validation import check_seed
+
+    return check_seed(seed)
 
 
 # ------------------------------------------------------------------------------------
@@ -325,15 +326,20 @@ class SweepSettings:
         if self.angle_step > math.radians(10.0):
             raise InputError("angle step", self.angle_step, "must be <= 10 deg")
         p = self.points
-        if isinstance(p, bool) or not isinstance(p, (int, np.integer)) or not 1 <= p <= _MAX_POINTS:
-            raise InputError("points", p, f"must be an integer in [1, {_MAX_POINTS}]")
+        if isinstance(p, bool) or not isinstance(p, (int, np.integer)) or not 1 <= p <= MAX_POINTS:
+            raise InputError("points", p, f"must be an integer in [1, {MAX_POINTS}]")
         _seed(self.seed)
         if not isinstance(self.interference, bool):
             raise InputError("interference", self.interference, "must be True or False")
-        for name in ("force", "moment", "payload"):
-            v = _finite(getattr(self, name), name)
-            if v < 0.0:
-                raise InputError(name, v, "must be >= 0")
+        from .statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
+        from .validation import check_real
+
+        for name, bound, unit in (
+            ("force", MAX_FORCE, "N"),
+            ("moment", MAX_MOMENT, "N m"),
+            ("payload", MAX_PAYLOAD, "kg"),
+        ):
+            check_real(getattr(self, name), name, 0.0, bound, unit=unit)
 
     def as_dict(self) -> dict[str, float]:
         """The settings as ``{name: value}`` (SI)."""

@@ -298,6 +298,35 @@ def test_fuzz_view(base, data):
     fuzz(argv)
 
 
+@settings(FUZZ, max_examples=12)
+@given(data=st.data())
+def test_fuzz_sweep(base, data):
+    argv = data.draw(
+        _cmd(
+            "sweep",
+            st.sampled_from(
+                [
+                    ["--vary", "cp=0.01:0.03:2"],
+                    ["--vary", "h2=0.04:0.06:2", "--vary", "cp=0.02:0.02:1"],
+                    ["--vary", "cp=0.01:0.03", "--samples", "2"],
+                    ["--vary", "cp=0.01:0.03:0"],
+                    ["--vary", "cp=x"],
+                    ["--vary", "nokey=1:2:2"],
+                    [],
+                ]
+            ),
+            st.tuples(st.just("--step"), number_word(0.15, 0.25)).map(list),
+            st.tuples(st.just("--angle-step"), number_word(0.1, 0.1745)).map(list),
+            st.tuples(st.just("--points"), st.sampled_from(["3", "2", "0", "1e6", "x"])).map(list),
+            option("--seed", st.sampled_from(["1", "-1", "1e3"])),
+            st.just(["--workers", "0", "--no-interference", "--no-plots"]),
+            st.tuples(st.just("-o"), output_path(base, "csv")).map(list),
+            flag("--json"),
+        )
+    )
+    fuzz(argv)
+
+
 def test_the_generators_reach_both_sides():
     """The generated command lines are neither all refused nor all accepted."""
     if STATS["inputs"] < 100:

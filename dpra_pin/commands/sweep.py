@@ -11,7 +11,9 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..files import check_output_dir, check_output_file
-from ._options import add_params_options, emit_json, params_from_args
+from ..sweep import MAX_DESIGNS, MAX_POINTS
+from ..workspace.grid import MIN_STEP
+from ._options import add_params_options, count, emit_json, params_from_args, real, seed
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -36,17 +38,24 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="a parameter and its grid (repeatable); with --samples COUNT may be left out",
     )
     parser.add_argument(
-        "--samples", type=int, metavar="N", help="N random designs within the ranges"
+        "--samples",
+        type=count(1, MAX_DESIGNS),
+        metavar="N",
+        help="N random designs within the ranges",
     )
     parser.add_argument(
-        "--seed", type=int, default=0, help="seed of the sample and of the points (0)"
+        "--seed", type=seed, default=0, help="seed of the sample and of the points (0)"
     )
     parser.add_argument(
-        "--step", type=float, default=0.02, metavar="M", help="voxel edge (m), default 0.02"
+        "--step",
+        type=real(MIN_STEP, 0.25, unit="m"),
+        default=0.02,
+        metavar="M",
+        help="voxel edge (m), default 0.02",
     )
     parser.add_argument(
         "--angle-step",
-        type=float,
+        type=real(math.radians(0.01), math.radians(10.0), unit="rad"),
         default=math.radians(0.5),
         metavar="RAD",
         help="pixel edge of the orientational grid (rad), 0.5 deg",
@@ -58,7 +67,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--points",
-        type=int,
+        type=count(1, MAX_POINTS),
         default=200,
         metavar="N",
         help="workspace points per design for cond(J) and the torques (200)",
@@ -77,7 +86,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--workers",
-        type=int,
+        type=count(0, 1024),
         metavar="N",
         help="local worker processes (default: all cores; 0: in this process)",
     )
@@ -86,7 +95,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--timeout",
-        type=float,
+        type=real(0.0, 3600.0, low_open=True, unit="s"),
         default=10.0,
         metavar="S",
         help="seconds to wait for the scheduler and its first worker (10)",
@@ -98,7 +107,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--scheduler) and the per-task overhead; writes no table",
     )
     parser.add_argument(
-        "--repeats", type=int, default=3, metavar="N", help="--bench: runs per figure (3)"
+        "--repeats",
+        type=count(1, 1000),
+        default=3,
+        metavar="N",
+        help="--bench: runs per figure (3)",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
@@ -263,10 +276,15 @@ def _report(args, results, names, base, n_resumed, files, seconds) -> int:
         lines.append(f"the parameters' own design ({_values(results[ib])}): {verdict}")
     lines.append("main effects (range of the mean over each parameter / mean):")
     for k, e in effects.items():
-        lines.append(f"  {k:48s} " + "  ".join(f"{name} {100 * v:6.1f} %" for name, v in e.items()))
+        lines.append(f"  {k:48s} " + "  ".join(f"{name} {_percent(v)}" for name, v in e.items()))
     sys.stdout.write("\n".join(lines) + "\n")
     _wrote(files)
     return 0
+
+
+def _percent(v: float) -> str:
+    """``v`` as a percentage, or ``n/a`` (no successful design to compare)."""
+    return f"{100 * v:6.1f} %" if math.isfinite(v) else "   n/a  "
 
 
 def _wrote(files) -> None:

@@ -67,9 +67,9 @@ MIN_SECTION_STEP, MAX_SECTION_STEP = 2e-4, 0.05
 #: Largest number of pixels in a section (its arrays are held whole, ~130 bytes a pixel:
 #: 1 mm pixels over the default half width, 4.7 M, take ~15 s and 0.6 GB).
 MAX_SECTION_PIXELS = 5_000_000
-#: Range of the pixel edge of the orientational grids (rad): 0.01 deg to 5 deg (at
-#: least 36 pixels across the +-90 deg of an angle).
-MIN_ANGLE_STEP, MAX_ANGLE_STEP = math.radians(0.01), math.radians(5.0)
+#: Range of the pixel edge of the orientational grids (rad): 0.01 deg to 10 deg (at
+#: least 18 pixels across the +-90 deg of an angle).
+MIN_ANGLE_STEP, MAX_ANGLE_STEP = math.radians(0.01), math.radians(10.0)
 
 
 #: Largest number of grid points a single sweep may have.
