@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import re
 import time
 import warnings
 from collections import Counter
@@ -469,3 +470,84 @@ def test_fuzz_dynamics(dm, payload, q, da, tau):
     dq = np.zeros(21) if not isinstance(da, np.ndarray) or da.shape != (6,) else None
     call(dpra_pin.forward_dynamics, dyn, q, dq if dq is not None else np.zeros(21), tau)
     call(dpra_pin.simulate_dynamics, dyn, q, np.zeros(21), tau, 0.003, dt=1e-3)
+
+
+@settings(FUZZ, max_examples=12)
+@given(
+    designs=st.sampled_from(
+        [
+            [{"cp": 0.02}, {"cp": 0.03}],
+            [{"cp": 0.02}, {"h2": 0.05}],
+            [{"cp": "x"}],
+            [{"nokey": 1.0}],
+            [{"rB1": 1e300}],
+            [],
+            None,
+            [5],
+        ]
+    ),
+    base=PARAMS,
+    workers=st.sampled_from([0, 0, 0, -1, 1.5, "0"]),
+    points=scalar(1, 3, integer=True),
+)
+def test_fuzz_run_sweep(designs, base, workers, points):
+    from dpra_pin.sweep import SweepSettings
+
+    fast = call(
+        SweepSettings,
+        step=0.25,
+        angle_step=math.radians(10.0),
+        points=points,
+        interference=False,
+    )
+    if fast is not None:
+        call(dpra_pin.run_sweep, designs, base, fast, workers=workers, nan_ok=True)
+
+
+@settings(FUZZ, max_examples=8)
+@given(
+    path=st.sampled_from(["m.xml", "", "/proc/dpra/x", None, "/dev/full", "a/b/m.xml"]),
+    payload=scalar(0.0, 1e4),
+    timestep=scalar(1e-6, 0.1),
+)
+def test_fuzz_write_mjcf(tmp_path_factory, path, payload, timestep):
+    from dpra_pin.mjcf import MujocoSettings
+
+    base = tmp_path_factory.mktemp("mjcf")
+    target = base / path if isinstance(path, str) and path and not path.startswith("/") else path
+    mj = call(MujocoSettings, timestep=timestep)
+    if mj is not None:
+        call(dpra_pin.write_mjcf, target, P, payload=payload, settings=mj)
+
+
+#: Result types in ``__all__``: built by the library, not from user input.
+RESULT_TYPES = {
+    "ClosedLoopDynamics",
+    "ClosedLoopSolution",
+    "DirectKinematicsResult",
+    "DpraModel",
+    "InverseKinematicsResult",
+    "PaperJacobian",
+}
+
+
+def test_every_public_function_is_fuzzed():
+    """Each callable of ``dpra_pin.__all__`` (but the result types and the exceptions)
+    has a fuzz test above that calls it."""
+    import inspect
+
+    source = inspect.getsource(inspect.getmodule(test_every_public_function_is_fuzzed))
+    source = source.split("def test_every_public_function_is_fuzzed", 1)[0]
+    public = [
+        n
+        for n in dpra_pin.__all__
+        if callable(getattr(dpra_pin, n))
+        and not (
+            isinstance(getattr(dpra_pin, n), type)
+            and issubclass(getattr(dpra_pin, n), BaseException | Warning)
+        )
+        and n not in RESULT_TYPES
+    ]
+    missing = [n for n in public if not re.search(rf"dpra_pin\.{n}\b", source) and n != "Params"]
+    assert missing == [], missing
+    assert "P.replace" in source  # Params: built through replace / from_mapping

@@ -168,20 +168,34 @@ def inverse_kinematics(
         OutOfStrokeError: With ``check_strokes``, one entry per actuator out of stroke.
     """
     k = constants(params)
-    check_strokes = check_bool(check_strokes, "check_strokes")
+    if check_strokes is not True and check_strokes is not False:
+        check_strokes = check_bool(check_strokes, "check_strokes")
     p, R = _pose_parts(pose)
     theta, checks, lengths = central_from_pose(SCALAR, k, p.tolist(), R.ravel().tolist())
     for reason, margin, value in checks:
         if not margin > 0.0:
             raise UnreachablePoseError(reason, value)
     a = [*lengths, theta[5]]
-    if not math.isfinite(sum(a) + sum(theta)):
-        raise UnreachablePoseError("the position is too far away (the legs overflow)", a)
-    if check_strokes:
-        viol = stroke_violations(k.low, k.high, a)
+    low, high = k.low, k.high
+    if not (
+        low[0] <= a[0] <= high[0]
+        and low[1] <= a[1] <= high[1]
+        and low[2] <= a[2] <= high[2]
+        and low[3] <= a[3] <= high[3]
+        and low[4] <= a[4] <= high[4]
+    ):  # out of stroke, within the slack of a stroke end, or not finite (too far away)
+        if not math.isfinite(a[0] + a[1] + a[2] + a[3] + a[4]):
+            raise UnreachablePoseError("the position is too far away (the legs overflow)", a)
+        if check_strokes:
+            viol = stroke_violations(low, high, a)
+            if viol:
+                raise OutOfStrokeError(viol)
+            a = clip_strokes(low, high, a)  # within LIMIT_TOLERANCE of a stroke end
+    elif check_strokes and not low[5] <= a[5] <= high[5]:
+        viol = stroke_violations(low, high, a)
         if viol:
             raise OutOfStrokeError(viol)
-        a = clip_strokes(k.low, k.high, a)  # within LIMIT_TOLERANCE of a stroke end
+        a = clip_strokes(low, high, a)
     return InverseKinematicsResult(np.array(a), np.array(theta))
 
 
