@@ -194,7 +194,7 @@ def test_a_failed_screenshot_keeps_the_old_file_and_prints_no_gl_log(tmp_path, m
 _MAIN = "import sys; from dpra_pin.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
-def test_stdout_to_a_full_device_is_one_line_and_exit_2():
+def test_stdout_to_a_full_device_is_one_line_and_exit_2(tmp_path):
     with open("/dev/full", "w") as full:
         proc = subprocess.run(
             [sys.executable, "-c", _MAIN, "dk", *HOME, "--json"],
@@ -202,17 +202,19 @@ def test_stdout_to_a_full_device_is_one_line_and_exit_2():
             stderr=subprocess.PIPE,
             text=True,
             timeout=120,
+            cwd=tmp_path,  # the installed package, not the source tree
         )
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "stdout" in proc.stderr, proc.stderr
 
 
-def test_stdout_to_a_closed_pipe_is_one_line():
+def test_stdout_to_a_closed_pipe_is_one_line(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-c", _MAIN, "urdf"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        cwd=tmp_path,
     )
     proc.stdout.close()  # the reader goes away (like `dpra urdf | head -0`)
     err = proc.stderr.read()
@@ -477,6 +479,7 @@ def test_an_interrupted_simulation_leaves_no_partial_csv(tmp_path, old):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        cwd=tmp_path,
     )
     assert proc.stdout.readline() == "ready\n"
     time.sleep(1.0)  # well into the ~30 s simulation
