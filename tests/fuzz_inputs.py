@@ -85,7 +85,11 @@ def value_near(draw, low: float, high: float) -> float:
     if kind == "inside":
         return draw(st.floats(low, high, allow_nan=False))
     span = high - low
-    return draw(st.sampled_from([low - span, high + span, low - 0.01 * span, high + 0.01 * span]))
+    return draw(
+        st.sampled_from(
+            [low - span, high + span, low - 0.01 * span, high + 0.01 * span, 1e308, -1e308, 1e-300]
+        )
+    )
 
 
 @st.composite

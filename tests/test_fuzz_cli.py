@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import signal
 import time
 from collections import Counter
 
@@ -67,11 +68,31 @@ def base(tmp_path_factory):
     return root
 
 
+#: Longest a fuzzed command may run (s): every input is bounded, so none may hang.
+TIME_LIMIT = 60
+
+
+class Hung(BaseException):
+    """A command ran past :data:`TIME_LIMIT` (a BaseException: nothing catches it)."""
+
+
+def _hung(signum, frame):
+    raise Hung(f"ran for more than {TIME_LIMIT} s")
+
+
 def run(argv: list[str]) -> tuple[int, str, str]:
-    """``main(argv)`` with stdout and stderr captured."""
+    """``main(argv)`` with stdout and stderr captured, stopped after TIME_LIMIT."""
     out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        status = main(argv)
+    previous = signal.signal(signal.SIGALRM, _hung)
+    signal.alarm(TIME_LIMIT)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            status = main(argv)
+    except Hung as exc:
+        raise AssertionError(f"{argv}: {exc}") from None
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
     return status, out.getvalue(), err.getvalue()
 
 
