@@ -27,6 +27,7 @@ import numpy as np
 
 from .errors import InputError
 from .params import Params
+from .validation import real_array
 
 __all__ = [
     "LIMIT_NAMES",
@@ -58,11 +59,8 @@ PASSIVE_LIMIT_NAMES: tuple[str, ...] = tuple(
 
 
 def _arrays(central: object, legs: object) -> tuple[np.ndarray, np.ndarray]:
-    try:
-        c = np.asarray(central, dtype=float)
-        g = np.asarray(legs, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError("configuration", (central, legs), "must be arrays of numbers") from None
+    c = real_array(central, "central", "an array of central joints (..., 6)")
+    g = real_array(legs, "legs", "an array of leg joints (..., 5, 3)")
     if c.shape[-1:] != (6,):
         raise InputError("central", central, f"must have shape (..., 6), got {c.shape}")
     if g.shape[-2:] != (5, 3) or g.shape[:-2] != c.shape[:-1]:

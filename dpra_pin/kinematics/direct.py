@@ -22,7 +22,7 @@ import pinocchio as pin
 from ..errors import ConvergenceError, InputError, NoAssemblyError, OutOfStrokeError
 from ..limits import LimitReport, check_limits
 from ..params import Params
-from ..validation import check_bool
+from ..validation import check_bool, real_array
 from .constraints import FIRST, SECOND, Mechanism
 from .geometry import KinematicConstants, constants, leg_joints, tool_pose
 from .inputs import (
@@ -265,10 +265,7 @@ class DirectKinematicsResult:
 
 def _initial(initial: object) -> list:
     """``(t1..t5)`` from a 5- or 6-vector of central joints (``t6`` is ignored)."""
-    try:
-        x = np.asarray(initial, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError("initial", initial, "must be 5 or 6 central joints") from None
+    x = real_array(initial, "initial", "5 or 6 central joints")
     if x.shape not in ((5,), (6,)):
         raise InputError("initial", initial, "must have shape (5,) or (6,): theta1..theta5(6)")
     x = x.tolist()

@@ -43,6 +43,7 @@ from ..closed_loop import (
 from ..collision import Clearance, clearance, make_geometry_data
 from ..errors import InputError, OutOfStrokeError
 from ..home import home_configuration
+from ..kinematics.inputs import as_vector
 from ..model import DpraModel, check_model, load
 from ..params import Params, check_params
 from ..validation import check_bool, check_int, check_real, real_array
@@ -361,8 +362,12 @@ class DpraViewer:
         ``-target``: the mouse then orbits about ``target``. Objects added under
         ``/meshcat`` keep robot coordinates.
         """
-        target = np.asarray(target, dtype=float)
-        offset = np.asarray(position, dtype=float) - target
+        target = as_vector(target, 3, "target")
+        offset = as_vector(position, 3, "position") - target
+        if not (np.max(np.abs(target)) <= 100.0 and 0.0 < np.linalg.norm(offset) <= 100.0):
+            raise InputError(
+                "position", position, "camera and target within 100 m, at different places"
+            )
         shift = np.eye(4)
         shift[:3, 3] = -target
         for node in ("/meshcat", "/Grid", "/Axes"):
