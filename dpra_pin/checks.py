@@ -419,6 +419,15 @@ def run_checks(
     return CheckReport(tuple(rows), stats, samples, seed)
 
 
+def _figure(value: object) -> str:
+    """A statistic for the table: floats to 4 significant digits, lists element-wise."""
+    if isinstance(value, float) and not math.isnan(value):
+        return f"{value:.4g}"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_figure(v) for v in value) + "]"
+    return str(value)
+
+
 def format_report(report: CheckReport) -> str:
     """The human-readable table of ``dpra check``."""
     width = max(len(r.name) for r in report.rows)
@@ -433,9 +442,7 @@ def format_report(report: CheckReport) -> str:
         )
     lines.append("")
     for key, value in report.stats.items():
-        if isinstance(value, float) and not math.isnan(value):
-            value = f"{value:.4g}"
-        lines.append(f"  {key}: {value}")
+        lines.append(f"  {key}: {_figure(value)}")
     lines.append("")
     lines.append("all checks passed" if report.passed else "SOME CHECKS FAILED")
     return "\n".join(lines)

@@ -7,6 +7,7 @@ import pinocchio as pin
 import pytest
 from reference import central_chain, leg_joint_angles, leg_vectors, random_feasible_theta
 
+from dpra_pin import checks
 from dpra_pin.checks import run_checks
 from dpra_pin.cli import main
 
@@ -146,3 +147,16 @@ def test_check_flags_ill_conditioned_configurations(capsys):
     assert row["worst"] > 0 and not row["passed"]
     lo, hi = out["stats"]["cond_J_range"]
     assert 10 < lo <= hi
+
+
+def test_check_table_rounds_the_statistics_it_lists():
+    home = [0.941, 0.9409999999999998, 0.9412420605626052, 0.7, 0.0]
+    report = checks.CheckReport(
+        (checks.CheckRow("a check", 1e-16, 1e-12, "m"),),
+        {"home_actuators": home, "rate": 0.0123456, "pair": ["base_2", "leg3_rod"], "n": 5},
+    )
+    lines = checks.format_report(report).splitlines()
+    assert "  home_actuators: [0.941, 0.941, 0.9412, 0.7, 0]" in lines
+    assert "  rate: 0.01235" in lines
+    assert "  pair: [base_2, leg3_rod]" in lines
+    assert "  n: 5" in lines
