@@ -452,7 +452,11 @@ def design_metrics(
     from .model import load
     from .paper_kinematics import leg_joints_batch
     from .statics import motor_torques, static_forces, worst_case_loads
-    from .workspace import orientational_workspace, positional_workspace
+    from .workspace import (
+        orientational_workspace,
+        orientational_workspaces,
+        positional_workspace,
+    )
 
     if out is None:
         out = _nan_metrics()
@@ -462,16 +466,16 @@ def design_metrics(
     out["positional_volume_limits_m3"] = volumes[1].volume
     if free:
         out["positional_volume_interference_free_m3"] = volumes[2].volume
-    orient = orientational_workspace(params, step=settings.angle_step)
-    out["orientational_area_rad2"] = orient.area
-    out["orientational_half_square_rad"] = orient.half_square
-    orient = orientational_workspace(params, step=settings.angle_step, limits=True)
-    out["orientational_area_limits_rad2"] = orient.area
-    out["orientational_half_square_limits_rad"] = orient.half_square
-    if free:
-        orient = orientational_workspace(params, step=settings.angle_step, interference=True)
-        out["orientational_area_interference_free_rad2"] = orient.area
-        out["orientational_half_square_interference_free_rad"] = orient.half_square
+    if free:  # the three regions from one grid
+        regions = orientational_workspaces(params, step=settings.angle_step)
+    else:
+        regions = tuple(
+            orientational_workspace(params, step=settings.angle_step, limits=lim)
+            for lim in (False, True)
+        )
+    for suffix, orient in zip(("", "_limits", "_interference_free"), regions, strict=False):
+        out[f"orientational_area{suffix}_rad2"] = orient.area
+        out[f"orientational_half_square{suffix}_rad"] = orient.half_square
     dm = load(params)
     theta = design_points(params, settings, dm)
     legs = leg_joints_batch(params, theta)
