@@ -349,13 +349,20 @@ class SweepSettings:
 def config_fingerprint(base: Params, names: Sequence[str], settings: SweepSettings) -> str:
     """A short hash of what a sweep's rows depend on besides the varied values.
 
-    The parameters that are not varied, the varied names and the settings: two runs with
-    the same fingerprint give the same row for the same design (``--resume`` relies on
-    it).
+    The parameters that are not varied, the varied names, the settings and the version
+    of ``dpra_pin``: two runs with the same fingerprint give the same row for the same
+    design (``--resume`` relies on it and refuses a table of another version).
     """
+    from . import __version__
+
     fixed = {k: v for k, v in base.as_dict().items() if k not in names}
     text = json.dumps(
-        {"fixed": fixed, "varied": list(names), "settings": settings.as_dict()},
+        {
+            "fixed": fixed,
+            "varied": list(names),
+            "settings": settings.as_dict(),
+            "version": __version__,
+        },
         sort_keys=True,
     )
     return hashlib.sha1(text.encode()).hexdigest()[:12]

@@ -164,8 +164,8 @@ def resumed_results(
         ``{design index: result}``; empty if ``path`` does not exist.
 
     Raises:
-        InputError: The table has other columns, was computed with other settings or
-            fixed parameters (another ``config``), or holds designs not in ``designs``.
+        InputError: The table has other columns, was computed with other settings,
+            fixed parameters or version (another ``config``), or holds designs not in ``designs``.
     """
     path = Path(path)
     if not path.exists():
@@ -186,8 +186,8 @@ def resumed_results(
             raise InputError(
                 str(path),
                 row["config"],
-                "was computed with other settings or fixed parameters (step, points, "
-                "seed, --set ...); use another --output or drop --resume",
+                "was computed with other settings, fixed parameters (step, points, "
+                "seed, --set ...) or dpra_pin version; use another --output or drop --resume",
             )
         i = index.get(_key(row, names))
         if i is None:

@@ -11,6 +11,7 @@ import socket
 import numpy as np
 import pytest
 
+import dpra_pin
 from dpra_pin import sweep as sw
 from dpra_pin import sweep_table as tb
 from dpra_pin.cli import main
@@ -167,6 +168,12 @@ def test_without_interference():
     assert sw.config_fingerprint(load_params(), ["cp"], quick) != sw.config_fingerprint(
         load_params(), ["cp"], FAST
     )
+
+
+def test_the_fingerprint_changes_with_the_version(monkeypatch):
+    before = sw.config_fingerprint(load_params(), ["cp"], FAST)
+    monkeypatch.setattr(dpra_pin, "__version__", dpra_pin.__version__ + ".post1")
+    assert sw.config_fingerprint(load_params(), ["cp"], FAST) != before
 
 
 def test_failing_designs_are_rows():
