@@ -13,9 +13,9 @@ from .dynamics import (
     closed_loop_state,
     forward_dynamics,
     inverse_dynamics,
-    simulate_dynamics,
     tool_state,
 )
+from .dynamics_simulation import simulate_dynamics
 from .errors import (
     BrowserNotFoundError,
     ConvergenceError,

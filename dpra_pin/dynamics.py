@@ -47,15 +47,13 @@ inertia torque ``J_rotor n dda`` is added on the motor side, without losses.
 
 **Forward dynamics.** ``pin.constraintDynamics`` with the legacy
 ``RigidConstraintModel`` (``CONTACT_3D``, ``LOCAL``) for each closure, with Baumgarte
-terms, integrated by RK4; after each step the passive joints can be projected back onto
-the loops (actuators held) and the velocity onto ``K dq = 0``. The drift before each
-projection is recorded.
+terms (:func:`forward_dynamics`); :func:`dpra_pin.dynamics_simulation.simulate_dynamics`
+integrates it in time.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -65,7 +63,7 @@ from .closed_loop import check_actuators, solve_closed_loop
 from .errors import InputError, SingularityError
 from .jacobians import DEFAULT_THRESHOLD
 from .kinematics import inverse_kinematics, leg_joints
-from .kinematics.inputs import as_vector
+from .kinematics.inputs import as_bounded_vector
 from .model import DpraModel, check_model
 from .params import Params
 from .statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, motor_torques
@@ -80,20 +78,23 @@ from .validation import (
 
 __all__ = [
     "DEFAULT_BAUMGARTE",
+    "MAX_ACCELERATION",
+    "MAX_RATE",
     "ClosedLoopDynamics",
     "ClosedLoopState",
+    "DynamicsJacobians",
     "DynamicsWorkspace",
-    "ForwardDynamicsResult",
     "ForwardStep",
     "InverseDynamicsResult",
     "closed_loop_dynamics",
     "closed_loop_state",
+    "dynamics_jacobians",
+    "dynamics_workspace",
     "forward_dynamics",
     "gear_ratios",
     "inverse_dynamics",
     "mechanical_energy",
     "reflected_inertias",
-    "simulate_dynamics",
     "tool_state",
 ]
 
@@ -104,14 +105,10 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 #: gains react to the O(dt^2) gaps of RK4's intermediate stages and cost accuracy
 #: (1e4, 2e2: 2e-8 m of actuator error after 0.5 s at dt = 2 ms, against 6e-13 m here).
 DEFAULT_BAUMGARTE = (1.0e2, 2.0e1)
-#: Bounds of the motion inputs: actuator rates (m/s, rad/s) and accelerations (m/s^2,
-#: rad/s^2), joint velocities (21,), and the integration of :func:`simulate_dynamics`
-#: (longest duration, s; time-step range, s; most steps).
+#: Bounds of the motion inputs: actuator rates and joint velocities (m/s, rad/s), and
+#: accelerations (m/s^2, rad/s^2), each component.
 MAX_RATE = 1e3
 MAX_ACCELERATION = 1e6
-MAX_DURATION = 1e3
-MIN_DT, MAX_DT = 1e-6, 1.0
-MAX_STEPS = 100_000
 
 
 # ------------------------------------------------------------------------------------
@@ -257,21 +254,22 @@ def closed_loop_dynamics(
     return ClosedLoopDynamics(dm, model, mp, arm, pairs, rigid, (kp, kd))
 
 
-def _vec(name: str, value: object, n: int, unit: str, bound: float) -> np.ndarray:
-    arr = as_vector(value, n, f"{name} ({unit})")
-    if not np.all(np.abs(arr) <= bound):
-        raise InputError(name, value, f"each component must be within +-{bound:g} {unit}")
-    return arr
-
-
 def _wrench(force: object, moment: object) -> np.ndarray:
     return np.concatenate(
-        (_vec("force", force, 3, "N", MAX_FORCE), _vec("moment", moment, 3, "N m", MAX_MOMENT))
+        (
+            as_bounded_vector(force, 3, "force", "N", MAX_FORCE),
+            as_bounded_vector(moment, 3, "moment", "N m", MAX_MOMENT),
+        )
     )
 
 
-def _dyn_ws(dyn: object, ws: object) -> DynamicsWorkspace:
-    """Check the dynamic model and return the workspace (a new one for ``None``)."""
+def dynamics_workspace(dyn: object, ws: object = None) -> DynamicsWorkspace:
+    """Check the dynamic model and return the workspace ``ws`` (a new one for ``None``).
+
+    Raises:
+        InputTypeError: ``dyn`` is not a :class:`ClosedLoopDynamics` or ``ws`` not a
+            :class:`DynamicsWorkspace`.
+    """
     check_instance(dyn, ClosedLoopDynamics, "dyn", "a ClosedLoopDynamics (closed_loop_dynamics)")
     if ws is None:
         return dyn.create_workspace()
@@ -325,7 +323,19 @@ class ClosedLoopState:
 
 
 @dataclass(frozen=True, eq=False)
-class _Jacobians:
+class DynamicsJacobians:
+    """The first-order relations of the loops at a configuration, from the dynamic
+    model's frame Jacobians (:func:`dpra_pin.closed_loop_jacobians` gives the kinematic
+    model's, with Pinocchio's constraint Jacobians).
+
+    Attributes:
+        K: (15, 21) world-axes velocity of each leg tip relative to its anchor.
+        K_p_inv: (15, 15) inverse of ``K``'s passive columns.
+        G: (21, 6) joint velocities per actuator rate (``dq = G da``).
+        J_tool: (6, 21) tool Jacobian at O6, world axes (linear first).
+        closure_error: Largest tip-to-anchor distance (m); NaN unless measured.
+    """
+
     K: np.ndarray
     K_p_inv: np.ndarray
     G: np.ndarray
@@ -333,14 +343,14 @@ class _Jacobians:
     closure_error: float
 
 
-def _jacobians(
+def dynamics_jacobians(
     dyn: ClosedLoopDynamics,
     data: pin.Data,
     q: np.ndarray,
-    threshold: float,
+    threshold: float = math.inf,
     *,
     gaps: bool = False,
-) -> _Jacobians:
+) -> DynamicsJacobians:
     """``K``, ``K_p^-1``, ``G``, ``J_tool`` and the closure error at ``q`` (leaves the
     placements of ``q`` in ``data``).
 
@@ -367,7 +377,7 @@ def _jacobians(
     if gaps:
         d = [data.oMf[i1].translation - data.oMf[i2].translation for i1, i2 in dyn.closure_frames]
         err = float(np.sqrt(np.square(d).sum(axis=1)).max())
-    return _Jacobians(K, K_p_inv, G, J_tool, err)
+    return DynamicsJacobians(K, K_p_inv, G, J_tool, err)
 
 
 def _inverse(name: str, A: np.ndarray, threshold: float) -> np.ndarray:
@@ -383,7 +393,7 @@ def _inverse(name: str, A: np.ndarray, threshold: float) -> np.ndarray:
 
 
 def _drifts(
-    dyn: ClosedLoopDynamics, data: pin.Data, q: np.ndarray, dq: np.ndarray, jac: _Jacobians
+    dyn: ClosedLoopDynamics, data: pin.Data, q: np.ndarray, dq: np.ndarray, jac: DynamicsJacobians
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``c`` (15,), ``h`` (21,) and the tool's classical acceleration at ``ddq = 0``."""
     model = dyn.model
@@ -415,7 +425,7 @@ def _state(
 ) -> ClosedLoopState:
     """The state at a closed ``q`` from actuator rates or from a tool twist/acceleration;
     the closure error is measured unless given."""
-    jac = _jacobians(dyn, ws.data, q, threshold, gaps=closure_error is None)
+    jac = dynamics_jacobians(dyn, ws.data, q, threshold, gaps=closure_error is None)
     G, J_tool = jac.G, jac.J_tool
     tool_pose = pin.SE3(ws.data.oMf[dyn.dm.tool_frame])
     if da is None or dda is None:
@@ -472,10 +482,10 @@ def closed_loop_state(
         ConvergenceError: The loops do not close.
         SingularityError: ``K_p`` singular (a forward-kinematic singularity).
     """
-    ws = _dyn_ws(dyn, ws)
+    ws = dynamics_workspace(dyn, ws)
     a = check_actuators(dyn.params, a)
-    da = _vec("da", da, 6, "m/s, rad/s", MAX_RATE)
-    dda = _vec("dda", dda, 6, "m/s^2, rad/s^2", MAX_ACCELERATION)
+    da = as_bounded_vector(da, 6, "da", "m/s, rad/s", MAX_RATE)
+    dda = as_bounded_vector(dda, 6, "dda", "m/s^2, rad/s^2", MAX_ACCELERATION)
     if q0 is not None:
         q0 = dyn.dm.as_configuration(q0, "q0")
     warm = q0 if q0 is not None else ws.q_warm
@@ -507,9 +517,9 @@ def tool_state(
         UnreachablePoseError, OutOfStrokeError: The pose cannot be reached.
         SingularityError: A singular configuration.
     """
-    ws = _dyn_ws(dyn, ws)
-    twist = _vec("twist", twist, 6, "m/s, rad/s", MAX_RATE)
-    acc = _vec("acceleration", acceleration, 6, "m/s^2, rad/s^2", MAX_ACCELERATION)
+    ws = dynamics_workspace(dyn, ws)
+    twist = as_bounded_vector(twist, 6, "twist", "m/s, rad/s", MAX_RATE)
+    acc = as_bounded_vector(acceleration, 6, "acceleration", "m/s^2, rad/s^2", MAX_ACCELERATION)
     theta = inverse_kinematics(dyn.params, pose).central_joints
     q = dyn.dm.configuration(theta, leg_joints(dyn.params, theta))
     return _state(dyn, ws, q, twist=twist, accel=acc, threshold=threshold)
@@ -580,7 +590,7 @@ def inverse_dynamics(
     Raises:
         InputError: A malformed force or moment.
     """
-    ws = _dyn_ws(dyn, ws)
+    ws = dynamics_workspace(dyn, ws)
     check_instance(state, ClosedLoopState, "state", "a ClosedLoopState (closed_loop_state)")
     w = _wrench(force, moment)
     model, dm = dyn.model, dyn.dm
@@ -616,9 +626,9 @@ def mechanical_energy(
     Pinocchio's ``computeKineticEnergy`` (``dq^T M dq / 2``, armature included) and
     ``computePotentialEnergy`` (``-sum m_i g . c_i``, zero at the height of O0).
     """
-    ws = _dyn_ws(dyn, ws)
+    ws = dynamics_workspace(dyn, ws)
     q = dyn.dm.as_configuration(q)
-    dq = _vec("dq", dq, dyn.model.nv, "m/s, rad/s", MAX_RATE)
+    dq = as_bounded_vector(dq, dyn.model.nv, "dq", "m/s, rad/s", MAX_RATE)
     kinetic = pin.computeKineticEnergy(dyn.model, ws.data, q, dq)
     potential = pin.computePotentialEnergy(dyn.model, ws.data, q)
     return float(kinetic), float(potential)
@@ -670,11 +680,11 @@ def forward_dynamics(
         ws: Workspace to reuse.
         accuracy, max_iter: Settings of Pinocchio's proximal solver.
     """
-    ws = _dyn_ws(dyn, ws)
+    ws = dynamics_workspace(dyn, ws)
     model, dm, data = dyn.model, dyn.dm, ws.data
     q = dm.as_configuration(q)
-    dq = _vec("dq", dq, model.nv, "m/s, rad/s", MAX_RATE)
-    tau_a = _vec("tau_a", tau_a, 6, "N, N m", MAX_FORCE)
+    dq = as_bounded_vector(dq, model.nv, "dq", "m/s, rad/s", MAX_RATE)
+    tau_a = as_bounded_vector(tau_a, 6, "tau_a", "N, N m", MAX_FORCE)
     w = _wrench(force, moment)
     accuracy = check_real(accuracy, "accuracy", 0.0, 1e-3, low_open=True)
     max_iter = check_int(max_iter, "max_iter", 1, 10_000)
@@ -690,137 +700,3 @@ def forward_dynamics(
     )
     require_finite(ddq, "forward dynamics", "the loads or the velocities are too large")
     return ForwardStep(np.array(ddq), np.array(data.lambda_c), int(settings.iter))
-
-
-@dataclass(frozen=True, eq=False)
-class ForwardDynamicsResult:
-    """A trajectory integrated by :func:`simulate_dynamics`.
-
-    Attributes:
-        times: (n + 1,) s.
-        q, dq, ddq: (n + 1, 21) positions, velocities and accelerations at ``times``
-            (after the projection, if any).
-        tau_a: (n + 1, 6) actuator loads applied at ``times``.
-        closure_drift: (n + 1,) largest tip-to-anchor distance reached by each step
-            before its projection (m); 0 at the start.
-        velocity_drift: (n + 1,) largest ``|K dq|`` before the projection (m/s).
-        dt: Time step, s.
-        project: Whether the state was projected onto the loops after each step.
-    """
-
-    times: np.ndarray
-    q: np.ndarray
-    dq: np.ndarray
-    ddq: np.ndarray
-    tau_a: np.ndarray
-    closure_drift: np.ndarray
-    velocity_drift: np.ndarray
-    dt: float
-    project: bool
-
-    @property
-    def max_closure_drift(self) -> float:
-        """Largest closure drift over the run, m."""
-        return float(self.closure_drift.max())
-
-    @property
-    def max_velocity_drift(self) -> float:
-        """Largest velocity drift over the run, m/s."""
-        return float(self.velocity_drift.max())
-
-
-TorqueInput = np.ndarray | Callable[[float, np.ndarray, np.ndarray], np.ndarray]
-
-
-def simulate_dynamics(
-    dyn: ClosedLoopDynamics,
-    q0: np.ndarray,
-    dq0: np.ndarray,
-    tau_a: TorqueInput,
-    duration: float,
-    *,
-    dt: float = 1e-3,
-    force: object = (0.0, 0.0, 0.0),
-    moment: object = (0.0, 0.0, 0.0),
-    project: bool = True,
-    ws: DynamicsWorkspace | None = None,
-) -> ForwardDynamicsResult:
-    """Integrate the constrained motion from ``(q0, dq0)`` with RK4.
-
-    Each stage calls :func:`forward_dynamics` (Baumgarte terms hold the loops within the
-    step). With ``project``, after each step the passive joints are solved again with
-    the actuators held (Newton, :func:`dpra_pin.solve_closed_loop`) and the velocity is
-    replaced by ``G da``; the distance the step had drifted off the loops is recorded
-    either way.
-
-    Args:
-        dyn: The dynamic model.
-        q0, dq0: A closed configuration and a velocity with ``K dq0 = 0`` (21,).
-        tau_a: Actuator loads (6,), constant, or a function ``(t, q, dq) -> (6,)``.
-        duration: Time to integrate, s (> 0).
-        dt: Step, s (> 0).
-        force, moment: Constant wrench of the environment on the tool at O6.
-        project: Project onto the loops after each step.
-        ws: Workspace to reuse.
-
-    Raises:
-        InputError: Bad arguments.
-        OutOfStrokeError: An actuator leaves its stroke (with ``project``).
-        ConvergenceError: The projection fails.
-    """
-    ws = _dyn_ws(dyn, ws)
-    model, dm = dyn.model, dyn.dm
-    duration = check_real(duration, "duration", 0.0, MAX_DURATION, low_open=True, unit="s")
-    dt = check_real(dt, "dt", MIN_DT, MAX_DT, unit="s")
-    if duration / dt > MAX_STEPS:
-        raise InputError(
-            "dt", dt, f"gives more than {MAX_STEPS} steps over {duration:g} s: use a larger dt"
-        )
-    project = check_bool(project, "project")
-    q = dm.as_configuration(q0, "q0").copy()
-    dq = _vec("dq0", dq0, model.nv, "m/s, rad/s", MAX_RATE).copy()
-    if callable(tau_a):
-        tau_fn = tau_a
-    else:
-        const = _vec("tau_a", tau_a, 6, "N, N m", MAX_FORCE)
-
-        def tau_fn(t: float, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-            return const
-
-    def accel(t: float, q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        tau = _vec("tau_a(t, q, dq)", tau_fn(t, q, dq), 6, "N, N m", MAX_FORCE)
-        step = forward_dynamics(dyn, q, dq, tau, force=force, moment=moment, ws=ws)
-        return step.ddq, tau
-
-    n = math.ceil(duration / dt - 1e-9)
-    times = np.arange(n + 1) * dt
-    Q, V, A = np.empty((n + 1, model.nq)), np.empty((n + 1, model.nv)), np.empty((n + 1, model.nv))
-    T = np.empty((n + 1, 6))
-    drift, vdrift = np.zeros(n + 1), np.zeros(n + 1)
-    Q[0], V[0] = q, dq
-    A[0], T[0] = accel(0.0, q, dq)
-    kin_data = ws.kin_data
-    for k in range(n):
-        t = times[k]
-        k1v, k1a = dq, A[k]
-        q2, v2 = pin.integrate(model, q, 0.5 * dt * k1v), dq + 0.5 * dt * k1a
-        k2a = accel(t + 0.5 * dt, q2, v2)[0]
-        q3, v3 = pin.integrate(model, q, 0.5 * dt * v2), dq + 0.5 * dt * k2a
-        k3a = accel(t + 0.5 * dt, q3, v3)[0]
-        q4, v4 = pin.integrate(model, q, dt * v3), dq + dt * k3a
-        k4a = accel(t + dt, q4, v4)[0]
-        q = pin.integrate(model, q, dt / 6.0 * (k1v + 2.0 * v2 + 2.0 * v3 + v4))
-        dq = dq + dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a)
-        jac = _jacobians(dyn, ws.data, q, math.inf, gaps=True)
-        drift[k + 1] = jac.closure_error
-        vdrift[k + 1] = _max_norm3(jac.K @ dq)
-        if project:
-            q = solve_closed_loop(dm, q[dm.actuated_idx], q, data=kin_data, cdatas=ws.kin_cdatas).q
-            dq = _jacobians(dyn, ws.data, q, math.inf).G @ dq[dm.actuated_idx]
-        Q[k + 1], V[k + 1] = q, dq
-        A[k + 1], T[k + 1] = accel(times[k + 1], q, dq)
-    return ForwardDynamicsResult(times, Q, V, A, T, drift, vdrift, float(dt), bool(project))
-
-
-def _max_norm3(x: np.ndarray) -> float:
-    return float(np.sqrt((x.reshape(-1, 3) ** 2).sum(axis=1)).max())

@@ -19,9 +19,9 @@ from dpra_pin.dynamics import (
     inverse_dynamics,
     mechanical_energy,
     reflected_inertias,
-    simulate_dynamics,
     tool_state,
 )
+from dpra_pin.dynamics_simulation import simulate_dynamics
 from dpra_pin.errors import (
     DpraError,
     DriveSpeedError,

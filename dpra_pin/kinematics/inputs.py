@@ -19,6 +19,7 @@ from ..params import ACTUATOR_NAMES
 from ..validation import real_array
 
 __all__ = [
+    "as_bounded_vector",
     "as_matrix",
     "as_vector",
     "clip_strokes",
@@ -39,6 +40,19 @@ def as_vector(value: object, n: int, what: str) -> np.ndarray:
         raise InputError(what, value, f"must have shape ({n},), got {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise InputError(what, value, "must be finite")
+    return arr
+
+
+def as_bounded_vector(value: object, n: int, what: str, unit: str, bound: float) -> np.ndarray:
+    """``value`` as a float array of shape (n,) with every component within ``+-bound``.
+
+    Raises:
+        InputError: Not ``n`` finite numbers, or a component beyond ``bound`` (the error
+            names ``what`` and ``unit``).
+    """
+    arr = as_vector(value, n, f"{what} ({unit})")
+    if not np.all(np.abs(arr) <= bound):
+        raise InputError(what, value, f"each component must be within +-{bound:g} {unit}")
     return arr
 
 
