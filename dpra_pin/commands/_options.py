@@ -31,6 +31,7 @@ __all__ = [
     "NEGATIVE_NUMBER",
     "actuators_from_args",
     "add_actuators",
+    "add_load_options",
     "add_numbers",
     "add_params_options",
     "count",
@@ -122,6 +123,43 @@ def count(low: int, high: int, span: str | None = None) -> Callable[[str], int]:
 
 #: The argparse ``type`` of ``--seed``: an integer in [0, 2^63 - 1].
 seed = count(0, MAX_SEED, ">= 0 (at most 2^63 - 1)")
+
+
+def add_load_options(
+    parser: argparse.ArgumentParser,
+    force: Sequence[float],
+    moment: Sequence[float],
+    payload: float,
+) -> None:
+    """Add ``--force FX FY FZ``, ``--moment MX MY MZ`` (the environment's wrench on the
+    tool at O6, world axes) and ``--payload KG`` with their bounds and these defaults."""
+    from ..statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
+
+    parser.add_argument(
+        "--force",
+        nargs=3,
+        type=real(-MAX_FORCE, MAX_FORCE, unit="N"),
+        metavar=("FX", "FY", "FZ"),
+        default=[float(v) for v in force],
+        help="force on the tool at O6 by the environment, world axes "
+        f"(N; default {' '.join(f'{v:g}' for v in force)})",
+    )
+    parser.add_argument(
+        "--moment",
+        nargs=3,
+        type=real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
+        metavar=("MX", "MY", "MZ"),
+        default=[float(v) for v in moment],
+        help="moment on the tool by the environment, world axes "
+        f"(N m; default {' '.join(f'{v:g}' for v in moment)})",
+    )
+    parser.add_argument(
+        "--payload",
+        type=real(0.0, MAX_PAYLOAD, unit="kg"),
+        default=float(payload),
+        metavar="KG",
+        help=f"point mass at O6 (kg, 0 to {MAX_PAYLOAD:g}; default {payload:g})",
+    )
 
 
 def add_params_options(parser: argparse.ArgumentParser) -> None:

@@ -17,15 +17,15 @@ from ..jacobians import (
 )
 from ..model import load
 from ..params import ACTUATOR_NAMES
-from ..statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, static_forces
+from ..statics import static_forces
 from ..validation import warn_condition
 from ._options import (
     actuators_from_args,
     add_actuators,
+    add_load_options,
     add_params_options,
     emit_json,
     params_from_args,
-    real,
 )
 
 _ROWS = ("dL1", "dL2", "dL3", "dL4", "dL5", "dtheta6")
@@ -84,29 +84,7 @@ def register_statics(sub: argparse._SubParsersAction) -> None:
         "equilibrium with Pinocchio (S^T tau_a + K^T lambda = g(q) - J_tool^T w). " + _STATICS_NOTE,
     )
     add_actuators(parser)
-    parser.add_argument(
-        "--force",
-        nargs=3,
-        type=real(-MAX_FORCE, MAX_FORCE, unit="N"),
-        metavar=("FX", "FY", "FZ"),
-        default=[0.0, 0.0, 0.0],
-        help="force on the tool at O6 by the environment, world axes (N; default 0 0 0)",
-    )
-    parser.add_argument(
-        "--moment",
-        nargs=3,
-        type=real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
-        metavar=("MX", "MY", "MZ"),
-        default=[0.0, 0.0, 0.0],
-        help="moment on the tool by the environment, world axes (N m; default 0 0 0)",
-    )
-    parser.add_argument(
-        "--payload",
-        type=real(0.0, MAX_PAYLOAD, unit="kg"),
-        default=0.0,
-        metavar="KG",
-        help=f"point mass at O6 (kg, 0 to {MAX_PAYLOAD:g})",
-    )
+    add_load_options(parser, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0)
     parser.add_argument(
         "--no-gravity",
         action="store_true",

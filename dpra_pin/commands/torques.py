@@ -17,8 +17,7 @@ from ..simulation import (
     MIN_ACCEL_TIME,
     MIN_SPEED,
 )
-from ..statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
-from ._options import add_params_options, count, emit_json, params_from_args, real
+from ._options import add_load_options, add_params_options, count, emit_json, params_from_args, real
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -80,29 +79,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="S",
         help="duration of each speed ramp (s; default 0.1)",
     )
-    parser.add_argument(
-        "--force",
-        nargs=3,
-        type=real(-MAX_FORCE, MAX_FORCE, unit="N"),
-        metavar=("FX", "FY", "FZ"),
-        default=list(PAPER_FORCE),
-        help="force on the tool at O6 by the environment, world axes (N; default 0 0 300)",
-    )
-    parser.add_argument(
-        "--moment",
-        nargs=3,
-        type=real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
-        metavar=("MX", "MY", "MZ"),
-        default=list(PAPER_MOMENT),
-        help="moment on the tool by the environment, world axes (N m; default 0 0 60)",
-    )
-    parser.add_argument(
-        "--payload",
-        type=real(0.0, MAX_PAYLOAD, unit="kg"),
-        default=PAPER_PAYLOAD,
-        metavar="KG",
-        help=f"point mass at O6 (kg; default {PAPER_PAYLOAD:g})",
-    )
+    add_load_options(parser, PAPER_FORCE, PAPER_MOMENT, PAPER_PAYLOAD)
     parser.add_argument(
         "--plots",
         metavar="DIR",
