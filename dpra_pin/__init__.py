@@ -5,17 +5,7 @@ from __future__ import annotations
 __version__ = "0.1.0"
 
 from .checks import run_checks
-from .closed_loop import ClosedLoopSolution, closure_distances, solve_closed_loop
-from .description import urdf_string, write_urdf
-from .dynamics import (
-    ClosedLoopDynamics,
-    closed_loop_dynamics,
-    closed_loop_state,
-    forward_dynamics,
-    inverse_dynamics,
-    tool_state,
-)
-from .dynamics_simulation import simulate_dynamics
+from .control.velocity_control import LinePath, simulate
 from .errors import (
     BrowserNotFoundError,
     ConvergenceError,
@@ -34,7 +24,6 @@ from .errors import (
     SingularityError,
     UnreachablePoseError,
 )
-from .home import home_actuators, home_configuration
 from .jacobians import (
     PaperJacobian,
     closed_loop_jacobians,
@@ -52,13 +41,24 @@ from .kinematics import (
     kin_center,
     pose_from_xyzrpy,
 )
+from .mechanics.dynamics import (
+    ClosedLoopDynamics,
+    closed_loop_dynamics,
+    closed_loop_state,
+    forward_dynamics,
+    inverse_dynamics,
+    tool_state,
+)
+from .mechanics.integration import simulate_dynamics
+from .mechanics.statics import static_forces
+from .mechanics.torques import torques_along_path, torques_along_trajectory
 from .mjcf import mjcf_string, write_mjcf
-from .model import DpraModel, load
+from .model.closed_loop import ClosedLoopSolution, closure_distances, solve_closed_loop
+from .model.description import urdf_string, write_urdf
+from .model.home import home_actuators, home_configuration
+from .model.robot import DpraModel, load
 from .params import ACTUATOR_NAMES, Params, load_params
-from .simulation import LinePath, simulate
-from .statics import static_forces
-from .sweep import run_sweep
-from .torques import torques_along_path, torques_along_trajectory
+from .sweep.evaluation import run_sweep
 from .workspace import orientational_workspace, positional_workspace
 
 __all__ = [

@@ -1,7 +1,7 @@
 """The closed-loop checks behind ``dpra check``: the paper's method against Pinocchio.
 
 Each check runs over seeded random configurations within every joint limit
-(:mod:`dpra_pin.sampling`: central joints drawn uniformly, kept when the closed
+(:mod:`dpra_pin.workspace.sampling`: central joints drawn uniformly, kept when the closed
 configuration respects the limits) and reports its worst error next to its
 tolerance. :func:`run_checks` returns a
 :class:`CheckReport`; the CLI prints it and exits non-zero if any row fails.
@@ -17,10 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from .closed_loop import closure_distances, constraint_jacobian, solve_closed_loop
-from .collision import BatchCollision, clearance, make_geometry_data
 from .errors import ConvergenceError, DpraError
-from .home import home_actuators
 from .jacobians import closed_loop_jacobians, paper_jacobian, simplified_jacobian
 from .kinematics import (
     direct_kinematics,
@@ -29,9 +26,12 @@ from .kinematics import (
     kin_center,
     leg_joints,
 )
-from .model import DpraModel, check_model
-from .sampling import sample_actuators, sample_central_joints
+from .model.closed_loop import closure_distances, constraint_jacobian, solve_closed_loop
+from .model.collision import BatchCollision, clearance, make_geometry_data
+from .model.home import home_actuators
+from .model.robot import DpraModel, check_model
 from .validation import check_int, check_real, check_seed
+from .workspace.sampling import sample_actuators, sample_central_joints
 
 __all__ = [
     "DEFAULT_COND_THRESHOLD",
@@ -241,7 +241,7 @@ def _jacobian_rows(
     condition numbers over every sample.
     """
     from .jacobians import condition_numbers
-    from .statics import static_forces
+    from .mechanics.statics import static_forces
 
     p = dm.params
     jac = check_jacobians(dm, min(len(A), 500), rng)
@@ -297,7 +297,7 @@ def _feasibility_rows(dm: DpraModel, A: np.ndarray, n_coal: int) -> tuple[list[C
     direct kinematics of every sample within the limits (the samples are drawn within
     them, so the unique solution there must be found), the batch distances against coal.
     """
-    from .simulation import LinePath
+    from .control.velocity_control import LinePath
 
     p = dm.params
     data, gd = dm.model.createData(), make_geometry_data(dm)
@@ -367,7 +367,7 @@ def run_checks(
     Args:
         dm: The model.
         samples: Random feasible actuator vectors
-            (:func:`dpra_pin.sampling.sample_actuators`).
+            (:func:`dpra_pin.workspace.sampling.sample_actuators`).
         seed: Seed of ``numpy.random.default_rng``.
         cond_threshold: Configurations whose Jacobian ``J`` has a larger 2-norm
             condition number are counted as (near-)singular and fail the check.
@@ -491,7 +491,7 @@ def pose_closed_loop(
 
 
 def _random_configurations(dm: DpraModel, rng: np.random.Generator, n: int):
-    """``n`` feasible configurations ``(theta, legs)`` (:mod:`dpra_pin.sampling`)."""
+    """``n`` feasible configurations ``(theta, legs)`` (:mod:`dpra_pin.workspace.sampling`)."""
     thetas = sample_central_joints(dm.params, n, rng)
     return [(th, leg_joints(dm.params, th)) for th in thetas]
 

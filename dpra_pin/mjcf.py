@@ -11,7 +11,7 @@ and this module edits the spec; no second robot is written by hand:
 * the **joint limits** of the URDF (MuJoCo ``range``, limited);
 * **collision exclusions** (``<exclude>``) for the allowed contacts of the SRDF;
 * the reflected **rotor inertia** of each motor as the ``armature`` of its actuated
-  joint (:func:`dpra_pin.dynamics.reflected_inertias`), as in the Pinocchio dynamics;
+  joint (:func:`dpra_pin.mechanics.dynamics.reflected_inertias`), as in the Pinocchio dynamics;
 * one **actuator** per actuated joint, named after it (``leg1_prismatic`` ...
   ``leg5_prismatic``, ``theta6``): by default a position servo whose ``ctrl`` is the
   actuator value in SI (m, rad), ``ctrlrange`` its stroke; with ``actuators="motor"``
@@ -40,14 +40,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .description import load_closures, srdf_string, urdf_string
-from .dynamics import reflected_inertias
 from .errors import InputError
 from .files import atomic_write, check_output_file
-from .home import home_configuration
-from .model import DpraModel, load
+from .mechanics.dynamics import reflected_inertias
+from .mechanics.statics import MAX_PAYLOAD, static_forces
+from .model.description import load_closures, srdf_string, urdf_string
+from .model.home import home_configuration
+from .model.robot import DpraModel, load
 from .params import Params, load_params
-from .statics import MAX_PAYLOAD, static_forces
 from .validation import check_instance, check_int, check_real, real_array
 
 __all__ = [

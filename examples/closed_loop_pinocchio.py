@@ -6,7 +6,7 @@ Usage: python examples/closed_loop_pinocchio.py
 import pinocchio as pin
 
 import dpra_pin
-from dpra_pin.closed_loop import closure_distances, solve_closed_loop
+from dpra_pin.model.closed_loop import closure_distances, solve_closed_loop
 
 dm = dpra_pin.load()
 a = [0.95, 0.90, 1.00, 0.70, 0.74, 0.3]  # L1..L5 (m), theta6 (rad)

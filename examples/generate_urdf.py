@@ -10,7 +10,7 @@ from pathlib import Path
 import pinocchio as pin
 
 from dpra_pin import load_params
-from dpra_pin.description import write_urdf
+from dpra_pin.model.description import write_urdf
 
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp()) / "dpra.urdf"
 params = load_params(overrides={"d6": 0.15})  # a longer tool than the default 0.1 m

@@ -9,9 +9,9 @@ Usage: python examples/motor_torques.py
 """
 
 import dpra_pin
+from dpra_pin.control.velocity_control import LinePath
+from dpra_pin.mechanics.torques import PAPER_MAX_MOTOR_TORQUE, plot_torques, torques_along_path
 from dpra_pin.params import ACTUATOR_NAMES
-from dpra_pin.simulation import LinePath
-from dpra_pin.torques import PAPER_MAX_MOTOR_TORQUE, plot_torques, torques_along_path
 
 dm = dpra_pin.load()
 for speed in (0.2, 0.5):

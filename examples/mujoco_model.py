@@ -9,8 +9,8 @@ import mujoco
 import numpy as np
 
 import dpra_pin
+from dpra_pin.mechanics.statics import static_forces
 from dpra_pin.mjcf import mujoco_indices, settle, write_mjcf
-from dpra_pin.statics import static_forces
 
 dm = dpra_pin.load()
 path = write_mjcf("dpra.xml")

@@ -13,8 +13,8 @@ Usage: python examples/statics_load_case.py
 import numpy as np
 
 import dpra_pin
+from dpra_pin.mechanics.statics import load_case_along_path
 from dpra_pin.params import ACTUATOR_NAMES
-from dpra_pin.statics import load_case_along_path
 
 dm = dpra_pin.load()
 print("load case: |f| = 300 N, |m| = 60 N m, payload 50 kg, path x = -0.6 .. 0.6 m, z = 1.7 m")

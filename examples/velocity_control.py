@@ -8,7 +8,7 @@ import tempfile
 from pathlib import Path
 
 import dpra_pin
-from dpra_pin.simulation import PAPER_PERIODS, plot_simulation, simulate, write_csv
+from dpra_pin.control.velocity_control import PAPER_PERIODS, plot_simulation, simulate, write_csv
 
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp())
 params = dpra_pin.load_params()

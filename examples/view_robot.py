@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from dpra_pin import BrowserNotFoundError
-from dpra_pin.home import home_actuators
-from dpra_pin.model import load
+from dpra_pin.model.home import home_actuators
+from dpra_pin.model.robot import load
 from dpra_pin.viewer import show
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from dpra_pin import workspace as ws
 from dpra_pin.params import load_params
-from dpra_pin.workspace_plots import plot_all
+from dpra_pin.workspace.plots import plot_all
 
 
 def main() -> None:

@@ -19,17 +19,17 @@ import numpy as np
 import pinocchio as pin
 
 import dpra_pin
-from dpra_pin.benchmark import time_call
-from dpra_pin.closed_loop import solve_closed_loop
-from dpra_pin.dynamics import (
+from dpra_pin.benchmark.table1 import time_call
+from dpra_pin.control.velocity_control import LinePath
+from dpra_pin.mechanics.dynamics import (
     closed_loop_dynamics,
     closed_loop_state,
     forward_dynamics,
     inverse_dynamics,
     tool_state,
 )
-from dpra_pin.simulation import LinePath
-from dpra_pin.statics import static_forces
+from dpra_pin.mechanics.statics import static_forces
+from dpra_pin.model.closed_loop import solve_closed_loop
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -23,12 +23,12 @@ import numpy as np
 import pinocchio as pin
 
 import dpra_pin
-from dpra_pin.dynamics import closed_loop_dynamics, closed_loop_state, inverse_dynamics
-from dpra_pin.home import home_actuators
 from dpra_pin.kinematics import direct_kinematics, leg_joints
+from dpra_pin.mechanics.dynamics import closed_loop_dynamics, closed_loop_state, inverse_dynamics
+from dpra_pin.mechanics.statics import static_forces
 from dpra_pin.mjcf import MujocoSettings, build_spec, mujoco_indices, settle
-from dpra_pin.sampling import sample_actuators
-from dpra_pin.statics import static_forces
+from dpra_pin.model.home import home_actuators
+from dpra_pin.workspace.sampling import sample_actuators
 
 AMP = 0.5 * np.array([0.02, -0.015, 0.01, 0.01, -0.01, 0.3])
 OM = np.array([3.0, 4.0, 5.0, 6.0, 7.0, 2.0])

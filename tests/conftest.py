@@ -8,7 +8,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from dpra_pin.model import load
+from dpra_pin.model.robot import load
 from dpra_pin.params import load_params
 
 

@@ -110,7 +110,7 @@ def _pools() -> tuple[np.ndarray, np.ndarray]:
 
     from dpra_pin.errors import DpraError
     from dpra_pin.kinematics import direct_kinematics
-    from dpra_pin.sampling import sample_actuators
+    from dpra_pin.workspace.sampling import sample_actuators
 
     rng = np.random.default_rng(14)
     actuators = list(sample_actuators(P, 60, rng))

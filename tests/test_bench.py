@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from dpra_pin.benchmark import PAPER_TABLE_MS
+from dpra_pin.benchmark.table1 import PAPER_TABLE_MS
 from dpra_pin.cli import main
 
 

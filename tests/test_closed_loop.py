@@ -3,14 +3,14 @@ import pinocchio as pin
 import pytest
 from reference import central_chain, home_theta3, leg_joint_angles, random_feasible_theta
 
-from dpra_pin.closed_loop import (
+from dpra_pin.errors import ConvergenceError, InputError, OutOfStrokeError
+from dpra_pin.model.closed_loop import (
     check_actuators,
     closure_distances,
     closure_residual,
     constraint_jacobian,
     solve_closed_loop,
 )
-from dpra_pin.errors import ConvergenceError, InputError, OutOfStrokeError
 
 
 def _q_from_theta(dm, params, th):

@@ -10,19 +10,19 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from dpra_pin.collision import (
+from dpra_pin.control.velocity_control import LinePath
+from dpra_pin.kinematics import inverse_kinematics, leg_joints, leg_joints_batch
+from dpra_pin.model.collision import (
     BatchCollision,
     clearance,
     link_pairs,
     make_geometry_data,
     segment_distance,
 )
-from dpra_pin.description import load_closures, srdf_string, urdf_string, write_urdf
-from dpra_pin.home import home_configuration
-from dpra_pin.kinematics import inverse_kinematics, leg_joints, leg_joints_batch
-from dpra_pin.model import load
-from dpra_pin.sampling import sample_central_joints
-from dpra_pin.simulation import LinePath
+from dpra_pin.model.description import load_closures, srdf_string, urdf_string, write_urdf
+from dpra_pin.model.home import home_configuration
+from dpra_pin.model.robot import load
+from dpra_pin.workspace.sampling import sample_central_joints
 
 
 @pytest.fixture(scope="module")

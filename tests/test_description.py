@@ -7,7 +7,7 @@ import pytest
 import yourdfpy
 
 from dpra_pin.cli import main
-from dpra_pin.description import load_closures, urdf_string, write_urdf
+from dpra_pin.model.description import load_closures, urdf_string, write_urdf
 from dpra_pin.params import load_params
 
 JOINTS = [f"theta{k}" for k in range(1, 7)] + [

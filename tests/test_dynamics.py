@@ -10,8 +10,16 @@ import pytest
 from reference import leg_joint_angles, random_feasible_theta
 
 from dpra_pin.cli import main
-from dpra_pin.closed_loop import solve_closed_loop
-from dpra_pin.dynamics import (
+from dpra_pin.control.velocity_control import LinePath, simulate, write_csv
+from dpra_pin.errors import (
+    DpraError,
+    DriveSpeedError,
+    InputError,
+    OutOfStrokeError,
+    UnreachablePoseError,
+)
+from dpra_pin.jacobians import velocity_jacobian
+from dpra_pin.mechanics.dynamics import (
     closed_loop_dynamics,
     closed_loop_state,
     forward_dynamics,
@@ -21,19 +29,11 @@ from dpra_pin.dynamics import (
     reflected_inertias,
     tool_state,
 )
-from dpra_pin.dynamics_simulation import simulate_dynamics
-from dpra_pin.errors import (
-    DpraError,
-    DriveSpeedError,
-    InputError,
-    OutOfStrokeError,
-    UnreachablePoseError,
-)
-from dpra_pin.home import home_actuators
-from dpra_pin.jacobians import velocity_jacobian
-from dpra_pin.simulation import LinePath, simulate, write_csv
-from dpra_pin.statics import load_case_along_path, static_forces
-from dpra_pin.torques import torques_along_path, torques_along_trajectory
+from dpra_pin.mechanics.integration import simulate_dynamics
+from dpra_pin.mechanics.statics import load_case_along_path, static_forces
+from dpra_pin.mechanics.torques import torques_along_path, torques_along_trajectory
+from dpra_pin.model.closed_loop import solve_closed_loop
+from dpra_pin.model.home import home_actuators
 
 FORCE = np.array([20.0, -40.0, 300.0])
 MOMENT = np.array([6.0, -4.0, 60.0])

@@ -491,7 +491,7 @@ def test_fuzz_dynamics(dm, payload, q, da, tau):
     points=scalar(1, 3, integer=True),
 )
 def test_fuzz_run_sweep(designs, base, workers, points):
-    from dpra_pin.sweep import SweepSettings
+    from dpra_pin.sweep.evaluation import SweepSettings
 
     fast = call(
         SweepSettings,

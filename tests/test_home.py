@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 from reference import home_theta3, leg_joint_angles
 
-from dpra_pin.closed_loop import closure_distances
-from dpra_pin.home import home_actuators, home_central_joints, home_configuration
+from dpra_pin.model.closed_loop import closure_distances
+from dpra_pin.model.home import home_actuators, home_central_joints, home_configuration
 
 
 def test_home_theta3_equals_the_bisection_of_the_reference_leg(params):

@@ -12,7 +12,6 @@ from reference import EZ, Rx, Ry, central_chain, leg_joint_angles, random_feasib
 from dpra_pin import kinematics as pk
 from dpra_pin.checks import check_jacobians
 from dpra_pin.cli import main
-from dpra_pin.closed_loop import closure_residual, constraint_jacobian
 from dpra_pin.errors import InputError, SingularityError
 from dpra_pin.jacobians import (
     central_jacobian,
@@ -28,6 +27,7 @@ from dpra_pin.jacobians import (
     to_motor_order,
     velocity_jacobian,
 )
+from dpra_pin.model.closed_loop import closure_residual, constraint_jacobian
 
 
 def _rel(X, Y):

@@ -15,12 +15,7 @@ import pytest
 from reference import EZ, Rx, Ry, Rz, anchors, central_chain, leg_length, leg_vectors
 
 from dpra_pin import kinematics as pk
-from dpra_pin.errors import (
-    ConvergenceError,
-    InputError,
-    OutOfStrokeError,
-    UnreachablePoseError,
-)
+from dpra_pin.errors import ConvergenceError, InputError, OutOfStrokeError, UnreachablePoseError
 from dpra_pin.params import load_params
 
 # --- independent reference (docs/geometry.md, tests/reference.py) -------------------------
@@ -484,8 +479,8 @@ def test_gc_jacobians_give_quadratic_convergence(params, samples):
 
 
 def test_newton_agrees_with_pinocchio(dm, params):
-    from dpra_pin.closed_loop import solve_closed_loop
-    from dpra_pin.sampling import sample_actuators
+    from dpra_pin.model.closed_loop import solve_closed_loop
+    from dpra_pin.workspace.sampling import sample_actuators
 
     data, cdatas = dm.create_data()
     for a in sample_actuators(params, 30, np.random.default_rng(12)):

@@ -1,4 +1,4 @@
-"""Joint limits in one place (dpra_pin.limits), the sampler, and the direct kinematics'
+"""Joint limits in one place (dpra_pin.kinematics.limits), the sampler, and the direct kinematics'
 report of them, against the URDF's limits (yourdfpy) and Pinocchio's frames."""
 
 import math
@@ -9,18 +9,18 @@ import pytest
 import yourdfpy
 from reference import leg_joint_angles
 
-from dpra_pin.closed_loop import solve_closed_loop
-from dpra_pin.description import write_urdf
 from dpra_pin.errors import ConvergenceError, SamplingError
 from dpra_pin.kinematics import direct_kinematics, leg_joints_batch
-from dpra_pin.limits import (
+from dpra_pin.kinematics.limits import (
     LIMIT_NAMES,
     check_limits,
     limit_margins,
     spherical_cone_angles,
     within_limits,
 )
-from dpra_pin.sampling import sample_actuators, sample_central_joints
+from dpra_pin.model.closed_loop import solve_closed_loop
+from dpra_pin.model.description import write_urdf
+from dpra_pin.workspace.sampling import sample_actuators, sample_central_joints
 
 
 @pytest.fixture(scope="module")

@@ -11,15 +11,14 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 from dpra_pin.cli import main  # noqa: E402
-from dpra_pin.description import load_closures, srdf_string, urdf_string  # noqa: E402
-from dpra_pin.dynamics import (  # noqa: E402
+from dpra_pin.kinematics import direct_kinematics, leg_joints  # noqa: E402
+from dpra_pin.mechanics.dynamics import (  # noqa: E402
     closed_loop_dynamics,
     closed_loop_state,
     forward_dynamics,
     inverse_dynamics,
 )
-from dpra_pin.home import home_actuators, home_configuration  # noqa: E402
-from dpra_pin.kinematics import direct_kinematics, leg_joints  # noqa: E402
+from dpra_pin.mechanics.statics import static_forces  # noqa: E402
 from dpra_pin.mjcf import (  # noqa: E402
     FRAME_SITES,
     MujocoSettings,
@@ -28,8 +27,9 @@ from dpra_pin.mjcf import (  # noqa: E402
     mujoco_indices,
     settle,
 )
-from dpra_pin.sampling import sample_actuators  # noqa: E402
-from dpra_pin.statics import static_forces  # noqa: E402
+from dpra_pin.model.description import load_closures, srdf_string, urdf_string  # noqa: E402
+from dpra_pin.model.home import home_actuators, home_configuration  # noqa: E402
+from dpra_pin.workspace.sampling import sample_actuators  # noqa: E402
 
 ACTUATED = load_closures().actuated_joints
 FORCE = np.array([20.0, -40.0, 300.0])

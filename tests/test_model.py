@@ -6,8 +6,8 @@ import pytest
 import yourdfpy
 from reference import central_chain
 
-from dpra_pin.description import write_urdf
 from dpra_pin.errors import InputError
+from dpra_pin.model.description import write_urdf
 
 
 def _random_q(dm, rng):

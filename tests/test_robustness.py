@@ -19,8 +19,8 @@ import pytest
 from fuzz_inputs import reject_constant
 
 import dpra_pin
-import dpra_pin.closed_loop
-import dpra_pin.trajectory
+import dpra_pin.control.trajectory
+import dpra_pin.model.closed_loop
 import dpra_pin.viewer
 from dpra_pin.cli import main
 from dpra_pin.errors import (
@@ -35,7 +35,7 @@ from dpra_pin.errors import (
     SingularityError,
     ViewerError,
 )
-from dpra_pin.limits import LIMIT_TOLERANCE
+from dpra_pin.kinematics.limits import LIMIT_TOLERANCE
 
 HOME = ["0.941", "0.941", "0.94124206", "0.71489817", "0.71489817", "0"]
 #: Legs 1-2 on their lower stroke end, leg 3 near the fold where it crosses its U-joint
@@ -140,15 +140,15 @@ def a_file(tmp_path):
 @pytest.mark.parametrize(
     ("argv", "target"),
     [
-        (["simulate", "--plots", "{file}"], "dpra_pin.simulation.simulate"),
-        (["simulate", "--csv", "{dir}"], "dpra_pin.simulation.simulate"),
-        (["simulate", "--csv", "{file}/under"], "dpra_pin.simulation.simulate"),
+        (["simulate", "--plots", "{file}"], "dpra_pin.control.velocity_control.simulate"),
+        (["simulate", "--csv", "{dir}"], "dpra_pin.control.velocity_control.simulate"),
+        (["simulate", "--csv", "{file}/under"], "dpra_pin.control.velocity_control.simulate"),
         (["workspace", "--plots", "{file}"], "dpra_pin.workspace.positional_workspace"),
-        (["torques", "--plots", "{file}"], "dpra_pin.torques.torques_along_path"),
+        (["torques", "--plots", "{file}"], "dpra_pin.mechanics.torques.torques_along_path"),
         (["view", "--html", "{dir}", "--no-wait"], "dpra_pin.viewer.show"),
         (["view", "--screenshot", "{dir}"], "dpra_pin.viewer.show"),
         (["view", "--screenshot", "{file}/under.png"], "dpra_pin.viewer.show"),
-        (["urdf", "-o", "{dir}"], "dpra_pin.commands.urdf.write_urdf"),
+        (["urdf", "-o", "{dir}"], "dpra_pin.cli.commands.urdf.write_urdf"),
         (["mjcf", "-o", "/proc/dpra/x.xml"], "dpra_pin.mjcf.mjcf_string"),
     ],
 )
@@ -250,7 +250,7 @@ def test_an_empty_region_is_null_in_json(capsys):
 
 
 def test_non_finite_json_is_an_error_not_output(capsys):
-    from dpra_pin.commands._options import emit_json
+    from dpra_pin.cli.options import emit_json
 
     with pytest.raises(NumericalError, match=r"a\.1\.b is not finite"):
         emit_json({"a": [0.0, {"b": math.nan}]})
@@ -292,11 +292,11 @@ def test_the_slack_at_the_strokes_is_limit_tolerance(params):
     low = params.stroke_low
     a = low.copy()
     a[0] -= 0.5 * LIMIT_TOLERANCE
-    clipped = dpra_pin.closed_loop.check_actuators(params, a)
+    clipped = dpra_pin.model.closed_loop.check_actuators(params, a)
     assert clipped[0] == low[0]
     a[0] = low[0] - 10 * LIMIT_TOLERANCE
     with pytest.raises(OutOfStrokeError, match="L1"):
-        dpra_pin.closed_loop.check_actuators(params, a)
+        dpra_pin.model.closed_loop.check_actuators(params, a)
 
 
 # --- 5. every library error rooted at DpraError --------------------------------------------
@@ -378,7 +378,7 @@ def _home(dm):
         ),
         (lambda p, dm: dpra_pin.positional_workspace(p, step=10), InputError, ValueError, "step"),
         (
-            lambda p, dm: dpra_pin.trajectory.read_actuator_csv(None),
+            lambda p, dm: dpra_pin.control.trajectory.read_actuator_csv(None),
             InputTypeError,
             TypeError,
             "CSV",

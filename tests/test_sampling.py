@@ -1,7 +1,7 @@
 import numpy as np
 from reference import leg_joint_angles
 
-from dpra_pin.sampling import sample_actuators, sample_central_joints
+from dpra_pin.workspace.sampling import sample_actuators, sample_central_joints
 
 
 def test_samples_are_feasible_and_seeded(params):

@@ -9,12 +9,12 @@ import pytest
 from reference import central_chain
 
 from dpra_pin.cli import main
-from dpra_pin.closed_loop import closure_distances
+from dpra_pin.control.velocity_control import LinePath, WorkspaceExitError, simulate, write_csv
 from dpra_pin.errors import InputError
 from dpra_pin.jacobians import paper_jacobian
 from dpra_pin.kinematics import direct_kinematics, inverse_kinematics
-from dpra_pin.limits import LIMIT_NAMES
-from dpra_pin.simulation import LinePath, WorkspaceExitError, simulate, write_csv
+from dpra_pin.kinematics.limits import LIMIT_NAMES
+from dpra_pin.model.closed_loop import closure_distances
 
 
 @pytest.fixture(scope="module")

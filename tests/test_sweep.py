@@ -12,18 +12,18 @@ import numpy as np
 import pytest
 
 import dpra_pin
-from dpra_pin import sweep as sw
-from dpra_pin import sweep_table as tb
 from dpra_pin.cli import main
-from dpra_pin.collision import clearance
 from dpra_pin.errors import DpraError, InputError, ParameterError, SamplingError
 from dpra_pin.jacobians import condition_numbers
-from dpra_pin.limits import within_limits
-from dpra_pin.model import load
-from dpra_pin.paper_kinematics import leg_joints_batch
+from dpra_pin.kinematics.limits import within_limits
+from dpra_pin.mechanics.statics import motor_torques, static_forces
+from dpra_pin.model.collision import clearance
+from dpra_pin.model.robot import load
+from dpra_pin.kinematics import leg_joints_batch
 from dpra_pin.params import load_params
-from dpra_pin.statics import motor_torques, static_forces
-from dpra_pin.sweep_analysis import (
+from dpra_pin.sweep import evaluation as sw
+from dpra_pin.sweep import table as tb
+from dpra_pin.sweep.analysis import (
     dominating,
     main_effects,
     pareto_designs,

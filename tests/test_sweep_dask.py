@@ -16,9 +16,9 @@ from pathlib import Path
 
 import pytest
 
-from dpra_pin import sweep as sw
 from dpra_pin.cli import main
 from dpra_pin.params import load_params
+from dpra_pin.sweep import evaluation as sw
 
 distributed = pytest.importorskip("distributed")
 
@@ -212,7 +212,7 @@ def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
 def test_benchmark_runs_on_a_local_cluster_and_the_scheduler(cluster):
     """The benchmark's figures exist and are consistent (not timed: never asserted
     against a speed)."""
-    from dpra_pin.sweep_bench import benchmark_sweep, format_benchmark
+    from dpra_pin.benchmark.throughput import benchmark_sweep, format_benchmark
 
     address, _ = cluster
     quick = sw.SweepSettings(step=0.1, angle_step=math.radians(5.0), points=5, seed=1)

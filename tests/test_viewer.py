@@ -20,8 +20,8 @@ from matplotlib.image import imread
 
 from dpra_pin import BrowserNotFoundError, InputError, OutOfStrokeError
 from dpra_pin.cli import main
-from dpra_pin.closed_loop import closure_distances
-from dpra_pin.home import home_actuators, home_configuration
+from dpra_pin.model.closed_loop import closure_distances
+from dpra_pin.model.home import home_actuators, home_configuration
 from dpra_pin.viewer import (
     ANCHOR_NAMES,
     CHROMIUM_NAMES,

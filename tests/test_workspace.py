@@ -13,10 +13,10 @@ from reference import Ry, Rz, central_chain, leg_joint_angles, leg_length, leg_v
 
 from dpra_pin import workspace as ws
 from dpra_pin.cli import main
-from dpra_pin.collision import BatchCollision, clearance
 from dpra_pin.errors import InputError, OutOfStrokeError
 from dpra_pin.kinematics import inverse_kinematics, leg_joints_batch, leg_lengths_batch
-from dpra_pin.model import load
+from dpra_pin.model.collision import BatchCollision, clearance
+from dpra_pin.model.robot import load
 
 
 def _reference_inside(p, O3, theta123, limits=False):

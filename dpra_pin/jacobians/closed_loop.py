@@ -12,10 +12,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..closed_loop import constraint_jacobian
 from ..errors import InputError
 from ..kinematics import direct_kinematics
-from ..model import DpraModel, check_model
+from ..model.closed_loop import constraint_jacobian
+from ..model.robot import DpraModel, check_model
 from .common import DEFAULT_THRESHOLD, condition_2, require_conditioned
 
 __all__ = ["ClosedLoopJacobians", "closed_loop_jacobians", "configuration_from_actuators"]
@@ -57,7 +57,7 @@ def closed_loop_jacobians(
 ) -> ClosedLoopJacobians:
     """Pinocchio's Jacobians of the closed chain at a closed configuration ``q``.
 
-    ``K`` from :func:`dpra_pin.closed_loop.constraint_jacobian`; ``J_tool`` by
+    ``K`` from :func:`dpra_pin.model.closed_loop.constraint_jacobian`; ``J_tool`` by
     ``computeJointJacobians`` + ``updateFramePlacements`` + ``getFrameJacobian``
     (``LOCAL_WORLD_ALIGNED`` at ``tool``).
 

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import pinocchio as pin
 
-from ..closed_loop import constraint_jacobian
-from ..model import DpraModel
+from ..model.closed_loop import constraint_jacobian
+from ..model.robot import DpraModel
 from .common import DEFAULT_THRESHOLD, as_legs, as_theta, condition_2, require_conditioned
 from .paper import paper_jacobian
 

@@ -20,7 +20,6 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ConvergenceError, InputError, NoAssemblyError, OutOfStrokeError
-from ..limits import LimitReport, check_limits
 from ..params import Params
 from ..validation import check_bool, real_array
 from .constraints import FIRST, SECOND, Mechanism
@@ -33,6 +32,7 @@ from .inputs import (
     raise_out_of_stroke,
     stroke_violations,
 )
+from .limits import LimitReport, check_limits
 from .newton import (
     DEFAULT_FTOL,
     DEFAULT_MAX_ITER,
@@ -134,9 +134,9 @@ class DirectKinematicsResult:
             or ``"newton-line-search"`` (the fallback).
         params: The design parameters used (for :attr:`leg_joints`).
         within_limits: Whether the solution respects every joint limit
-            (:mod:`dpra_pin.limits`: strokes, central and leg U-joints, spherical cones).
+            (:mod:`dpra_pin.kinematics.limits`: strokes, central and leg U-joints, spherical cones).
             Outside them the Newton iteration may have landed on another assembly mode.
-        limits: The full :class:`~dpra_pin.limits.LimitReport` (margins per joint).
+        limits: The full :class:`~dpra_pin.kinematics.limits.LimitReport` (margins per joint).
 
     The tool pose (Eq. 1), the arrays and the ``pin.SE3`` are built on first access (the
     control loop often needs only :attr:`central_joints`), then cached.
@@ -244,7 +244,7 @@ class DirectKinematicsResult:
 
     @property
     def limits(self) -> LimitReport:
-        """The :class:`~dpra_pin.limits.LimitReport` of the solution (built on access)."""
+        """The :class:`~dpra_pin.kinematics.limits.LimitReport` of the solution (built on access)."""
         r = self._limits
         if r is None:
             r = self._limits = check_limits(self._params, self.central_joints, self.leg_joints)

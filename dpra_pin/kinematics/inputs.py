@@ -1,6 +1,6 @@
 """Validation of the arrays the kinematics functions accept, with errors that name them.
 
-Strokes are checked with the slack :data:`~dpra_pin.limits.LIMIT_TOLERANCE` (1e-12 m or
+Strokes are checked with the slack :data:`~dpra_pin.kinematics.limits.LIMIT_TOLERANCE` (1e-12 m or
 rad): a value that far outside its stroke, as an actuator exactly on its stroke end
 comes back from a round trip through the kinematics, counts as on the end and is
 clipped onto it (:func:`clip_strokes`); anything further out is out of stroke.
@@ -14,9 +14,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..errors import InputError, OutOfStrokeError
-from ..limits import LIMIT_TOLERANCE
 from ..params import ACTUATOR_NAMES
 from ..validation import real_array
+from .limits import LIMIT_TOLERANCE
 
 __all__ = [
     "as_bounded_vector",

@@ -230,7 +230,7 @@ def inverse_kinematics_batch(
 
     Returns:
         Actuators, central joints and the ``reachable`` / ``in_stroke`` masks. Actuators
-        within :data:`~dpra_pin.limits.LIMIT_TOLERANCE` of a stroke end count as in
+        within :data:`~dpra_pin.kinematics.limits.LIMIT_TOLERANCE` of a stroke end count as in
         stroke and are clipped onto it.
 
     Raises:

@@ -4,13 +4,13 @@
 * :mod:`.server`: a meshcat server bound to 127.0.0.1 on free ports;
 * :mod:`.screenshot`: PNG screenshots in headless Chromium.
 
-Trajectory CSV files are read and written by :mod:`dpra_pin.trajectory`.
+Trajectory CSV files are read and written by :mod:`dpra_pin.control.trajectory`.
 """
 
 from __future__ import annotations
 
+from ..control.trajectory import read_actuator_csv
 from ..errors import ViewerError
-from ..trajectory import read_actuator_csv
 from .scene import (
     ANCHOR_NAMES,
     COLLISION_COLOR,

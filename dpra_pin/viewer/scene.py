@@ -34,17 +34,17 @@ import numpy as np
 import pinocchio as pin
 from pinocchio.visualize import MeshcatVisualizer
 
-from ..closed_loop import (
+from ..errors import InputError, OutOfStrokeError
+from ..kinematics.inputs import as_vector
+from ..model.closed_loop import (
     ClosedLoopSolution,
     check_actuators,
     closure_distances,
     solve_closed_loop,
 )
-from ..collision import Clearance, clearance, make_geometry_data
-from ..errors import InputError, OutOfStrokeError
-from ..home import home_configuration
-from ..kinematics.inputs import as_vector
-from ..model import DpraModel, check_model, load
+from ..model.collision import Clearance, clearance, make_geometry_data
+from ..model.home import home_configuration
+from ..model.robot import DpraModel, check_model, load
 from ..params import Params, check_params
 from ..validation import check_bool, check_int, check_real, real_array
 from .screenshot import screenshot_html
@@ -162,7 +162,7 @@ class DpraViewer:
         url: The live viewer page.
         frames: Whether frame axes are drawn.
         anchors: Whether anchor spheres are drawn.
-        collisions: The :class:`~dpra_pin.collision.Clearance` of the displayed
+        collisions: The :class:`~dpra_pin.model.collision.Clearance` of the displayed
             configuration; the links of its colliding pairs are drawn red.
     """
 
@@ -446,7 +446,7 @@ def show(
     """Display the DPRA in meshcat, in a closed-loop configuration.
 
     Args:
-        dm: The model (``None``: :func:`dpra_pin.model.load` with default parameters).
+        dm: The model (``None``: :func:`dpra_pin.model.robot.load` with default parameters).
         q: A configuration (21,) to display as is; excludes ``actuators``.
         actuators: ``(L1, .., L5, theta6)`` (m, rad): the loops are closed for them.
             With neither ``q`` nor ``actuators``, the home configuration.

@@ -65,12 +65,7 @@ from .grid import (
     voxel_count,
     voxel_volume,
 )
-from .regions import (
-    OrientationalWorkspace,
-    PositionalWorkspace,
-    Section,
-    positional_box,
-)
+from .regions import OrientationalWorkspace, PositionalWorkspace, Section, positional_box
 from .stewart import (
     StewartLayout,
     StewartLegs,

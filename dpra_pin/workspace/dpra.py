@@ -9,11 +9,11 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from ..collision import BatchCollision
 from ..errors import InputError
 from ..kinematics import leg_joints_batch, leg_lengths_batch
 from ..kinematics.inputs import as_vector
-from ..limits import within_limits
+from ..kinematics.limits import within_limits
+from ..model.collision import BatchCollision
 from ..params import Params, check_params
 from ..validation import check_bool
 from .grid import (
@@ -93,7 +93,7 @@ def positional_mask(
     Args:
         params: Design parameters.
         points: O3 in {0}, shape (N, 3) (m).
-        limits: Also require every joint limit (:mod:`dpra_pin.limits`, the second
+        limits: Also require every joint limit (:mod:`dpra_pin.kinematics.limits`, the second
             mechanism at ``theta4 = theta5 = theta6 = 0``).
         both: Return every mask: strokes only, strokes + limits and, with
             ``collision``, interference-free (limits and no collision), shape (N, 2|3).
@@ -141,7 +141,7 @@ def positional_workspace(
 
     One sweep of :func:`positional_box` gives every mask: strokes only, strokes + every
     joint limit and, with ``interference``, the paper's "excluding the regions of
-    interferences": limits and no collision among the links (:mod:`dpra_pin.collision`,
+    interferences": limits and no collision among the links (:mod:`dpra_pin.model.collision`,
     the second mechanism at ``theta4 = theta5 = 0``). Height and width are the extents
     of the inside voxel centres plus one step (the voxels' own size).
 
@@ -167,7 +167,7 @@ def positional_workspace(
 
 
 def collision_model(params: Params) -> BatchCollision:
-    from ..model import load
+    from ..model.robot import load
 
     return BatchCollision(load(params))
 
@@ -277,7 +277,7 @@ def orientational_workspace(
         params: Design parameters.
         theta123: ``(theta1, theta2, theta3)`` of the central axis (rad, rad, m).
         step: Pixel edge (rad).
-        limits: Also require every joint limit (:mod:`dpra_pin.limits`).
+        limits: Also require every joint limit (:mod:`dpra_pin.kinematics.limits`).
         interference: Also require no collision among the links (implies ``limits``).
 
     Raises:

@@ -10,11 +10,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..collision import segment_distance
 from ..errors import InputError
 from ..kinematics.geometry import leg_terms
 from ..kinematics.inputs import as_vector
 from ..kinematics.xp import ARRAY
+from ..model.collision import segment_distance
 from ..params import Params, check_params
 from ..validation import check_instance
 from .grid import (

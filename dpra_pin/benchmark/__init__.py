@@ -1,0 +1,1 @@
+"""Timings: the control cycle against the paper's Table 1, and sweep throughput."""

@@ -1,0 +1,506 @@
+"""Timings of the velocity-control computation against the paper's Table 1.
+
+Everything here measures; nothing asserts a speed. Figures are medians over many calls
+at seeded random feasible configurations, in microseconds, with ratios against
+baselines measured in the same run (the machine is shared and noisy).
+"""
+
+from __future__ import annotations
+
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..jacobians import paper_jacobian, simplified_jacobian, velocity_jacobian
+from ..kinematics import direct_kinematics, inverse_kinematics
+from ..params import Params
+from ..validation import check_bool, check_seed
+from ..workspace.sampling import sample_actuators
+
+__all__ = [
+    "PAPER_TABLE_MS",
+    "BenchmarkReport",
+    "CycleTiming",
+    "format_report",
+    "machine_info",
+    "measure_cycle",
+    "run_benchmark",
+    "time_call",
+]
+
+#: The paper's Table 1 (ms), by step.
+PAPER_TABLE_MS = {
+    "1 initial value X_p^0, J_p^0": 0.08,
+    "2 Newton's iterations": 2.09,
+    "3 Kin_center": 0.25,
+    "4 J_c^-1": 0.40,
+    "5 A": 3.01,
+    "6 B": 0.82,
+    "7 A B J_c^-1": 0.99,
+    "5s A_s": 0.11,
+    "6s B_s": 0.66,
+    "7s A_s B_s J_c^-1": 0.71,
+    "total full": 7.64,
+    "total simplified": 4.3,
+}
+
+
+@dataclass(frozen=True)
+class CycleTiming:
+    """Times of whole control cycles (DK + Jacobian + velocity map), s.
+
+    Attributes:
+        median_s: Median cycle time.
+        p99_s: 99th percentile.
+        samples: Number of cycles timed.
+        jacobian: ``"full"`` or ``"simplified"``.
+    """
+
+    median_s: float
+    p99_s: float
+    samples: int
+    jacobian: str
+
+
+def time_call(fn: Callable[[], object], reps: int) -> float:
+    """Seconds per call of ``fn``, timed over ``reps`` consecutive calls."""
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        fn()
+    return (time.perf_counter() - t0) / reps
+
+
+def control_cycle(
+    params: Params, jacobian: str = "full", *, inspectable: bool = False
+) -> Callable[[np.ndarray], np.ndarray]:
+    """One control cycle of Fig. 5 as a function ``a -> da/dt`` (200 mm/s along x).
+
+    Args:
+        params: Design parameters.
+        jacobian: ``"full"`` or ``"simplified"``.
+        inspectable: Build the Jacobian piece by piece (:func:`paper_jacobian`, every
+            matrix of Eq. 27 kept) instead of the control-loop path
+            (:func:`velocity_jacobian`, the same matrix to 1e-12).
+    """
+    twist = np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
+    if inspectable:
+        build = paper_jacobian if jacobian == "full" else simplified_jacobian
+
+        def cycle(a: np.ndarray) -> np.ndarray:
+            dk = direct_kinematics(params, a)
+            return build(params, dk.central_joints, dk.leg_joints).J @ twist
+
+    else:
+
+        def cycle(a: np.ndarray) -> np.ndarray:
+            dk = direct_kinematics(params, a)
+            return velocity_jacobian(params, dk.central_joints, jacobian) @ twist
+
+    return cycle
+
+
+def measure_cycle(
+    params: Params,
+    jacobian: str = "full",
+    n: int = 2000,
+    seed: int = 0,
+    *,
+    inspectable: bool = False,
+) -> CycleTiming:
+    """Time ``n`` single control cycles, each at a different seeded configuration."""
+    A = sample_actuators(params, n, np.random.default_rng(seed))
+    cycle = control_cycle(params, jacobian, inspectable=inspectable)
+    for a in A[:50]:  # warm-up
+        cycle(a)
+    times = np.empty(n)
+    clock = time.perf_counter
+    for i, a in enumerate(A):
+        t0 = clock()
+        cycle(a)
+        times[i] = clock() - t0
+    return CycleTiming(float(np.median(times)), float(np.percentile(times, 99)), n, jacobian)
+
+
+def measure_tracking_cycle(params: Params, n: int = 2000, period: float = 1e-3) -> CycleTiming:
+    """Time the cycles of a 1 kHz loop along the paper's path, DK warm-started.
+
+    Each cycle starts the direct kinematics from the previous cycle's central joints
+    (``initial=``), as a controller tracking the robot can; full Jacobian.
+    """
+    from ..control.velocity_control import LinePath
+
+    path = LinePath()
+    ts = np.linspace(0.0, path.duration, n)
+    A = np.array([inverse_kinematics(params, path.pose(t)).actuators for t in ts])
+    twist = np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
+    prev = direct_kinematics(params, A[0]).central_joints
+    times = np.empty(n)
+    clock = time.perf_counter
+    for i, a in enumerate(A):
+        t0 = clock()
+        dk = direct_kinematics(params, a, initial=prev)
+        velocity_jacobian(params, dk.central_joints, "full") @ twist
+        times[i] = clock() - t0
+        prev = dk.central_joints
+    return CycleTiming(float(np.median(times)), float(np.percentile(times, 99)), n, "full")
+
+
+def machine_info() -> dict:
+    """What the timings were measured on."""
+    import pinocchio as pin
+
+    return {
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "pinocchio": pin.__version__,
+        "processor": platform.processor() or platform.machine(),
+        "cpus": __import__("os").cpu_count(),
+        "platform": platform.platform(),
+        "clock_resolution_s": time.get_clock_info("perf_counter").resolution,
+        "timestamp": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "note": "medians over seeded random feasible configurations; shared machine",
+    }
+
+
+@dataclass(frozen=True)
+class BenchmarkReport:
+    """Everything ``dpra bench`` measured, in one run.
+
+    Attributes:
+        rows: Table 1 steps: ``{"name", "median_us", "paper_ms", "speedup"}``.
+        total_full_us: Sum of steps 1-7 with the full Jacobian.
+        total_simplified_us: Sum of steps 1-4, 5s-7s.
+        cycles: Whole control cycles (median and p99, us) per Jacobian path.
+        pinocchio: Baselines (us): closed-loop solve warm and cold, closed-loop
+            Jacobian.
+        ratios: Ratios of the baselines to the paper's method.
+        batch_solves_per_s: Batch direct kinematics throughput (its default method).
+        batch_n: Size of the batch.
+        machine: :func:`machine_info`.
+        methods: The two direct-kinematics methods side by side: per method
+            (``"paper"``, ``"newton"``) the scalar time cold and warm (us), the
+            iterations per mechanism (median, p99, max) and the batch throughput.
+    """
+
+    rows: list[dict]
+    total_full_us: float
+    total_simplified_us: float
+    cycles: dict
+    pinocchio: dict
+    ratios: dict
+    batch_solves_per_s: float
+    batch_n: int
+    machine: dict
+    methods: dict = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        """JSON-ready form (the keys of ``dpra bench --json``)."""
+        return {
+            "rows": self.rows,
+            "total_full_us": self.total_full_us,
+            "total_simplified_us": self.total_simplified_us,
+            "cycles": self.cycles,
+            "pinocchio_solve_us": self.pinocchio["solve_warm_us"],
+            "pinocchio": self.pinocchio,
+            "ratio_paper_vs_pinocchio": self.ratios["pinocchio_warm_over_paper_dk"],
+            "ratios": self.ratios,
+            "batch_solves_per_s": self.batch_solves_per_s,
+            "batch_n": self.batch_n,
+            "machine": self.machine,
+            "methods": self.methods,
+        }
+
+
+def _median_us(fns: list[Callable[[], object]], reps: int) -> float:
+    """Median over configurations of the per-call time (us); one closure each."""
+    for fn in fns[:3]:
+        fn()
+    return float(np.median([time_call(fn, reps) for fn in fns]) * 1e6)
+
+
+def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
+    """Time the steps of Table 1 at each configuration of ``A``."""
+    from .. import jacobians as jm
+    from ..kinematics.constraints import FIRST, SECOND
+    from ..kinematics.geometry import constants, leg_joints, tool_pose
+    from ..kinematics.newton import DEFAULT_FTOL, DEFAULT_MAX_ITER, DEFAULT_TOL, Probe, ScalarStop
+    from ..kinematics.xp import SCALAR
+
+    k = constants(params)
+    tol, ftol, it = DEFAULT_TOL, DEFAULT_FTOL, DEFAULT_MAX_ITER
+    dks = [direct_kinematics(params, a) for a in A]
+    steps: dict[str, list[Callable[[], object]]] = {name: [] for name in PAPER_TABLE_MS}
+    j0_fns: list[Callable[[], object]] = []
+    for a, dk in zip(A, dks, strict=True):
+        L = a.tolist()
+        Lsq1 = [v * v for v in L[:3]]
+        Lsq2 = [v * v for v in L[3:5]]
+        x1 = FIRST.initial(SCALAR, k, *L[:3])
+        x2 = SECOND.initial(SCALAR, k, *L[3:5])
+        th = dk.central_joints
+        legs = dk.leg_joints
+
+        def initial(L=L, Lsq1=Lsq1, Lsq2=Lsq2):
+            # X^0 and J^0 (its inverse, and with them the first step)
+            FIRST.iterate(SCALAR, k, FIRST.initial(SCALAR, k, *L[:3]), Lsq1, True, Probe())
+            SECOND.iterate(SCALAR, k, SECOND.initial(SCALAR, k, *L[3:5]), Lsq2, True, Probe())
+
+        def newton(x1=x1, x2=x2, Lsq1=Lsq1, Lsq2=Lsq2):
+            FIRST.iterate(SCALAR, k, x1, Lsq1, False, ScalarStop(tol, ftol, it))
+            SECOND.iterate(SCALAR, k, x2, Lsq2, False, ScalarStop(tol, ftol, it))
+
+        def jacobian0(x1=x1, x2=x2, Lsq1=Lsq1, Lsq2=Lsq2):
+            FIRST.iterate(SCALAR, k, x1, Lsq1, True, Probe())
+            SECOND.iterate(SCALAR, k, x2, Lsq2, True, Probe())
+
+        steps["1 initial value X_p^0, J_p^0"].append(initial)
+        steps["2 Newton's iterations"].append(newton)
+        j0_fns.append(jacobian0)
+        t = th.tolist()
+        steps["3 Kin_center"].append(
+            lambda t=t, th=th: (tool_pose(SCALAR, k, *t), leg_joints(params, th))
+        )
+        steps["4 J_c^-1"].append(lambda th=th: jm.central_jacobian_inverse(params, th))
+        steps["5 A"].append(lambda th=th, legs=legs: jm.matrix_A(params, th, legs))
+        steps["6 B"].append(lambda th=th: jm.matrix_B(params, th))
+        Af, Bf = jm.matrix_A(params, th, legs), jm.matrix_B(params, th)
+        As, Bs = jm.matrix_A_s(params, th), jm.matrix_B_s(params, th)
+        Jci = jm.central_jacobian_inverse(params, th)[1]
+        steps["7 A B J_c^-1"].append(lambda Af=Af, Bf=Bf, Jci=Jci: (Af @ Bf) @ Jci)
+        steps["5s A_s"].append(lambda th=th: jm.matrix_A_s(params, th))
+        steps["6s B_s"].append(lambda th=th: jm.matrix_B_s(params, th))
+        steps["7s A_s B_s J_c^-1"].append(lambda As=As, Bs=Bs, Jci=Jci: (As @ Bs) @ Jci)
+    rows = []
+    for name, fns in steps.items():
+        if not fns:
+            continue
+        us = _median_us(fns, reps)
+        if name.startswith("2 "):
+            # the Newton function evaluates J_p^0 (and F(X^0), the first step) first:
+            # that is step 1's, take it out, so that steps 1 + 2 are what the DK spends
+            us -= _median_us(j0_fns, reps)
+        rows.append({"name": name, "median_us": us, "paper_ms": PAPER_TABLE_MS[name]})
+    times = {r["name"]: r["median_us"] for r in rows}
+    common = sum(
+        times[n]
+        for n in (
+            "1 initial value X_p^0, J_p^0",
+            "2 Newton's iterations",
+            "3 Kin_center",
+            "4 J_c^-1",
+        )
+    )
+    full = common + times["5 A"] + times["6 B"] + times["7 A B J_c^-1"]
+    simp = common + times["5s A_s"] + times["6s B_s"] + times["7s A_s B_s J_c^-1"]
+    rows.append({"name": "total full", "median_us": full, "paper_ms": PAPER_TABLE_MS["total full"]})
+    rows.append(
+        {
+            "name": "total simplified",
+            "median_us": simp,
+            "paper_ms": PAPER_TABLE_MS["total simplified"],
+        }
+    )
+    for r in rows:
+        r["speedup"] = r["paper_ms"] * 1e3 / r["median_us"]
+    return rows
+
+
+def run_benchmark(
+    params: Params | None = None,
+    *,
+    quick: bool = False,
+    seed: int = 0,
+    progress: Callable[[float], None] | None = None,
+) -> BenchmarkReport:
+    """Time every step of Table 1, whole cycles, Pinocchio baselines and the batch DK.
+
+    Args:
+        params: Design parameters (``None``: defaults).
+        quick: Few configurations and repetitions, a small batch (a smoke run).
+        seed: Seed of the configurations.
+        progress: Called with the fraction of the benchmark done.
+    """
+    done = progress if progress is not None else (lambda fraction: None)
+    from ..jacobians import closed_loop_jacobians
+    from ..kinematics import direct_kinematics_batch
+    from ..model.closed_loop import solve_closed_loop
+    from ..model.robot import load
+
+    dm = load(params)
+    p = dm.params
+    seed = check_seed(seed)
+    quick = check_bool(quick, "quick")
+    n_cfg, reps, n_cycle, n_batch = (10, 3, 200, 10_000) if quick else (200, 20, 5000, 100_000)
+    rng = np.random.default_rng(seed)
+    A = sample_actuators(p, n_cfg, rng)
+    rows = _table_rows(p, A, reps)
+    by_name = {r["name"]: r for r in rows}
+    done(0.25)
+
+    # whole cycles, each at a new configuration (p99 from the same samples)
+    cycles = {}
+    for kind in ("full", "simplified"):
+        for inspectable in (True, False):
+            c = measure_cycle(p, kind, n_cycle, seed, inspectable=inspectable)
+            name = f"{kind}, {'paper_jacobian pieces' if inspectable else 'velocity_jacobian'}"
+            cycles[name] = {"median_us": c.median_s * 1e6, "p99_us": c.p99_s * 1e6}
+    c = measure_tracking_cycle(p, n_cycle)
+    done(0.55)
+    cycles["full, velocity_jacobian, warm DK (1 kHz path)"] = {
+        "median_us": c.median_s * 1e6,
+        "p99_us": c.p99_s * 1e6,
+    }
+
+    # Pinocchio baselines: warm start from the previous control cycle's solution
+    data, cdatas = dm.create_data()
+    dk_fns, dk_warm_fns, warm_fns, cold_fns, jac_fns, warm_cases = [], [], [], [], [], []
+    step = np.array([1.0, -1.0, 0.5, 0.3, -0.2, 0.1]) * 2e-4  # one 1 ms cycle at 0.2 m/s
+    for a in A:
+        q_prev = solve_closed_loop(dm, a, data=data, cdatas=cdatas).q
+        a2 = np.clip(a + step, p.stroke_low, p.stroke_high)
+        q2 = solve_closed_loop(dm, a2, q_prev, data=data, cdatas=cdatas).q
+        th_prev = q_prev[dm.central_idx]
+        warm_cases.append((a2, th_prev))
+        dk_fns.append(lambda a2=a2: direct_kinematics(p, a2))
+        dk_warm_fns.append(lambda a2=a2, th=th_prev: direct_kinematics(p, a2, initial=th))
+        warm_fns.append(
+            lambda a2=a2, q=q_prev: solve_closed_loop(
+                dm, a2, q, tol=1e-12, data=data, cdatas=cdatas
+            )
+        )
+        cold_fns.append(
+            lambda a2=a2: solve_closed_loop(dm, a2, tol=1e-12, data=data, cdatas=cdatas)
+        )
+        jac_fns.append(lambda q2=q2: closed_loop_jacobians(dm, q2, data, cdatas))
+    dk_us = _median_us(dk_fns, reps)
+    pin_base = {
+        "solve_warm_us": _median_us(warm_fns, reps),
+        "solve_cold_us": _median_us(cold_fns, reps),
+        "closed_loop_jacobian_us": _median_us(jac_fns, reps),
+        "paper_dk_us": dk_us,
+        "paper_dk_warm_us": _median_us(dk_warm_fns, reps),
+    }
+    ratios = {
+        "pinocchio_warm_over_paper_dk": pin_base["solve_warm_us"] / dk_us,
+        "pinocchio_cold_over_paper_dk": pin_base["solve_cold_us"] / dk_us,
+        "pinocchio_warm_over_paper_dk_warm": pin_base["solve_warm_us"]
+        / pin_base["paper_dk_warm_us"],
+        "pinocchio_jacobian_over_paper_full_J": pin_base["closed_loop_jacobian_us"]
+        / (
+            by_name["4 J_c^-1"]["median_us"]
+            + by_name["5 A"]["median_us"]
+            + by_name["6 B"]["median_us"]
+            + by_name["7 A B J_c^-1"]["median_us"]
+        ),
+    }
+
+    done(0.75)
+    # the two methods side by side: scalar cold and warm, iterations, batch
+    Ab = sample_actuators(p, n_batch, np.random.default_rng(seed + 2))
+    methods = {}
+    for method in ("paper", "newton"):
+        direct_kinematics_batch(p, Ab[:1000], method=method)
+        t0 = time.perf_counter()
+        out = direct_kinematics_batch(p, Ab, method=method)
+        batch_rate = n_batch / (time.perf_counter() - t0)
+        its = out.iterations
+        methods[method] = {
+            "dk_us": _median_us(
+                [
+                    lambda a2=a2, m=method: direct_kinematics(p, a2, method=m)
+                    for a2, _ in warm_cases
+                ],
+                reps,
+            ),
+            "dk_warm_us": _median_us(
+                [
+                    lambda a2=a2, th=th, m=method: direct_kinematics(p, a2, initial=th, method=m)
+                    for a2, th in warm_cases
+                ],
+                reps,
+            ),
+            "batch_solves_per_s": batch_rate,
+            "iterations_median": np.median(its, axis=0).tolist(),
+            "iterations_p99": np.percentile(its, 99, axis=0).tolist(),
+            "iterations_max": its.max(axis=0).tolist(),
+        }
+    t0 = time.perf_counter()
+    direct_kinematics_batch(p, Ab)
+    batch = n_batch / (time.perf_counter() - t0)
+    done(1.0)
+    return BenchmarkReport(
+        rows=rows,
+        total_full_us=by_name["total full"]["median_us"],
+        total_simplified_us=by_name["total simplified"]["median_us"],
+        cycles=cycles,
+        pinocchio=pin_base,
+        ratios=ratios,
+        batch_solves_per_s=batch,
+        batch_n=n_batch,
+        machine=machine_info(),
+        methods=methods,
+    )
+
+
+def format_report(report: BenchmarkReport) -> str:
+    """The human-readable table of ``dpra bench``."""
+    lines = [
+        "Table 1 (paper: 1998 controller, ms) vs this implementation (us, median)",
+        f"{'step':<26}{'ours (us)':>11}{'paper (ms)':>12}{'speed-up':>10}",
+    ]
+    for r in report.rows:
+        lines.append(
+            f"{r['name']:<26}{r['median_us']:>11.2f}{r['paper_ms']:>12.2f}{r['speedup']:>9.0f}x"
+        )
+    lines.append("")
+    lines.append("whole control cycles (DK + Jacobian + velocity map), us:")
+    for name, c in report.cycles.items():
+        lines.append(f"  {name:<48} median {c['median_us']:8.2f}   p99 {c['p99_us']:8.2f}")
+    pb = report.pinocchio
+    lines.append("")
+    lines.append("Pinocchio baselines, same run, us (median):")
+    lines.append(f"  paper direct kinematics (cold)   {pb['paper_dk_us']:9.2f}")
+    lines.append(
+        f"  paper direct kinematics (warm)   {pb['paper_dk_warm_us']:9.2f}"
+        "   (initial = previous cycle's joints)"
+    )
+    lines.append(
+        f"  closed-loop solve, warm start    {pb['solve_warm_us']:9.2f}"
+        f"   ({report.ratios['pinocchio_warm_over_paper_dk']:.1f}x the cold paper DK, "
+        f"{report.ratios['pinocchio_warm_over_paper_dk_warm']:.1f}x the warm one)"
+    )
+    lines.append(
+        f"  closed-loop solve, cold start    {pb['solve_cold_us']:9.2f}"
+        f"   ({report.ratios['pinocchio_cold_over_paper_dk']:.1f}x)"
+    )
+    lines.append(
+        f"  closed-loop Jacobian             {pb['closed_loop_jacobian_us']:9.2f}"
+        f"   ({report.ratios['pinocchio_jacobian_over_paper_full_J']:.1f}x the paper J)"
+    )
+    lines.append("")
+    lines.append(
+        f"batch direct kinematics: {report.batch_solves_per_s:,.0f} solves/s (N = {report.batch_n})"
+    )
+    if report.methods:
+        lines.append("")
+        lines.append("direct kinematics by method (iterations per mechanism: median / p99 / max):")
+        for name, m in report.methods.items():
+            its = " ".join(
+                f"{a:g}/{b:g}/{c:g}"
+                for a, b, c in zip(
+                    m["iterations_median"], m["iterations_p99"], m["iterations_max"], strict=True
+                )
+            )
+            lines.append(
+                f"  {name:<7} cold {m['dk_us']:7.2f} us  warm {m['dk_warm_us']:7.2f} us  "
+                f"batch {m['batch_solves_per_s']:>11,.0f} solves/s  iterations {its}"
+            )
+    m = report.machine
+    lines.append(
+        f"machine: {m['processor']}, {m['cpus']} CPUs, Python {m['python']}, "
+        f"numpy {m['numpy']}, pinocchio {m['pinocchio']}"
+    )
+    return "\n".join(lines)

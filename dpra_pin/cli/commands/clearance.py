@@ -1,0 +1,72 @@
+"""``dpra clearance``: distances between the links and margins to every joint limit."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+from ..options import (
+    actuators_from_args,
+    add_actuators,
+    add_params_options,
+    emit_json,
+    params_from_args,
+)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``clearance`` subcommand."""
+    parser = sub.add_parser(
+        "clearance",
+        help="smallest distance between links, colliding pairs, joint-limit margins",
+        description="Close the loops for the actuators (the paper's direct kinematics), "
+        "then report the smallest distance between two links that may not touch "
+        "(Pinocchio and coal; the SRDF's allowed contacts excluded) and that pair, the "
+        "colliding pairs, and the margin of every passive joint to its limit (rad, or m "
+        "for theta3), spherical-joint cones included. Negative margins are violations.",
+    )
+    add_actuators(parser)
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_params_options(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Print the clearance and the limit margins."""
+    from ...kinematics import direct_kinematics
+    from ...model.collision import clearance
+    from ...model.robot import load
+
+    params = params_from_args(args)
+    a = actuators_from_args(args, params)
+    dm = load(params)
+    dk = direct_kinematics(params, a)
+    c = clearance(dm, dm.configuration(dk.central_joints, dk.leg_joints))
+    margins = dk.limits.passive_margins()
+    out = {
+        "actuators": a.tolist(),
+        "min_distance_m": c.min_distance,
+        "closest_pair": list(c.closest_pair),
+        "colliding_pairs": [list(p) for p in c.colliding_pairs],
+        "within_limits": dk.within_limits,
+        "limit_margins": margins,
+        "units": {"min_distance_m": "m", "limit_margins": "rad (theta3: m)"},
+    }
+    if args.json:
+        emit_json(out)
+        return 0
+    pair = " - ".join(c.closest_pair)
+    colliding = ", ".join(" - ".join(p) for p in c.colliding_pairs) or "none"
+    held = "all held" if dk.within_limits else "VIOLATED: " + ", ".join(dk.limits.violations)
+    lines = [
+        f"smallest distance between links: {c.min_distance * 1e3:.2f} mm ({pair})",
+        f"colliding pairs: {colliding}",
+        f"joint limits: {held}",
+        "margins to the limits (angles smallest first):",
+        f"  {'theta3':<16}{margins.pop('theta3') * 1e3:10.2f} mm",
+    ]
+    for name, m in sorted(margins.items(), key=lambda kv: kv[1]):
+        lines.append(f"  {name:<16}{math.degrees(m):10.2f} deg")
+    sys.stdout.write("\n".join(lines) + "\n")
+    return 0

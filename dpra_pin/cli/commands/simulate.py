@@ -1,0 +1,155 @@
+"""``dpra simulate``: the velocity-control simulation (paper Fig. 5, 13, 14)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ...control.velocity_control import MAX_PERIOD, MIN_PERIOD
+from ...files import check_output_dir, check_output_file
+from ..options import add_params_options, emit_json, params_from_args, real
+from ..progress import ProgressBar
+
+_period_number = real(MIN_PERIOD, MAX_PERIOD, low_open=True, unit="s")
+
+
+def _period(text: str) -> float | str:
+    if text == "measured":
+        return text
+    try:
+        float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"invalid period {text!r}: a number of seconds or 'measured'"
+        ) from None
+    try:
+        return _period_number(text)
+    except argparse.ArgumentTypeError as exc:
+        raise argparse.ArgumentTypeError(f"{exc} (a number of seconds, or 'measured')") from None
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``simulate`` subcommand."""
+    parser = sub.add_parser(
+        "simulate",
+        help="velocity-control simulation along the paper's straight path",
+        description="The control loop of the paper's Fig. 5 (direct kinematics, "
+        "Jacobian, actuator velocity commands, ideal velocity tracking) along the line "
+        "(-0.6, 0, 1.7) -> (0.6, 0, 1.7) m, R = I, 200 mm/s with 0.1 s ramps. Reports the "
+        "path deviation (distance of O6 from the line).",
+    )
+    parser.add_argument(
+        "--jacobian",
+        choices=("full", "simplified"),
+        default="full",
+        help="the control loop's Jacobian: the paper's full (Eq. 28) or simplified (Eq. 28')",
+    )
+    parser.add_argument(
+        "--period",
+        type=_period,
+        default=1e-3,
+        metavar="S",
+        help="control period (s), or 'measured': this machine's median cycle time",
+    )
+    parser.add_argument("--delay", action="store_true", help="apply each command one period late")
+    parser.add_argument(
+        "--table",
+        action="store_true",
+        help="also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
+    )
+    parser.add_argument("--plots", metavar="DIR", help="write Fig. 13/14-like PNGs to DIR")
+    parser.add_argument(
+        "--csv",
+        metavar="FILE",
+        help="write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
+        "yaw and the 21 joints by name (s, m, rad); 'dpra view --animate FILE' plays it",
+    )
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_params_options(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Simulate, print the deviation, write plots and CSV on request."""
+    from ...benchmark.table1 import measure_cycle
+    from ...control.velocity_control import deviation_table, plot_simulation, simulate, write_csv
+
+    if args.csv:
+        check_output_file(args.csv, "--csv")
+    if args.plots:
+        check_output_dir(args.plots, "--plots")
+    params = params_from_args(args)
+    period = args.period
+    if period == "measured":
+        period = measure_cycle(params, args.jacobian).median_s
+    result = simulate(params, jacobian=args.jacobian, period=period, delay=args.delay)
+    out = result.summary()
+    written = []
+    if args.csv:
+        written.append(write_csv(result, args.csv))
+        out["csv"] = args.csv
+    if args.plots:
+        plots = plot_simulation(result, args.plots)
+        written += plots
+        out["plots"] = [str(p) for p in plots]
+    if args.table:
+        with ProgressBar("dpra simulate --table", enabled=not args.json) as bar:
+            own = {k: measure_cycle(params, k).median_s for k in ("full", "simplified")}
+            bar(0.02)
+            out["table"] = deviation_table(params, own, progress=bar.part(0.02, 1.0))
+    for path in written:
+        sys.stderr.write(f"wrote {path}\n")
+    if out["over_speed_limit"] or not out["within_limits"]:
+        sys.stderr.write(
+            "dpra simulate: warning: "
+            + (
+                "over the drive speed limit: " + ", ".join(out["over_speed_limit"]) + "; "
+                if out["over_speed_limit"]
+                else ""
+            )
+            + (
+                ""
+                if out["within_limits"]
+                else f"joint limit {out['min_limit_margin_joint']} violated"
+            )
+            + "\n"
+        )
+    if args.json:
+        emit_json(out)
+        return 0
+    lines = [
+        f"velocity control, {out['jacobian']} Jacobian, period {out['period_s'] * 1e3:.4g} ms"
+        f"{', one-period delay' if out['delay'] else ''}: {out['cycles']} cycles",
+        f"path deviation: max {out['max_deviation_m'] * 1e3:.4f} mm, "
+        f"RMS {out['rms_deviation_m'] * 1e3:.4f} mm",
+        f"tracking error (vs the timed profile): max {out['max_tracking_error_m'] * 1e3:.4f} "
+        f"mm; orientation error max {out['max_orientation_error_rad']:.3g} rad",
+        "largest commanded speed / drive speed limit: "
+        + ", ".join(f"{u * 100:.0f} %" for u in out["speed_use"])
+        + " (L1..L5, theta6)",
+        f"joint limits: {'all held' if out['within_limits'] else 'VIOLATED'}, smallest "
+        f"margin {out['min_limit_margin']:.4g} ({out['min_limit_margin_joint']})",
+    ]
+    if "table" in out:
+        table = [
+            (
+                row["jacobian"],
+                f"{row['period_label']}, {row['period_s'] * 1e3:.3g} ms",
+                "yes" if row["delay"] else "no",
+                f"{row['max_deviation_m'] * 1e3:.4f}",
+                f"{row['rms_deviation_m'] * 1e3:.4f}",
+            )
+            for row in out["table"]
+        ]
+        head = ("jacobian", "period", "delay", "max (mm)", "RMS (mm)")
+        widths = [max(len(r[k]) for r in [head, *table]) for k in range(5)]
+        lines.append("")
+        for r in [head, *table]:
+            lines.append(
+                "  ".join(
+                    v.ljust(w) if k < 3 else v.rjust(w)
+                    for k, (v, w) in enumerate(zip(r, widths, strict=True))
+                )
+            )
+    sys.stdout.write("\n".join(lines) + "\n")
+    return 0

@@ -1,0 +1,171 @@
+"""``dpra torques``: static and dynamic motor torques along the velocity-control path
+(the paper's Fig. 15)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from ...control.velocity_control import (
+    MAX_ACCEL_TIME,
+    MAX_COORDINATE,
+    MAX_SPEED,
+    MIN_ACCEL_TIME,
+    MIN_SPEED,
+)
+from ...errors import InputError
+from ...files import check_output_dir
+from ...params import ACTUATOR_NAMES
+from ..options import add_load_options, add_params_options, count, emit_json, params_from_args, real
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``torques`` subcommand."""
+    from ...mechanics.torques import (
+        DEFAULT_POINTS,
+        MAX_POINTS,
+        MIN_POINTS,
+        PAPER_FORCE,
+        PAPER_MOMENT,
+        PAPER_PAYLOAD,
+    )
+
+    parser = sub.add_parser(
+        "torques",
+        help="static and dynamic actuator forces and motor torques along the path (Fig. 15)",
+        description="Along the velocity-control path (straight line, trapezoidal speed "
+        "profile, R = I; or an actuator trajectory from `dpra simulate --csv`), at a fixed "
+        "number of instants: the static loads (statics) and the dynamic ones (closed-loop "
+        "inverse dynamics with the payload's and the motors' rotor inertia), as actuator "
+        "forces and motor torques. Default load case: the paper's 300 N, 60 N m, 50 kg.",
+    )
+    parser.add_argument(
+        "--speed",
+        type=real(MIN_SPEED, MAX_SPEED, unit="m/s"),
+        default=None,
+        metavar="M_S",
+        help="cruise speed of the tool (m/s; default the path's 0.2); with --csv the "
+        "trajectory's time is rescaled to this peak tool speed",
+    )
+    parser.add_argument(
+        "--points",
+        type=count(MIN_POINTS, MAX_POINTS),
+        default=DEFAULT_POINTS,
+        metavar="N",
+        help=f"instants evaluated along the motion (default {DEFAULT_POINTS})",
+    )
+    parser.add_argument(
+        "--csv", metavar="FILE", help="actuator trajectory t,L1..theta6 (s, m, rad)"
+    )
+    parser.add_argument(
+        "--start",
+        nargs=3,
+        type=real(-MAX_COORDINATE, MAX_COORDINATE, unit="m"),
+        metavar=("X", "Y", "Z"),
+        help="path start O6 (m)",
+    )
+    parser.add_argument(
+        "--end",
+        nargs=3,
+        type=real(-MAX_COORDINATE, MAX_COORDINATE, unit="m"),
+        metavar=("X", "Y", "Z"),
+        help="path end (m)",
+    )
+    parser.add_argument(
+        "--accel-time",
+        type=real(MIN_ACCEL_TIME, MAX_ACCEL_TIME, unit="s"),
+        default=None,
+        metavar="S",
+        help="duration of each speed ramp (s; default 0.1)",
+    )
+    add_load_options(parser, PAPER_FORCE, PAPER_MOMENT, PAPER_PAYLOAD)
+    parser.add_argument(
+        "--plots",
+        metavar="DIR",
+        help="write a Fig. 15-like PNG to DIR (atomically; 'wrote FILE' on stderr)",
+    )
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_params_options(parser)
+    parser.set_defaults(func=run)
+
+
+def _path(args: argparse.Namespace):
+    from ...control.velocity_control import LinePath
+
+    base = LinePath()
+    return LinePath(
+        start=tuple(args.start) if args.start else base.start,
+        end=tuple(args.end) if args.end else base.end,
+        speed=args.speed if args.speed is not None else base.speed,
+        accel_time=args.accel_time if args.accel_time is not None else base.accel_time,
+        rotation=base.rotation,
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compute the profile, print the maxima, write the plot on request."""
+    from ...mechanics.torques import plot_torques, torques_along_path, torques_along_trajectory
+    from ...model.robot import load
+
+    if args.plots:
+        check_output_dir(args.plots, "--plots")
+    dm = load(params_from_args(args))
+    load_case = {"force": args.force, "moment": args.moment, "payload": args.payload}
+    if args.csv:
+        if args.start or args.end or args.accel_time is not None:
+            raise InputError("--csv", args.csv, "takes no --start, --end or --accel-time")
+        from ...control.trajectory import read_actuator_csv
+
+        t, A = read_actuator_csv(args.csv, dm.params)
+        if t is None:
+            raise InputError(f"CSV {args.csv}", args.csv, "needs a time column t (s)")
+        profile = torques_along_trajectory(
+            dm, t, A, points=args.points, speed=args.speed, source=args.csv, **load_case
+        )
+    else:
+        profile = torques_along_path(dm, _path(args), points=args.points, **load_case)
+    out = profile.summary()
+    written = []
+    if args.plots:
+        written = [str(p) for p in plot_torques(profile, args.plots)]
+        out["plots"] = written
+    if args.json:
+        emit_json(out)
+    else:
+        sys.stdout.write(_table(out) + "\n")
+    for path in written:
+        sys.stderr.write(f"wrote {path}\n")
+    return 0
+
+
+def _table(out: dict) -> str:
+    load = out["load"]
+    lines = [
+        f"static and dynamic loads along {out['source']}: {out['speed_mps']:.4g} m/s, "
+        f"{out['points']} points over {out['duration_s']:.4g} s",
+        f"load case: force {json.dumps(load['force_n'])} N, moment {json.dumps(load['moment_nm'])} "
+        f"N m (on the tool at O6, world axes), payload {load['payload_kg']:g} kg",
+        "",
+        f"{'actuator':<9}{'static max |F|':>16}{'dynamic max |F|':>17}"
+        f"{'static max |T|':>16}{'dynamic max |T|':>17}{'rated':>10}",
+    ]
+    s, d = out["static"], out["dynamic"]
+    for k, name in enumerate(ACTUATOR_NAMES):
+        unit = "N m" if k == 5 else "N"
+        lines.append(
+            f"{name:<9}{s['max_actuator_forces_n'][k]:12.1f} {unit:<3}"
+            f"{d['max_actuator_forces_n'][k]:13.1f} {unit:<3}"
+            f"{s['max_motor_torques_nm'][k]:12.4f} N m{d['max_motor_torques_nm'][k]:13.4f} N m"
+            f"{out['rated_motor_torques_nm'][k]:8.3f}"
+            + (
+                " (dynamic above rating)"
+                if d["max_motor_torques_nm"][k] > out["rated_motor_torques_nm"][k]
+                else ""
+            )
+        )
+    lines.append(
+        f"paper (Fig. 15): leg motor torques < {out['paper_max_motor_torque_nm']:g} N m "
+        "(computed and measured)"
+    )
+    return "\n".join(lines)

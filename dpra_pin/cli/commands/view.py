@@ -1,0 +1,199 @@
+"""``dpra view``: the closed-loop DPRA in a meshcat viewer (browser), HTML or PNG."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from ...errors import InputError
+from ...files import atomic_write, check_output_file
+from ...viewer.scene import MAX_DT, MIN_DT
+from ...viewer.screenshot import MAX_SIZE, MIN_SIZE
+from ..options import (
+    actuators_from_args,
+    add_actuators,
+    add_params_options,
+    count,
+    number,
+    params_from_args,
+    real,
+)
+from ..progress import ProgressBar
+
+#: Time step of ``--animate`` when neither ``--dt`` nor a ``t`` column gives one, s.
+DEFAULT_DT = 0.05
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``view`` subcommand."""
+    parser = sub.add_parser(
+        "view",
+        help="show the robot in a meshcat viewer; write HTML or a PNG",
+        description="Start a meshcat server on 127.0.0.1, display the DPRA in the "
+        "closed-loop configuration of the given actuators (or pose; default: home), print "
+        "the viewer URL and serve until Ctrl-C; links in collision are drawn red. With "
+        "--html, --screenshot or --no-wait: write the files (wrote FILE on stderr) and "
+        "exit, printing no URL (the server stops with the command). SI units (m, rad).",
+    )
+    where = parser.add_mutually_exclusive_group()
+    add_actuators(where, "--actuators")
+    where.add_argument(
+        "--pose",
+        nargs=6,
+        type=number,
+        metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
+        help="tool pose: position of O6 (m) and roll-pitch-yaw (rad), by inverse kinematics",
+    )
+    parser.add_argument(
+        "--frames",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="draw the axes of base_1, platform_1, platform_2, tool (default: yes)",
+    )
+    parser.add_argument(
+        "--anchors",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="draw the loop-closure anchors (default: yes)",
+    )
+    parser.add_argument("--html", metavar="FILE", help="write a self-contained HTML file")
+    parser.add_argument(
+        "--screenshot",
+        metavar="FILE.png",
+        help="render a PNG with headless Chromium (DPRA_CHROMIUM=/path selects the browser)",
+    )
+    parser.add_argument(
+        "--animate",
+        metavar="FILE.csv|demo",
+        help="play an actuator trajectory: a CSV with columns [t,]L1,L2,L3,L4,L5,theta6 "
+        "(header optional), or 'demo' for a built-in one",
+    )
+    parser.add_argument(
+        "--dt",
+        type=real(MIN_DT, MAX_DT, unit="s"),
+        metavar="S",
+        help=f"animation time step, s, {MIN_DT:g} to {MAX_DT:g} (default: from the t column, "
+        f"else {DEFAULT_DT})",
+    )
+    parser.add_argument(
+        "--size",
+        nargs=2,
+        type=count(MIN_SIZE, MAX_SIZE),
+        default=(1024, 768),
+        metavar=("W", "H"),
+        help=f"screenshot size in pixels, {MIN_SIZE} to {MAX_SIZE} each (default: 1024 768)",
+    )
+    parser.add_argument(
+        "--collisions",
+        action="store_true",
+        help="list the colliding link pairs of the displayed configuration (they are "
+        "drawn red in any case) and the smallest distance between links",
+    )
+    parser.add_argument(
+        "--no-wait",
+        action="store_true",
+        help="build the scene, write the files asked for and exit (no server is kept)",
+    )
+    add_params_options(parser)
+    parser.set_defaults(func=run)
+
+
+def _pose_configuration(dm, pose_values):
+    """The closed configuration of a tool pose (inverse kinematics, then Pinocchio)."""
+    from ...kinematics import inverse_kinematics, leg_joints, pose_from_xyzrpy
+    from ...model.closed_loop import solve_closed_loop
+
+    ik = inverse_kinematics(dm.params, pose_from_xyzrpy(*pose_values), check_strokes=True)
+    q0 = dm.configuration(ik.central_joints, leg_joints(dm.params, ik.central_joints))
+    return solve_closed_loop(dm, ik.actuators, q0).q
+
+
+def _trajectory(args: argparse.Namespace, params, home):
+    import numpy as np
+
+    from ...viewer import demo_trajectory, read_actuator_csv
+
+    if args.animate == "demo":
+        dt = args.dt if args.dt is not None else DEFAULT_DT
+        return demo_trajectory(params, home, dt=dt), dt
+    t, A = read_actuator_csv(args.animate, params)
+    if args.dt is not None:
+        dt = args.dt
+    elif t is not None and t.size > 1:
+        steps = np.diff(t)
+        dt = float(np.mean(steps))
+        if np.max(np.abs(steps - dt)) > 1e-6 * max(dt, 1e-9) + 1e-9:
+            raise InputError(
+                "--animate", args.animate, "the t column is not uniformly spaced; give --dt"
+            )
+    else:
+        dt = DEFAULT_DT
+    return A, dt
+
+
+def run(args: argparse.Namespace) -> int:
+    """Show the robot; write ``--html`` / ``--screenshot``; serve unless told not to."""
+    from ...model.home import home_configuration
+    from ...model.robot import load
+    from ...viewer import find_chromium, show
+
+    if args.html:
+        check_output_file(args.html, "--html")
+    if args.screenshot:
+        check_output_file(args.screenshot, "--screenshot")
+    params = params_from_args(args)
+    if args.screenshot:
+        find_chromium()  # fail before starting anything
+    dm = load(params)
+    home = home_configuration(dm).q
+    animation = _trajectory(args, params, dm.actuators(home)) if args.animate else None
+    if args.pose is not None:
+        q = _pose_configuration(dm, args.pose)
+        dv = show(dm, q, frames=args.frames, anchors=args.anchors)
+    elif args.actuators is not None:
+        a = actuators_from_args(args, params)
+        dv = show(dm, actuators=a, frames=args.frames, anchors=args.anchors)
+    else:
+        dv = show(dm, home, frames=args.frames, anchors=args.anchors)
+    serving = not (args.html or args.screenshot or args.no_wait)
+    try:
+        c = dv.collisions
+        if args.collisions:
+            pairs = ", ".join(" - ".join(p) for p in c.colliding_pairs) or "none"
+            sys.stdout.write(
+                f"colliding pairs (drawn red): {pairs}; smallest distance between links "
+                f"{c.min_distance * 1e3:.2f} mm ({' - '.join(c.closest_pair)})\n"
+            )
+        elif c.colliding_pairs:
+            sys.stderr.write(
+                f"dpra view: warning: {len(c.colliding_pairs)} link pairs collide (drawn red; "
+                "--collisions lists them)\n"
+            )
+        sys.stdout.flush()
+        if animation is not None:
+            traj, dt = animation
+            with ProgressBar("dpra view: closing the loops of the animation") as bar:
+                dv.animate(
+                    traj, dt, repetitions=1000 if args.animate == "demo" else 1, progress=bar
+                )
+        if not serving:
+            html = dv.static_html() if args.html or args.screenshot else None
+            if args.html:
+                sys.stderr.write(f"wrote {atomic_write(args.html, html, '--html')}\n")
+            if args.screenshot:
+                path = dv.screenshot(args.screenshot, html=html, size=tuple(args.size))
+                sys.stderr.write(f"wrote {path}\n")
+            return 0
+        sys.stdout.write(dv.url + "\n")
+        sys.stdout.flush()
+        sys.stderr.write("serving the viewer at the URL above; press Ctrl-C to stop\n")
+        try:
+            while dv.server is None or dv.server.process.poll() is None:
+                time.sleep(0.5)
+        except KeyboardInterrupt:
+            return 0
+        sys.stderr.write("dpra view: the meshcat server stopped\n")
+        return 1
+    finally:
+        dv.close()

@@ -1,0 +1,278 @@
+"""``dpra workspace``: positional and orientational workspaces, and the Stewart comparison."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+
+from ...errors import InputError
+from ...files import check_output_dir
+from ...workspace.grid import (
+    MAX_ANGLE_STEP,
+    MAX_SECTION_STEP,
+    MAX_STEP,
+    MIN_ANGLE_STEP,
+    MIN_SECTION_STEP,
+    MIN_STEP,
+)
+from ..options import add_params_options, emit_json, number, params_from_args, real
+from ..progress import ProgressBar
+
+#: Most voxels a run sweeps without --allow-long (each of the two sweeps, DPRA and
+#: Stewart, takes about 2 us a voxel with the interference check: ~1 min each).
+MAX_QUICK_VOXELS = 30_000_000
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``workspace`` subcommand."""
+    parser = sub.add_parser(
+        "workspace",
+        help="workspace volume, section, orientation ranges; Stewart comparison",
+        description="The DPRA's positional workspace (Platform-1 centres O3 reachable with "
+        "L1..L3 in their strokes: volume by voxel counting, the section at height z, "
+        "height and width), its orientational workspace (theta4, theta5 with L4, L5 in "
+        "their strokes) and the same for a Stewart platform with the DPRA's leg "
+        "parameters (paper, section 5). Each is reported with strokes only, with every "
+        "joint limit (universal joints, spherical-joint cones, central axis) and "
+        "interference-free (limits and no collision among the links, the paper's "
+        "definition). SI units.",
+    )
+    parser.add_argument(
+        "--step",
+        type=real(MIN_STEP, MAX_STEP, unit="m"),
+        default=0.01,
+        metavar="M",
+        help=f"voxel edge (m, {MIN_STEP:g} to {MAX_STEP:g})",
+    )
+    parser.add_argument(
+        "--z", type=number, default=0.83, metavar="M", help="height of the section (m)"
+    )
+    parser.add_argument(
+        "--section-step",
+        type=real(MIN_SECTION_STEP, MAX_SECTION_STEP, unit="m"),
+        default=0.002,
+        metavar="M",
+        help=f"pixel edge of the sections (m, {MIN_SECTION_STEP:g} to {MAX_SECTION_STEP:g})",
+    )
+    parser.add_argument(
+        "--angle-step",
+        type=real(MIN_ANGLE_STEP, MAX_ANGLE_STEP, unit="rad"),
+        default=math.radians(0.25),
+        metavar="RAD",
+        help="pixel edge of the orientational grids (rad; default 0.004363 = 0.25 deg)",
+    )
+    parser.add_argument(
+        "--beta-b",
+        type=real(0.0, math.radians(60.0), unit="rad"),
+        default=math.radians(15.0),
+        metavar="RAD",
+        help="Stewart layout: half angle of a base anchor pair (rad; default 0.2618 = 15 deg)",
+    )
+    parser.add_argument(
+        "--beta-p",
+        type=real(0.0, math.radians(60.0), unit="rad"),
+        default=math.radians(15.0),
+        metavar="RAD",
+        help="Stewart layout: half angle of a platform anchor pair (rad; default 0.2618 = 15 deg)",
+    )
+    parser.add_argument("--plots", metavar="DIR", help="write PNG and SVG plots to DIR")
+    parser.add_argument(
+        "--limits",
+        action="store_true",
+        help="also the sections with the joint limits (the volumes and orientational "
+        "workspaces with limits and interference-free are always reported)",
+    )
+    parser.add_argument(
+        "--allow-long",
+        action="store_true",
+        help=f"sweep more than {MAX_QUICK_VOXELS:.0e} voxels (a step below about 6 mm): "
+        "the run may take many minutes or hours",
+    )
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_params_options(parser)
+    parser.set_defaults(func=run)
+
+
+def _pair(pair) -> list[float] | None:
+    """A range as a list, or ``None`` (JSON null) for the range of an empty region."""
+    return None if any(math.isnan(v) for v in pair) else list(pair)
+
+
+def _deg(pair) -> list[float] | None:
+    return None if _pair(pair) is None else [math.degrees(v) for v in pair]
+
+
+def _range_text(pair, unit: str = "deg") -> str:
+    """``"a .. b deg"``, or ``"empty"``."""
+    return "empty" if pair is None else f"{pair[0]:.2f} .. {pair[1]:.2f} {unit}"
+
+
+def _orient(o) -> dict:
+    a, b = o.names
+    return {
+        f"{a}_range": _pair(o.a_range),
+        f"{b}_range": _pair(o.b_range),
+        f"{a}_range_deg": _deg(o.a_range),
+        f"{b}_range_deg": _deg(o.b_range),
+        "area_rad2": o.area,
+        "half_square_rad": o.half_square,
+        "half_square_deg": math.degrees(o.half_square),
+        "at": list(o.at),
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compute and print (or emit as JSON) the workspace figures."""
+    from ... import workspace as ws
+
+    step, z = args.step, args.z
+    layout = ws.StewartLayout(beta_B=args.beta_b, beta_P=args.beta_p)
+    if args.plots:
+        check_output_dir(args.plots, "--plots")
+    params = params_from_args(args)
+    box = ws.positional_box(params)
+    voxels = math.prod(
+        ws.cell_centres(a, b, step).size for a, b in zip(box.lo, box.hi, strict=True)
+    )
+    if voxels > MAX_QUICK_VOXELS and not args.allow_long:
+        raise InputError(
+            "--step",
+            step,
+            f"gives {voxels:.3g} voxels per sweep (more than {MAX_QUICK_VOXELS:.3g}: many "
+            "minutes); give a larger step or --allow-long",
+        )
+
+    t0 = time.perf_counter()
+    with ProgressBar("dpra workspace", enabled=not args.json) as bar:
+        full, lim, free = ws.positional_workspace(
+            params, step, progress=bar.part(0.0, 0.55, "DPRA positional"), interference=True
+        )
+        if full.sweep.counts[0] == 0:
+            raise InputError(
+                "params",
+                "(the values given)",
+                "the positional workspace is empty: no Platform-1 position has L1..L3 "
+                "within their strokes",
+            )
+        bar.part(0.55, 0.6, "DPRA section")
+        sec = ws.positional_section(params, z, args.section_step)
+        bar.part(0.6, 0.7, "DPRA orientational")
+        orient, lim_or, free_or = ws.orientational_workspaces(params, step=args.angle_step)
+        sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
+            params,
+            layout,
+            step,
+            progress=bar.part(0.7, 0.85, "Stewart positional"),
+            interference=True,
+        )
+        bar.part(0.85, 0.9, "Stewart section")
+        sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
+        bar.part(0.9, 1.0, "Stewart orientational")
+        sp_orient, sp_lor, sp_for = ws.stewart_orientational_workspaces(
+            params, layout, step=args.angle_step
+        )
+        bar(1.0)
+    sweep = full.sweep
+
+    def ratio(a, b):
+        return a.volume / b.volume if b.volume else None
+
+    out = {
+        "positional_volume_m3": full.volume,
+        "positional_volume_limits_m3": lim.volume,
+        "positional_volume_interference_free_m3": free.volume,
+        "section": {"z": z, "area_m2": sec.area, "step_m": sec.step},
+        "height_m": full.height,
+        "width_m": full.width,
+        "height_limits_m": lim.height,
+        "width_limits_m": lim.width,
+        "height_interference_free_m": free.height,
+        "width_interference_free_m": free.width,
+        "extent_lo_m": _pair(full.lo.tolist()),
+        "extent_hi_m": _pair(full.hi.tolist()),
+        "orientational": _orient(orient),
+        "orientational_limits": _orient(lim_or),
+        "orientational_interference_free": _orient(free_or),
+        "stewart": {
+            "positional_volume_m3": sp_full.volume,
+            "positional_volume_limits_m3": sp_lim.volume,
+            "positional_volume_interference_free_m3": sp_free.volume,
+            "section": {"z": z, "area_m2": sp_sec.area},
+            "height_m": sp_full.height,
+            "width_m": sp_full.width,
+            "orientational": _orient(sp_orient),
+            "orientational_limits": _orient(sp_lor),
+            "orientational_interference_free": _orient(sp_for),
+            "layout": layout.as_dict(),
+            "volume_ratio_dpra_over_stewart": ratio(full, sp_full),
+            "volume_ratio_limits_dpra_over_stewart": ratio(lim, sp_lim),
+            "volume_ratio_interference_free_dpra_over_stewart": ratio(free, sp_free),
+        },
+        "step_m": step,
+        "voxels": sweep.n_points,
+        "time_s": sweep.elapsed,
+        "points_per_second": sweep.points_per_second,
+        "stewart_time_s": sp_full.sweep.elapsed,
+    }
+    if args.limits:
+        lim_sec = ws.positional_section(params, z, args.section_step, limits=True)
+        out["section"]["area_limits_m2"] = lim_sec.area
+    if args.plots:
+        from ...workspace.plots import plot_all
+
+        with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
+            written = plot_all(
+                params,
+                args.plots,
+                layout=layout,
+                z=z,
+                section_step=args.section_step,
+                angle_step=args.angle_step,
+                progress=bar,
+            )
+        out["plots"] = [str(p) for p in written]
+        for path in written:
+            sys.stderr.write(f"wrote {path}\n")
+    out["total_time_s"] = time.perf_counter() - t0
+    if args.json:
+        emit_json(out)
+        return 0
+    o, so = out["orientational"], out["stewart"]["orientational"]
+    lines = [
+        f"DPRA positional workspace (O3, L1..L3 in stroke), voxel step {step * 1e3:g} mm:",
+        f"  volume   {full.volume:.4f} m^3    height {full.height:.3f} m    "
+        f"width {full.width:.3f} m",
+        f"  section z = {z:g} m: area {sec.area:.4f} m^2 (pixel {sec.step * 1e3:g} mm)",
+        f"  sweep    {sweep.n_points} voxels in {sweep.elapsed:.2f} s "
+        f"({sweep.points_per_second / 1e6:.2f} M points/s)",
+        "DPRA orientational workspace (theta4, theta5; L4, L5 in stroke):",
+        f"  theta4 {_range_text(o['theta4_range_deg'])}, "
+        f"theta5 {_range_text(o['theta5_range_deg'])}",
+        f"  area {o['area_rad2']:.4f} rad^2, largest centred square +-"
+        f"{o['half_square_deg']:.2f} deg",
+        f"Stewart platform (beta_B {math.degrees(layout.beta_B):.1f} deg, "
+        f"beta_P {math.degrees(layout.beta_P):.1f} deg):",
+        f"  volume   {sp_full.volume:.4f} m^3    section area {sp_sec.area:.4f} m^2",
+        f"  alpha {_range_text(so['alpha_range_deg'])}, beta "
+        f"{_range_text(so['beta_range_deg'])}, area {so['area_rad2']:.4f} rad^2",
+    ]
+    fo, sfo = (
+        out["orientational_interference_free"],
+        out["stewart"]["orientational_interference_free"],
+    )
+    lines += [
+        "with every joint limit / interference-free (limits and no collision):",
+        f"  DPRA volume {lim.volume:.4f} / {free.volume:.4f} m^3 (height {free.height:.3f} m, "
+        f"width {free.width:.3f} m); theta4 {_range_text(fo['theta4_range_deg'])}, "
+        f"centred square +-{fo['half_square_deg']:.2f} deg",
+        f"  Stewart volume {sp_lim.volume:.4f} / {sp_free.volume:.4f} m^3; beta "
+        f"{_range_text(sfo['beta_range_deg'])}, centred square +-{sfo['half_square_deg']:.2f} deg",
+    ]
+    if args.limits:
+        lines.append(f"  DPRA section area with limits {out['section']['area_limits_m2']:.4f} m^2")
+    if args.plots:
+        lines.append("plots: " + ", ".join(out["plots"]))
+    sys.stdout.write("\n".join(lines) + "\n")
+    return 0

@@ -1,0 +1,279 @@
+"""Options shared by the ``dpra`` subcommands: design parameters, actuator values, JSON,
+and the one parser of numbers, counts and seeds with their bounds.
+
+Every number on the command line goes through :func:`number` (any float form, ``-2e-1``
+and ``-1.73e-17`` included, finite only) or a bounded variant (:func:`real`,
+:func:`count`, :func:`seed`), so a bad value is one argparse error line naming the option
+and the allowed range. :data:`NEGATIVE_NUMBER` is what the parser takes for a negative
+number rather than an option (argparse's own pattern misses exponents).
+
+The subcommands import these from here, and :mod:`dpra_pin.cli.main` imports the subcommands:
+no import circle.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from ..errors import NumericalError
+from ..model.closed_loop import check_actuators
+from ..params import ACTUATOR_NAMES, Params, load_params, parse_overrides
+from ..validation import MAX_SEED
+
+__all__ = [
+    "NEGATIVE_NUMBER",
+    "actuators_from_args",
+    "add_actuators",
+    "add_load_options",
+    "add_numbers",
+    "add_params_options",
+    "count",
+    "emit_json",
+    "get_numbers",
+    "number",
+    "params_from_args",
+    "real",
+    "seed",
+]
+
+#: A command-line word that is a negative number (so a value, not an option): every
+#: float form, ``-2e-1``, ``-1.73e-17``, ``-.5``, ``-1_000``, and ``-inf`` / ``-nan``
+#: (refused by :func:`number` with a clear message rather than as unknown options).
+NEGATIVE_NUMBER = re.compile(
+    r"^-(?:(?:\d[\d_]*(?:\.[\d_]*)?|\.\d[\d_]*)(?:[eE][-+]?\d+)?|inf|infinity|nan)$",
+    re.IGNORECASE,
+)
+
+
+def number(text: str) -> float:
+    """A finite float from any of Python's float forms (``1``, ``-2e-1``, ``.5``).
+
+    Raises:
+        argparse.ArgumentTypeError: Not a number, or NaN/inf.
+    """
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number")
+    return value
+
+
+def _span(low, high, low_open, high_open, unit) -> str:
+    left = "(" if low_open or low is None else "["
+    right = ")" if high_open or high is None else "]"
+    lo = "-inf" if low is None else f"{low:g}"
+    hi = "inf" if high is None else f"{high:g}"
+    return f"{left}{lo}, {hi}{right}" + (f" {unit}" if unit else "")
+
+
+def real(
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
+    unit: str = "",
+) -> Callable[[str], float]:
+    """An argparse ``type``: a finite float within the bounds (the range is named)."""
+    span = _span(low, high, low_open, high_open, unit)
+
+    def parse(text: str) -> float:
+        value = number(text)
+        if (low is not None and (value < low or (low_open and value == low))) or (
+            high is not None and (value > high or (high_open and value == high))
+        ):
+            raise argparse.ArgumentTypeError(f"{text}: must be in {span}")
+        return value
+
+    parse.__name__ = "number"
+    return parse
+
+
+def count(low: int, high: int, span: str | None = None) -> Callable[[str], int]:
+    """An argparse ``type``: an integer in ``[low, high]`` (``1e3`` is read as 1000).
+
+    ``span`` words the range in the message (default ``"in [low, high]"``).
+    """
+    span = span or f"in [{low}, {high}]"
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            as_float = number(text)
+            if not as_float.is_integer():
+                raise argparse.ArgumentTypeError(f"{text}: must be an integer") from None
+            value = int(as_float)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{text}: must be an integer {span}")
+        return value
+
+    parse.__name__ = "integer"
+    return parse
+
+
+#: The argparse ``type`` of ``--seed``: an integer in [0, 2^63 - 1].
+seed = count(0, MAX_SEED, ">= 0 (at most 2^63 - 1)")
+
+
+def add_load_options(
+    parser: argparse.ArgumentParser,
+    force: Sequence[float],
+    moment: Sequence[float],
+    payload: float,
+) -> None:
+    """Add ``--force FX FY FZ``, ``--moment MX MY MZ`` (the environment's wrench on the
+    tool at O6, world axes) and ``--payload KG`` with their bounds and these defaults."""
+    from ..mechanics.statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
+
+    parser.add_argument(
+        "--force",
+        nargs=3,
+        type=real(-MAX_FORCE, MAX_FORCE, unit="N"),
+        metavar=("FX", "FY", "FZ"),
+        default=[float(v) for v in force],
+        help="force on the tool at O6 by the environment, world axes "
+        f"(N; default {' '.join(f'{v:g}' for v in force)})",
+    )
+    parser.add_argument(
+        "--moment",
+        nargs=3,
+        type=real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
+        metavar=("MX", "MY", "MZ"),
+        default=[float(v) for v in moment],
+        help="moment on the tool by the environment, world axes "
+        f"(N m; default {' '.join(f'{v:g}' for v in moment)})",
+    )
+    parser.add_argument(
+        "--payload",
+        type=real(0.0, MAX_PAYLOAD, unit="kg"),
+        default=float(payload),
+        metavar="KG",
+        help=f"point mass at O6 (kg, 0 to {MAX_PAYLOAD:g}; default {payload:g})",
+    )
+
+
+def add_params_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--params YAML`` and ``--set NAME=VALUE`` to a subcommand."""
+    group = parser.add_argument_group("design parameters")
+    group.add_argument(
+        "--params", metavar="YAML", help="a YAML file of parameters (SI) overriding the defaults"
+    )
+    group.add_argument(
+        "--set",
+        metavar="NAME=VALUE",
+        action="append",
+        default=[],
+        dest="overrides",
+        help="override one parameter, SI units (repeatable), e.g. --set cp=0.03",
+    )
+
+
+def params_from_args(args: argparse.Namespace) -> Params:
+    """The validated parameters named by ``--params`` and ``--set``."""
+    overrides = parse_overrides(getattr(args, "overrides", []))
+    return load_params(getattr(args, "params", None), overrides)
+
+
+def add_numbers(
+    parser: argparse.ArgumentParser, names: Sequence[str], help: str | Sequence[str]
+) -> None:
+    """Add one float positional per name (so a missing one is named in the error).
+
+    Args:
+        parser: The subcommand's parser.
+        names: The positionals' names (their metavar is the name in capitals).
+        help: One help text for each name, or one text shown once for all of them.
+    """
+    helps = [help] * len(names) if isinstance(help, str) else list(help)
+    for k, name in enumerate(names):
+        text = helps[k] if not isinstance(help, str) or k == 0 else argparse.SUPPRESS
+        parser.add_argument(name, type=number, metavar=name.upper(), help=text)
+
+
+def get_numbers(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
+    """The positionals added by :func:`add_numbers`, in order."""
+    return [getattr(args, name) for name in names]
+
+
+_ACTUATOR_HELP = "leg lengths L1..L5 (m), roll theta6 (rad)"
+_ACTUATOR_HELPS = [f"length of leg {i} (m)" for i in range(1, 6)] + ["roll theta6 (rad)"]
+
+
+def add_actuators(parser, option: str | None = None) -> None:
+    """Add the six actuator values ``L1..L5 (m), theta6 (rad)``.
+
+    Args:
+        parser: A parser or an argument group.
+        option: ``None``: six positionals (each named in a usage error); else an
+            optional flag (e.g. ``"--actuators"``) taking the six values.
+    """
+    if option is None:
+        add_numbers(parser, ACTUATOR_NAMES, _ACTUATOR_HELPS)
+    else:
+        parser.add_argument(
+            option,
+            nargs=6,
+            type=number,
+            dest="actuators",
+            metavar=tuple(n.upper() for n in ACTUATOR_NAMES),
+            help=_ACTUATOR_HELP,
+        )
+
+
+def actuators_from_args(args: argparse.Namespace, params: Params) -> np.ndarray | None:
+    """The actuator values of :func:`add_actuators`, validated against the strokes.
+
+    Returns ``None`` when the optional flag was not given.
+
+    Raises:
+        InputError, OutOfStrokeError: Not finite, or outside the strokes.
+    """
+    values = getattr(args, "actuators", None)
+    if values is None:
+        if not hasattr(args, ACTUATOR_NAMES[0]):
+            return None
+        values = get_numbers(args, ACTUATOR_NAMES)
+    return check_actuators(params, values)
+
+
+def emit_json(data: object) -> None:
+    """Write ``data`` as JSON to stdout: strict JSON, never NaN or Infinity.
+
+    Raises:
+        NumericalError: Some value is not finite (the first one is named by its key).
+    """
+    try:
+        text = json.dumps(data, indent=2, allow_nan=False)
+    except ValueError:
+        raise NumericalError(
+            "JSON output",
+            f"{_first_non_finite(data, '') or 'a value'} is not finite (no NaN or inf in JSON)",
+        ) from None
+    sys.stdout.write(text + "\n")
+
+
+def _first_non_finite(data: object, path: str) -> str:
+    """The key path of the first non-finite float in ``data`` (``""`` if none)."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return path or "a value"
+    if isinstance(data, dict):
+        items = data.items()
+    elif isinstance(data, (list, tuple)):
+        items = enumerate(data)
+    else:
+        return ""
+    for key, value in items:
+        found = _first_non_finite(value, f"{path}.{key}" if path else str(key))
+        if found:
+            return found
+    return ""

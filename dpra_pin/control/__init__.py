@@ -1,0 +1,1 @@
+"""The velocity-control loop of the paper: its simulation and actuator trajectories."""

@@ -1,0 +1,166 @@
+"""Every joint limit of the DPRA in one place: the feasibility of a configuration.
+
+A configuration is given by its central joints ``theta1..theta6`` and the leg joints
+``(u1, u2, L)`` of the five legs (the 21 joints of the open tree). It is *within limits*
+when every margin below is non-negative (to :data:`LIMIT_TOLERANCE`):
+
+* the actuators: the strokes of ``leg{i}_prismatic`` (``L13_min..L13_max``,
+  ``L45_min..L45_max``) and the roll range ``theta6_min..theta6_max``;
+* the passive joints of the central axis: ``|theta1|, |theta2| <= theta12_limit``,
+  ``theta3_min <= theta3 <= theta3_max``, ``|theta4|, |theta5| <= theta45_limit``;
+* the leg universal joints: ``|leg{i}_u1|, |leg{i}_u2| <= leg_u_limit``;
+* the five spherical joints (the loop cuts, ``leg{i}_spherical``): the angle between
+  the leg's axis and the normal of the plate that carries the joint (``z3`` of Platform-1
+  for legs 1-3, ``z2`` of Base-2 for legs 4-5) at most ``sph13_cone_limit`` or
+  ``sph45_cone_limit``.
+
+The margin of a limit is the distance to its nearest bound (rad, or m for ``theta3`` and
+the leg lengths): positive inside, negative outside. Collisions are the business of
+:mod:`dpra_pin.model.collision`. All functions take arrays with any leading batch shape.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..params import Params
+from ..validation import real_array
+
+__all__ = [
+    "LIMIT_NAMES",
+    "LIMIT_TOLERANCE",
+    "PASSIVE_LIMIT_NAMES",
+    "LimitReport",
+    "check_limits",
+    "limit_margins",
+    "spherical_cone_angles",
+    "within_limits",
+]
+
+#: Slack at every bound (m or rad): a few ulps of the robot's size, so that a value
+#: computed exactly on a limit (an actuator on its stroke end, a round trip through the
+#: inverse kinematics) counts as within it.
+LIMIT_TOLERANCE = 1e-12
+
+_CENTRAL = tuple(f"theta{k}" for k in range(1, 7))
+_LEG = tuple(
+    f"leg{i}_{kind}" for i in range(1, 6) for kind in ("u1", "u2", "prismatic", "spherical")
+)
+#: Names of the margins returned by :func:`limit_margins`, in order: the six central
+#: joints, then per leg ``u1``, ``u2``, ``prismatic`` (the stroke), ``spherical`` (cone).
+LIMIT_NAMES: tuple[str, ...] = _CENTRAL + _LEG
+#: The passive joints among them (central theta1..theta5, leg U-joints, spherical joints).
+PASSIVE_LIMIT_NAMES: tuple[str, ...] = tuple(
+    n for n in LIMIT_NAMES if n != "theta6" and not n.endswith("_prismatic")
+)
+
+
+def _arrays(central: object, legs: object) -> tuple[np.ndarray, np.ndarray]:
+    c = real_array(central, "central", "an array of central joints (..., 6)")
+    g = real_array(legs, "legs", "an array of leg joints (..., 5, 3)")
+    if c.shape[-1:] != (6,):
+        raise InputError("central", central, f"must have shape (..., 6), got {c.shape}")
+    if g.shape[-2:] != (5, 3) or g.shape[:-2] != c.shape[:-1]:
+        raise InputError("legs", legs, f"must have shape {(*c.shape[:-1], 5, 3)}, got {g.shape}")
+    return c, g
+
+
+def spherical_cone_angles(params: Params, central: object, legs: object) -> np.ndarray:
+    """Angle of each leg's axis to the normal of its spherical joint's plate (rad).
+
+    Legs 1-3: the axis ``Rx(u1) Ry(u2) ez`` against ``z3 = Rx(t1) Ry(t2) ez``, so
+    ``cos c = s2 s_u2 + c2 c_u2 cos(t1 - u1)``. Legs 4-5: the axis from Base-2 up to
+    Platform-2, ``R5 Rx(u1) Ry(u2) ez`` with ``R5 = R3 Ry(t4) Rx(t5)``, against
+    ``z2 = R3 ez``, so ``cos c = -s4 s_u2 + c4 c_u2 cos(t5 + u1)``.
+
+    Args:
+        params: Design parameters (unused by the formulas; kept for a uniform signature).
+        central: Central joints, shape (..., 6).
+        legs: Leg joints ``(u1, u2, L)``, shape (..., 5, 3).
+
+    Returns:
+        Shape (..., 5), rad, in ``[0, pi]``.
+    """
+    c, g = _arrays(central, legs)
+    t1, t2, t4, t5 = c[..., 0:1], c[..., 1:2], c[..., 3:4], c[..., 4:5]
+    u1, u2 = g[..., 0], g[..., 1]
+    su2, cu2 = np.sin(u2), np.cos(u2)
+    cos = np.empty(u1.shape)
+    cos[..., :3] = np.sin(t2) * su2[..., :3] + np.cos(t2) * cu2[..., :3] * np.cos(t1 - u1[..., :3])
+    cos[..., 3:] = -np.sin(t4) * su2[..., 3:] + np.cos(t4) * cu2[..., 3:] * np.cos(t5 + u1[..., 3:])
+    return np.arccos(np.clip(cos, -1.0, 1.0))
+
+
+def limit_margins(params: Params, central: object, legs: object) -> np.ndarray:
+    """The margin of every limit, in the order of :data:`LIMIT_NAMES`.
+
+    Args:
+        params: Design parameters (the limits).
+        central: Central joints ``theta1..theta6``, shape (..., 6).
+        legs: Leg joints ``(u1, u2, L)`` per leg, shape (..., 5, 3).
+
+    Returns:
+        Shape (..., 26): rad, or m for ``theta3`` and the strokes; negative outside.
+    """
+    p = params
+    c, g = _arrays(central, legs)
+    out = np.empty((*c.shape[:-1], len(LIMIT_NAMES)))
+    out[..., 0] = p.theta12_limit - np.abs(c[..., 0])
+    out[..., 1] = p.theta12_limit - np.abs(c[..., 1])
+    out[..., 2] = np.minimum(c[..., 2] - p.theta3_min, p.theta3_max - c[..., 2])
+    out[..., 3] = p.theta45_limit - np.abs(c[..., 3])
+    out[..., 4] = p.theta45_limit - np.abs(c[..., 4])
+    out[..., 5] = np.minimum(c[..., 5] - p.theta6_min, p.theta6_max - c[..., 5])
+    legs_m = out[..., 6:].reshape(*c.shape[:-1], 5, 4)
+    legs_m[..., 0] = p.leg_u_limit - np.abs(g[..., 0])
+    legs_m[..., 1] = p.leg_u_limit - np.abs(g[..., 1])
+    low, high = p.stroke_low[:5], p.stroke_high[:5]
+    legs_m[..., 2] = np.minimum(g[..., 2] - low, high - g[..., 2])
+    cone = np.array([p.sph13_cone_limit] * 3 + [p.sph45_cone_limit] * 2)
+    legs_m[..., 3] = cone - spherical_cone_angles(p, c, g)
+    return out
+
+
+def within_limits(
+    params: Params, central: object, legs: object, tol: float = LIMIT_TOLERANCE
+) -> np.ndarray | bool:
+    """Whether every limit holds (margins >= ``-tol``).
+
+    Returns:
+        A bool for one configuration, a bool array of the batch shape otherwise.
+    """
+    ok = np.all(limit_margins(params, central, legs) >= -tol, axis=-1)
+    return bool(ok) if np.ndim(ok) == 0 else ok
+
+
+@dataclass(frozen=True)
+class LimitReport:
+    """The limits of one configuration.
+
+    Attributes:
+        margins: Limit name -> margin (rad, or m for ``theta3`` and the strokes),
+            for every name of :data:`LIMIT_NAMES`.
+        within_limits: Every margin is at least ``-LIMIT_TOLERANCE``.
+        violations: Names of the limits that do not hold, worst first.
+    """
+
+    margins: dict[str, float]
+    within_limits: bool
+    violations: tuple[str, ...]
+
+    def passive_margins(self) -> dict[str, float]:
+        """The margins of the passive joints only (:data:`PASSIVE_LIMIT_NAMES`)."""
+        return {n: self.margins[n] for n in PASSIVE_LIMIT_NAMES}
+
+
+def check_limits(params: Params, central: object, legs: object) -> LimitReport:
+    """The :class:`LimitReport` of one configuration (central (6,), legs (5, 3))."""
+    m = limit_margins(params, central, legs)
+    if m.ndim != 1:
+        raise InputError("central", central, "check_limits takes one configuration")
+    margins = {n: float(v) for n, v in zip(LIMIT_NAMES, m, strict=True)}
+    bad = sorted((v, n) for n, v in margins.items() if v < -LIMIT_TOLERANCE)
+    return LimitReport(margins, not bad, tuple(n for _, n in bad))

@@ -1,0 +1,1 @@
+"""Mechanics of the closed-loop DPRA: statics, dynamics, their integration, motor torques."""

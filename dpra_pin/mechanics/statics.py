@@ -1,0 +1,399 @@
+"""Statics of the DPRA with Pinocchio: actuator forces and motor torques for a tool
+wrench, a payload and the robot's own weight (paper section 5, Fig. 15).
+
+Sign conventions (all SI, world axes):
+
+* The wrench ``w = (f, m)`` is applied **by the environment on the tool** at the tool
+  point O6 (e.g. the reaction of the workpiece on a grinding wheel).
+* A payload of mass ``m_p`` is a point mass at O6: it adds the wrench
+  ``(m_p g, 0)`` with ``g = model.gravity.linear = (0, 0, -9.81)``.
+* ``actuator_forces[i]`` is the force the ball screw of leg ``i + 1`` exerts along its
+  prismatic joint; **positive pushes the leg longer** (extends it). ``roll_torque`` is
+  the torque of the roll joint theta6 about ``+z5``. These are the generalized forces
+  of the actuated joints ``q[dm.actuated_idx]`` that hold the mechanism in equilibrium.
+* Motor torques: ball screws ``tau = F lead / (2 pi eta_screw)``; roll
+  ``tau = tau_roll / (worm_ratio eta_worm)`` (``Params.drive_ratios``). Dividing by the
+  efficiency is the driving case (the motor supplies the losses); the sign follows the
+  force.
+* Drive use: ``|tau_a| / Params.actuator_force_limits``, the load as a fraction of what
+  each drive gives at its motor's rated torque; above 1 the drive is overloaded.
+
+Equilibrium of the open tree with the loop-closure forces (Lagrange multipliers):
+
+    S^T tau_a + K^T lambda = g(q) - J_tool^T w
+
+with ``g(q)`` Pinocchio's generalized gravity (the joint torques that hold the open tree
+against gravity), ``S`` the selection of the actuated joints, ``K`` the 15x21 constraint
+Jacobian and ``J_tool`` the ``LOCAL_WORLD_ALIGNED`` Jacobian of ``tool``. The 21x21
+system ``[S^T K^T]`` is regular exactly when ``K_p`` is.
+
+Cross-check by virtual power: along any motion compatible with the loops,
+``dq = G da`` and the tool twist is ``J_closed da``; since ``K G = 0``, the equation above
+gives ``tau_a = G^T (g - J_tool^T w) = G^T g - J_closed^T w``. Without gravity, the power
+balance ``tau_a . da + w . (J_closed da) = 0`` for every ``da`` is this same identity,
+``tau_a = -J_closed^T w``, i.e. ``tau_a = -J^-T w`` with the paper's Jacobian ``J``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import InputError, SingularityError
+from ..jacobians import DEFAULT_THRESHOLD, closed_loop_jacobians
+from ..kinematics import inverse_kinematics, leg_joints
+from ..model.robot import DpraModel, check_model
+from ..params import ACTUATOR_NAMES
+from ..validation import (
+    check_bool,
+    check_int,
+    check_real,
+    collect_condition_warnings,
+    real_array,
+    require_finite,
+    warn_condition,
+)
+
+#: Largest magnitude of each component of a tool force (N) and moment (N m), and the
+#: largest payload (kg): far beyond the robot (its drives give 2.7 kN), small enough that
+#: every load computed from them is finite.
+MAX_FORCE = 1e7
+MAX_MOMENT = 1e7
+MAX_PAYLOAD = 1e4
+
+__all__ = [
+    "MAX_FORCE",
+    "MAX_MOMENT",
+    "MAX_PAYLOAD",
+    "LoadCaseResult",
+    "StaticsResult",
+    "drive_use",
+    "load_case_along_path",
+    "motor_torques",
+    "static_forces",
+    "worst_case_loads",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class StaticsResult:
+    """Static actuator loads at one configuration.
+
+    Attributes:
+        actuator_forces: (5,) ball-screw forces of legs 1-5, N; positive extends the leg.
+        roll_torque: Torque of the roll joint theta6 about +z5, N m.
+        motor_torques: (6,) motor torques, N m: five ball-screw motors then the roll motor.
+        tau_a: (6,) ``(actuator_forces, roll_torque)``, the actuated generalized forces.
+        lambdas: (15,) loop-closure multipliers (``K^T lambda`` are the constraint forces
+            in joint space; Pinocchio's point-anchor sign).
+        wrench: (6,) total wrench on the tool at O6, world axes: the environment's plus
+            the payload's weight.
+        gravity_torques: (21,) ``g(q)`` of the open tree (zeros without gravity).
+        J_closed: (6, 6) ``da/dt`` -> tool twist, for the cross-check
+            ``tau_a = G^T g - J_closed^T w``.
+        G: (21, 6) ``dq = G da``.
+        drive_use: (6,) ``|tau_a|`` over the drive limits at the rated motor torques.
+    """
+
+    actuator_forces: np.ndarray
+    roll_torque: float
+    motor_torques: np.ndarray
+    tau_a: np.ndarray
+    lambdas: np.ndarray
+    wrench: np.ndarray
+    gravity_torques: np.ndarray
+    J_closed: np.ndarray
+    G: np.ndarray
+    drive_use: np.ndarray
+
+    @property
+    def over_limit(self) -> tuple[str, ...]:
+        """Names of the actuators whose load exceeds their drive limit."""
+        return tuple(n for n, u in zip(ACTUATOR_NAMES, self.drive_use, strict=True) if u > 1.0)
+
+
+def _vec3(name: str, value: object, bound: float | None = None, unit: str = "") -> np.ndarray:
+    arr = real_array(value, name, "3 numbers")
+    if arr.shape != (3,):
+        raise InputError(name, value, f"expected 3 numbers, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(name, value, "must be finite")
+    if bound is not None and np.max(np.abs(arr)) > bound:
+        raise InputError(name, value, f"each component must be within +-{bound:g} {unit}")
+    return arr
+
+
+def _payload(value: object) -> float:
+    return check_real(value, "payload", 0.0, MAX_PAYLOAD, unit="kg")
+
+
+def motor_torques(params, tau_a: np.ndarray) -> np.ndarray:
+    """Motor torques (..., 6) N m from actuator loads ``(F1..F5 [N], tau_roll [N m])``.
+
+    Ball screws ``F lead / (2 pi eta_screw)``, roll ``tau / (worm_ratio eta_worm)``:
+    the loads divided by :attr:`~dpra_pin.params.Params.drive_ratios`.
+    """
+    return np.asarray(tau_a, dtype=float) / params.drive_ratios
+
+
+def drive_use(params, tau_a: np.ndarray) -> np.ndarray:
+    """``|tau_a|`` (..., 6) as a fraction of each drive's limit at its rated torque."""
+    return np.abs(np.asarray(tau_a, dtype=float)) / params.actuator_force_limits
+
+
+def static_forces(
+    dm: DpraModel,
+    q: object,
+    *,
+    force: object = (0.0, 0.0, 0.0),
+    moment: object = (0.0, 0.0, 0.0),
+    payload: float = 0.0,
+    gravity: bool = True,
+    data: pin.Data | None = None,
+    cdatas: list | None = None,
+    threshold: float = DEFAULT_THRESHOLD,
+) -> StaticsResult:
+    """Actuator forces and motor torques holding the DPRA in equilibrium at ``q``.
+
+    Solves ``S^T tau_a + K^T lambda = g(q) - J_tool^T w`` (21 equations, 21 unknowns).
+
+    Args:
+        dm: The model.
+        q: A closed configuration (21,).
+        force: ``f`` (N), applied by the environment on the tool at O6, world axes.
+        moment: ``m`` (N m), the same, world axes.
+        payload: Point mass at O6 (kg); it always weighs ``payload * g``.
+        gravity: Include the weight of the robot's own links (``g(q)`` of the open
+            tree). The payload weight is counted either way.
+        data, cdatas: Workspace to reuse.
+        threshold: Largest condition number of ``K_p`` and ``J_closed``.
+
+    Returns:
+        The :class:`StaticsResult`.
+
+    Raises:
+        InputError: Malformed ``q``, force, moment or payload (components beyond
+            :data:`MAX_FORCE`, :data:`MAX_MOMENT`, a payload beyond :data:`MAX_PAYLOAD`);
+            ``q`` not closed.
+        SingularityError: A singular configuration.
+        NumericalError: Loads that are not finite.
+
+    Warns:
+        IllConditionedWarning: ``J_closed`` has a condition number above
+            :data:`~dpra_pin.validation.WARN_CONDITION` (1e3): loads near a singularity.
+    """
+    check_model(dm)
+    f = _vec3("force", force, MAX_FORCE, "N")
+    m = _vec3("moment", moment, MAX_MOMENT, "N m")
+    mp = _payload(payload)
+    gravity = check_bool(gravity, "gravity")
+    if data is None or cdatas is None:
+        data, cdatas = dm.create_data()
+    cl = closed_loop_jacobians(dm, q, data, cdatas, threshold=threshold)
+    qv = dm.as_configuration(q)
+    model = dm.model
+    g_vec = np.asarray(model.gravity.linear, dtype=float)
+    w = np.concatenate((f + mp * g_vec, m))
+    g = np.array(pin.computeGeneralizedGravity(model, data, qv)) if gravity else np.zeros(model.nv)
+    nv, nc = model.nv, cl.K.shape[0]
+    M = np.zeros((nv, 6 + nc))
+    M[dm.actuated_idx, np.arange(6)] = 1.0
+    M[:, 6:] = cl.K.T
+    try:
+        x = np.linalg.solve(M, g - cl.J_tool.T @ w)
+    except np.linalg.LinAlgError:
+        raise SingularityError("[S^T K^T]", math.inf, threshold) from None
+    require_finite(x, "static loads", "the configuration is (near) singular")
+    warn_condition("J_closed (da -> tool twist)", np.linalg.cond(cl.J_closed))
+    tau_a = x[:6]
+    return StaticsResult(
+        actuator_forces=tau_a[:5].copy(),
+        roll_torque=float(tau_a[5]),
+        motor_torques=motor_torques(dm.params, tau_a),
+        tau_a=tau_a,
+        lambdas=x[6:],
+        wrench=w,
+        gravity_torques=g,
+        J_closed=cl.J_closed,
+        G=cl.G,
+        drive_use=drive_use(dm.params, tau_a),
+    )
+
+
+def worst_case_loads(result: StaticsResult, force: float, moment: float) -> np.ndarray:
+    """Largest ``|tau_a|`` (6,) over all directions of a tool force and moment.
+
+    The actuator loads are affine in the wrench at O6, ``tau_a = tau_0 - J_closed^T w``
+    (``tau_0`` = ``result.tau_a``, from gravity, payload and any wrench already in
+    ``result``), so the largest ``|tau_a_i|`` over ``|f| = force`` and ``|m| = moment``
+    is ``|tau_0_i| + force |J_closed[:3, i]| + moment |J_closed[3:, i]|`` (force along
+    ``-sign(tau_0_i) J_closed[:3, i]``, moment likewise); each actuator has its own worst
+    directions.
+
+    Args:
+        result: The loads at one configuration (:func:`static_forces`).
+        force, moment: Magnitudes (N, N m), >= 0.
+
+    Returns:
+        (6,) N for legs 1-5, N m for the roll joint.
+    """
+    Jc = result.J_closed
+    return (
+        np.abs(result.tau_a)
+        + force * np.linalg.norm(Jc[:3], axis=0)
+        + moment * np.linalg.norm(Jc[3:], axis=0)
+    )
+
+
+# ------------------------------------------------------------------------------------
+# the paper's load case along the velocity-control path
+# ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class LoadCaseResult:
+    """Actuator loads along a straight tool path (see :func:`load_case_along_path`).
+
+    Attributes:
+        positions: (n, 3) tool positions O6, m.
+        actuators: (n, 6) actuator coordinates along the path.
+        base_forces: (n, 6) ``tau_a`` from gravity and the payload alone (no wrench).
+        worst_forces: (n, 6) worst-case ``|tau_a|`` per actuator over all directions of
+            the force and the moment (each actuator its own worst directions).
+        worst_motor_torques: (n, 6) the motor torques of ``worst_forces``, N m.
+        nominal_forces: (n, 6) ``tau_a`` for the nominal grinding wrench: force
+            ``+F ez`` (the workpiece below pushes the tool up) and moment ``+M ez``.
+        nominal_motor_torques: (n, 6) their motor torques, N m.
+        force, moment, payload, gravity: The load case.
+        params: The design parameters (for the drive limits).
+    """
+
+    positions: np.ndarray
+    actuators: np.ndarray
+    base_forces: np.ndarray
+    worst_forces: np.ndarray
+    worst_motor_torques: np.ndarray
+    nominal_forces: np.ndarray
+    nominal_motor_torques: np.ndarray
+    force: float
+    moment: float
+    payload: float
+    gravity: bool
+    params: object
+
+    @property
+    def max_worst_drive_use(self) -> np.ndarray:
+        """(6,) max over the path of the worst-case drive use (load / drive limit)."""
+        return drive_use(self.params, self.worst_forces).max(axis=0)
+
+    @property
+    def max_nominal_drive_use(self) -> np.ndarray:
+        """(6,) max over the path of the nominal drive use (load / drive limit)."""
+        return drive_use(self.params, self.nominal_forces).max(axis=0)
+
+    @property
+    def max_worst_forces(self) -> np.ndarray:
+        """(6,) max over the path of :attr:`worst_forces` (N for legs, N m for roll)."""
+        return self.worst_forces.max(axis=0)
+
+    @property
+    def max_worst_motor_torques(self) -> np.ndarray:
+        """(6,) max over the path of :attr:`worst_motor_torques`, N m."""
+        return self.worst_motor_torques.max(axis=0)
+
+    @property
+    def max_nominal_motor_torques(self) -> np.ndarray:
+        """(6,) max over the path of ``|nominal_motor_torques|``, N m."""
+        return np.abs(self.nominal_motor_torques).max(axis=0)
+
+
+def _path_configuration(dm: DpraModel, pose: pin.SE3) -> np.ndarray:
+    """The closed configuration ``q`` at a tool pose, by the closed-form inverse kinematics."""
+    theta = inverse_kinematics(dm.params, pose).central_joints
+    return dm.configuration(theta, leg_joints(dm.params, theta))
+
+
+def load_case_along_path(
+    dm: DpraModel,
+    *,
+    start: object = (-0.6, 0.0, 1.7),
+    end: object = (0.6, 0.0, 1.7),
+    rotation: np.ndarray | None = None,
+    n_points: int = 25,
+    force: float = 300.0,
+    moment: float = 60.0,
+    payload: float = 50.0,
+    gravity: bool = True,
+) -> LoadCaseResult:
+    """The paper's load case (Fig. 15) along a straight tool path.
+
+    The paper gives a grinding force of 300 N and a moment of 60 N m with a 50 kg
+    payload, but not their directions. Two cases are computed at each point:
+
+    * **worst case** (:func:`worst_case_loads`): the largest ``|tau_a_i|`` over all
+      force and moment directions of the given magnitudes,
+      ``|tau_0_i| + F |J_closed[:3, i]| + M |J_closed[3:, i]|``, each actuator with its
+      own worst directions.
+    * **nominal**: the workpiece pushes the tool up, ``f = +F ez``, and the wheel's
+      reaction moment is about the tool axis, ``m = +M ez`` (R = I here).
+
+    Args:
+        dm: The model.
+        start, end: Tool positions O6 at the ends of the path (m).
+        rotation: Tool orientation along the path (default identity).
+        n_points: Points on the path (>= 2).
+        force, moment: Magnitudes (N, N m).
+        payload: Point mass at O6 (kg).
+        gravity: Include the robot's own link weights.
+
+    Raises:
+        InputError: Bad arguments.
+        UnreachablePoseError, OutOfStrokeError: A point of the path is not reachable.
+    """
+    check_model(dm)
+    p0, p1 = _vec3("start", start, 100.0, "m"), _vec3("end", end, 100.0, "m")
+    R = np.eye(3) if rotation is None else real_array(rotation, "rotation", "a 3x3 matrix")
+    n_points = check_int(n_points, "n_points", 2, 100_000)
+    force = check_real(force, "force", 0.0, MAX_FORCE, unit="N")
+    moment = check_real(moment, "moment", 0.0, MAX_MOMENT, unit="N m")
+    data, cdatas = dm.create_data()
+    ez = np.array([0.0, 0.0, 1.0])
+    pos = np.linspace(p0, p1, n_points)
+    acts, base, worst, nominal = [], [], [], []
+    with collect_condition_warnings("along the path"):
+        for x in pos:
+            q = _path_configuration(dm, pin.SE3(R, x))
+            s0 = static_forces(dm, q, payload=payload, gravity=gravity, data=data, cdatas=cdatas)
+            worst.append(worst_case_loads(s0, force, moment))
+            sn = static_forces(
+                dm,
+                q,
+                force=force * ez,
+                moment=moment * ez,
+                payload=payload,
+                gravity=gravity,
+                data=data,
+                cdatas=cdatas,
+            )
+            acts.append(q[dm.actuated_idx])
+            base.append(s0.tau_a)
+            nominal.append(sn.tau_a)
+    worst_a = np.array(worst)
+    nominal_a = np.array(nominal)
+    return LoadCaseResult(
+        positions=pos,
+        actuators=np.array(acts),
+        base_forces=np.array(base),
+        worst_forces=worst_a,
+        worst_motor_torques=motor_torques(dm.params, worst_a),
+        nominal_forces=nominal_a,
+        nominal_motor_torques=motor_torques(dm.params, nominal_a),
+        force=float(force),
+        moment=float(moment),
+        payload=float(payload),
+        gravity=bool(gravity),
+        params=dm.params,
+    )

@@ -1,0 +1,442 @@
+"""Motor torques along the velocity-control path: statics beside dynamics (paper Fig. 15).
+
+The paper computes, with the Jacobian, the torques of the linear actuators' motors while
+the robot grinds along its velocity-control path (force 300 N, moment 60 N m, payload
+50 kg) and compares them with measured ones: all below 1.6 N m. A measured torque
+includes inertia; so this module gives, at each of a fixed number of points of a
+trajectory, both:
+
+* **static**: :func:`dpra_pin.static_forces` (the wrench, the payload's and the links'
+  weight) at the point's configuration;
+* **dynamic**: :func:`dpra_pin.mechanics.dynamics.inverse_dynamics` of the closed-loop motion
+  through the point (the payload's and the rotors' inertia, the speed profile's
+  accelerations), same wrench.
+
+The trajectory is the simulation's straight path (:class:`dpra_pin.control.velocity_control.LinePath`,
+trapezoidal speed profile, through the closed-form IK: exact positions, twists and
+accelerations) or an actuator trajectory from ``dpra simulate --csv`` (rates and
+accelerations by finite differences of the samples, time optionally rescaled to a given
+peak tool speed). Both are refused when they leave the workspace (an actuator stroke or a
+passive joint limit) or ask the drives for more than their rated speed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from ..control.velocity_control import MAX_SPEED, MIN_SPEED, LinePath, WorkspaceExitError
+from ..errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
+from ..files import atomic_write, check_output_dir
+from ..kinematics.limits import check_limits
+from ..model.robot import DpraModel, check_model
+from ..params import ACTUATOR_NAMES, Params
+from ..validation import (
+    check_instance,
+    check_int,
+    check_real,
+    collect_condition_warnings,
+    real_array,
+)
+from .dynamics import (
+    ClosedLoopDynamics,
+    ClosedLoopState,
+    closed_loop_dynamics,
+    closed_loop_state,
+    inverse_dynamics,
+    tool_state,
+)
+from .statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, drive_use, static_forces
+
+__all__ = [
+    "DEFAULT_POINTS",
+    "MAX_POINTS",
+    "MIN_POINTS",
+    "PAPER_FORCE",
+    "PAPER_MAX_MOTOR_TORQUE",
+    "PAPER_MOMENT",
+    "PAPER_PAYLOAD",
+    "TorqueProfile",
+    "plot_torques",
+    "torques_along_path",
+    "torques_along_trajectory",
+]
+
+#: The paper's bound on the computed and measured motor torques (Fig. 15), N m.
+PAPER_MAX_MOTOR_TORQUE = 1.6
+#: The paper's grinding load case (section 5): force and moment on the tool (directions
+#: not published; the workpiece pushes the tool up, the wheel's reaction moment about
+#: the tool axis, as in :func:`dpra_pin.mechanics.statics.load_case_along_path`) and payload.
+PAPER_FORCE = (0.0, 0.0, 300.0)
+PAPER_MOMENT = (0.0, 0.0, 60.0)
+PAPER_PAYLOAD = 50.0
+#: Points evaluated along a trajectory by default, whatever its duration.
+DEFAULT_POINTS = 300
+#: Range of the number of instants evaluated (about 1 ms each).
+MIN_POINTS, MAX_POINTS = 3, 100_000
+
+
+@dataclass(frozen=True, eq=False)
+class TorqueProfile:
+    """Static and dynamic actuator loads at the points of a trajectory.
+
+    Attributes:
+        times: (n,) s.
+        positions: (n, 3) tool point O6, m.
+        actuators, rates, accelerations: (n, 6) ``a``, ``da``, ``dda`` (m, rad, /s, /s^2).
+        static_forces, static_motor_torques: (n, 6) from the statics (N / N m, N m).
+        dynamic_forces, dynamic_motor_torques: (n, 6) from the inverse dynamics.
+        speed: The path's cruise speed, or the CSV trajectory's peak tool speed, m/s.
+        force, moment: The wrench on the tool at O6 (N, N m), world axes.
+        payload: Point mass at O6, kg.
+        source: ``"path"`` or the CSV file read.
+        params: The design parameters (the drives' ratings).
+    """
+
+    times: np.ndarray
+    positions: np.ndarray
+    actuators: np.ndarray
+    rates: np.ndarray
+    accelerations: np.ndarray
+    static_forces: np.ndarray
+    static_motor_torques: np.ndarray
+    dynamic_forces: np.ndarray
+    dynamic_motor_torques: np.ndarray
+    speed: float
+    force: tuple[float, float, float]
+    moment: tuple[float, float, float]
+    payload: float
+    source: str
+    params: Params
+
+    @property
+    def rated_motor_torques(self) -> np.ndarray:
+        """(6,) the motors' rated torques (the assumed drives of ``dpra.yaml``), N m."""
+        p = self.params
+        return np.array([p.leg_motor_rated_torque] * 5 + [p.roll_motor_rated_torque])
+
+    @property
+    def points(self) -> int:
+        """Number of points evaluated."""
+        return len(self.times)
+
+    def summary(self) -> dict:
+        """JSON-ready maxima over the trajectory (absolute values, per actuator)."""
+
+        def block(forces: np.ndarray, torques: np.ndarray) -> dict:
+            return {
+                "max_actuator_forces_n": np.abs(forces).max(axis=0).tolist(),
+                "max_motor_torques_nm": np.abs(torques).max(axis=0).tolist(),
+                "max_drive_use": drive_use(self.params, forces).max(axis=0).tolist(),
+            }
+
+        return {
+            "speed_mps": self.speed,
+            "points": self.points,
+            "duration_s": float(self.times[-1] - self.times[0]),
+            "source": self.source,
+            "load": {
+                "force_n": list(self.force),
+                "moment_nm": list(self.moment),
+                "payload_kg": self.payload,
+            },
+            "static": block(self.static_forces, self.static_motor_torques),
+            "dynamic": block(self.dynamic_forces, self.dynamic_motor_torques),
+            "actuators": list(ACTUATOR_NAMES),
+            "units": {
+                "max_actuator_forces_n": "N for L1..L5, N m for theta6",
+                "max_drive_use": "|load| / drive limit at the rated motor torque",
+            },
+            "paper_max_motor_torque_nm": PAPER_MAX_MOTOR_TORQUE,
+            "rated_motor_torques_nm": self.rated_motor_torques.tolist(),
+        }
+
+
+def _check_points(points: object) -> int:
+    return check_int(points, "points", MIN_POINTS, MAX_POINTS)
+
+
+def _check_limits_at(dm: DpraModel, q: np.ndarray, t: float, position: np.ndarray) -> None:
+    """Refuse a point beyond a passive joint limit (the strokes are checked by the IK)."""
+    report = check_limits(dm.params, q[dm.central_idx], q[dm.leg_idx])
+    if not report.within_limits:
+        names = ", ".join(report.violations)
+        where = ", ".join(f"{x:.4f}" for x in position)
+        raise UnreachablePoseError(
+            f"the path leaves the workspace at t = {t:.4f} s, tool at ({where}) m: "
+            f"beyond the limit of {names}"
+        )
+
+
+def _check_speeds(dm: DpraModel, times: np.ndarray, rates: np.ndarray, speed: float) -> None:
+    limits = dm.params.actuator_speed_limits
+    ratio = np.abs(rates) / limits
+    worst = float(ratio.max())
+    if worst <= 1.0 + 1e-9:
+        return
+    k = int(np.unravel_index(np.argmax(ratio), ratio.shape)[0])
+    bad = [
+        (ACTUATOR_NAMES[i], float(abs(rates[k, i])), float(limits[i]))
+        for i in np.flatnonzero(ratio[k] > 1.0)
+    ]
+    raise DriveSpeedError(bad, float(times[k]), speed / worst)
+
+
+def _loads(
+    dyn: ClosedLoopDynamics,
+    state: ClosedLoopState,
+    force: np.ndarray,
+    moment: np.ndarray,
+    payload: float,
+    ws,
+    data,
+    cdatas,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    s = static_forces(
+        dyn.dm, state.q, force=force, moment=moment, payload=payload, data=data, cdatas=cdatas
+    )
+    d = inverse_dynamics(dyn, state, force=force, moment=moment, ws=ws)
+    return s.tau_a, s.motor_torques, d.tau_a, d.motor_torques
+
+
+def _load_case(force: object, moment: object, payload: object) -> tuple:
+    f = real_array(force, "force", "3 numbers (N)")
+    m = real_array(moment, "moment", "3 numbers (N m)")
+    if f.shape != (3,) or not np.all(np.isfinite(f)) or np.max(np.abs(f)) > MAX_FORCE:
+        raise InputError("force", force, f"expected 3 finite numbers within +-{MAX_FORCE:g} N")
+    if m.shape != (3,) or not np.all(np.isfinite(m)) or np.max(np.abs(m)) > MAX_MOMENT:
+        raise InputError("moment", moment, f"expected 3 finite numbers within +-{MAX_MOMENT:g} N m")
+    mp = check_real(payload, "payload", 0.0, MAX_PAYLOAD, unit="kg")
+    return f, m, mp
+
+
+def torques_along_path(
+    dm: DpraModel,
+    path: LinePath | None = None,
+    *,
+    points: int = DEFAULT_POINTS,
+    force: object = PAPER_FORCE,
+    moment: object = PAPER_MOMENT,
+    payload: float = PAPER_PAYLOAD,
+) -> TorqueProfile:
+    """Static and dynamic loads at ``points`` instants of a straight tool path.
+
+    The instants are evenly spaced over the whole motion (ramps included). At each,
+    the tool pose, twist and acceleration of the path's trapezoidal speed profile go
+    through the closed-form IK and :func:`dpra_pin.mechanics.dynamics.tool_state`; the
+    acceleration is the slope of the profile's speed (one-sided at both ends).
+
+    Args:
+        dm: The model.
+        path: The path (default: the simulation's, 0.2 m/s).
+        points: Number of instants (3 to 100000).
+        force, moment: Wrench of the environment on the tool at O6, world axes (N, N m).
+        payload: Point mass at O6, kg.
+
+    Raises:
+        InputError: Bad arguments.
+        WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
+        DriveSpeedError: An actuator would be faster than its drive allows.
+    """
+    check_model(dm)
+    path = path if path is not None else LinePath()
+    check_instance(path, LinePath, "path", "a LinePath")
+    n = _check_points(points)
+    f, m, mp = _load_case(force, moment, payload)
+    dyn = closed_loop_dynamics(dm, payload=mp)
+    ws = dyn.create_workspace()
+    data, cdatas = dm.create_data()
+    times = np.linspace(0.0, path.duration, n)
+    h = 1e-7 * path.duration
+    ahead = np.minimum(times + h, path.duration)
+    behind = np.maximum(times - h, 0.0)
+    slope = (path.speed_at(ahead) - path.speed_at(behind)) / (ahead - behind)
+    direction = path.direction
+    rot = np.array(path.rotation)
+    states = []
+    for t, s, acc in zip(times, path.speed_at(times), slope, strict=True):
+        pose = pin.SE3(rot, path.position(t))
+        try:
+            st = tool_state(
+                dyn,
+                pose,
+                np.concatenate((s * direction, np.zeros(3))),
+                np.concatenate((acc * direction, np.zeros(3))),
+                ws=ws,
+            )
+        except OutOfStrokeError as exc:
+            raise WorkspaceExitError(exc.violations, float(t), pose.translation) from None
+        except UnreachablePoseError as exc:
+            where = ", ".join(f"{x:.4f}" for x in pose.translation)
+            raise UnreachablePoseError(
+                f"the path leaves the workspace at t = {t:.4f} s, tool at ({where}) m: "
+                f"{exc.reason}",
+                exc.value,
+            ) from None
+        _check_limits_at(dm, st.q, float(t), pose.translation)
+        states.append(st)
+    rates = np.array([st.da for st in states])
+    _check_speeds(dm, times, rates, path.speed)
+    with collect_condition_warnings("along the path"):
+        loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
+    return _profile(dm, times, states, loads, path.speed, f, m, mp, "path")
+
+
+def torques_along_trajectory(
+    dm: DpraModel,
+    times: object,
+    actuators: object,
+    *,
+    points: int = DEFAULT_POINTS,
+    speed: float | None = None,
+    force: object = PAPER_FORCE,
+    moment: object = PAPER_MOMENT,
+    payload: float = PAPER_PAYLOAD,
+    source: str = "trajectory",
+) -> TorqueProfile:
+    """Static and dynamic loads along a sampled actuator trajectory (e.g. a CSV).
+
+    ``points`` samples, evenly spread over the rows, are evaluated; the rates and
+    accelerations are second-order finite differences of all the rows
+    (:func:`numpy.gradient`). With ``speed``, time is rescaled by one factor so that the
+    peak tool speed over the points is ``speed`` (rates scale with it, accelerations with
+    its square).
+
+    Args:
+        dm: The model.
+        times: (N,) strictly increasing, s.
+        actuators: (N, 6) ``a`` at those times (m, rad), within their strokes.
+        points: Number of samples evaluated (3 to N).
+        speed: Peak tool speed to rescale to (m/s, > 0), or ``None``.
+        force, moment, payload: The load case.
+        source: Label of the trajectory in the result.
+
+    Raises:
+        InputError: Bad arguments (time not increasing, too few rows, a bad speed).
+        OutOfStrokeError: A row outside the strokes.
+        UnreachablePoseError: A row beyond a passive joint limit.
+        DriveSpeedError: An actuator would be faster than its drive allows.
+    """
+    check_model(dm)
+    t = real_array(times, "times", "an (N,) array of times (s)")
+    A = real_array(actuators, "actuators", "an (N, 6) array of actuator values")
+    if t.ndim != 1 or A.shape != (t.size, 6):
+        raise InputError("trajectory", A.shape, f"expected ({t.size}, 6) actuators for the times")
+    if t.size < MIN_POINTS:
+        raise InputError("trajectory", t.size, f"needs at least {MIN_POINTS} rows")
+    if not np.all(np.isfinite(t)) or not np.all(np.diff(t) > 0):
+        raise InputError("times", "t", "must be finite and increase strictly")
+    n = _check_points(points)
+    if n > t.size:
+        raise InputError("points", n, f"at most the {t.size} rows of the trajectory")
+    if speed is not None:
+        speed = check_real(speed, "speed", MIN_SPEED, MAX_SPEED, unit="m/s")
+    if not np.all(np.isfinite(A)):
+        raise InputError("actuators", "A", "must be finite")
+    f, m, mp = _load_case(force, moment, payload)
+    dA = np.gradient(A, t, axis=0, edge_order=2)
+    ddA = np.gradient(dA, t, axis=0, edge_order=2)
+    rows = np.unique(np.linspace(0, t.size - 1, n).round().astype(int))
+    dyn = closed_loop_dynamics(dm, payload=mp)
+    ws = dyn.create_workspace()
+    data, cdatas = dm.create_data()
+    states = []
+    for k in rows:
+        st = closed_loop_state(dyn, A[k], dA[k], ddA[k], ws=ws)
+        _check_limits_at(dm, st.q, float(t[k]), st.tool_pose.translation)
+        states.append(st)
+    peak = max(float(np.linalg.norm(st.tool_twist[:3])) for st in states)
+    scale = 1.0
+    if speed is not None:
+        if not peak > 0:
+            raise InputError(
+                "speed", speed, "the trajectory does not move the tool: nothing to scale"
+            )
+        scale = speed / peak
+        states = [
+            closed_loop_state(dyn, st.a, scale * st.da, scale**2 * st.dda, q0=st.q, ws=ws)
+            for st in states
+        ]
+    sample_t = (t[rows] - t[0]) / scale
+    rates = np.array([st.da for st in states])
+    _check_speeds(dm, sample_t, rates, peak * scale)
+    with collect_condition_warnings("along the trajectory"):
+        loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
+    return _profile(dm, sample_t, states, loads, peak * scale, f, m, mp, source)
+
+
+def _profile(dm, times, states, loads, speed, f, m, mp, source) -> TorqueProfile:
+    s_f, s_t, d_f, d_t = (np.array(x) for x in zip(*loads, strict=True))
+    return TorqueProfile(
+        times=np.asarray(times, dtype=float),
+        positions=np.array([st.tool_pose.translation for st in states]),
+        actuators=np.array([st.a for st in states]),
+        rates=np.array([st.da for st in states]),
+        accelerations=np.array([st.dda for st in states]),
+        static_forces=s_f,
+        static_motor_torques=s_t,
+        dynamic_forces=d_f,
+        dynamic_motor_torques=d_t,
+        speed=float(speed),
+        force=tuple(float(x) for x in f),
+        moment=tuple(float(x) for x in m),
+        payload=float(mp),
+        source=source,
+        params=dm.params,
+    )
+
+
+def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
+    """A plot like the paper's Fig. 15: each motor's torque against time, static
+    (dashed) and dynamic (solid), with the paper's 1.6 N m; PNG, written atomically.
+
+    Returns:
+        The paths written.
+    """
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    directory = check_output_dir(directory, "plots folder")
+    t = profile.times
+    fig, (ax1, ax2) = plt.subplots(
+        2, 1, figsize=(8, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1.4]}
+    )
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i in range(5):
+        c = colors[i % len(colors)]
+        ax1.plot(t, profile.dynamic_motor_torques[:, i], color=c, lw=1.4, label=f"motor {i + 1}")
+        ax1.plot(t, profile.static_motor_torques[:, i], color=c, lw=1.0, ls="--")
+    for y in (PAPER_MAX_MOTOR_TORQUE, -PAPER_MAX_MOTOR_TORQUE):
+        ax1.axhline(y, color="k", lw=0.8, ls=":")
+    ax1.plot([], [], "k:", lw=0.8, label="paper: |T| < 1.6 N m")
+    ax1.plot([], [], "k--", lw=1.0, label="static")
+    ax1.plot([], [], "k-", lw=1.4, label="dynamic")
+    ax1.set_ylabel("leg motor torque (N m)")
+    ax1.legend(loc="upper right", ncol=3, fontsize=8)
+    f, m = profile.force, profile.moment
+    ax1.set_title(
+        f"Motor torques (Fig. 15): {profile.speed:.3g} m/s, force ({f[0]:g}, {f[1]:g}, "
+        f"{f[2]:g}) N, moment ({m[0]:g}, {m[1]:g}, {m[2]:g}) N m, payload {profile.payload:g} kg",
+        fontsize=9,
+    )
+    ax2.plot(t, profile.dynamic_motor_torques[:, 5], color=colors[5 % len(colors)], lw=1.4)
+    ax2.plot(t, profile.static_motor_torques[:, 5], color=colors[5 % len(colors)], lw=1.0, ls="--")
+    roll = np.concatenate((profile.dynamic_motor_torques[:, 5], profile.static_motor_torques[:, 5]))
+    span = max(float(np.abs(roll).max()), 1e-3) * 1.15
+    ax2.set_ylim(-span, span)
+    ax2.set_ylabel("roll motor (N m)")
+    ax2.set_xlabel("time (s)")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, dpi=110, format="png")
+    plt.close(fig)
+    return [atomic_write(directory / f"torques_{profile.speed:.3g}mps.png", buffer.getvalue())]

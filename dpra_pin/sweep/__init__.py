@@ -1,0 +1,1 @@
+"""Design sweeps: designs, their evaluation, execution (local or Dask), table, analysis, plots."""
