@@ -43,12 +43,12 @@ import numpy as np
 from .errors import InputError
 from .files import atomic_write, check_output_file
 from .mechanics.dynamics import reflected_inertias
-from .mechanics.statics import MAX_PAYLOAD, static_forces
+from .mechanics.statics import static_forces
 from .model.description import load_closures, srdf_string, urdf_string
 from .model.home import home_configuration
 from .model.robot import DpraModel, load
 from .params import Params, load_params
-from .validation import check_instance, check_int, check_real, real_array
+from .validation import MAX_PAYLOAD, check_instance, check_int, check_real, real_array
 
 __all__ = [
     "ACTUATOR_KINDS",

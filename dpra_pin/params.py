@@ -12,7 +12,7 @@ import math
 import numbers
 import os
 import re
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from importlib import resources
@@ -29,11 +29,9 @@ T = TypeVar("T")
 __all__ = [
     "ACTUATOR_NAMES",
     "Params",
-    "check_params",
     "default_params_path",
     "load_params",
     "parse_overrides",
-    "per_params_cache",
 ]
 
 #: Names of the actuated coordinates ``a``, in order (docs/geometry.md).
@@ -310,53 +308,6 @@ def _check_range(name: str, value: float, spec: Mapping[str, object]) -> None:
     lo_s = "-inf" if low is None else f"{low:.6g}"
     hi_s = "inf" if high is None else f"{high:.6g}"
     raise ParameterError(name, value, f"must be in {left}{lo_s}, {hi_s}{right}")
-
-
-def check_params(params: object, what: str = "params") -> Params:
-    """``params`` if it is a :class:`Params`.
-
-    Raises:
-        InputTypeError: Anything else (``None``, a path, a mapping: build one with
-            :func:`load_params`).
-    """
-    if not isinstance(params, Params):
-        from .errors import InputTypeError
-
-        raise InputTypeError(
-            what,
-            params,
-            f"must be a dpra_pin.params.Params (from load_params), got {type(params).__name__}",
-        )
-    return params
-
-
-def per_params_cache(factory: Callable[[Params], T]) -> Callable[[Params], T]:
-    """Cache ``factory(params)`` per :class:`Params` object, keyed by identity.
-
-    The kinematics hot paths derive plain-float constants from the parameters once;
-    looking them up by ``id`` costs tens of nanoseconds, where hashing the 39 fields of
-    a frozen dataclass would cost microseconds. The cached object must keep a reference
-    to its ``params`` in an attribute of that name (so a recycled ``id`` is detected).
-    The returned function's ``store`` attribute is the ``{id: object}`` dict itself.
-
-    Raises:
-        InputError: ``params`` is not a :class:`Params`.
-    """
-    store: dict[int, T] = {}
-
-    def get(params: Params) -> T:
-        k = store.get(id(params))
-        if k is not None and k.params is params:
-            return k
-        check_params(params)
-        if len(store) > 64:
-            store.clear()
-        k = factory(params)
-        store[id(params)] = k
-        return k
-
-    get.store = store  # for hot paths that inline the lookup
-    return get
 
 
 def default_params_path() -> Path:

@@ -1,12 +1,21 @@
-"""Argument checks shared by the public functions: types, ranges, arrays, results.
+"""Every argument check of the library, in one place: types, ranges, arrays, strokes,
+wrenches, poses and the checks of computed results.
 
-Every check raises an :class:`~dpra_pin.errors.InputError` naming the argument and the
-allowed range; a wrong *type* raises :class:`~dpra_pin.errors.InputTypeError` (also a
-``TypeError``). Arrays are real: a complex array is refused, never cast (numpy would
-drop the imaginary part with only a warning). :func:`require_finite` turns a result that
-overflowed into a :class:`~dpra_pin.errors.NumericalError` rather than returning NaN or
-inf, and :func:`warn_condition` issues an :class:`~dpra_pin.errors.IllConditionedWarning`
-for a result computed through a near-singular matrix.
+The public functions call these at their boundary and then hand the checked values to
+internal functions that trust them. Every check raises an
+:class:`~dpra_pin.errors.InputError` naming the argument and the allowed range; a wrong
+*type* raises :class:`~dpra_pin.errors.InputTypeError` (also a ``TypeError``). Arrays are
+real: a complex array is refused, never cast (numpy would drop the imaginary part with
+only a warning). Strokes are checked with the slack :data:`LIMIT_TOLERANCE`: a value that
+far outside its stroke, as an actuator exactly on its stroke end comes back from a round
+trip through the kinematics, counts as on the end and is clipped onto it.
+
+Results: :func:`require_finite` turns a result that overflowed into a
+:class:`~dpra_pin.errors.NumericalError` rather than returning NaN or inf,
+:func:`require_conditioned` refuses a matrix too ill-conditioned to invert
+(:class:`~dpra_pin.errors.SingularityError`) and :func:`warn_condition` issues an
+:class:`~dpra_pin.errors.IllConditionedWarning` for a result computed through a
+near-singular matrix.
 """
 
 from __future__ import annotations
@@ -15,49 +24,137 @@ import contextlib
 import math
 import numbers
 import warnings
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 
 import numpy as np
 
-from .errors import IllConditionedWarning, InputError, InputTypeError, NumericalError
+from .errors import (
+    IllConditionedWarning,
+    InputError,
+    InputTypeError,
+    NumericalError,
+    OutOfStrokeError,
+    SingularityError,
+)
+from .params import ACTUATOR_NAMES, Params
 
 __all__ = [
+    "DEFAULT_THRESHOLD",
+    "LIMIT_TOLERANCE",
     "MAX_ANGLE",
+    "MAX_FORCE",
+    "MAX_MOMENT",
+    "MAX_PAYLOAD",
     "MAX_SEED",
+    "ROTATION_TOLERANCE",
     "WARN_CONDITION",
+    "as_bounded_vector",
+    "as_legs",
+    "as_matrix",
+    "as_pose",
+    "as_rotations",
+    "as_theta",
+    "as_vector",
+    "as_wrench",
+    "check_actuators",
     "check_bool",
     "check_choice",
     "check_instance",
     "check_int",
+    "check_params",
+    "check_payload",
     "check_real",
     "check_seed",
+    "check_threshold",
+    "check_type",
+    "clip_strokes",
+    "clip_strokes_array",
     "collect_condition_warnings",
+    "legs_list",
+    "raise_out_of_stroke",
     "real_array",
     "reduce_angle",
+    "require_conditioned",
     "require_finite",
+    "stroke_violations",
+    "theta_list",
     "warn_condition",
 ]
 
+#: Slack at every bound (m or rad): a few ulps of the robot's size, so that a value
+#: computed exactly on a limit (an actuator on its stroke end, a round trip through the
+#: inverse kinematics) counts as within it.
+LIMIT_TOLERANCE = 1e-12
 #: The 2-norm condition number above which a result gets an
 #: :class:`~dpra_pin.errors.IllConditionedWarning` (the same value as ``dpra check``'s
 #: default ``--cond-threshold``). Over 3000 random configurations within every joint
 #: limit the paper's Jacobian ``J`` stays below 30 (median 17); beyond 1e3 the
 #: configuration is near a singularity, where modest tool loads need tens of kN in the
-#: legs (the drives give 2.7 kN). Matrices above the ``threshold`` of each function (1e8
-#: by default) count as singular: a :class:`~dpra_pin.errors.SingularityError`.
+#: legs (the drives give 2.7 kN).
 WARN_CONDITION = 1e3
+#: Largest condition number accepted before a matrix counts as singular (the default
+#: ``threshold`` of the Jacobians, the statics and the dynamics).
+DEFAULT_THRESHOLD = 1e8
 #: Largest seed accepted (numpy's generators take any non-negative integer; 2^63 - 1
 #: keeps seeds within a signed 64-bit integer for JSON and other tools).
 MAX_SEED = 2**63 - 1
-#: Largest angle accepted where an angle is reduced to (-pi, pi] (rad): beyond it the
-#: reduction loses more than ~1e-13 rad to rounding, and such an angle is a typo.
+#: Largest angle accepted where an angle is reduced to (-pi, pi] (rad), and largest
+#: joint value (rad or m): beyond it the reduction loses more than ~1e-13 rad to
+#: rounding, and such a value is a typo.
 MAX_ANGLE = 1e3
+#: Largest magnitude of each component of a tool force (N) and moment (N m), and the
+#: largest payload (kg): far beyond the robot (its drives give 2.7 kN), small enough that
+#: every load computed from them is finite.
+MAX_FORCE = 1e7
+MAX_MOMENT = 1e7
+MAX_PAYLOAD = 1e4
+#: Largest deviation from orthonormality (``max |R^T R - I|``) of a pose's rotation.
+ROTATION_TOLERANCE = 1e-9
+
+_isfinite = math.isfinite
+
+
+# ------------------------------------------------------------------------------------
+# types and scalars
+# ------------------------------------------------------------------------------------
 
 
 def check_instance(value: object, cls: type | tuple[type, ...], what: str, expected: str) -> None:
     """Raise :class:`InputTypeError` unless ``value`` is an instance of ``cls``."""
     if not isinstance(value, cls):
         raise InputTypeError(what, value, f"must be {expected}, got {type(value).__name__}")
+
+
+def check_type(value: object, cls: type, what: str) -> object:
+    """``value`` if it is a ``cls``, whose ``MADE_BY`` attribute says where one comes from
+    (e.g. ``DpraModel.MADE_BY = "dpra_pin.load()"``).
+
+    Raises:
+        InputTypeError: Anything else.
+    """
+    if not isinstance(value, cls):
+        made_by = getattr(cls, "MADE_BY", "")
+        source = f" (from {made_by})" if made_by else ""
+        raise InputTypeError(
+            what, value, f"must be a {cls.__name__}{source}, got {type(value).__name__}"
+        )
+    return value
+
+
+def check_params(params: object, what: str = "params") -> Params:
+    """``params`` if it is a :class:`~dpra_pin.params.Params`.
+
+    Raises:
+        InputTypeError: Anything else (``None``, a path, a mapping: build one with
+            :func:`~dpra_pin.params.load_params`).
+    """
+    if not isinstance(params, Params):
+        raise InputTypeError(
+            what,
+            params,
+            f"must be a dpra_pin.params.Params (from load_params), got {type(params).__name__}",
+        )
+    return params
 
 
 def _is_real_scalar(value: object) -> bool:
@@ -155,6 +252,39 @@ def check_seed(seed: object, what: str = "seed") -> int:
     return check_int(seed, what, 0, MAX_SEED)
 
 
+def check_payload(payload: object) -> float:
+    """A point mass at the tool, in ``[0, MAX_PAYLOAD]`` kg."""
+    return check_real(payload, "payload", 0.0, MAX_PAYLOAD, unit="kg")
+
+
+def check_threshold(threshold: object) -> float:
+    """A condition-number threshold: a real number >= 1 (``inf``: nothing is singular
+    but an exactly singular matrix).
+
+    Raises:
+        InputError: Anything else (an :class:`InputTypeError` for a non-number).
+    """
+    if isinstance(threshold, float) and threshold == math.inf:
+        return threshold
+    return check_real(threshold, "threshold", 1.0)
+
+
+def reduce_angle(value: object, what: str) -> float:
+    """An angle reduced to ``(-pi, pi]``.
+
+    Raises:
+        InputError: Not a finite real number, or ``|value| > MAX_ANGLE`` rad.
+    """
+    v = check_real(value, what, -MAX_ANGLE, MAX_ANGLE, unit="rad")
+    r = math.remainder(v, 2.0 * math.pi)  # in [-pi, pi]
+    return math.pi if r <= -math.pi else r
+
+
+# ------------------------------------------------------------------------------------
+# arrays
+# ------------------------------------------------------------------------------------
+
+
 def real_array(value: object, what: str, expected: str = "numbers") -> np.ndarray:
     """``value`` as a float64 array (any shape), refusing what is not real numbers.
 
@@ -193,15 +323,250 @@ def _real_item(v: object, what: str, value: object, expected: str) -> float:
     return float(v)
 
 
-def reduce_angle(value: object, what: str) -> float:
-    """An angle reduced to ``(-pi, pi]``.
+def as_vector(value: object, n: int, what: str) -> np.ndarray:
+    """``value`` as a float array of shape (n,).
 
     Raises:
-        InputError: Not a finite real number, or ``|value| > MAX_ANGLE`` rad.
+        InputError: Not ``n`` finite numbers (``what`` names the input).
     """
-    v = check_real(value, what, -MAX_ANGLE, MAX_ANGLE, unit="rad")
-    r = math.remainder(v, 2.0 * math.pi)  # in [-pi, pi]
-    return math.pi if r <= -math.pi else r
+    arr = real_array(value, what, f"a sequence of {n} numbers")
+    if arr.shape != (n,):
+        raise InputError(what, value, f"must have shape ({n},), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(what, value, "must be finite")
+    return arr
+
+
+def as_bounded_vector(value: object, n: int, what: str, unit: str, bound: float) -> np.ndarray:
+    """``value`` as a float array of shape (n,) with every component within ``+-bound``.
+
+    Raises:
+        InputError: Not ``n`` finite numbers, or a component beyond ``bound`` (the error
+            names ``what`` and ``unit``).
+    """
+    arr = as_vector(value, n, f"{what} ({unit})")
+    if not np.all(np.abs(arr) <= bound):
+        raise InputError(what, value, f"each component must be within +-{bound:g} {unit}")
+    return arr
+
+
+def as_matrix(value: object, ncols: int, what: str) -> np.ndarray:
+    """``value`` as a float array of shape (N, ncols).
+
+    Raises:
+        InputError: Not an (N, ncols) array of finite numbers.
+    """
+    arr = real_array(value, what, f"an (N, {ncols}) array of numbers")
+    if arr.ndim != 2 or arr.shape[1] != ncols:
+        raise InputError(what, value, f"must have shape (N, {ncols}), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(what, value, "must be finite")
+    return arr
+
+
+def as_wrench(force: object, moment: object) -> np.ndarray:
+    """A tool wrench ``(f, m)`` (6,): each component within ``+-MAX_FORCE`` N and
+    ``+-MAX_MOMENT`` N m.
+
+    Raises:
+        InputError: Not 3 finite numbers each, or a component beyond its bound.
+    """
+    return np.concatenate(
+        (
+            as_bounded_vector(force, 3, "force", "N", MAX_FORCE),
+            as_bounded_vector(moment, 3, "moment", "N m", MAX_MOMENT),
+        )
+    )
+
+
+def _as_joints(value: object, shape: tuple[int, ...], what: str, expected: str) -> np.ndarray:
+    if type(value) is not np.ndarray or value.dtype != np.float64:
+        value = real_array(value, what, expected)
+    if value.shape != shape:
+        raise InputError(what, value, f"expected shape {shape} of {expected}, got {value.shape}")
+    if not np.all(np.abs(value) <= MAX_ANGLE):
+        raise InputError(what, value, f"must be finite, each within +-{MAX_ANGLE:g} (rad, m)")
+    return value
+
+
+def as_theta(theta: object) -> np.ndarray:
+    """The central joints ``theta1..theta6`` as a float array (6,), each finite and
+    within ``+-MAX_ANGLE``.
+
+    Raises:
+        InputError: Anything else.
+    """
+    return _as_joints(theta, (6,), "theta", "6 numbers (theta1..theta6)")
+
+
+def as_legs(legs: object) -> np.ndarray:
+    """The leg joints ``(u1, u2, L)`` per leg as a float array (5, 3).
+
+    Raises:
+        InputError: Not a (5, 3) array of finite numbers within ``+-MAX_ANGLE``.
+    """
+    return _as_joints(legs, (5, 3), "legs", "a (5, 3) array of (u1, u2, L)")
+
+
+def theta_list(theta: object) -> list:
+    """:func:`as_theta` as a list of floats (fast for a float array, the usual input)."""
+    if type(theta) is np.ndarray and theta.dtype == np.float64 and theta.shape == (6,):
+        t = theta.tolist()
+        if _isfinite(t[0] + t[1] + t[2] + t[3] + t[4] + t[5]) and (
+            -MAX_ANGLE <= min(t) and max(t) <= MAX_ANGLE
+        ):
+            return t
+    return as_theta(theta).tolist()
+
+
+def legs_list(legs: object) -> list:
+    """:func:`as_legs` as a list of five ``[u1, u2, L]``."""
+    if type(legs) is np.ndarray and legs.dtype == np.float64 and legs.shape == (5, 3):
+        lg = legs.tolist()
+        if _isfinite(sum(lg[0]) + sum(lg[1]) + sum(lg[2]) + sum(lg[3]) + sum(lg[4])) and all(
+            -MAX_ANGLE <= min(r) and max(r) <= MAX_ANGLE for r in lg
+        ):
+            return lg
+    return as_legs(legs).tolist()
+
+
+def _check_rotation(R: np.ndarray, what: str) -> None:
+    if np.max(np.abs(R.T @ R - np.eye(3))) > ROTATION_TOLERANCE or np.linalg.det(R) < 0:
+        raise InputError(what, R, "must be a rotation matrix (orthonormal, det +1)")
+
+
+def as_pose(pose: object) -> tuple[np.ndarray, np.ndarray]:
+    """A tool pose as ``(position (3,), rotation (3, 3))``: a ``pin.SE3`` or a
+    ``(position, rotation)`` pair, finite, the rotation orthonormal to
+    :data:`ROTATION_TOLERANCE` with det +1.
+
+    Raises:
+        InputError: Anything else.
+    """
+    translation = getattr(pose, "translation", None)
+    rotation = getattr(pose, "rotation", None)
+    if isinstance(translation, np.ndarray) and isinstance(rotation, np.ndarray):  # pin.SE3
+        p, R = np.array(translation, dtype=float), np.array(rotation, dtype=float)
+    else:
+        try:
+            p_in, R_in = pose  # type: ignore[misc]
+        except (TypeError, ValueError):
+            raise InputError(
+                "pose", pose, "must be a pin.SE3 or a (position (3,), rotation (3, 3)) pair"
+            ) from None
+        p = as_vector(p_in, 3, "pose position")
+        R = real_array(R_in, "pose rotation", "a 3x3 matrix")
+        if R.shape != (3, 3):
+            raise InputError("pose rotation", R_in, f"must have shape (3, 3), got {R.shape}")
+    if not (np.all(np.isfinite(p)) and np.all(np.isfinite(R))):
+        raise InputError("pose", pose, "must be finite")
+    _check_rotation(R, "pose rotation")
+    return p, R
+
+
+def as_rotations(rotations: object, n: int) -> np.ndarray:
+    """``n`` rotation matrices (n, 3, 3), as :func:`as_pose` checks one.
+
+    Raises:
+        InputError: Wrong shape, non-finite values, or a matrix that is not a rotation
+            (the first such row is named).
+    """
+    R = real_array(rotations, "rotations", "an (N, 3, 3) array")
+    if R.shape != (n, 3, 3):
+        raise InputError("rotations", rotations, f"must have shape ({n}, 3, 3), got {R.shape}")
+    if not np.all(np.isfinite(R)):
+        raise InputError("rotations", rotations, "must be finite")
+    if R.size:
+        err = np.abs(np.einsum("nji,njk->nik", R, R) - np.eye(3)).max(axis=(1, 2))
+        bad = (err > ROTATION_TOLERANCE) | (np.linalg.det(R) < 0)
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            raise InputError(
+                "rotations",
+                R[row],
+                "must be rotation matrices (orthonormal, det +1); row "
+                f"{row} is not (max |R^T R - I| = {err[row]:.3g})",
+            )
+    return R
+
+
+# ------------------------------------------------------------------------------------
+# actuator strokes
+# ------------------------------------------------------------------------------------
+
+
+def stroke_violations(
+    low: Sequence[float], high: Sequence[float], a: Sequence[float], tol: float = LIMIT_TOLERANCE
+) -> list[tuple[str, float, float, float]]:
+    """One ``(name, value, low, high)`` per actuator of ``a`` outside
+    ``[low - tol, high + tol]``."""
+    return [
+        (ACTUATOR_NAMES[j], float(a[j]), float(low[j]), float(high[j]))
+        for j in range(6)
+        if not low[j] - tol <= a[j] <= high[j] + tol
+    ]
+
+
+def clip_strokes(low: Sequence[float], high: Sequence[float], a: Sequence[float]) -> list[float]:
+    """``a`` (six floats) clipped into ``[low, high]`` (for values within the slack)."""
+    return [min(max(float(a[j]), low[j]), high[j]) for j in range(6)]
+
+
+def clip_strokes_array(low: np.ndarray, high: np.ndarray, A: np.ndarray) -> np.ndarray:
+    """Rows ``A`` (..., 6) clipped into the strokes, with a mask (...) of the rows that
+    were within ``[low - tol, high + tol]``: ``(clipped, within)``."""
+    within = np.all((A >= low - LIMIT_TOLERANCE) & (A <= high + LIMIT_TOLERANCE), axis=-1)
+    return np.clip(A, low, high), within
+
+
+def raise_out_of_stroke(low: Sequence[float], high: Sequence[float], a: Sequence[float]) -> None:
+    """Raise the error for an actuator vector (six floats) found outside its strokes.
+
+    Only called when the strict check failed: returns normally when every value is
+    within :data:`LIMIT_TOLERANCE` of its stroke (the caller then clips it).
+
+    Raises:
+        InputError: A non-finite value.
+        OutOfStrokeError: Some actuator out of stroke (each one is listed).
+    """
+    if not math.isfinite(a[0] + a[1] + a[2] + a[3] + a[4] + a[5]):
+        raise InputError("a", a, "must be finite")
+    violations = stroke_violations(low, high, a)
+    if violations:
+        raise OutOfStrokeError(violations)
+
+
+def check_actuators(params: Params, a: object) -> np.ndarray:
+    """An actuator vector ``a = (L1, .., L5, theta6)`` within its strokes (to
+    :data:`LIMIT_TOLERANCE`, clipped onto a stroke end within it).
+
+    Returns:
+        ``a`` as a float array of shape (6,) (a new array when a value was clipped).
+
+    Raises:
+        InputError: Not six finite numbers.
+        OutOfStrokeError: Some actuator outside its stroke (each one named).
+    """
+    check_params(params)
+    expected = "6 numbers (L1..L5 in m, theta6 in rad)"
+    arr = real_array(a, "actuators", expected)
+    if arr.shape != (6,):
+        raise InputError("actuators", a, f"expected {expected}, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        bad = [n for n, v in zip(ACTUATOR_NAMES, arr, strict=True) if not np.isfinite(v)]
+        raise InputError("actuators", a, "non-finite value for " + ", ".join(bad))
+    low, high = params.stroke_low, params.stroke_high
+    if np.all((arr >= low) & (arr <= high)):
+        return arr
+    out = np.flatnonzero((arr < low - LIMIT_TOLERANCE) | (arr > high + LIMIT_TOLERANCE))
+    if out.size:
+        raise OutOfStrokeError([(ACTUATOR_NAMES[k], arr[k], low[k], high[k]) for k in out])
+    return np.clip(arr, low, high)
+
+
+# ------------------------------------------------------------------------------------
+# computed results
+# ------------------------------------------------------------------------------------
 
 
 def require_finite(values: object, what: str, hint: str = "") -> None:
@@ -215,6 +580,20 @@ def require_finite(values: object, what: str, hint: str = "") -> None:
     if not np.all(np.isfinite(values)):
         extra = f"; {hint}" if hint else ""
         raise NumericalError(what, "the result is not finite (overflow)" + extra)
+
+
+def require_conditioned(name: str, condition: float, threshold: float) -> None:
+    """Raise :class:`SingularityError` for ``name`` unless ``condition <= threshold``
+    (NaN counts as singular); a ``threshold`` that is not a number >= 1 is an
+    :class:`InputError` instead (checked only then, so the guard costs one comparison)."""
+    try:
+        ok = condition <= threshold
+    except TypeError:
+        ok = False
+    if not ok:
+        threshold = check_threshold(threshold)
+        c = condition if _isfinite(condition) else math.inf
+        raise SingularityError(name, c, threshold)
 
 
 def warn_condition(

@@ -5,12 +5,12 @@ from reference import central_chain, home_theta3, leg_joint_angles, random_feasi
 
 from dpra_pin.errors import ConvergenceError, InputError, OutOfStrokeError
 from dpra_pin.model.closed_loop import (
-    check_actuators,
     closure_distances,
     closure_residual,
     constraint_jacobian,
     solve_closed_loop,
 )
+from dpra_pin.validation import check_actuators
 
 
 def _q_from_theta(dm, params, th):

@@ -35,7 +35,7 @@ from dpra_pin.errors import (
     SingularityError,
     ViewerError,
 )
-from dpra_pin.kinematics.limits import LIMIT_TOLERANCE
+from dpra_pin.validation import LIMIT_TOLERANCE
 
 HOME = ["0.941", "0.941", "0.94124206", "0.71489817", "0.71489817", "0"]
 #: Legs 1-2 on their lower stroke end, leg 3 near the fold where it crosses its U-joint

@@ -15,11 +15,11 @@ import dpra_pin
 from dpra_pin.cli import main
 from dpra_pin.errors import DpraError, InputError, ParameterError, SamplingError
 from dpra_pin.jacobians import condition_numbers
+from dpra_pin.kinematics import leg_joints_batch
 from dpra_pin.kinematics.limits import within_limits
 from dpra_pin.mechanics.statics import motor_torques, static_forces
 from dpra_pin.model.collision import clearance
 from dpra_pin.model.robot import load
-from dpra_pin.kinematics import leg_joints_batch
 from dpra_pin.params import load_params
 from dpra_pin.sweep import evaluation as sw
 from dpra_pin.sweep import table as tb

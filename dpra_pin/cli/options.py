@@ -23,9 +23,8 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ..errors import NumericalError
-from ..model.closed_loop import check_actuators
 from ..params import ACTUATOR_NAMES, Params, load_params, parse_overrides
-from ..validation import MAX_SEED
+from ..validation import MAX_SEED, check_actuators
 
 __all__ = [
     "NEGATIVE_NUMBER",
@@ -133,7 +132,7 @@ def add_load_options(
 ) -> None:
     """Add ``--force FX FY FZ``, ``--moment MX MY MZ`` (the environment's wrench on the
     tool at O6, world axes) and ``--payload KG`` with their bounds and these defaults."""
-    from ..mechanics.statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
+    from ..validation import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
 
     parser.add_argument(
         "--force",

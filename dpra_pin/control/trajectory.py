@@ -18,9 +18,8 @@ import numpy as np
 
 from ..errors import InputError, InputTypeError, OutOfStrokeError
 from ..files import atomic_write
-from ..model.closed_loop import check_actuators
-from ..params import ACTUATOR_NAMES, Params, check_params
-from ..validation import real_array
+from ..params import ACTUATOR_NAMES, Params
+from ..validation import check_actuators, check_params, real_array
 
 __all__ = ["MAX_CSV_BYTES", "read_actuator_csv", "write_trajectory_csv"]
 

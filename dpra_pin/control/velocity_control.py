@@ -30,11 +30,18 @@ from ..kinematics import (
     inverse_kinematics,
     leg_joints_batch,
 )
-from ..kinematics.inputs import as_vector
-from ..kinematics.limits import LIMIT_NAMES, LIMIT_TOLERANCE, limit_margins
+from ..kinematics.limits import LIMIT_NAMES, limit_margins
 from ..model.robot import CENTRAL_JOINTS, LEG_JOINTS
-from ..params import ACTUATOR_NAMES, Params, check_params
-from ..validation import check_bool, check_instance, check_real, real_array
+from ..params import ACTUATOR_NAMES, Params
+from ..validation import (
+    LIMIT_TOLERANCE,
+    as_vector,
+    check_bool,
+    check_instance,
+    check_params,
+    check_real,
+    real_array,
+)
 from .trajectory import write_trajectory_csv
 
 __all__ = [
@@ -242,7 +249,7 @@ class SimulationResult:
 
     @property
     def limit_margins(self) -> np.ndarray:
-        """Margins of every joint limit at each t_k, (N+1, 26) (:mod:`dpra_pin.kinematics.limits`)."""
+        """Margins of every joint limit at each t_k, (N+1, 26) (:mod:`~dpra_pin.kinematics.limits`)."""
         th = self.central_joints
         return limit_margins(self.params, th, leg_joints_batch(self.params, th))
 

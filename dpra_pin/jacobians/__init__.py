@@ -38,9 +38,10 @@ The verification of these Jacobians against Pinocchio and finite differences is 
 
 from __future__ import annotations
 
+from ..validation import DEFAULT_THRESHOLD
 from .central import central_jacobian, central_jacobian_inverse
 from .closed_loop import ClosedLoopJacobians, closed_loop_jacobians, configuration_from_actuators
-from .common import DEFAULT_THRESHOLD, to_motor_order
+from .common import to_motor_order
 from .conditioning import ConditionNumbers, condition_numbers
 from .paper import PaperJacobian, matrix_A, matrix_B, paper_jacobian
 from .simplified import SimplifiedJacobian, matrix_A_s, matrix_B_s, simplified_jacobian

@@ -15,7 +15,8 @@ import numpy as np
 from ..kinematics.geometry import KinematicConstants, chain_points, constants
 from ..kinematics.xp import SCALAR
 from ..params import Params
-from .common import DEFAULT_THRESHOLD, condition_1, require_conditioned, theta_list
+from ..validation import DEFAULT_THRESHOLD, require_conditioned, theta_list
+from .common import condition_1
 
 __all__ = [
     "central_inverse",

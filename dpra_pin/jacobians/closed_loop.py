@@ -16,7 +16,8 @@ from ..errors import InputError
 from ..kinematics import direct_kinematics
 from ..model.closed_loop import constraint_jacobian
 from ..model.robot import DpraModel, check_model
-from .common import DEFAULT_THRESHOLD, condition_2, require_conditioned
+from ..validation import DEFAULT_THRESHOLD, require_conditioned
+from .common import condition_2
 
 __all__ = ["ClosedLoopJacobians", "closed_loop_jacobians", "configuration_from_actuators"]
 

@@ -17,24 +17,14 @@ import math
 
 import numpy as np
 
-from ..errors import InputError, SingularityError
-from ..validation import MAX_ANGLE, check_real, real_array
+from ..errors import InputError
 
 __all__ = [
-    "DEFAULT_THRESHOLD",
-    "as_legs",
-    "as_theta",
-    "check_threshold",
     "condition_1",
     "condition_2",
-    "legs_list",
-    "require_conditioned",
-    "theta_list",
     "to_motor_order",
 ]
 
-#: Largest condition number accepted before a matrix counts as singular.
-DEFAULT_THRESHOLD = 1e8
 
 _SWAP = np.r_[3:6, 0:3]
 _isfinite = math.isfinite
@@ -49,58 +39,6 @@ def to_motor_order(x: np.ndarray) -> np.ndarray:
     if x.shape[0] != 6:
         raise InputError("twist", x, f"expected 6 rows, got shape {x.shape}")
     return x[_SWAP]
-
-
-def as_theta(theta: object) -> np.ndarray:
-    """The central joints ``theta1..theta6`` as a float array (6,).
-
-    Raises:
-        InputError: Not 6 finite numbers.
-    """
-    if type(theta) is not np.ndarray or theta.dtype != np.float64:
-        theta = real_array(theta, "theta", "6 numbers (theta1..theta6)")
-    if theta.shape != (6,):
-        raise InputError("theta", theta, f"expected shape (6,), got {theta.shape}")
-    if not np.all(np.abs(theta) <= MAX_ANGLE):
-        raise InputError("theta", theta, f"must be finite, each within +-{MAX_ANGLE:g} (rad, m)")
-    return theta
-
-
-def as_legs(legs: object) -> np.ndarray:
-    """The leg joints ``(u1, u2, L)`` per leg as a float array (5, 3).
-
-    Raises:
-        InputError: Not a (5, 3) array of finite numbers.
-    """
-    if type(legs) is not np.ndarray or legs.dtype != np.float64:
-        legs = real_array(legs, "legs", "a (5, 3) array of (u1, u2, L)")
-    if legs.shape != (5, 3):
-        raise InputError("legs", legs, f"expected shape (5, 3) of (u1, u2, L), got {legs.shape}")
-    if not np.all(np.abs(legs) <= MAX_ANGLE):
-        raise InputError("legs", legs, f"must be finite, each within +-{MAX_ANGLE:g} (rad, m)")
-    return legs
-
-
-def theta_list(theta: object) -> list:
-    """:func:`as_theta` as a list of floats (fast for a float array, the usual input)."""
-    if type(theta) is np.ndarray and theta.dtype == np.float64 and theta.shape == (6,):
-        t = theta.tolist()
-        if _isfinite(t[0] + t[1] + t[2] + t[3] + t[4] + t[5]) and (
-            -MAX_ANGLE <= min(t) and max(t) <= MAX_ANGLE
-        ):
-            return t
-    return as_theta(theta).tolist()
-
-
-def legs_list(legs: object) -> list:
-    """:func:`as_legs` as a list of five ``[u1, u2, L]``."""
-    if type(legs) is np.ndarray and legs.dtype == np.float64 and legs.shape == (5, 3):
-        lg = legs.tolist()
-        if _isfinite(sum(lg[0]) + sum(lg[1]) + sum(lg[2]) + sum(lg[3]) + sum(lg[4])) and all(
-            -MAX_ANGLE <= min(r) and max(r) <= MAX_ANGLE for r in lg
-        ):
-            return lg
-    return as_legs(legs).tolist()
 
 
 def condition_1(columns, inverse_rows) -> float:
@@ -141,29 +79,3 @@ def condition_2(M: np.ndarray) -> float:
         return math.inf
     s = np.linalg.svd(M, compute_uv=False)
     return math.inf if s[-1] <= 0.0 else float(s[0] / s[-1])
-
-
-def check_threshold(threshold: object) -> float:
-    """A condition-number threshold: a real number >= 1 (``inf``: nothing is singular
-    but an exactly singular matrix).
-
-    Raises:
-        InputError: Anything else (an :class:`InputTypeError` for a non-number).
-    """
-    if isinstance(threshold, float) and threshold == math.inf:
-        return threshold
-    return check_real(threshold, "threshold", 1.0)
-
-
-def require_conditioned(name: str, condition: float, threshold: float) -> None:
-    """Raise :class:`SingularityError` for ``name`` unless ``condition <= threshold``
-    (NaN counts as singular); a ``threshold`` that is not a number >= 1 is an
-    :class:`InputError` instead (checked only then, so the guard costs one comparison)."""
-    try:
-        ok = condition <= threshold
-    except TypeError:
-        ok = False
-    if not ok:
-        threshold = check_threshold(threshold)
-        c = condition if _isfinite(condition) else math.inf
-        raise SingularityError(name, c, threshold)

@@ -9,7 +9,8 @@ import pinocchio as pin
 
 from ..model.closed_loop import constraint_jacobian
 from ..model.robot import DpraModel
-from .common import DEFAULT_THRESHOLD, as_legs, as_theta, condition_2, require_conditioned
+from ..validation import DEFAULT_THRESHOLD, as_legs, as_theta, require_conditioned
+from .common import condition_2
 from .paper import paper_jacobian
 
 __all__ = ["ConditionNumbers", "condition_numbers"]

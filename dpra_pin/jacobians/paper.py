@@ -33,8 +33,9 @@ from ..kinematics.geometry import constants
 from ..kinematics.linalg import inverse3
 from ..kinematics.xp import SCALAR
 from ..params import Params
+from ..validation import DEFAULT_THRESHOLD, legs_list, require_conditioned, theta_list
 from .central import central_inverse
-from .common import DEFAULT_THRESHOLD, condition_1, legs_list, require_conditioned, theta_list
+from .common import condition_1
 from .geometry import JacobianGeometry, cross, sub
 
 __all__ = [

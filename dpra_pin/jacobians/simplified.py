@@ -13,8 +13,8 @@ import numpy as np
 
 from ..kinematics.geometry import constants
 from ..params import Params
+from ..validation import DEFAULT_THRESHOLD, legs_list, theta_list
 from .central import central_inverse
-from .common import DEFAULT_THRESHOLD, legs_list, theta_list
 from .geometry import JacobianGeometry, dot, sub
 from .paper import iJc_first, iJc_second
 

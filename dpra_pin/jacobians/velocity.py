@@ -9,8 +9,8 @@ from ..errors import InputError
 from ..kinematics.geometry import constants, leg_length, leg_vectors
 from ..kinematics.xp import SCALAR
 from ..params import Params
+from ..validation import DEFAULT_THRESHOLD, theta_list
 from .central import central_inverse
-from .common import DEFAULT_THRESHOLD, theta_list
 
 __all__ = ["JACOBIAN_KINDS", "velocity_jacobian"]
 

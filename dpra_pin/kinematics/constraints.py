@@ -24,8 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..params import Params
+from ..validation import as_vector
 from .geometry import KinematicConstants, constants
-from .inputs import as_vector
 from .linalg import inverse2, inverse3
 from .newton import MAX_STEP, Probe
 from .xp import SCALAR

@@ -21,17 +21,18 @@ import pinocchio as pin
 
 from ..errors import ConvergenceError, InputError, NoAssemblyError, OutOfStrokeError
 from ..params import Params
-from ..validation import check_bool, real_array
-from .constraints import FIRST, SECOND, Mechanism
-from .geometry import KinematicConstants, constants, leg_joints, tool_pose
-from .inputs import (
+from ..validation import (
     as_matrix,
     as_vector,
+    check_bool,
     clip_strokes,
     clip_strokes_array,
     raise_out_of_stroke,
+    real_array,
     stroke_violations,
 )
+from .constraints import FIRST, SECOND, Mechanism
+from .geometry import KinematicConstants, constants, leg_joints, tool_pose
 from .limits import LimitReport, check_limits
 from .newton import (
     DEFAULT_FTOL,
@@ -244,7 +245,7 @@ class DirectKinematicsResult:
 
     @property
     def limits(self) -> LimitReport:
-        """The :class:`~dpra_pin.kinematics.limits.LimitReport` of the solution (built on access)."""
+        """The :class:`~dpra_pin.kinematics.limits.LimitReport` of the solution (built lazily)."""
         r = self._limits
         if r is None:
             r = self._limits = check_limits(self._params, self.central_joints, self.leg_joints)

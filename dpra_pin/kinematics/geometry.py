@@ -21,15 +21,18 @@ in m, angles in rad. The anchors ``B_i``, ``p_i``, ``b_i`` of
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 import pinocchio as pin
 
-from ..params import Params, per_params_cache
-from .inputs import as_matrix, as_vector
+from ..params import Params
+from ..validation import as_matrix, as_vector, check_params
 from .xp import ARRAY, SCALAR
+
+T = TypeVar("T")
 
 __all__ = [
     "CentralFrames",
@@ -48,9 +51,39 @@ __all__ = [
     "leg_terms",
     "leg_vectors",
     "leg_vectors_batch",
+    "per_params_cache",
     "rotation",
     "tool_pose",
 ]
+
+
+def per_params_cache(factory: Callable[[Params], T]) -> Callable[[Params], T]:
+    """Cache ``factory(params)`` per :class:`Params` object, keyed by identity.
+
+    The kinematics hot paths derive plain-float constants from the parameters once;
+    looking them up by ``id`` costs tens of nanoseconds, where hashing the 39 fields of
+    a frozen dataclass would cost microseconds. The cached object must keep a reference
+    to its ``params`` in an attribute of that name (so a recycled ``id`` is detected).
+    The returned function's ``store`` attribute is the ``{id: object}`` dict itself.
+
+    Raises:
+        InputError: ``params`` is not a :class:`Params`.
+    """
+    store: dict[int, T] = {}
+
+    def get(params: Params) -> T:
+        k = store.get(id(params))
+        if k is not None and k.params is params:
+            return k
+        check_params(params)
+        if len(store) > 64:
+            store.clear()
+        k = factory(params)
+        store[id(params)] = k
+        return k
+
+    get.store = store  # for hot paths that inline the lookup
+    return get
 
 
 class KinematicConstants:

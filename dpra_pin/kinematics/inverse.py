@@ -21,11 +21,20 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InputError, OutOfStrokeError, UnreachablePoseError
+from ..errors import OutOfStrokeError, UnreachablePoseError
 from ..params import Params
-from ..validation import check_bool, real_array, reduce_angle
+from ..validation import (
+    as_matrix,
+    as_pose,
+    as_rotations,
+    as_vector,
+    check_bool,
+    clip_strokes,
+    clip_strokes_array,
+    reduce_angle,
+    stroke_violations,
+)
 from .geometry import KinematicConstants, constants, leg_terms, leg_vectors
-from .inputs import as_matrix, as_vector, clip_strokes, clip_strokes_array, stroke_violations
 from .xp import ARRAY, SCALAR
 
 __all__ = [
@@ -39,8 +48,6 @@ __all__ = [
 
 _HALF_PI = 0.5 * math.pi
 _TWO_PI = 2.0 * math.pi
-#: Largest deviation from orthonormality (``max |R^T R - I|``) of a pose's rotation.
-ROTATION_TOLERANCE = 1e-9
 
 
 def central_from_pose(xp, k: KinematicConstants, p, R) -> tuple:
@@ -89,27 +96,6 @@ def central_from_pose(xp, k: KinematicConstants, p, R) -> tuple:
         reason = f"leg {i + 1}: its second U-joint angle would be beyond +-90 deg"
         checks.append((reason, leg[3], leg[3]))
     return (t1, t2, t3, t4, t5, t6), checks, [leg[2] for leg in legs]
-
-
-def _pose_parts(pose: object) -> tuple[np.ndarray, np.ndarray]:
-    if isinstance(pose, pin.SE3):
-        p, R = np.array(pose.translation, dtype=float), np.array(pose.rotation, dtype=float)
-    else:
-        try:
-            p_in, R_in = pose  # type: ignore[misc]
-        except (TypeError, ValueError):
-            raise InputError(
-                "pose", pose, "must be a pin.SE3 or a (position (3,), rotation (3, 3)) pair"
-            ) from None
-        p = as_vector(p_in, 3, "pose position")
-        R = real_array(R_in, "pose rotation", "a 3x3 matrix")
-        if R.shape != (3, 3):
-            raise InputError("pose rotation", R_in, f"must have shape (3, 3), got {R.shape}")
-    if not (np.all(np.isfinite(p)) and np.all(np.isfinite(R))):
-        raise InputError("pose", pose, "must be finite")
-    if np.max(np.abs(R.T @ R - np.eye(3))) > ROTATION_TOLERANCE or np.linalg.det(R) < 0:
-        raise InputError("pose rotation", R, "must be a rotation matrix (orthonormal, det +1)")
-    return p, R
 
 
 def pose_from_xyzrpy(x: float, y: float, z: float, roll: float, pitch: float, yaw: float):
@@ -170,7 +156,7 @@ def inverse_kinematics(
     k = constants(params)
     if check_strokes is not True and check_strokes is not False:
         check_strokes = check_bool(check_strokes, "check_strokes")
-    p, R = _pose_parts(pose)
+    p, R = as_pose(pose)
     theta, checks, lengths = central_from_pose(SCALAR, k, p.tolist(), R.ravel().tolist())
     for reason, margin, value in checks:
         if not margin > 0.0:
@@ -238,24 +224,7 @@ def inverse_kinematics_batch(
             (the first such row is named).
     """
     P = as_matrix(positions, 3, "positions")
-    R = real_array(rotations, "rotations", "an (N, 3, 3) array")
-    if R.shape != (P.shape[0], 3, 3):
-        raise InputError(
-            "rotations", rotations, f"must have shape ({P.shape[0]}, 3, 3), got {R.shape}"
-        )
-    if not np.all(np.isfinite(R)):
-        raise InputError("rotations", rotations, "must be finite")
-    if R.size:
-        err = np.abs(np.einsum("nji,njk->nik", R, R) - np.eye(3)).max(axis=(1, 2))
-        bad = (err > ROTATION_TOLERANCE) | (np.linalg.det(R) < 0)
-        if bad.any():
-            row = int(np.flatnonzero(bad)[0])
-            raise InputError(
-                "rotations",
-                R[row],
-                "must be rotation matrices (orthonormal, det +1); row "
-                f"{row} is not (max |R^T R - I| = {err[row]:.3g})",
-            )
+    R = as_rotations(rotations, P.shape[0])
     with np.errstate(invalid="ignore", over="ignore"):
         theta, checks, lengths = central_from_pose(
             ARRAY, constants(params), P.T, R.reshape(-1, 9).T

@@ -27,11 +27,10 @@ import numpy as np
 
 from ..errors import InputError
 from ..params import Params
-from ..validation import real_array
+from ..validation import LIMIT_TOLERANCE, real_array
 
 __all__ = [
     "LIMIT_NAMES",
-    "LIMIT_TOLERANCE",
     "PASSIVE_LIMIT_NAMES",
     "LimitReport",
     "check_limits",
@@ -40,10 +39,6 @@ __all__ = [
     "within_limits",
 ]
 
-#: Slack at every bound (m or rad): a few ulps of the robot's size, so that a value
-#: computed exactly on a limit (an actuator on its stroke end, a round trip through the
-#: inverse kinematics) counts as within it.
-LIMIT_TOLERANCE = 1e-12
 
 _CENTRAL = tuple(f"theta{k}" for k in range(1, 7))
 _LEG = tuple(

@@ -60,13 +60,17 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InputError, SingularityError
-from ..jacobians import DEFAULT_THRESHOLD
 from ..kinematics import inverse_kinematics, leg_joints
-from ..kinematics.inputs import as_bounded_vector
-from ..model.closed_loop import check_actuators, solve_closed_loop
+from ..model.closed_loop import solve_closed_loop
 from ..model.robot import DpraModel, check_model
 from ..params import Params
 from ..validation import (
+    DEFAULT_THRESHOLD,
+    MAX_FORCE,
+    MAX_MOMENT,
+    MAX_PAYLOAD,
+    as_bounded_vector,
+    check_actuators,
     check_bool,
     check_instance,
     check_int,
@@ -74,7 +78,7 @@ from ..validation import (
     real_array,
     require_finite,
 )
-from .statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, motor_torques
+from .statics import motor_torques
 
 __all__ = [
     "DEFAULT_BAUMGARTE",

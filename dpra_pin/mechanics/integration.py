@@ -18,9 +18,8 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InputError
-from ..kinematics.inputs import as_bounded_vector
 from ..model.closed_loop import solve_closed_loop
-from ..validation import check_bool, check_real
+from ..validation import MAX_FORCE, as_bounded_vector, check_bool, check_real
 from .dynamics import (
     MAX_RATE,
     ClosedLoopDynamics,
@@ -29,7 +28,6 @@ from .dynamics import (
     dynamics_workspace,
     forward_dynamics,
 )
-from .statics import MAX_FORCE
 
 __all__ = [
     "MAX_DT",

@@ -43,11 +43,15 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InputError, SingularityError
-from ..jacobians import DEFAULT_THRESHOLD, closed_loop_jacobians
+from ..jacobians import closed_loop_jacobians
 from ..kinematics import inverse_kinematics, leg_joints
 from ..model.robot import DpraModel, check_model
 from ..params import ACTUATOR_NAMES
 from ..validation import (
+    DEFAULT_THRESHOLD,
+    MAX_FORCE,
+    MAX_MOMENT,
+    MAX_PAYLOAD,
     check_bool,
     check_int,
     check_real,
@@ -57,17 +61,7 @@ from ..validation import (
     warn_condition,
 )
 
-#: Largest magnitude of each component of a tool force (N) and moment (N m), and the
-#: largest payload (kg): far beyond the robot (its drives give 2.7 kN), small enough that
-#: every load computed from them is finite.
-MAX_FORCE = 1e7
-MAX_MOMENT = 1e7
-MAX_PAYLOAD = 1e4
-
 __all__ = [
-    "MAX_FORCE",
-    "MAX_MOMENT",
-    "MAX_PAYLOAD",
     "LoadCaseResult",
     "StaticsResult",
     "drive_use",

@@ -35,6 +35,9 @@ from ..kinematics.limits import check_limits
 from ..model.robot import DpraModel, check_model
 from ..params import ACTUATOR_NAMES, Params
 from ..validation import (
+    MAX_FORCE,
+    MAX_MOMENT,
+    MAX_PAYLOAD,
     check_instance,
     check_int,
     check_real,
@@ -49,7 +52,7 @@ from .dynamics import (
     inverse_dynamics,
     tool_state,
 )
-from .statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, drive_use, static_forces
+from .statics import drive_use, static_forces
 
 __all__ = [
     "DEFAULT_POINTS",

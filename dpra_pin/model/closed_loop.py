@@ -12,51 +12,18 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ConvergenceError, InputError, OutOfStrokeError
-from ..kinematics.limits import LIMIT_TOLERANCE
-from ..params import ACTUATOR_NAMES, Params, check_params
-from ..validation import check_int, check_real, real_array
+from ..errors import ConvergenceError
+from ..validation import check_actuators, check_int, check_real
 from .robot import DpraModel, check_model
 
 __all__ = [
     "ClosedLoopSolution",
-    "check_actuators",
     "closure_distances",
     "closure_residual",
     "constraint_jacobian",
     "initial_guess",
     "solve_closed_loop",
 ]
-
-
-def check_actuators(params: Params, a: object) -> np.ndarray:
-    """Validate an actuator vector ``a = (L1, .., L5, theta6)``.
-
-    A value within :data:`~dpra_pin.kinematics.limits.LIMIT_TOLERANCE` (1e-12) outside its stroke
-    counts as on the stroke end and is clipped onto it.
-
-    Returns:
-        ``a`` as a float array of shape (6,) (a new array when a value was clipped).
-
-    Raises:
-        InputError: Not six finite numbers.
-        OutOfStrokeError: Some actuator outside its stroke (each one named).
-    """
-    check_params(params)
-    expected = "6 numbers (L1..L5 in m, theta6 in rad)"
-    arr = real_array(a, "actuators", expected)
-    if arr.shape != (6,):
-        raise InputError("actuators", a, f"expected {expected}, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        bad = [n for n, v in zip(ACTUATOR_NAMES, arr, strict=True) if not np.isfinite(v)]
-        raise InputError("actuators", a, "non-finite value for " + ", ".join(bad))
-    low, high = params.stroke_low, params.stroke_high
-    if np.all((arr >= low) & (arr <= high)):
-        return arr
-    out = np.flatnonzero((arr < low - LIMIT_TOLERANCE) | (arr > high + LIMIT_TOLERANCE))
-    if out.size:
-        raise OutOfStrokeError([(ACTUATOR_NAMES[k], arr[k], low[k], high[k]) for k in out])
-    return np.clip(arr, low, high)
 
 
 def closure_residual(dm: DpraModel, data: pin.Data, cdatas: list, q: np.ndarray) -> np.ndarray:

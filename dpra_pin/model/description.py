@@ -19,7 +19,8 @@ import yaml
 
 from ..errors import ParameterError
 from ..files import atomic_write, check_output_file
-from ..params import Params, check_params, load_params
+from ..params import Params, load_params
+from ..validation import check_params
 
 __all__ = [
     "Closure",

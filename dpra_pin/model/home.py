@@ -14,7 +14,8 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..kinematics import leg_joints
-from ..params import Params, check_params, load_params
+from ..params import Params, load_params
+from ..validation import check_params
 from .closed_loop import ClosedLoopSolution, closure_distances
 from .robot import DpraModel, check_model, load
 

@@ -16,9 +16,8 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InputError, InputTypeError
-from ..kinematics.inputs import as_vector
-from ..params import Params, check_params, load_params
-from ..validation import MAX_ANGLE, real_array
+from ..params import Params, load_params
+from ..validation import MAX_ANGLE, as_vector, check_params, real_array
 from .description import ClosureSpec, load_closures, srdf_string, urdf_string
 
 __all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "check_model", "load"]

@@ -331,8 +331,7 @@ class SweepSettings:
         _seed(self.seed)
         if not isinstance(self.interference, bool):
             raise InputError("interference", self.interference, "must be True or False")
-        from ..mechanics.statics import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
-        from ..validation import check_real
+        from ..validation import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, check_real
 
         for name, bound, unit in (
             ("force", MAX_FORCE, "N"),
@@ -456,9 +455,9 @@ def design_metrics(
         DpraError: Other failures of the underlying computations.
     """
     from ..jacobians import velocity_jacobian
+    from ..kinematics import leg_joints_batch
     from ..mechanics.statics import motor_torques, static_forces, worst_case_loads
     from ..model.robot import load
-    from ..kinematics import leg_joints_batch
     from ..workspace import orientational_workspace, orientational_workspaces, positional_workspace
 
     if out is None:

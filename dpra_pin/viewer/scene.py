@@ -35,18 +35,20 @@ import pinocchio as pin
 from pinocchio.visualize import MeshcatVisualizer
 
 from ..errors import InputError, OutOfStrokeError
-from ..kinematics.inputs import as_vector
-from ..model.closed_loop import (
-    ClosedLoopSolution,
-    check_actuators,
-    closure_distances,
-    solve_closed_loop,
-)
+from ..model.closed_loop import ClosedLoopSolution, closure_distances, solve_closed_loop
 from ..model.collision import Clearance, clearance, make_geometry_data
 from ..model.home import home_configuration
 from ..model.robot import DpraModel, check_model, load
-from ..params import Params, check_params
-from ..validation import check_bool, check_int, check_real, real_array
+from ..params import Params
+from ..validation import (
+    as_vector,
+    check_actuators,
+    check_bool,
+    check_int,
+    check_params,
+    check_real,
+    real_array,
+)
 from .screenshot import screenshot_html
 from .server import MeshcatServer, connect, start_server, stop_process
 

@@ -11,11 +11,10 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics import leg_joints_batch, leg_lengths_batch
-from ..kinematics.inputs import as_vector
 from ..kinematics.limits import within_limits
 from ..model.collision import BatchCollision
-from ..params import Params, check_params
-from ..validation import check_bool
+from ..params import Params
+from ..validation import as_vector, check_bool, check_params
 from .grid import (
     CHUNK_POINTS,
     DEFAULT_ANGLE_STEP,

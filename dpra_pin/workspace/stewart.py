@@ -12,11 +12,10 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics.geometry import leg_terms
-from ..kinematics.inputs import as_vector
 from ..kinematics.xp import ARRAY
 from ..model.collision import segment_distance
-from ..params import Params, check_params
-from ..validation import check_instance
+from ..params import Params
+from ..validation import as_vector, check_instance, check_params
 from .grid import (
     CHUNK_POINTS,
     DEFAULT_ANGLE_STEP,

@@ -6,8 +6,8 @@ import argparse
 import sys
 
 from ...files import check_output_file
-from ...mechanics.statics import MAX_PAYLOAD
 from ...mjcf import MAX_TIMESTEP, MIN_TIMESTEP
+from ...validation import MAX_PAYLOAD
 from ..options import add_params_options, params_from_args, real
 
 
