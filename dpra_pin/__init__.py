@@ -41,15 +41,10 @@ from .kinematics import (
     kin_center,
     pose_from_xyzrpy,
 )
-from .mechanics.dynamics import (
-    ClosedLoopDynamics,
-    closed_loop_dynamics,
-    closed_loop_state,
-    forward_dynamics,
-    inverse_dynamics,
-    tool_state,
-)
-from .mechanics.integration import simulate_dynamics
+from .mechanics.dynamic_model import ClosedLoopDynamics, closed_loop_dynamics
+from .mechanics.dynamics import inverse_dynamics
+from .mechanics.integration import forward_dynamics, simulate_dynamics
+from .mechanics.motion import closed_loop_state, tool_state
 from .mechanics.statics import static_forces
 from .mechanics.torques import torques_along_path, torques_along_trajectory
 from .mjcf import mjcf_string, write_mjcf

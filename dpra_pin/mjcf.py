@@ -42,7 +42,7 @@ import numpy as np
 
 from .errors import InputError
 from .files import atomic_write, check_output_file
-from .mechanics.dynamics import reflected_inertias
+from .mechanics.drives import reflected_inertias
 from .mechanics.statics import static_forces
 from .model.description import load_closures, srdf_string, urdf_string
 from .model.home import home_configuration

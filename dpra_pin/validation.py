@@ -344,9 +344,13 @@ def as_bounded_vector(value: object, n: int, what: str, unit: str, bound: float)
         InputError: Not ``n`` finite numbers, or a component beyond ``bound`` (the error
             names ``what`` and ``unit``).
     """
-    arr = as_vector(value, n, f"{what} ({unit})")
+    arr = real_array(value, what, f"a sequence of {n} numbers ({unit})")
+    if arr.shape != (n,):
+        raise InputError(what, value, f"must be {n} numbers ({unit}), got shape {arr.shape}")
     if not np.all(np.abs(arr) <= bound):
-        raise InputError(what, value, f"each component must be within +-{bound:g} {unit}")
+        finite = np.all(np.isfinite(arr))
+        reason = "each component must be within" if finite else "must be finite, within"
+        raise InputError(what, value, f"{reason} +-{bound:g} {unit}")
     return arr
 
 

@@ -10,7 +10,8 @@ Usage: python examples/motor_torques.py
 
 import dpra_pin
 from dpra_pin.control.velocity_control import LinePath
-from dpra_pin.mechanics.torques import PAPER_MAX_MOTOR_TORQUE, plot_torques, torques_along_path
+from dpra_pin.mechanics.torques import plot_torques, torques_along_path
+from dpra_pin.paper import MAX_MOTOR_TORQUE
 from dpra_pin.params import ACTUATOR_NAMES
 
 dm = dpra_pin.load()
@@ -21,6 +22,6 @@ for speed in (0.2, 0.5):
     print(f"\n{speed} m/s: max |motor torque| (N m), static / dynamic")
     for name, s, d in zip(ACTUATOR_NAMES, static, dynamic, strict=True):
         print(f"  {name:<7} {s:7.3f} {d:7.3f}")
-    print(f"  paper: leg motors < {PAPER_MAX_MOTOR_TORQUE} N m")
+    print(f"  paper: leg motors < {MAX_MOTOR_TORQUE} N m")
 for path in plot_torques(profile, "."):
     print(f"wrote {path}")

@@ -8,11 +8,12 @@ import tempfile
 from pathlib import Path
 
 import dpra_pin
-from dpra_pin.control.velocity_control import PAPER_PERIODS, plot_simulation, simulate, write_csv
+from dpra_pin.control.velocity_control import plot_simulation, simulate, write_csv
+from dpra_pin.paper import PERIODS
 
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp())
 params = dpra_pin.load_params()
-for kind, period in PAPER_PERIODS.items():  # each Jacobian at the paper's cycle time
+for kind, period in PERIODS.items():  # each Jacobian at the paper's cycle time
     result = simulate(params, jacobian=kind, period=period)
     s = result.summary()
     print(

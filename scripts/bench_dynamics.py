@@ -21,13 +21,10 @@ import pinocchio as pin
 import dpra_pin
 from dpra_pin.benchmark.table1 import time_call
 from dpra_pin.control.velocity_control import LinePath
-from dpra_pin.mechanics.dynamics import (
-    closed_loop_dynamics,
-    closed_loop_state,
-    forward_dynamics,
-    inverse_dynamics,
-    tool_state,
-)
+from dpra_pin.mechanics.dynamic_model import closed_loop_dynamics
+from dpra_pin.mechanics.dynamics import inverse_dynamics
+from dpra_pin.mechanics.integration import forward_dynamics
+from dpra_pin.mechanics.motion import closed_loop_state, tool_state
 from dpra_pin.mechanics.statics import static_forces
 from dpra_pin.model.closed_loop import solve_closed_loop
 

@@ -24,7 +24,9 @@ import pinocchio as pin
 
 import dpra_pin
 from dpra_pin.kinematics import direct_kinematics, leg_joints
-from dpra_pin.mechanics.dynamics import closed_loop_dynamics, closed_loop_state, inverse_dynamics
+from dpra_pin.mechanics.dynamic_model import closed_loop_dynamics
+from dpra_pin.mechanics.dynamics import inverse_dynamics
+from dpra_pin.mechanics.motion import closed_loop_state
 from dpra_pin.mechanics.statics import static_forces
 from dpra_pin.mjcf import MujocoSettings, build_spec, mujoco_indices, settle
 from dpra_pin.model.home import home_actuators

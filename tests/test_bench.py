@@ -5,8 +5,8 @@ import json
 
 import pytest
 
-from dpra_pin.benchmark.table1 import PAPER_TABLE_MS
 from dpra_pin.cli import main
+from dpra_pin.paper import TABLE1_MS
 
 
 @pytest.mark.slow
@@ -25,10 +25,10 @@ def test_bench_quick_json(capsys):
     ):
         assert key in out, key
     names = [r["name"] for r in out["rows"]]
-    assert names == list(PAPER_TABLE_MS)
+    assert names == list(TABLE1_MS)
     for r in out["rows"]:
         assert set(r) >= {"name", "median_us", "paper_ms", "speedup"}
-        assert r["median_us"] > 0 and r["paper_ms"] == PAPER_TABLE_MS[r["name"]]
+        assert r["median_us"] > 0 and r["paper_ms"] == TABLE1_MS[r["name"]]
     steps = {r["name"]: r["median_us"] for r in out["rows"]}
     expected_full = sum(steps[n] for n in names[:7])
     assert abs(out["total_full_us"] - expected_full) < 1e-9 * expected_full

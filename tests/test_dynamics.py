@@ -19,17 +19,11 @@ from dpra_pin.errors import (
     UnreachablePoseError,
 )
 from dpra_pin.jacobians import velocity_jacobian
-from dpra_pin.mechanics.dynamics import (
-    closed_loop_dynamics,
-    closed_loop_state,
-    forward_dynamics,
-    gear_ratios,
-    inverse_dynamics,
-    mechanical_energy,
-    reflected_inertias,
-    tool_state,
-)
-from dpra_pin.mechanics.integration import simulate_dynamics
+from dpra_pin.mechanics.drives import gear_ratios, reflected_inertias
+from dpra_pin.mechanics.dynamic_model import closed_loop_dynamics
+from dpra_pin.mechanics.dynamics import inverse_dynamics
+from dpra_pin.mechanics.integration import forward_dynamics, mechanical_energy, simulate_dynamics
+from dpra_pin.mechanics.motion import closed_loop_state, tool_state
 from dpra_pin.mechanics.statics import load_case_along_path, static_forces
 from dpra_pin.mechanics.torques import torques_along_path, torques_along_trajectory
 from dpra_pin.model.closed_loop import solve_closed_loop

@@ -12,12 +12,10 @@ mujoco = pytest.importorskip("mujoco")
 
 from dpra_pin.cli import main  # noqa: E402
 from dpra_pin.kinematics import direct_kinematics, leg_joints  # noqa: E402
-from dpra_pin.mechanics.dynamics import (  # noqa: E402
-    closed_loop_dynamics,
-    closed_loop_state,
-    forward_dynamics,
-    inverse_dynamics,
-)
+from dpra_pin.mechanics.dynamic_model import closed_loop_dynamics  # noqa: E402
+from dpra_pin.mechanics.dynamics import inverse_dynamics  # noqa: E402
+from dpra_pin.mechanics.integration import forward_dynamics  # noqa: E402
+from dpra_pin.mechanics.motion import closed_loop_state  # noqa: E402
 from dpra_pin.mechanics.statics import static_forces  # noqa: E402
 from dpra_pin.mjcf import (  # noqa: E402
     FRAME_SITES,

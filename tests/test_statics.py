@@ -12,7 +12,8 @@ from reference import home_theta3, leg_joint_angles, random_feasible_theta
 from dpra_pin.cli import main
 from dpra_pin.errors import InputError, SingularityError
 from dpra_pin.jacobians import paper_jacobian
-from dpra_pin.mechanics.statics import load_case_along_path, motor_torques, static_forces
+from dpra_pin.mechanics.drives import motor_torques
+from dpra_pin.mechanics.statics import load_case_along_path, static_forces
 from dpra_pin.model.closed_loop import solve_closed_loop
 from dpra_pin.model.home import home_configuration
 from dpra_pin.params import ACTUATOR_NAMES

@@ -17,7 +17,8 @@ from dpra_pin.errors import DpraError, InputError, ParameterError, SamplingError
 from dpra_pin.jacobians import condition_numbers
 from dpra_pin.kinematics import leg_joints_batch
 from dpra_pin.kinematics.limits import within_limits
-from dpra_pin.mechanics.statics import motor_torques, static_forces
+from dpra_pin.mechanics.drives import motor_torques
+from dpra_pin.mechanics.statics import static_forces
 from dpra_pin.model.collision import clearance
 from dpra_pin.model.robot import load
 from dpra_pin.params import load_params

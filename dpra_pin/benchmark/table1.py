@@ -16,12 +16,12 @@ import numpy as np
 
 from ..jacobians import paper_jacobian, simplified_jacobian, velocity_jacobian
 from ..kinematics import direct_kinematics, inverse_kinematics
+from ..paper import TABLE1_MS
 from ..params import Params
 from ..validation import check_bool, check_seed
 from ..workspace.sampling import sample_actuators
 
 __all__ = [
-    "PAPER_TABLE_MS",
     "BenchmarkReport",
     "CycleTiming",
     "format_report",
@@ -30,22 +30,6 @@ __all__ = [
     "run_benchmark",
     "time_call",
 ]
-
-#: The paper's Table 1 (ms), by step.
-PAPER_TABLE_MS = {
-    "1 initial value X_p^0, J_p^0": 0.08,
-    "2 Newton's iterations": 2.09,
-    "3 Kin_center": 0.25,
-    "4 J_c^-1": 0.40,
-    "5 A": 3.01,
-    "6 B": 0.82,
-    "7 A B J_c^-1": 0.99,
-    "5s A_s": 0.11,
-    "6s B_s": 0.66,
-    "7s A_s B_s J_c^-1": 0.71,
-    "total full": 7.64,
-    "total simplified": 4.3,
-}
 
 
 @dataclass(frozen=True)
@@ -232,7 +216,7 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
     k = constants(params)
     tol, ftol, it = DEFAULT_TOL, DEFAULT_FTOL, DEFAULT_MAX_ITER
     dks = [direct_kinematics(params, a) for a in A]
-    steps: dict[str, list[Callable[[], object]]] = {name: [] for name in PAPER_TABLE_MS}
+    steps: dict[str, list[Callable[[], object]]] = {name: [] for name in TABLE1_MS}
     j0_fns: list[Callable[[], object]] = []
     for a, dk in zip(A, dks, strict=True):
         L = a.tolist()
@@ -282,7 +266,7 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
             # the Newton function evaluates J_p^0 (and F(X^0), the first step) first:
             # that is step 1's, take it out, so that steps 1 + 2 are what the DK spends
             us -= _median_us(j0_fns, reps)
-        rows.append({"name": name, "median_us": us, "paper_ms": PAPER_TABLE_MS[name]})
+        rows.append({"name": name, "median_us": us, "paper_ms": TABLE1_MS[name]})
     times = {r["name"]: r["median_us"] for r in rows}
     common = sum(
         times[n]
@@ -295,12 +279,12 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
     )
     full = common + times["5 A"] + times["6 B"] + times["7 A B J_c^-1"]
     simp = common + times["5s A_s"] + times["6s B_s"] + times["7s A_s B_s J_c^-1"]
-    rows.append({"name": "total full", "median_us": full, "paper_ms": PAPER_TABLE_MS["total full"]})
+    rows.append({"name": "total full", "median_us": full, "paper_ms": TABLE1_MS["total full"]})
     rows.append(
         {
             "name": "total simplified",
             "median_us": simp,
-            "paper_ms": PAPER_TABLE_MS["total simplified"],
+            "paper_ms": TABLE1_MS["total simplified"],
         }
     )
     for r in rows:

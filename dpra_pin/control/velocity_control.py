@@ -32,6 +32,7 @@ from ..kinematics import (
 )
 from ..kinematics.limits import LIMIT_NAMES, limit_margins
 from ..model.robot import CENTRAL_JOINTS, LEG_JOINTS
+from ..paper import PATH, PERIODS
 from ..params import ACTUATOR_NAMES, Params
 from ..validation import (
     LIMIT_TOLERANCE,
@@ -45,7 +46,6 @@ from ..validation import (
 from .trajectory import write_trajectory_csv
 
 __all__ = [
-    "PAPER_PERIODS",
     "LinePath",
     "SimulationResult",
     "WorkspaceExitError",
@@ -55,8 +55,6 @@ __all__ = [
     "write_csv",
 ]
 
-#: The paper's cycle times (Table 1): full and simplified Jacobian, s.
-PAPER_PERIODS = {"full": 7.64e-3, "simplified": 4.3e-3}
 #: Range of the control period (s).
 MIN_PERIOD, MAX_PERIOD = 1e-6, 0.1
 #: Most control cycles one simulation runs (~0.1 ms each here: 1e6 take about two
@@ -100,10 +98,10 @@ class LinePath:
         rotation: Tool orientation, held constant (3x3).
     """
 
-    start: tuple[float, float, float] = (-0.6, 0.0, 1.7)
-    end: tuple[float, float, float] = (0.6, 0.0, 1.7)
-    speed: float = 0.2
-    accel_time: float = 0.1
+    start: tuple[float, float, float] = PATH.start
+    end: tuple[float, float, float] = PATH.end
+    speed: float = PATH.speed
+    accel_time: float = PATH.accel_time
     rotation: tuple = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
     def __post_init__(self) -> None:
@@ -441,8 +439,8 @@ def deviation_table(
     Returns:
         One :meth:`SimulationResult.summary` per run, with a ``period_label``.
     """
-    periods = [("paper full (7.64 ms)", PAPER_PERIODS["full"])]
-    periods.append(("paper simplified (4.3 ms)", PAPER_PERIODS["simplified"]))
+    periods = [("paper full (7.64 ms)", PERIODS["full"])]
+    periods.append(("paper simplified (4.3 ms)", PERIODS["simplified"]))
     runs = []
     for kind in ("full", "simplified"):
         for label, period in periods + (

@@ -23,9 +23,9 @@ The modules:
 * :mod:`.simplified`: the simplified Jacobian (Eq. 29-30);
 * :mod:`.velocity`: the same ``J`` (or ``J_s``) for the control loop,
   :func:`velocity_jacobian`;
-* :mod:`.closed_loop`: Pinocchio's closed-loop Jacobians;
+* :mod:`.closed_chain`: Pinocchio's Jacobians of the closed chain;
 * :mod:`.conditioning`: condition numbers (singularity measures); :mod:`.common`: the
-  input checks and the condition-number helpers; :mod:`.geometry`: points and axes.
+  twist order and the condition-number helpers; :mod:`.geometry`: points and axes.
 
 The paper's construction (section 4) is described in :mod:`.paper`: ``J_c`` (6x6, Eq.
 21), the ``iJ_c`` blocks of ``B`` (Eq. 24), the leg Jacobians ``iJ_i`` (Eq. 23), their
@@ -40,7 +40,7 @@ from __future__ import annotations
 
 from ..validation import DEFAULT_THRESHOLD
 from .central import central_jacobian, central_jacobian_inverse
-from .closed_loop import ClosedLoopJacobians, closed_loop_jacobians, configuration_from_actuators
+from .closed_chain import ClosedLoopJacobians, closed_loop_jacobians, configuration_from_actuators
 from .common import to_motor_order
 from .conditioning import ConditionNumbers, condition_numbers
 from .paper import PaperJacobian, matrix_A, matrix_B, paper_jacobian

@@ -1,8 +1,10 @@
-"""Integration of the closed-loop forward dynamics of :mod:`dpra_pin.mechanics.dynamics` in time.
+"""Forward dynamics of the closed-loop DPRA and its integration in time.
 
-:func:`simulate_dynamics` integrates ``pin.constraintDynamics``
-(:func:`~dpra_pin.mechanics.dynamics.forward_dynamics`, with its Baumgarte terms) by RK4 with a
-fixed step. After each step the passive joints can be projected back onto the loops
+:func:`forward_dynamics` gives the joint accelerations for actuator loads with
+``pin.constraintDynamics`` and the legacy ``RigidConstraintModel`` (``CONTACT_3D``,
+``LOCAL``) of each closure of :mod:`dpra_pin.mechanics.dynamics`, with Baumgarte terms;
+:func:`mechanical_energy` the robot's kinetic and potential energy.
+:func:`simulate_dynamics` integrates the forward dynamics by RK4 with a fixed step. After each step the passive joints can be projected back onto the loops
 (actuators held, Newton of :func:`dpra_pin.solve_closed_loop`) and the velocity onto
 ``K dq = 0``; the drift off the loops before each projection is recorded, so a run
 shows what the projection corrects (docs/dynamics.md).
@@ -19,15 +21,17 @@ import pinocchio as pin
 
 from ..errors import InputError
 from ..model.closed_loop import solve_closed_loop
-from ..validation import MAX_FORCE, as_bounded_vector, check_bool, check_real
-from .dynamics import (
-    MAX_RATE,
-    ClosedLoopDynamics,
-    DynamicsWorkspace,
-    dynamics_jacobians,
-    dynamics_workspace,
-    forward_dynamics,
+from ..validation import (
+    MAX_FORCE,
+    as_bounded_vector,
+    as_wrench,
+    check_bool,
+    check_int,
+    check_real,
+    require_finite,
 )
+from .dynamic_model import ClosedLoopDynamics, DynamicsWorkspace, dynamics_workspace
+from .motion import MAX_RATE, dynamics_jacobians
 
 __all__ = [
     "MAX_DT",
@@ -35,7 +39,10 @@ __all__ = [
     "MAX_STEPS",
     "MIN_DT",
     "ForwardDynamicsResult",
+    "ForwardStep",
     "TorqueInput",
+    "forward_dynamics",
+    "mechanical_energy",
     "simulate_dynamics",
 ]
 
@@ -43,6 +50,85 @@ __all__ = [
 MAX_DURATION = 1e3
 MIN_DT, MAX_DT = 1e-6, 1.0
 MAX_STEPS = 100_000
+
+
+@dataclass(frozen=True, eq=False)
+class ForwardStep:
+    """The constrained acceleration for given actuator loads.
+
+    Attributes:
+        ddq: (21,) joint accelerations (closure drift corrected by the Baumgarte terms).
+        closure_forces: (15,) Pinocchio's contact forces ``lambda_c`` (each in the local
+            frame of its leg tip).
+        iterations: Proximal iterations used.
+    """
+
+    ddq: np.ndarray
+    closure_forces: np.ndarray
+    iterations: int
+
+
+def forward_dynamics(
+    dyn: ClosedLoopDynamics,
+    q: np.ndarray,
+    dq: np.ndarray,
+    tau_a: object,
+    *,
+    force: object = (0.0, 0.0, 0.0),
+    moment: object = (0.0, 0.0, 0.0),
+    ws: DynamicsWorkspace | None = None,
+    accuracy: float = 1e-12,
+    max_iter: int = 50,
+) -> ForwardStep:
+    """Joint accelerations of the closed loop for actuator loads ``tau_a``.
+
+    ``pin.constraintDynamics`` with the five 3D closures and their Baumgarte terms; the
+    passive joints carry no torque, the tool wrench enters as ``J_tool^T w``.
+
+    Args:
+        dyn: The dynamic model.
+        q, dq: Joint positions and velocities (21,).
+        tau_a: (6,) actuator forces (N) and roll torque (N m), rotor inertia included.
+        force, moment: Wrench of the environment on the tool at O6, world axes.
+        ws: Workspace to reuse.
+        accuracy, max_iter: Settings of Pinocchio's proximal solver.
+    """
+    ws = dynamics_workspace(dyn, ws)
+    model, dm, data = dyn.model, dyn.dm, ws.data
+    q = dm.as_configuration(q)
+    dq = as_bounded_vector(dq, model.nv, "dq", "m/s, rad/s", MAX_RATE)
+    tau_a = as_bounded_vector(tau_a, 6, "tau_a", "N, N m", MAX_FORCE)
+    w = as_wrench(force, moment)
+    accuracy = check_real(accuracy, "accuracy", 0.0, 1e-3, low_open=True)
+    max_iter = check_int(max_iter, "max_iter", 1, 10_000)
+    tau = np.zeros(model.nv)
+    tau[dm.actuated_idx] = tau_a
+    if np.any(w):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        tau += pin.getFrameJacobian(model, data, dm.tool_frame, pin.LOCAL_WORLD_ALIGNED).T @ w
+    settings = pin.ProximalSettings(accuracy, 1e-12, max_iter)
+    ddq = pin.constraintDynamics(
+        model, data, q, dq, tau, dyn.rigid_constraints, ws.rigid_datas, settings
+    )
+    require_finite(ddq, "forward dynamics", "the loads or the velocities are too large")
+    return ForwardStep(np.array(ddq), np.array(data.lambda_c), int(settings.iter))
+
+
+def mechanical_energy(
+    dyn: ClosedLoopDynamics, q: np.ndarray, dq: np.ndarray, ws: DynamicsWorkspace | None = None
+) -> tuple[float, float]:
+    """Kinetic (rotors included) and potential energy (J) of the robot and payload.
+
+    Pinocchio's ``computeKineticEnergy`` (``dq^T M dq / 2``, armature included) and
+    ``computePotentialEnergy`` (``-sum m_i g . c_i``, zero at the height of O0).
+    """
+    ws = dynamics_workspace(dyn, ws)
+    q = dyn.dm.as_configuration(q)
+    dq = as_bounded_vector(dq, dyn.model.nv, "dq", "m/s, rad/s", MAX_RATE)
+    kinetic = pin.computeKineticEnergy(dyn.model, ws.data, q, dq)
+    potential = pin.computePotentialEnergy(dyn.model, ws.data, q)
+    return float(kinetic), float(potential)
 
 
 @dataclass(frozen=True, eq=False)

@@ -18,14 +18,16 @@ Sign conventions (all SI, world axes):
 * Drive use: ``|tau_a| / Params.actuator_force_limits``, the load as a fraction of what
   each drive gives at its motor's rated torque; above 1 the drive is overloaded.
 
-Equilibrium of the open tree with the loop-closure forces (Lagrange multipliers):
+Statics is the zero-speed case of the inverse dynamics: the equilibrium of the open tree
+with the loop-closure forces (Lagrange multipliers),
 
     S^T tau_a + K^T lambda = g(q) - J_tool^T w
 
-with ``g(q)`` Pinocchio's generalized gravity (the joint torques that hold the open tree
-against gravity), ``S`` the selection of the actuated joints, ``K`` the 15x21 constraint
-Jacobian and ``J_tool`` the ``LOCAL_WORLD_ALIGNED`` Jacobian of ``tool``. The 21x21
-system ``[S^T K^T]`` is regular exactly when ``K_p`` is.
+solved by :func:`dpra_pin.model.loops.actuator_loads` (the same solve as
+:func:`dpra_pin.mechanics.dynamics.inverse_dynamics`, whose ``rnea(q, 0, 0)`` is ``g(q)``)
+with ``g(q)`` Pinocchio's generalized gravity, ``S`` the selection of the actuated joints,
+``K`` the 15x21 constraint Jacobian and ``J_tool`` the ``LOCAL_WORLD_ALIGNED`` Jacobian of
+``tool``.
 
 Cross-check by virtual power: along any motion compatible with the loops,
 ``dq = G da`` and the tool twist is ``J_closed da``; since ``K G = 0``, the equation above
@@ -36,40 +38,48 @@ balance ``tau_a . da + w . (J_closed da) = 0`` for every ``da`` is this same ide
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InputError, SingularityError
-from ..jacobians import closed_loop_jacobians
+from ..jacobians.closed_chain import compute_closed_loop_jacobians
 from ..kinematics import inverse_kinematics, leg_joints
-from ..model.robot import DpraModel, check_model
+from ..model.loops import actuator_loads
+from ..model.robot import DpraModel
+from ..paper import LOAD_CASE, PATH
 from ..params import ACTUATOR_NAMES
 from ..validation import (
     DEFAULT_THRESHOLD,
     MAX_FORCE,
     MAX_MOMENT,
-    MAX_PAYLOAD,
+    as_bounded_vector,
+    as_wrench,
     check_bool,
     check_int,
+    check_payload,
     check_real,
+    check_threshold,
+    check_type,
     collect_condition_warnings,
     real_array,
     require_finite,
     warn_condition,
 )
+from .drives import drive_use, motor_torques
 
 __all__ = [
+    "CLOSURE_TOLERANCE",
     "LoadCaseResult",
     "StaticsResult",
-    "drive_use",
+    "compute_static_forces",
     "load_case_along_path",
-    "motor_torques",
     "static_forces",
     "worst_case_loads",
 ]
+
+#: Largest loop-closure error of a configuration given to the statics (m).
+CLOSURE_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,35 +119,6 @@ class StaticsResult:
         return tuple(n for n, u in zip(ACTUATOR_NAMES, self.drive_use, strict=True) if u > 1.0)
 
 
-def _vec3(name: str, value: object, bound: float | None = None, unit: str = "") -> np.ndarray:
-    arr = real_array(value, name, "3 numbers")
-    if arr.shape != (3,):
-        raise InputError(name, value, f"expected 3 numbers, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(name, value, "must be finite")
-    if bound is not None and np.max(np.abs(arr)) > bound:
-        raise InputError(name, value, f"each component must be within +-{bound:g} {unit}")
-    return arr
-
-
-def _payload(value: object) -> float:
-    return check_real(value, "payload", 0.0, MAX_PAYLOAD, unit="kg")
-
-
-def motor_torques(params, tau_a: np.ndarray) -> np.ndarray:
-    """Motor torques (..., 6) N m from actuator loads ``(F1..F5 [N], tau_roll [N m])``.
-
-    Ball screws ``F lead / (2 pi eta_screw)``, roll ``tau / (worm_ratio eta_worm)``:
-    the loads divided by :attr:`~dpra_pin.params.Params.drive_ratios`.
-    """
-    return np.asarray(tau_a, dtype=float) / params.drive_ratios
-
-
-def drive_use(params, tau_a: np.ndarray) -> np.ndarray:
-    """``|tau_a|`` (..., 6) as a fraction of each drive's limit at its rated torque."""
-    return np.abs(np.asarray(tau_a, dtype=float)) / params.actuator_force_limits
-
-
 def static_forces(
     dm: DpraModel,
     q: object,
@@ -170,8 +151,8 @@ def static_forces(
 
     Raises:
         InputError: Malformed ``q``, force, moment or payload (components beyond
-            :data:`MAX_FORCE`, :data:`MAX_MOMENT`, a payload beyond :data:`MAX_PAYLOAD`);
-            ``q`` not closed.
+            :data:`~dpra_pin.validation.MAX_FORCE`, :data:`~dpra_pin.validation.MAX_MOMENT`,
+            a payload beyond :data:`~dpra_pin.validation.MAX_PAYLOAD`); ``q`` not closed.
         SingularityError: A singular configuration.
         NumericalError: Loads that are not finite.
 
@@ -179,27 +160,40 @@ def static_forces(
         IllConditionedWarning: ``J_closed`` has a condition number above
             :data:`~dpra_pin.validation.WARN_CONDITION` (1e3): loads near a singularity.
     """
-    check_model(dm)
-    f = _vec3("force", force, MAX_FORCE, "N")
-    m = _vec3("moment", moment, MAX_MOMENT, "N m")
-    mp = _payload(payload)
+    check_type(dm, DpraModel, "dm")
+    wrench = as_wrench(force, moment)
+    mp = check_payload(payload)
     gravity = check_bool(gravity, "gravity")
+    threshold = check_threshold(threshold)
+    qv = dm.as_configuration(q)
     if data is None or cdatas is None:
         data, cdatas = dm.create_data()
-    cl = closed_loop_jacobians(dm, q, data, cdatas, threshold=threshold)
-    qv = dm.as_configuration(q)
+    return compute_static_forces(dm, data, cdatas, qv, wrench, mp, gravity, threshold)
+
+
+def compute_static_forces(
+    dm: DpraModel,
+    data: pin.Data,
+    cdatas: list,
+    q: np.ndarray,
+    wrench: np.ndarray,
+    payload: float = 0.0,
+    gravity: bool = True,
+    threshold: float = DEFAULT_THRESHOLD,
+) -> StaticsResult:
+    """:func:`static_forces` for checked inputs (``wrench`` the (6,) ``(f, m)``): the
+    path of the sweep, the torques and the checks.
+
+    Raises:
+        InputError: ``q`` does not close the loops.
+        SingularityError, NumericalError: As :func:`static_forces`.
+    """
+    cl = compute_closed_loop_jacobians(dm, data, cdatas, q, threshold, CLOSURE_TOLERANCE)
     model = dm.model
-    g_vec = np.asarray(model.gravity.linear, dtype=float)
-    w = np.concatenate((f + mp * g_vec, m))
-    g = np.array(pin.computeGeneralizedGravity(model, data, qv)) if gravity else np.zeros(model.nv)
-    nv, nc = model.nv, cl.K.shape[0]
-    M = np.zeros((nv, 6 + nc))
-    M[dm.actuated_idx, np.arange(6)] = 1.0
-    M[:, 6:] = cl.K.T
-    try:
-        x = np.linalg.solve(M, g - cl.J_tool.T @ w)
-    except np.linalg.LinAlgError:
-        raise SingularityError("[S^T K^T]", math.inf, threshold) from None
+    w = wrench.copy()
+    w[:3] += payload * np.asarray(model.gravity.linear, dtype=float)
+    g = np.array(pin.computeGeneralizedGravity(model, data, q)) if gravity else np.zeros(model.nv)
+    x = actuator_loads(cl.K, cl.J_tool, g, w, dm.actuated_idx, threshold)
     require_finite(x, "static loads", "the configuration is (near) singular")
     warn_condition("J_closed (da -> tool twist)", np.linalg.cond(cl.J_closed))
     tau_a = x[:6]
@@ -313,19 +307,20 @@ def _path_configuration(dm: DpraModel, pose: pin.SE3) -> np.ndarray:
 def load_case_along_path(
     dm: DpraModel,
     *,
-    start: object = (-0.6, 0.0, 1.7),
-    end: object = (0.6, 0.0, 1.7),
+    start: object = PATH.start,
+    end: object = PATH.end,
     rotation: np.ndarray | None = None,
     n_points: int = 25,
-    force: float = 300.0,
-    moment: float = 60.0,
-    payload: float = 50.0,
+    force: float = LOAD_CASE.force,
+    moment: float = LOAD_CASE.moment,
+    payload: float = LOAD_CASE.payload,
     gravity: bool = True,
 ) -> LoadCaseResult:
     """The paper's load case (Fig. 15) along a straight tool path.
 
     The paper gives a grinding force of 300 N and a moment of 60 N m with a 50 kg
-    payload, but not their directions. Two cases are computed at each point:
+    payload (:data:`dpra_pin.paper.LOAD_CASE`), but not their directions. Two cases are
+    computed at each point:
 
     * **worst case** (:func:`worst_case_loads`): the largest ``|tau_a_i|`` over all
       force and moment directions of the given magnitudes,
@@ -347,31 +342,26 @@ def load_case_along_path(
         InputError: Bad arguments.
         UnreachablePoseError, OutOfStrokeError: A point of the path is not reachable.
     """
-    check_model(dm)
-    p0, p1 = _vec3("start", start, 100.0, "m"), _vec3("end", end, 100.0, "m")
+    check_type(dm, DpraModel, "dm")
+    p0 = as_bounded_vector(start, 3, "start", "m", 100.0)
+    p1 = as_bounded_vector(end, 3, "end", "m", 100.0)
     R = np.eye(3) if rotation is None else real_array(rotation, "rotation", "a 3x3 matrix")
     n_points = check_int(n_points, "n_points", 2, 100_000)
     force = check_real(force, "force", 0.0, MAX_FORCE, unit="N")
     moment = check_real(moment, "moment", 0.0, MAX_MOMENT, unit="N m")
+    payload = check_payload(payload)
+    gravity = check_bool(gravity, "gravity")
     data, cdatas = dm.create_data()
     ez = np.array([0.0, 0.0, 1.0])
+    nominal_wrench = np.concatenate((force * ez, moment * ez))
     pos = np.linspace(p0, p1, n_points)
     acts, base, worst, nominal = [], [], [], []
     with collect_condition_warnings("along the path"):
         for x in pos:
             q = _path_configuration(dm, pin.SE3(R, x))
-            s0 = static_forces(dm, q, payload=payload, gravity=gravity, data=data, cdatas=cdatas)
+            s0 = compute_static_forces(dm, data, cdatas, q, np.zeros(6), payload, gravity)
             worst.append(worst_case_loads(s0, force, moment))
-            sn = static_forces(
-                dm,
-                q,
-                force=force * ez,
-                moment=moment * ez,
-                payload=payload,
-                gravity=gravity,
-                data=data,
-                cdatas=cdatas,
-            )
+            sn = compute_static_forces(dm, data, cdatas, q, nominal_wrench, payload, gravity)
             acts.append(q[dm.actuated_idx])
             base.append(s0.tau_a)
             nominal.append(sn.tau_a)

@@ -32,50 +32,40 @@ from ..control.velocity_control import MAX_SPEED, MIN_SPEED, LinePath, Workspace
 from ..errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
 from ..files import atomic_write, check_output_dir
 from ..kinematics.limits import check_limits
-from ..model.robot import DpraModel, check_model
+from ..model.robot import DpraModel
+from ..paper import LOAD_CASE, MAX_MOTOR_TORQUE
 from ..params import ACTUATOR_NAMES, Params
 from ..validation import (
-    MAX_FORCE,
-    MAX_MOMENT,
-    MAX_PAYLOAD,
+    as_matrix,
+    as_wrench,
     check_instance,
     check_int,
+    check_payload,
     check_real,
+    check_type,
+    clip_strokes_array,
     collect_condition_warnings,
     real_array,
+    stroke_violations,
 )
-from .dynamics import (
-    ClosedLoopDynamics,
-    ClosedLoopState,
-    closed_loop_dynamics,
-    closed_loop_state,
-    inverse_dynamics,
-    tool_state,
-)
-from .statics import drive_use, static_forces
+from .drives import drive_use
+from .dynamic_model import ClosedLoopDynamics, DynamicsWorkspace, build_dynamics
+from .dynamics import compute_inverse_dynamics
+from .motion import ClosedLoopState, compute_closed_loop_state, compute_tool_state
+from .statics import compute_static_forces
 
 __all__ = [
     "DEFAULT_POINTS",
     "MAX_POINTS",
     "MIN_POINTS",
-    "PAPER_FORCE",
-    "PAPER_MAX_MOTOR_TORQUE",
-    "PAPER_MOMENT",
-    "PAPER_PAYLOAD",
     "TorqueProfile",
+    "compute_torques_along_path",
+    "compute_torques_along_trajectory",
     "plot_torques",
     "torques_along_path",
     "torques_along_trajectory",
 ]
 
-#: The paper's bound on the computed and measured motor torques (Fig. 15), N m.
-PAPER_MAX_MOTOR_TORQUE = 1.6
-#: The paper's grinding load case (section 5): force and moment on the tool (directions
-#: not published; the workpiece pushes the tool up, the wheel's reaction moment about
-#: the tool axis, as in :func:`dpra_pin.mechanics.statics.load_case_along_path`) and payload.
-PAPER_FORCE = (0.0, 0.0, 300.0)
-PAPER_MOMENT = (0.0, 0.0, 60.0)
-PAPER_PAYLOAD = 50.0
 #: Points evaluated along a trajectory by default, whatever its duration.
 DEFAULT_POINTS = 300
 #: Range of the number of instants evaluated (about 1 ms each).
@@ -153,13 +143,9 @@ class TorqueProfile:
                 "max_actuator_forces_n": "N for L1..L5, N m for theta6",
                 "max_drive_use": "|load| / drive limit at the rated motor torque",
             },
-            "paper_max_motor_torque_nm": PAPER_MAX_MOTOR_TORQUE,
+            "paper_max_motor_torque_nm": MAX_MOTOR_TORQUE,
             "rated_motor_torques_nm": self.rated_motor_torques.tolist(),
         }
-
-
-def _check_points(points: object) -> int:
-    return check_int(points, "points", MIN_POINTS, MAX_POINTS)
 
 
 def _check_limits_at(dm: DpraModel, q: np.ndarray, t: float, position: np.ndarray) -> None:
@@ -190,30 +176,15 @@ def _check_speeds(dm: DpraModel, times: np.ndarray, rates: np.ndarray, speed: fl
 
 def _loads(
     dyn: ClosedLoopDynamics,
+    ws: DynamicsWorkspace,
+    data: pin.Data,
+    cdatas: list,
     state: ClosedLoopState,
-    force: np.ndarray,
-    moment: np.ndarray,
-    payload: float,
-    ws,
-    data,
-    cdatas,
+    wrench: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    s = static_forces(
-        dyn.dm, state.q, force=force, moment=moment, payload=payload, data=data, cdatas=cdatas
-    )
-    d = inverse_dynamics(dyn, state, force=force, moment=moment, ws=ws)
+    s = compute_static_forces(dyn.dm, data, cdatas, state.q, wrench, dyn.payload)
+    d = compute_inverse_dynamics(dyn, ws, state, wrench)
     return s.tau_a, s.motor_torques, d.tau_a, d.motor_torques
-
-
-def _load_case(force: object, moment: object, payload: object) -> tuple:
-    f = real_array(force, "force", "3 numbers (N)")
-    m = real_array(moment, "moment", "3 numbers (N m)")
-    if f.shape != (3,) or not np.all(np.isfinite(f)) or np.max(np.abs(f)) > MAX_FORCE:
-        raise InputError("force", force, f"expected 3 finite numbers within +-{MAX_FORCE:g} N")
-    if m.shape != (3,) or not np.all(np.isfinite(m)) or np.max(np.abs(m)) > MAX_MOMENT:
-        raise InputError("moment", moment, f"expected 3 finite numbers within +-{MAX_MOMENT:g} N m")
-    mp = check_real(payload, "payload", 0.0, MAX_PAYLOAD, unit="kg")
-    return f, m, mp
 
 
 def torques_along_path(
@@ -221,9 +192,9 @@ def torques_along_path(
     path: LinePath | None = None,
     *,
     points: int = DEFAULT_POINTS,
-    force: object = PAPER_FORCE,
-    moment: object = PAPER_MOMENT,
-    payload: float = PAPER_PAYLOAD,
+    force: object = LOAD_CASE.force_vector,
+    moment: object = LOAD_CASE.moment_vector,
+    payload: float = LOAD_CASE.payload,
 ) -> TorqueProfile:
     """Static and dynamic loads at ``points`` instants of a straight tool path.
 
@@ -244,32 +215,39 @@ def torques_along_path(
         WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
         DriveSpeedError: An actuator would be faster than its drive allows.
     """
-    check_model(dm)
+    check_type(dm, DpraModel, "dm")
     path = path if path is not None else LinePath()
     check_instance(path, LinePath, "path", "a LinePath")
-    n = _check_points(points)
-    f, m, mp = _load_case(force, moment, payload)
-    dyn = closed_loop_dynamics(dm, payload=mp)
+    n = check_int(points, "points", MIN_POINTS, MAX_POINTS)
+    return compute_torques_along_path(dm, path, n, as_wrench(force, moment), check_payload(payload))
+
+
+def compute_torques_along_path(
+    dm: DpraModel, path: LinePath, points: int, wrench: np.ndarray, payload: float
+) -> TorqueProfile:
+    """:func:`torques_along_path` for checked inputs (``wrench`` the (6,) ``(f, m)``).
+
+    Raises:
+        WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
+        DriveSpeedError: An actuator would be faster than its drive allows.
+    """
+    dyn = build_dynamics(dm, payload)
     ws = dyn.create_workspace()
     data, cdatas = dm.create_data()
-    times = np.linspace(0.0, path.duration, n)
+    times = np.linspace(0.0, path.duration, points)
     h = 1e-7 * path.duration
     ahead = np.minimum(times + h, path.duration)
     behind = np.maximum(times - h, 0.0)
     slope = (path.speed_at(ahead) - path.speed_at(behind)) / (ahead - behind)
     direction = path.direction
     rot = np.array(path.rotation)
+    zero = np.zeros(3)
     states = []
     for t, s, acc in zip(times, path.speed_at(times), slope, strict=True):
         pose = pin.SE3(rot, path.position(t))
+        twist = np.concatenate((s * direction, zero))
         try:
-            st = tool_state(
-                dyn,
-                pose,
-                np.concatenate((s * direction, np.zeros(3))),
-                np.concatenate((acc * direction, np.zeros(3))),
-                ws=ws,
-            )
+            st = compute_tool_state(dyn, ws, pose, twist, np.concatenate((acc * direction, zero)))
         except OutOfStrokeError as exc:
             raise WorkspaceExitError(exc.violations, float(t), pose.translation) from None
         except UnreachablePoseError as exc:
@@ -284,8 +262,8 @@ def torques_along_path(
     rates = np.array([st.da for st in states])
     _check_speeds(dm, times, rates, path.speed)
     with collect_condition_warnings("along the path"):
-        loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
-    return _profile(dm, times, states, loads, path.speed, f, m, mp, "path")
+        loads = [_loads(dyn, ws, data, cdatas, st, wrench) for st in states]
+    return _profile(dm, times, states, loads, path.speed, wrench, payload, "path")
 
 
 def torques_along_trajectory(
@@ -295,9 +273,9 @@ def torques_along_trajectory(
     *,
     points: int = DEFAULT_POINTS,
     speed: float | None = None,
-    force: object = PAPER_FORCE,
-    moment: object = PAPER_MOMENT,
-    payload: float = PAPER_PAYLOAD,
+    force: object = LOAD_CASE.force_vector,
+    moment: object = LOAD_CASE.moment_vector,
+    payload: float = LOAD_CASE.payload,
     source: str = "trajectory",
 ) -> TorqueProfile:
     """Static and dynamic loads along a sampled actuator trajectory (e.g. a CSV).
@@ -323,7 +301,7 @@ def torques_along_trajectory(
         UnreachablePoseError: A row beyond a passive joint limit.
         DriveSpeedError: An actuator would be faster than its drive allows.
     """
-    check_model(dm)
+    check_type(dm, DpraModel, "dm")
     t = real_array(times, "times", "an (N,) array of times (s)")
     A = real_array(actuators, "actuators", "an (N, 6) array of actuator values")
     if t.ndim != 1 or A.shape != (t.size, 6):
@@ -332,23 +310,48 @@ def torques_along_trajectory(
         raise InputError("trajectory", t.size, f"needs at least {MIN_POINTS} rows")
     if not np.all(np.isfinite(t)) or not np.all(np.diff(t) > 0):
         raise InputError("times", "t", "must be finite and increase strictly")
-    n = _check_points(points)
+    n = check_int(points, "points", MIN_POINTS, MAX_POINTS)
     if n > t.size:
         raise InputError("points", n, f"at most the {t.size} rows of the trajectory")
     if speed is not None:
         speed = check_real(speed, "speed", MIN_SPEED, MAX_SPEED, unit="m/s")
-    if not np.all(np.isfinite(A)):
-        raise InputError("actuators", "A", "must be finite")
-    f, m, mp = _load_case(force, moment, payload)
+    A = as_matrix(A, 6, "actuators")
+    p = dm.params
+    A, within = clip_strokes_array(p.stroke_low, p.stroke_high, A)
+    if not within.all():
+        row = actuators[int(np.flatnonzero(~within)[0])]
+        raise OutOfStrokeError(stroke_violations(p.stroke_low, p.stroke_high, row))
+    wrench, mp = as_wrench(force, moment), check_payload(payload)
+    return compute_torques_along_trajectory(dm, t, A, n, speed, wrench, mp, str(source))
+
+
+def compute_torques_along_trajectory(
+    dm: DpraModel,
+    times: np.ndarray,
+    actuators: np.ndarray,
+    points: int,
+    speed: float | None,
+    wrench: np.ndarray,
+    payload: float,
+    source: str,
+) -> TorqueProfile:
+    """:func:`torques_along_trajectory` for checked inputs.
+
+    Raises:
+        InputError: ``speed`` given for a trajectory that does not move the tool.
+        UnreachablePoseError: A row beyond a passive joint limit.
+        DriveSpeedError: An actuator would be faster than its drive allows.
+    """
+    t, A = times, actuators
     dA = np.gradient(A, t, axis=0, edge_order=2)
     ddA = np.gradient(dA, t, axis=0, edge_order=2)
-    rows = np.unique(np.linspace(0, t.size - 1, n).round().astype(int))
-    dyn = closed_loop_dynamics(dm, payload=mp)
+    rows = np.unique(np.linspace(0, t.size - 1, points).round().astype(int))
+    dyn = build_dynamics(dm, payload)
     ws = dyn.create_workspace()
     data, cdatas = dm.create_data()
     states = []
     for k in rows:
-        st = closed_loop_state(dyn, A[k], dA[k], ddA[k], ws=ws)
+        st = compute_closed_loop_state(dyn, ws, A[k], dA[k], ddA[k])
         _check_limits_at(dm, st.q, float(t[k]), st.tool_pose.translation)
         states.append(st)
     peak = max(float(np.linalg.norm(st.tool_twist[:3])) for st in states)
@@ -360,18 +363,18 @@ def torques_along_trajectory(
             )
         scale = speed / peak
         states = [
-            closed_loop_state(dyn, st.a, scale * st.da, scale**2 * st.dda, q0=st.q, ws=ws)
+            compute_closed_loop_state(dyn, ws, st.a, scale * st.da, scale**2 * st.dda, st.q)
             for st in states
         ]
     sample_t = (t[rows] - t[0]) / scale
     rates = np.array([st.da for st in states])
     _check_speeds(dm, sample_t, rates, peak * scale)
     with collect_condition_warnings("along the trajectory"):
-        loads = [_loads(dyn, st, f, m, mp, ws, data, cdatas) for st in states]
-    return _profile(dm, sample_t, states, loads, peak * scale, f, m, mp, source)
+        loads = [_loads(dyn, ws, data, cdatas, st, wrench) for st in states]
+    return _profile(dm, sample_t, states, loads, peak * scale, wrench, payload, source)
 
 
-def _profile(dm, times, states, loads, speed, f, m, mp, source) -> TorqueProfile:
+def _profile(dm, times, states, loads, speed, wrench, mp, source) -> TorqueProfile:
     s_f, s_t, d_f, d_t = (np.array(x) for x in zip(*loads, strict=True))
     return TorqueProfile(
         times=np.asarray(times, dtype=float),
@@ -384,8 +387,8 @@ def _profile(dm, times, states, loads, speed, f, m, mp, source) -> TorqueProfile
         dynamic_forces=d_f,
         dynamic_motor_torques=d_t,
         speed=float(speed),
-        force=tuple(float(x) for x in f),
-        moment=tuple(float(x) for x in m),
+        force=tuple(float(x) for x in wrench[:3]),
+        moment=tuple(float(x) for x in wrench[3:]),
         payload=float(mp),
         source=source,
         params=dm.params,
@@ -416,7 +419,7 @@ def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
         c = colors[i % len(colors)]
         ax1.plot(t, profile.dynamic_motor_torques[:, i], color=c, lw=1.4, label=f"motor {i + 1}")
         ax1.plot(t, profile.static_motor_torques[:, i], color=c, lw=1.0, ls="--")
-    for y in (PAPER_MAX_MOTOR_TORQUE, -PAPER_MAX_MOTOR_TORQUE):
+    for y in (MAX_MOTOR_TORQUE, -MAX_MOTOR_TORQUE):
         ax1.axhline(y, color="k", lw=0.8, ls=":")
     ax1.plot([], [], "k:", lw=0.8, label="paper: |T| < 1.6 N m")
     ax1.plot([], [], "k--", lw=1.0, label="static")

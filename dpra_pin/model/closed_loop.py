@@ -20,6 +20,7 @@ __all__ = [
     "ClosedLoopSolution",
     "closure_distances",
     "closure_residual",
+    "compute_closed_loop",
     "constraint_jacobian",
     "initial_guess",
     "solve_closed_loop",
@@ -145,12 +146,31 @@ def solve_closed_loop(
     a = check_actuators(dm.params, a)
     tol = check_real(tol, "tol", 1e-15, 1e-3, unit="m")
     max_iter = check_int(max_iter, "max_iter", 1, 10_000)
+    if q0 is not None:
+        q0 = dm.as_configuration(q0, "q0")
     if data is None or cdatas is None:
         data, cdatas = dm.create_data()
+    return compute_closed_loop(dm, data, cdatas, a, q0, tol, max_iter)
+
+
+def compute_closed_loop(
+    dm: DpraModel,
+    data: pin.Data,
+    cdatas: list,
+    a: np.ndarray,
+    q0: np.ndarray | None = None,
+    tol: float = 1e-14,
+    max_iter: int = 50,
+) -> ClosedLoopSolution:
+    """:func:`solve_closed_loop` for checked inputs (the dynamics' path).
+
+    Raises:
+        ConvergenceError: No closure within ``max_iter`` iterations.
+    """
     if q0 is None:
         q = initial_guess(dm, a)
     else:
-        q = dm.as_configuration(q0, "q0").copy()
+        q = q0.copy()
         q[dm.actuated_idx] = a
     passive = dm.passive_idx
     r, K = constraint_jacobian(dm, data, cdatas, q)

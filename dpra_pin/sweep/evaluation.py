@@ -62,6 +62,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import DpraError, InputError, InputTypeError, ParameterError, SingularityError
+from ..paper import LOAD_CASE
 from ..params import Params, load_params
 from .cluster import (
     DEFAULT_TIMEOUT,
@@ -312,9 +313,9 @@ class SweepSettings:
     points: int = DEFAULT_POINTS
     seed: int = 0
     interference: bool = True
-    force: float = 300.0
-    moment: float = 60.0
-    payload: float = 50.0
+    force: float = LOAD_CASE.force
+    moment: float = LOAD_CASE.moment
+    payload: float = LOAD_CASE.payload
 
     def __post_init__(self) -> None:
         from ..workspace import check_step
@@ -456,7 +457,8 @@ def design_metrics(
     """
     from ..jacobians import velocity_jacobian
     from ..kinematics import leg_joints_batch
-    from ..mechanics.statics import motor_torques, static_forces, worst_case_loads
+    from ..mechanics.drives import motor_torques
+    from ..mechanics.statics import static_forces, worst_case_loads
     from ..model.robot import load
     from ..workspace import orientational_workspace, orientational_workspaces, positional_workspace
 

@@ -26,10 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         DEFAULT_POINTS,
         MAX_POINTS,
         MIN_POINTS,
-        PAPER_FORCE,
-        PAPER_MOMENT,
-        PAPER_PAYLOAD,
     )
+    from ...paper import LOAD_CASE
 
     parser = sub.add_parser(
         "torques",
@@ -79,7 +77,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="S",
         help="duration of each speed ramp (s; default 0.1)",
     )
-    add_load_options(parser, PAPER_FORCE, PAPER_MOMENT, PAPER_PAYLOAD)
+    add_load_options(parser, LOAD_CASE.force_vector, LOAD_CASE.moment_vector, LOAD_CASE.payload)
     parser.add_argument(
         "--plots",
         metavar="DIR",

@@ -15,11 +15,16 @@ import pinocchio as pin
 from ..errors import InputError
 from ..kinematics import direct_kinematics
 from ..model.closed_loop import constraint_jacobian
+from ..model.loops import conditioned_inverse, passive_map
 from ..model.robot import DpraModel, check_model
-from ..validation import DEFAULT_THRESHOLD, require_conditioned
-from .common import condition_2
+from ..validation import DEFAULT_THRESHOLD, check_real, check_threshold
 
-__all__ = ["ClosedLoopJacobians", "closed_loop_jacobians", "configuration_from_actuators"]
+__all__ = [
+    "ClosedLoopJacobians",
+    "closed_loop_jacobians",
+    "compute_closed_loop_jacobians",
+    "configuration_from_actuators",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,10 +48,6 @@ class ClosedLoopJacobians:
     residual: float
 
 
-def _q(dm: DpraModel, q: object) -> np.ndarray:
-    return dm.as_configuration(q)
-
-
 def closed_loop_jacobians(
     dm: DpraModel,
     q: object,
@@ -66,7 +67,8 @@ def closed_loop_jacobians(
         dm: The model.
         q: A closed configuration (21,).
         data, cdatas: Workspace from :meth:`DpraModel.create_data`, to reuse.
-        threshold: Largest 2-norm condition number of ``K_p`` and of ``J_closed``.
+        threshold: Largest 1-norm condition number of ``K_p`` and of ``J_closed``
+            (:func:`~dpra_pin.model.loops.conditioned_inverse`).
         closure_tol: Largest loop-closure error accepted (m).
 
     Raises:
@@ -75,24 +77,33 @@ def closed_loop_jacobians(
             (an inverse-kinematic one) is singular or too ill-conditioned.
     """
     check_model(dm)
-    q = _q(dm, q)
+    q = dm.as_configuration(q)
+    threshold = check_threshold(threshold)
+    closure_tol = check_real(closure_tol, "closure_tol", 0.0, 1.0, low_open=True, unit="m")
     if data is None or cdatas is None:
         data, cdatas = dm.create_data()
+    return compute_closed_loop_jacobians(dm, data, cdatas, q, threshold, closure_tol)
+
+
+def compute_closed_loop_jacobians(
+    dm: DpraModel, data: pin.Data, cdatas: list, q: np.ndarray, threshold: float, closure_tol: float
+) -> ClosedLoopJacobians:
+    """:func:`closed_loop_jacobians` for checked inputs (the statics' and the sweep's path).
+
+    Raises:
+        InputError: ``q`` does not close the loops.
+        SingularityError: ``K_p`` or ``J_closed`` singular or too ill-conditioned.
+    """
     r, K = constraint_jacobian(dm, data, cdatas, q)
     residual = float(np.sqrt((r.reshape(-1, 3) ** 2).sum(axis=1)).max())
     if not residual <= closure_tol:
         raise InputError("q", q, f"does not close the loops (error {residual:.3g} m)")
     pin.updateFramePlacements(dm.model, data)
     J_tool = pin.getFrameJacobian(dm.model, data, dm.tool_frame, pin.LOCAL_WORLD_ALIGNED)
-    K_p = K[:, dm.passive_idx]
-    K_a = K[:, dm.actuated_idx]
-    require_conditioned("K_p", condition_2(K_p), threshold)
-    G = np.zeros((dm.model.nv, 6))
-    G[dm.actuated_idx] = np.eye(6)
-    G[dm.passive_idx] = -np.linalg.solve(K_p, K_a)
+    G = passive_map(K, dm.actuated_idx, dm.passive_idx, threshold).G
     J_closed = J_tool @ G
-    require_conditioned("J_closed", condition_2(J_closed), threshold)
-    return ClosedLoopJacobians(K, G, J_tool, J_closed, np.linalg.inv(J_closed), residual)
+    J_inverse = conditioned_inverse("J_closed", J_closed, threshold)
+    return ClosedLoopJacobians(K, G, J_tool, J_closed, J_inverse, residual)
 
 
 def configuration_from_actuators(dm: DpraModel, a: object) -> tuple[np.ndarray, np.ndarray]:
