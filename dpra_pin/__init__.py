@@ -53,7 +53,7 @@ from .model.description import urdf_string, write_urdf
 from .model.home import home_actuators, home_configuration
 from .model.robot import DpraModel, load
 from .params import ACTUATOR_NAMES, Params, load_params
-from .sweep.evaluation import run_sweep
+from .sweep.run import run_sweep
 from .workspace import orientational_workspace, positional_workspace
 
 __all__ = [

@@ -10,7 +10,9 @@ Usage: python examples/design_sweep.py
 import math
 
 from dpra_pin.sweep.analysis import pareto_designs
-from dpra_pin.sweep.evaluation import SweepSettings, VaryRange, design_grid, run_sweep
+from dpra_pin.sweep.designs import VaryRange, design_grid
+from dpra_pin.sweep.evaluation import SweepSettings
+from dpra_pin.sweep.run import run_sweep
 
 designs = design_grid([VaryRange.parse("rB1=0.2:0.3:5")])
 settings = SweepSettings(step=0.04, angle_step=math.radians(2.0), points=30)

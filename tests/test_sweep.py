@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 
 import dpra_pin
+from dpra_pin import sweep as sw
+from dpra_pin.sweep import run as sweep_run
 from dpra_pin.cli import main
 from dpra_pin.errors import DpraError, InputError, ParameterError, SamplingError
 from dpra_pin.jacobians import condition_numbers
@@ -22,7 +24,6 @@ from dpra_pin.mechanics.statics import static_forces
 from dpra_pin.model.collision import clearance
 from dpra_pin.model.robot import load
 from dpra_pin.params import load_params
-from dpra_pin.sweep import evaluation as sw
 from dpra_pin.sweep import table as tb
 from dpra_pin.sweep.analysis import (
     dominating,
@@ -173,7 +174,9 @@ def test_without_interference():
 
 def test_the_fingerprint_changes_with_the_version(monkeypatch):
     before = sw.config_fingerprint(load_params(), ["cp"], FAST)
-    monkeypatch.setattr(dpra_pin, "__version__", dpra_pin.__version__ + ".post1")
+    monkeypatch.setattr(
+        "dpra_pin.sweep.evaluation.version", lambda name: dpra_pin.__version__ + ".post1"
+    )
     assert sw.config_fingerprint(load_params(), ["cp"], FAST) != before
 
 
@@ -347,16 +350,18 @@ def test_cli_interrupted_and_resumed(tmp_path, monkeypatch, capsys):
             raise KeyboardInterrupt
         return real(*a, **k)
 
-    monkeypatch.setattr(sw, "evaluate_design", interrupted)
+    monkeypatch.setattr(sweep_run, "evaluate_design", interrupted)
     assert main(args) == 130
     assert "interrupted" in capsys.readouterr().err
     assert len(_rows(out)) == 2  # what finished is kept
     calls.clear()
-    monkeypatch.setattr(sw, "evaluate_design", lambda *a, **k: calls.append(a[0]) or real(*a, **k))
+    monkeypatch.setattr(
+        sweep_run, "evaluate_design", lambda *a, **k: calls.append(a[0]) or real(*a, **k)
+    )
     assert main([*args, "--resume"]) == 0
     assert calls == [2, 3, 4]  # only the designs not in the table
     resumed = _rows(out)
-    monkeypatch.setattr(sw, "evaluate_design", real)
+    monkeypatch.setattr(sweep_run, "evaluate_design", real)
     assert main([*args[:4], str(tmp_path / "fresh.csv"), *args[5:]]) == 0
     assert resumed == _rows(tmp_path / "fresh.csv")
     assert main([*args, "--step", "0.04", "--resume"]) == 2

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import pytest
 
+from dpra_pin import sweep as sw
 from dpra_pin.cli import main
 from dpra_pin.params import load_params
-from dpra_pin.sweep import evaluation as sw
 
 distributed = pytest.importorskip("distributed")
 

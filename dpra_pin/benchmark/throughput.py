@@ -18,7 +18,8 @@ from collections.abc import Mapping, Sequence
 
 from ..params import Params
 from ..sweep.cluster import DEFAULT_TIMEOUT, dask_client
-from ..sweep.evaluation import SweepSettings, evaluate_design, run_sweep
+from ..sweep.evaluation import SweepSettings, evaluate_design
+from ..sweep.run import run_sweep
 
 __all__ = ["benchmark_sweep", "format_benchmark", "noop_task"]
 

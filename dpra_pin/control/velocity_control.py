@@ -247,7 +247,7 @@ class SimulationResult:
 
     @property
     def limit_margins(self) -> np.ndarray:
-        """Margins of every joint limit at each t_k, (N+1, 26) (:mod:`~dpra_pin.kinematics.limits`)."""
+        """Margins of every joint limit at each t_k, (N+1, 26) (:mod:`.kinematics.limits`)."""
         th = self.central_joints
         return limit_margins(self.params, th, leg_joints_batch(self.params, th))
 

@@ -2,12 +2,13 @@
 
 :func:`forward_dynamics` gives the joint accelerations for actuator loads with
 ``pin.constraintDynamics`` and the legacy ``RigidConstraintModel`` (``CONTACT_3D``,
-``LOCAL``) of each closure of :mod:`dpra_pin.mechanics.dynamics`, with Baumgarte terms;
+``LOCAL``) of each closure of :mod:`dpra_pin.mechanics.dynamic_model`, with Baumgarte terms;
 :func:`mechanical_energy` the robot's kinetic and potential energy.
-:func:`simulate_dynamics` integrates the forward dynamics by RK4 with a fixed step. After each step the passive joints can be projected back onto the loops
-(actuators held, Newton of :func:`dpra_pin.solve_closed_loop`) and the velocity onto
-``K dq = 0``; the drift off the loops before each projection is recorded, so a run
-shows what the projection corrects (docs/dynamics.md).
+:func:`simulate_dynamics` integrates the forward dynamics by RK4 with a fixed step.
+After each step the passive joints can be projected back onto the loops (actuators
+held, Newton of :func:`dpra_pin.solve_closed_loop`) and the velocity onto ``K dq = 0``;
+the drift off the loops before each projection is recorded, so a run shows what the
+projection corrects (docs/dynamics.md).
 """
 
 from __future__ import annotations

@@ -12,12 +12,13 @@ trajectory, both:
   through the point (the payload's and the rotors' inertia, the speed profile's
   accelerations), same wrench.
 
-The trajectory is the simulation's straight path (:class:`dpra_pin.control.velocity_control.LinePath`,
-trapezoidal speed profile, through the closed-form IK: exact positions, twists and
-accelerations) or an actuator trajectory from ``dpra simulate --csv`` (rates and
-accelerations by finite differences of the samples, time optionally rescaled to a given
-peak tool speed). Both are refused when they leave the workspace (an actuator stroke or a
-passive joint limit) or ask the drives for more than their rated speed.
+The trajectory is the simulation's straight path
+(:class:`dpra_pin.control.velocity_control.LinePath`, trapezoidal speed profile, through
+the closed-form IK: exact positions, twists and accelerations) or an actuator trajectory
+from ``dpra simulate --csv`` (rates and accelerations by finite differences of the
+samples, time optionally rescaled to a given peak tool speed). Both are refused when they
+leave the workspace (an actuator stroke or a passive joint limit) or ask the drives for
+more than their rated speed.
 """
 
 from __future__ import annotations

@@ -47,57 +47,46 @@ often becomes an error row.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import hashlib
-import itertools
 import json
 import math
-import sys
 import time
-import uuid
-from collections.abc import Callable, Collection, Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from importlib.metadata import version
 
 import numpy as np
 
-from ..errors import DpraError, InputError, InputTypeError, ParameterError, SingularityError
+from ..errors import DpraError, SingularityError
 from ..paper import LOAD_CASE
 from ..params import Params, load_params
-from .cluster import (
-    DEFAULT_TIMEOUT,
-    check_workers,
-    dask_available,
-    dask_client,
-    require_distributed,
+from ..validation import (
+    MAX_FORCE,
+    MAX_MOMENT,
+    MAX_PAYLOAD,
+    check_bool,
+    check_int,
+    check_real,
+    check_seed,
 )
+from ..workspace.grid import MAX_ANGLE_STEP, MAX_STEP, MIN_ANGLE_STEP, MIN_STEP
 
 __all__ = [
     "DEFAULT_ANGLE_STEP",
     "DEFAULT_POINTS",
     "DEFAULT_STEP",
-    "DEFAULT_TIMEOUT",
     "ERROR_KINDS",
-    "MAX_DESIGNS",
     "MAX_POINTS",
     "METRICS",
-    "PARAMETER_NAMES",
     "DesignResult",
     "SweepSettings",
-    "VaryRange",
     "config_fingerprint",
-    "dask_available",
-    "dask_client",
-    "design_grid",
     "design_metrics",
     "design_points",
-    "design_samples",
     "evaluate_design",
-    "run_sweep",
+    "nan_metrics",
 ]
-
-#: The names a sweep may vary: every field of :class:`~dpra_pin.params.Params`.
-PARAMETER_NAMES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Params))
 
 #: The metrics of a design, in table order: ``(key, description)``.
 METRICS: tuple[tuple[str, str], ...] = (
@@ -123,169 +112,12 @@ DEFAULT_STEP = 0.02
 DEFAULT_ANGLE_STEP = math.radians(0.5)
 #: Workspace points per design for the conditioning and the loads.
 DEFAULT_POINTS = 200
-#: Largest number of designs in one sweep.
-MAX_DESIGNS = 1_000_000
 MAX_POINTS = 100_000
-_MAX_STEP = 0.25  # m, as ``dpra workspace``
 
 #: ``DesignResult.error_kind`` values: the design itself failed (a DpraError, such as
 #: parameters out of range or no configuration within the limits), the evaluation
 #: raised something unexpected, or the execution engine lost the task.
 ERROR_KINDS = ("design", "crash", "worker")
-
-
-# ------------------------------------------------------------------------------------
-# the designs
-# ------------------------------------------------------------------------------------
-
-
-def _finite(value: object, what: str) -> float:
-    try:
-        x = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InputError(what, value, "must be a number") from None
-    if not math.isfinite(x):
-        raise InputError(what, value, "must be finite")
-    return x
-
-
-@dataclass(frozen=True)
-class VaryRange:
-    """One varied parameter: ``count`` values from ``start`` to ``stop`` (SI).
-
-    Attributes:
-        name: A :class:`~dpra_pin.params.Params` field, e.g. ``"rB1"``.
-        start, stop: The range, ``start <= stop``.
-        count: Grid values (>= 1; 1 needs ``start == stop``). ``None`` for a random
-            sample, which draws uniformly in ``[start, stop]``.
-
-    Raises:
-        ParameterError: An unknown name.
-        InputError: A non-finite bound, ``start > stop``, a count < 1, or several
-            grid values of an empty range.
-    """
-
-    name: str
-    start: float
-    stop: float
-    count: int | None = None
-
-    def __post_init__(self) -> None:
-        if self.name not in PARAMETER_NAMES:
-            raise ParameterError(
-                self.name, None, "unknown parameter; known: " + ", ".join(PARAMETER_NAMES)
-            )
-        start = _finite(self.start, f"{self.name} start")
-        stop = _finite(self.stop, f"{self.name} stop")
-        if start > stop:
-            raise InputError(
-                self.name, (start, stop), f"START = {start:g} must not exceed STOP = {stop:g}"
-            )
-        object.__setattr__(self, "start", start)
-        object.__setattr__(self, "stop", stop)
-        if self.count is not None:
-            c = self.count
-            if isinstance(c, bool) or not isinstance(c, (int, np.integer)) or c < 1:
-                raise InputError(self.name, c, "COUNT must be an integer >= 1")
-            if c > MAX_DESIGNS:
-                raise InputError(self.name, c, f"COUNT must be at most {MAX_DESIGNS}")
-            if c > 1 and start == stop:
-                raise InputError(self.name, c, "COUNT must be 1 when START = STOP")
-            if c == 1 and start != stop:
-                raise InputError(self.name, c, "COUNT = 1 needs START = STOP")
-            object.__setattr__(self, "count", int(c))
-
-    @classmethod
-    def parse(cls, text: str, *, need_count: bool = True) -> VaryRange:
-        """Parse ``NAME=START:STOP:COUNT`` (``:COUNT`` optional unless ``need_count``).
-
-        Raises:
-            ParameterError, InputError: As the constructor, or a malformed text.
-        """
-        name, sep, spec = str(text).partition("=")
-        name = name.strip()
-        parts = spec.split(":")
-        if not sep or not name or len(parts) not in (2, 3):
-            raise InputError("--vary", text, f"expected NAME=START:STOP:COUNT, got {text!r}")
-        if len(parts) == 2 and need_count:
-            raise InputError("--vary", text, f"{name}: COUNT missing (NAME=START:STOP:COUNT)")
-        start, stop = (_number(name, p) for p in parts[:2])
-        count = None
-        if len(parts) == 3:
-            try:
-                count = int(parts[2])
-            except ValueError:
-                raise InputError(name, parts[2], "COUNT must be an integer >= 1") from None
-        return cls(name, start, stop, count)
-
-    def values(self) -> np.ndarray:
-        """The grid values (``count`` of them, ``numpy.linspace``)."""
-        if self.count is None:
-            raise InputError(self.name, None, "a grid needs a COUNT")
-        return np.linspace(self.start, self.stop, self.count)
-
-
-def _number(name: str, text: str) -> float:
-    try:
-        x = float(text)
-    except ValueError:
-        raise InputError(name, text, f"{text!r} is not a number (SI units)") from None
-    return _finite(x, name)
-
-
-def _check_names(ranges: Sequence[VaryRange]) -> list[str]:
-    if not ranges:
-        raise InputError("--vary", None, "give at least one NAME=START:STOP:COUNT")
-    names = [r.name for r in ranges]
-    dup = sorted({n for n in names if names.count(n) > 1})
-    if dup:
-        raise InputError("--vary", dup[0], f"{dup[0]} is varied twice")
-    return names
-
-
-def design_grid(ranges: Sequence[VaryRange]) -> list[dict[str, float]]:
-    """Every combination of the ranges' values (the first range varies slowest).
-
-    Raises:
-        InputError: No range, a name twice, a range without a count, or more than
-            :data:`MAX_DESIGNS` designs.
-    """
-    names = _check_names(ranges)
-    grids = [r.values() for r in ranges]
-    n = math.prod(g.size for g in grids)
-    if n > MAX_DESIGNS:
-        raise InputError("--vary", n, f"gives {n} designs (limit {MAX_DESIGNS})")
-    return [
-        dict(zip(names, (float(v) for v in combo), strict=True))
-        for combo in itertools.product(*grids)
-    ]
-
-
-def design_samples(ranges: Sequence[VaryRange], n: int, seed: int = 0) -> list[dict[str, float]]:
-    """``n`` designs drawn uniformly in the box of the ranges (seeded).
-
-    Raises:
-        InputError: No range, a name twice, or ``n`` not in ``[1, MAX_DESIGNS]``.
-    """
-    names = _check_names(ranges)
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= MAX_DESIGNS:
-        raise InputError("--samples", n, f"must be an integer in [1, {MAX_DESIGNS}]")
-    rng = np.random.default_rng(np.random.SeedSequence(_seed(seed), spawn_key=(0,)))
-    lo = np.array([r.start for r in ranges])
-    hi = np.array([r.stop for r in ranges])
-    x = rng.uniform(lo, hi, size=(int(n), len(ranges)))
-    return [dict(zip(names, (float(v) for v in row), strict=True)) for row in x]
-
-
-def _seed(seed: object) -> int:
-    from ..validation import check_seed
-
-    return check_seed(seed)
-
-
-# ------------------------------------------------------------------------------------
-# settings and results
-# ------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -318,22 +150,11 @@ class SweepSettings:
     payload: float = LOAD_CASE.payload
 
     def __post_init__(self) -> None:
-        from ..workspace import check_step
-
-        step = check_step(self.step, "step")
-        if step > _MAX_STEP:
-            raise InputError("step", step, f"is too coarse (must be <= {_MAX_STEP} m)")
-        check_step(self.angle_step, "angle step", minimum=math.radians(0.01))
-        if self.angle_step > math.radians(10.0):
-            raise InputError("angle step", self.angle_step, "must be <= 10 deg")
-        p = self.points
-        if isinstance(p, bool) or not isinstance(p, (int, np.integer)) or not 1 <= p <= MAX_POINTS:
-            raise InputError("points", p, f"must be an integer in [1, {MAX_POINTS}]")
-        _seed(self.seed)
-        if not isinstance(self.interference, bool):
-            raise InputError("interference", self.interference, "must be True or False")
-        from ..validation import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD, check_real
-
+        check_real(self.step, "step", MIN_STEP, MAX_STEP, unit="m")
+        check_real(self.angle_step, "angle step", MIN_ANGLE_STEP, MAX_ANGLE_STEP, unit="rad")
+        check_int(self.points, "points", 1, MAX_POINTS)
+        check_seed(self.seed)
+        check_bool(self.interference, "interference")
         for name, bound, unit in (
             ("force", MAX_FORCE, "N"),
             ("moment", MAX_MOMENT, "N m"),
@@ -353,15 +174,13 @@ def config_fingerprint(base: Params, names: Sequence[str], settings: SweepSettin
     of ``dpra_pin``: two runs with the same fingerprint give the same row for the same
     design (``--resume`` relies on it and refuses a table of another version).
     """
-    from .. import __version__
-
     fixed = {k: v for k, v in base.as_dict().items() if k not in names}
     text = json.dumps(
         {
             "fixed": fixed,
             "varied": list(names),
             "settings": settings.as_dict(),
-            "version": __version__,
+            "version": version("dpra_pin"),
         },
         sort_keys=True,
     )
@@ -397,7 +216,7 @@ class DesignResult:
         return not self.error_kind
 
 
-def _nan_metrics() -> dict[str, float]:
+def nan_metrics() -> dict[str, float]:
     return dict.fromkeys(_METRIC_KEYS, math.nan)
 
 
@@ -463,7 +282,7 @@ def design_metrics(
     from ..workspace import orientational_workspace, orientational_workspaces, positional_workspace
 
     if out is None:
-        out = _nan_metrics()
+        out = nan_metrics()
     free = settings.interference
     volumes = positional_workspace(params, settings.step, interference=free)
     out["positional_volume_m3"] = volumes[0].volume
@@ -522,7 +341,7 @@ def evaluate_design(
     design: the error is in the result (this is the task a sweep runs on its workers).
     """
     t0 = time.perf_counter()
-    metrics = _nan_metrics()
+    metrics = nan_metrics()
     error = kind = ""
     try:
         base = load_params() if base is None else base
@@ -533,141 +352,3 @@ def evaluate_design(
     except Exception as exc:  # a bug must not end the sweep: record it
         error, kind = f"{type(exc).__name__}: {exc}", "crash"
     return DesignResult(index, dict(values), metrics, time.perf_counter() - t0, error, kind)
-
-
-# ------------------------------------------------------------------------------------
-# execution: in this process, or through a Dask client (local cluster or scheduler)
-# ------------------------------------------------------------------------------------
-
-
-def _progress_bar(total: int, enabled: bool):
-    from tqdm import tqdm
-
-    return tqdm(
-        total=total,
-        desc="sweep",
-        unit="design",
-        file=sys.stderr,
-        disable=not enabled,
-        dynamic_ncols=True,
-        smoothing=0.05,
-    )
-
-
-def _lost(index: int, values: Mapping[str, float], exc: BaseException) -> DesignResult:
-    text = str(exc) or type(exc).__name__
-    return DesignResult(
-        index, dict(values), _nan_metrics(), math.nan, f"{type(exc).__name__}: {text}", "worker"
-    )
-
-
-def _dask_results(client, designs, todo, base, settings) -> Iterator[DesignResult]:
-    distributed = require_distributed()
-    token = uuid.uuid4().hex[:8]
-    futures = {}
-    for i in todo:
-        fut = client.submit(
-            evaluate_design,
-            i,
-            designs[i],
-            base,
-            settings,
-            key=f"dpra-design-{token}-{i}",
-            pure=False,
-        )
-        futures[fut] = i
-    try:
-        for fut in distributed.as_completed(futures, loop=client.loop):
-            i = futures.pop(fut)
-            try:
-                result = fut.result()
-            except (KeyboardInterrupt, SystemExit):
-                raise
-            except BaseException as exc:  # KilledWorker, CancelledError, lost comms
-                result = _lost(i, designs[i], exc)
-            fut.release()
-            yield result
-    finally:
-        for fut in futures:
-            fut.cancel()
-
-
-def run_sweep(
-    designs: Sequence[Mapping[str, float]],
-    base: Params | None = None,
-    settings: SweepSettings | None = None,
-    *,
-    workers: int | None = None,
-    scheduler: str | None = None,
-    client: object | None = None,
-    timeout: float = DEFAULT_TIMEOUT,
-    skip: Collection[int] = (),
-    on_result: Callable[[DesignResult], None] | None = None,
-    progress: bool = False,
-) -> list[DesignResult]:
-    """Evaluate designs, in this process or through Dask, as the results come.
-
-    Args:
-        designs: One ``{name: value}`` per design (from :func:`design_grid` or
-            :func:`design_samples`), all with the same names.
-        base: The parameters the designs change (default the packaged ones).
-        settings: Steps, points, seed and load case (default :class:`SweepSettings`).
-        workers: Local worker processes (default all cores); ``0``: in this process,
-            one design after the other (no Dask needed).
-        scheduler: Address of a Dask scheduler (e.g. ``tcp://10.0.0.5:8786``); its
-            workers must have ``dpra_pin`` installed. Overrides ``workers``.
-        client: An existing :class:`distributed.Client` to use instead (overrides both).
-        timeout: Seconds to wait for the scheduler and its first worker.
-        skip: Indices of designs not to evaluate (already done, ``--resume``).
-        on_result: Called with each result as it arrives (in completion order).
-        progress: Show a tqdm bar on stderr: designs done, failed, time left.
-
-    Returns:
-        The results of the designs evaluated, in index order.
-
-    Raises:
-        InputError: Designs with other names than the first's, or bad options.
-        SchedulerError: As :func:`dask_client`.
-    """
-    base = load_params() if base is None else base
-    settings = SweepSettings() if settings is None else settings
-    if not isinstance(designs, Sequence) or isinstance(designs, (str, bytes)):
-        raise InputTypeError("designs", designs, "must be a sequence of {name: value} mappings")
-    for d in designs:
-        if not isinstance(d, Mapping):
-            raise InputTypeError("designs", d, "each design must be a {name: value} mapping")
-    designs = [dict(d) for d in designs]
-    if len(designs) > MAX_DESIGNS:
-        raise InputError("designs", len(designs), f"at most {MAX_DESIGNS}")
-    if designs:
-        names = list(designs[0])
-        for d in designs:
-            if list(d) != names:
-                raise InputError("designs", d, f"every design must vary {names}")
-    skipped = set(skip)
-    todo = [i for i in range(len(designs)) if i not in skipped]
-    out: list[DesignResult] = []
-    failed = 0
-    with contextlib.ExitStack() as stack:
-        if client is not None:
-            results: Iterator[DesignResult] = stack.enter_context(
-                contextlib.closing(_dask_results(client, designs, todo, base, settings))
-            )
-        elif scheduler is None and check_workers(workers) == 0:
-            results = (evaluate_design(i, designs[i], base, settings) for i in todo)
-        else:
-            c = stack.enter_context(dask_client(workers, scheduler, timeout))
-            # closed before the client: cancels what is left while the client is up
-            results = stack.enter_context(
-                contextlib.closing(_dask_results(c, designs, todo, base, settings))
-            )
-        bar = stack.enter_context(_progress_bar(len(todo), progress and bool(todo)))
-        for result in results:
-            out.append(result)
-            failed += not result.ok
-            if on_result is not None:
-                on_result(result)
-            bar.set_postfix_str(f"failed {failed}", refresh=False)
-            bar.update(1)
-    out.sort(key=lambda r: r.index)
-    return out

@@ -61,7 +61,6 @@ from .grid import (
     Box,
     VoxelCount,
     cell_centres,
-    check_step,
     voxel_count,
     voxel_volume,
 )
@@ -102,7 +101,6 @@ __all__ = [
     "VoxelCount",
     "cell_centres",
     "central_from_platform1_batch",
-    "check_step",
     "orientational_workspace",
     "orientational_workspaces",
     "positional_box",

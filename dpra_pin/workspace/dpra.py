@@ -14,15 +14,15 @@ from ..kinematics import leg_joints_batch, leg_lengths_batch
 from ..kinematics.limits import within_limits
 from ..model.collision import BatchCollision
 from ..params import Params
-from ..validation import as_vector, check_bool, check_params
+from ..validation import as_matrix, as_vector, check_bool, check_params, check_real
 from .grid import (
     CHUNK_POINTS,
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    MAX_STEP,
+    MIN_STEP,
     angle_grid,
-    as_points,
-    check_step,
     level_curves,
     voxel_count,
 )
@@ -68,7 +68,7 @@ def central_from_platform1_batch(params: Params, points: np.ndarray):
         gives ``t3 > 0``.
     """
     check_params(params)
-    P = as_points(points)
+    P = as_matrix(points, 3, "points")
     x, y, z = P[:, 0], P[:, 1], P[:, 2]
     n = np.hypot(y, z)
     e = n - params.cp
@@ -103,7 +103,7 @@ def positional_mask(
         Boolean mask (N,), or (N, 2) or (N, 3) with ``both``.
     """
     check_params(params)
-    P = as_points(points)
+    P = as_matrix(points, 3, "points")
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
     idx = np.nonzero(ball_prefilter(params, P, params.base1_anchors))[0]
@@ -152,7 +152,7 @@ def positional_workspace(
         InputError: A bad ``step``.
     """
     check_params(params)
-    step = check_step(step)
+    step = check_real(step, "step", MIN_STEP, MAX_STEP)
     interference = check_bool(interference, "interference")
     collision = collision_model(params) if interference else None
     sweep = voxel_count(

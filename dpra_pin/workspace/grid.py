@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..validation import check_real, real_array
+from ..validation import check_real
 
 __all__ = [
     "CHUNK_POINTS",
@@ -30,11 +30,8 @@ __all__ = [
     "Box",
     "VoxelCount",
     "angle_grid",
-    "as_points",
     "cell_centres",
-    "check_step",
     "contours",
-    "finite_number",
     "half_square",
     "level_curves",
     "pixel_grid",
@@ -80,40 +77,6 @@ MAX_POINTS = 6_000_000_000
 CHUNK_POINTS = 1 << 19
 
 
-def check_step(
-    step: float, what: str = "step", minimum: float = MIN_STEP, maximum: float = MAX_STEP
-) -> float:
-    """Validate a grid step: a finite number in ``[minimum, maximum]``.
-
-    Raises:
-        InputError: Not a number, or out of range (the range is named).
-    """
-    return check_real(step, what, minimum, maximum)
-
-
-def finite_number(value: float, what: str) -> float:
-    """``value`` as a finite float.
-
-    Raises:
-        InputError: Not a real number, or not finite.
-    """
-    return check_real(value, what)
-
-
-def as_points(points: object) -> np.ndarray:
-    """Points as a finite float array (N, 3).
-
-    Raises:
-        InputError: Wrong shape, not real numbers, or not finite.
-    """
-    P = real_array(points, "points", "an (N, 3) array of numbers")
-    if P.ndim != 2 or P.shape[1] != 3:
-        raise InputError("points", points, f"must have shape (N, 3), got {P.shape}")
-    if not np.all(np.isfinite(P)):
-        raise InputError("points", points, "must be finite")
-    return P
-
-
 @dataclass(frozen=True)
 class Box:
     """An axis-aligned box ``lo <= p <= hi`` (m)."""
@@ -122,8 +85,8 @@ class Box:
     hi: tuple[float, float, float]
 
     def __post_init__(self) -> None:
-        lo = tuple(finite_number(v, "box.lo") for v in self.lo)
-        hi = tuple(finite_number(v, "box.hi") for v in self.hi)
+        lo = tuple(check_real(v, "box.lo") for v in self.lo)
+        hi = tuple(check_real(v, "box.hi") for v in self.hi)
         if len(lo) != 3 or len(hi) != 3 or not all(a < b for a, b in zip(lo, hi, strict=True)):
             raise InputError("box", (self.lo, self.hi), "needs 3 coordinates with lo < hi")
         object.__setattr__(self, "lo", lo)
@@ -205,7 +168,7 @@ def voxel_count(
     Raises:
         InputError: ``step`` not finite and > 0, or a grid beyond :data:`MAX_POINTS`.
     """
-    step = finite_number(step, "step")
+    step = check_real(step, "step")
     if step <= 0.0:
         raise InputError("step", step, "must be > 0")
     xs, ys, zs = (cell_centres(a, b, step) for a, b in zip(box.lo, box.hi, strict=True))
@@ -268,7 +231,7 @@ def pixel_grid(half_width: float, step: float):
 
 
 def angle_grid(step: float, half: float = _HALF_PI):
-    step = check_step(step, "angle step", MIN_ANGLE_STEP, MAX_ANGLE_STEP)
+    step = check_real(step, "angle step", MIN_ANGLE_STEP, MAX_ANGLE_STEP)
     n = 2 * math.ceil(half / step)  # even: no pixel centre on +-half or at 0 exactly
     c = (np.arange(n) - 0.5 * (n - 1)) * step
     c = c[np.abs(c) < half]

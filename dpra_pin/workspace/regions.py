@@ -19,8 +19,6 @@ from .grid import (
     MIN_SECTION_STEP,
     Box,
     VoxelCount,
-    check_step,
-    finite_number,
     half_square,
     level_curves,
     pixel_grid,
@@ -138,8 +136,8 @@ class Section:
 
 
 def section_points(params: Params, z: float, step: float, half_width: float | None):
-    z = finite_number(z, "z")
-    step = check_step(step, "section step", MIN_SECTION_STEP, MAX_SECTION_STEP)
+    z = check_real(z, "z")
+    step = check_real(step, "section step", MIN_SECTION_STEP, MAX_SECTION_STEP)
     if half_width is None:
         half_width = positional_box(params).hi[0]
     half_width = check_real(half_width, "half_width", step, 100.0, unit="m")

@@ -15,16 +15,15 @@ from ..kinematics.geometry import leg_terms
 from ..kinematics.xp import ARRAY
 from ..model.collision import segment_distance
 from ..params import Params
-from ..validation import as_vector, check_instance, check_params
+from ..validation import as_matrix, as_vector, check_instance, check_params, check_real
 from .grid import (
     CHUNK_POINTS,
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    MAX_STEP,
+    MIN_STEP,
     angle_grid,
-    as_points,
-    check_step,
-    finite_number,
     level_curves,
     voxel_count,
 )
@@ -82,7 +81,7 @@ class StewartLayout:
 
     def __post_init__(self) -> None:
         for name in ("beta_B", "beta_P", "phi0"):
-            v = finite_number(getattr(self, name), name)
+            v = check_real(getattr(self, name), name)
             object.__setattr__(self, name, v)
         for name in ("beta_B", "beta_P"):
             if not 0.0 <= getattr(self, name) <= math.radians(60.0) + 1e-12:
@@ -197,7 +196,7 @@ def stewart_legs(
         rotations: Platform orientations (N, 3, 3); ``None`` is the identity.
     """
     check_params(params)
-    P = as_points(positions)
+    P = as_matrix(positions, 3, "points")
     base, plat = stewart_anchors(params, layout)
     if rotations is None:
         tips = P[:, None, :] + plat[None, :, :]
@@ -260,7 +259,7 @@ def stewart_positional_mask(
     interference-free, (N, 2) or (N, 3).
     """
     check_params(params)
-    P = as_points(points)
+    P = as_matrix(points, 3, "points")
     out = np.zeros((P.shape[0], 3 if interference else 2), dtype=bool)
     base = stewart_anchors(params, layout)[0]
     idx = np.nonzero((P[:, 2] > 0.0) & ball_prefilter(params, P, base))[0]
@@ -295,7 +294,7 @@ def stewart_positional_workspace(
     """
     check_params(params)
     layout = StewartLayout() if layout is None else layout
-    step = check_step(step)
+    step = check_real(step, "step", MIN_STEP, MAX_STEP)
     sweep = voxel_count(
         lambda p: stewart_positional_mask(params, layout, p, both=True, interference=interference),
         positional_box(params),

@@ -11,7 +11,8 @@ from pathlib import Path
 
 from ...errors import InputError
 from ...files import check_output_dir, check_output_file
-from ...sweep.evaluation import MAX_DESIGNS, MAX_POINTS
+from ...sweep.designs import MAX_DESIGNS
+from ...sweep.evaluation import MAX_POINTS
 from ...workspace.grid import MIN_STEP
 from ..options import add_params_options, count, emit_json, params_from_args, real, seed
 
@@ -119,7 +120,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _designs(args: argparse.Namespace):
-    from ...sweep.evaluation import VaryRange, design_grid, design_samples
+    from ...sweep.designs import VaryRange, design_grid, design_samples
 
     if not args.vary:
         raise InputError("--vary", None, "give at least one NAME=START:STOP:COUNT")
@@ -146,7 +147,7 @@ def _design_json(r) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sweep (or its benchmark) and report."""
-    from ...sweep import evaluation as sw
+    from ... import sweep as sw
     from ...sweep import table as tb
 
     t0 = time.perf_counter()

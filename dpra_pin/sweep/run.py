@@ -1,0 +1,157 @@
+"""Running a sweep: every design evaluated in this process, or through Dask
+``distributed`` (the optional extra ``dpra_pin[dask]``, :mod:`dpra_pin.sweep.cluster`) on a
+local cluster of worker processes or on a scheduler. Both run the same code: one task per
+design (:func:`~dpra_pin.sweep.evaluation.evaluate_design`), results taken as they
+complete. A worker that dies mid-task is replaced by the scheduler, which runs the task
+again on another worker (Dask's ``allowed-failures``, 3 by default); only a task that kills
+its workers that often becomes an error row.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import sys
+import uuid
+from collections.abc import Callable, Collection, Iterator, Mapping, Sequence
+
+from ..errors import InputError, InputTypeError
+from ..params import Params, load_params
+from .cluster import DEFAULT_TIMEOUT, check_workers, dask_client, require_distributed
+from .designs import MAX_DESIGNS
+from .evaluation import DesignResult, SweepSettings, evaluate_design, nan_metrics
+
+__all__ = ["run_sweep"]
+
+
+def _progress_bar(total: int, enabled: bool):
+    from tqdm import tqdm
+
+    return tqdm(
+        total=total,
+        desc="sweep",
+        unit="design",
+        file=sys.stderr,
+        disable=not enabled,
+        dynamic_ncols=True,
+        smoothing=0.05,
+    )
+
+
+def _lost(index: int, values: Mapping[str, float], exc: BaseException) -> DesignResult:
+    text = str(exc) or type(exc).__name__
+    return DesignResult(
+        index, dict(values), nan_metrics(), math.nan, f"{type(exc).__name__}: {text}", "worker"
+    )
+
+
+def _dask_results(client, designs, todo, base, settings) -> Iterator[DesignResult]:
+    distributed = require_distributed()
+    token = uuid.uuid4().hex[:8]
+    futures = {}
+    for i in todo:
+        fut = client.submit(
+            evaluate_design,
+            i,
+            designs[i],
+            base,
+            settings,
+            key=f"dpra-design-{token}-{i}",
+            pure=False,
+        )
+        futures[fut] = i
+    try:
+        for fut in distributed.as_completed(futures, loop=client.loop):
+            i = futures.pop(fut)
+            try:
+                result = fut.result()
+            except (KeyboardInterrupt, SystemExit):
+                raise
+            except BaseException as exc:  # KilledWorker, CancelledError, lost comms
+                result = _lost(i, designs[i], exc)
+            fut.release()
+            yield result
+    finally:
+        for fut in futures:
+            fut.cancel()
+
+
+def run_sweep(
+    designs: Sequence[Mapping[str, float]],
+    base: Params | None = None,
+    settings: SweepSettings | None = None,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    client: object | None = None,
+    timeout: float = DEFAULT_TIMEOUT,
+    skip: Collection[int] = (),
+    on_result: Callable[[DesignResult], None] | None = None,
+    progress: bool = False,
+) -> list[DesignResult]:
+    """Evaluate designs, in this process or through Dask, as the results come.
+
+    Args:
+        designs: One ``{name: value}`` per design (from :func:`design_grid` or
+            :func:`design_samples`), all with the same names.
+        base: The parameters the designs change (default the packaged ones).
+        settings: Steps, points, seed and load case (default :class:`SweepSettings`).
+        workers: Local worker processes (default all cores); ``0``: in this process,
+            one design after the other (no Dask needed).
+        scheduler: Address of a Dask scheduler (e.g. ``tcp://10.0.0.5:8786``); its
+            workers must have ``dpra_pin`` installed. Overrides ``workers``.
+        client: An existing :class:`distributed.Client` to use instead (overrides both).
+        timeout: Seconds to wait for the scheduler and its first worker.
+        skip: Indices of designs not to evaluate (already done, ``--resume``).
+        on_result: Called with each result as it arrives (in completion order).
+        progress: Show a tqdm bar on stderr: designs done, failed, time left.
+
+    Returns:
+        The results of the designs evaluated, in index order.
+
+    Raises:
+        InputError: Designs with other names than the first's, or bad options.
+        SchedulerError: As :func:`dask_client`.
+    """
+    base = load_params() if base is None else base
+    settings = SweepSettings() if settings is None else settings
+    if not isinstance(designs, Sequence) or isinstance(designs, (str, bytes)):
+        raise InputTypeError("designs", designs, "must be a sequence of {name: value} mappings")
+    for d in designs:
+        if not isinstance(d, Mapping):
+            raise InputTypeError("designs", d, "each design must be a {name: value} mapping")
+    designs = [dict(d) for d in designs]
+    if len(designs) > MAX_DESIGNS:
+        raise InputError("designs", len(designs), f"at most {MAX_DESIGNS}")
+    if designs:
+        names = list(designs[0])
+        for d in designs:
+            if list(d) != names:
+                raise InputError("designs", d, f"every design must vary {names}")
+    skipped = set(skip)
+    todo = [i for i in range(len(designs)) if i not in skipped]
+    out: list[DesignResult] = []
+    failed = 0
+    with contextlib.ExitStack() as stack:
+        if client is not None:
+            results: Iterator[DesignResult] = stack.enter_context(
+                contextlib.closing(_dask_results(client, designs, todo, base, settings))
+            )
+        elif scheduler is None and check_workers(workers) == 0:
+            results = (evaluate_design(i, designs[i], base, settings) for i in todo)
+        else:
+            c = stack.enter_context(dask_client(workers, scheduler, timeout))
+            # closed before the client: cancels what is left while the client is up
+            results = stack.enter_context(
+                contextlib.closing(_dask_results(c, designs, todo, base, settings))
+            )
+        bar = stack.enter_context(_progress_bar(len(todo), progress and bool(todo)))
+        for result in results:
+            out.append(result)
+            failed += not result.ok
+            if on_result is not None:
+                on_result(result)
+            bar.set_postfix_str(f"failed {failed}", refresh=False)
+            bar.update(1)
+    out.sort(key=lambda r: r.index)
+    return out
