@@ -59,6 +59,12 @@ from importlib.metadata import version
 import numpy as np
 
 from ..errors import DpraError, SingularityError
+from ..jacobians.velocity import velocity_jacobian
+from ..kinematics import leg_joints_batch
+from ..mechanics.drives import motor_torques
+from ..mechanics.statics import compute_static_forces, worst_case_loads
+from ..model.collision import BatchCollision
+from ..model.robot import load
 from ..paper import LOAD_CASE
 from ..params import Params, load_params
 from ..validation import (
@@ -70,7 +76,13 @@ from ..validation import (
     check_real,
     check_seed,
 )
+from ..workspace.dpra import (
+    DEFAULT_THETA123,
+    compute_orientational_workspaces,
+    compute_positional_workspace,
+)
 from ..workspace.grid import MAX_ANGLE_STEP, MAX_STEP, MIN_ANGLE_STEP, MIN_STEP
+from ..workspace.sampling import sample_central_joints
 
 __all__ = [
     "DEFAULT_ANGLE_STEP",
@@ -118,6 +130,9 @@ MAX_POINTS = 100_000
 #: parameters out of range or no configuration within the limits), the evaluation
 #: raised something unexpected, or the execution engine lost the task.
 ERROR_KINDS = ("design", "crash", "worker")
+#: The suffixes of the workspace metrics: strokes only, with the joint limits,
+#: interference-free.
+VARIANTS = ("", "_limits", "_interference_free")
 
 
 @dataclass(frozen=True)
@@ -227,30 +242,28 @@ def _cond(J: np.ndarray) -> float:
     return c if math.isfinite(c) else math.inf
 
 
-def design_points(params: Params, settings: SweepSettings, dm: object = None) -> np.ndarray:
+def design_points(
+    params: Params, settings: SweepSettings, collision: BatchCollision | None = None
+) -> np.ndarray:
     """The workspace points of a design's conditioning and loads: ``settings.points``
     central-joint vectors theta1..theta6 within every joint limit and, with
     ``settings.interference``, free of collisions, shape (points, 6).
 
-    Drawn by :func:`dpra_pin.workspace.sampling.sample_central_joints` from a generator seeded by
-    ``settings.seed`` alone, so every design sees the same random numbers.
+    Drawn by :func:`dpra_pin.workspace.sampling.sample_central_joints` from a generator
+    seeded by ``settings.seed`` alone, so every design sees the same random numbers.
 
     Args:
         params: The design.
         settings: Points, seed and whether to avoid collisions.
-        dm: The design's :class:`~dpra_pin.model.robot.DpraModel` (built if ``None`` and
-            needed for the collisions).
+        collision: The design's batch collision model (built if ``None`` and needed).
 
     Raises:
         SamplingError: The design has (almost) no such configuration.
     """
-    from ..model.collision import BatchCollision
-    from ..model.robot import load
-    from ..workspace.sampling import sample_central_joints
-
-    collision = None
-    if settings.interference:
-        collision = BatchCollision(load(params) if dm is None else dm)
+    if settings.interference and collision is None:
+        collision = BatchCollision(load(params))
+    elif not settings.interference:
+        collision = None
     rng = np.random.default_rng(np.random.SeedSequence(settings.seed, spawn_key=(1,)))
     return sample_central_joints(params, settings.points, rng, collision=collision)
 
@@ -259,6 +272,9 @@ def design_metrics(
     params: Params, settings: SweepSettings, out: dict[str, float] | None = None
 ) -> dict[str, float]:
     """The metrics of one design (see the module docstring).
+
+    The model is built once (its xacro is the costly part); the workspaces, the points,
+    the conditioning and the loads share it.
 
     Args:
         params: The design.
@@ -274,34 +290,20 @@ def design_metrics(
             in ``out`` by then).
         DpraError: Other failures of the underlying computations.
     """
-    from ..jacobians import velocity_jacobian
-    from ..kinematics import leg_joints_batch
-    from ..mechanics.drives import motor_torques
-    from ..mechanics.statics import static_forces, worst_case_loads
-    from ..model.robot import load
-    from ..workspace import orientational_workspace, orientational_workspaces, positional_workspace
-
     if out is None:
         out = nan_metrics()
-    free = settings.interference
-    volumes = positional_workspace(params, settings.step, interference=free)
-    out["positional_volume_m3"] = volumes[0].volume
-    out["positional_volume_limits_m3"] = volumes[1].volume
-    if free:
-        out["positional_volume_interference_free_m3"] = volumes[2].volume
-    if free:  # the three regions from one grid
-        regions = orientational_workspaces(params, step=settings.angle_step)
-    else:
-        regions = tuple(
-            orientational_workspace(params, step=settings.angle_step, limits=lim)
-            for lim in (False, True)
-        )
-    for suffix, orient in zip(("", "_limits", "_interference_free"), regions, strict=False):
+    dm = load(params)
+    collision = BatchCollision(dm) if settings.interference else None
+    volumes = compute_positional_workspace(params, settings.step, collision)
+    for suffix, volume in zip(VARIANTS, volumes, strict=False):
+        out[f"positional_volume{suffix}_m3"] = volume.volume
+    regions = compute_orientational_workspaces(
+        params, DEFAULT_THETA123, settings.angle_step, collision
+    )
+    for suffix, orient in zip(VARIANTS, regions, strict=False):
         out[f"orientational_area{suffix}_rad2"] = orient.area
         out[f"orientational_half_square{suffix}_rad"] = orient.half_square
-    dm = load(params)
-    theta = design_points(params, settings, dm)
-    legs = leg_joints_batch(params, theta)
+    theta = design_points(params, settings, collision)
     conds = []
     for th in theta:
         try:
@@ -312,15 +314,10 @@ def design_metrics(
     out["jacobian_cond_max"] = float(np.max(conds))
     data, cdatas = dm.create_data()
     torques = []
-    for th, lg in zip(theta, legs, strict=True):
+    at_rest = np.zeros(6)
+    for q in dm.configuration(theta, leg_joints_batch(params, theta)):
         try:
-            s = static_forces(
-                dm,
-                dm.configuration(th, lg),
-                payload=settings.payload,
-                data=data,
-                cdatas=cdatas,
-            )
+            s = compute_static_forces(dm, data, cdatas, q, at_rest, settings.payload)
         except SingularityError:
             torques.append(math.inf)
             continue

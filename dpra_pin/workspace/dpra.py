@@ -20,7 +20,9 @@ from .grid import (
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    MAX_ANGLE_STEP,
     MAX_STEP,
+    MIN_ANGLE_STEP,
     MIN_STEP,
     angle_grid,
     level_curves,
@@ -38,8 +40,13 @@ from .regions import (
 )
 
 __all__ = [
+    "DEFAULT_THETA123",
+    "central_from_platform1",
     "central_from_platform1_batch",
     "collision_model",
+    "compute_orientational_workspaces",
+    "compute_positional_masks",
+    "compute_positional_workspace",
     "orientational_workspace",
     "orientational_workspaces",
     "positional_mask",
@@ -48,6 +55,9 @@ __all__ = [
 ]
 
 _HALF_PI = 0.5 * math.pi
+#: Platform-1's central joints ``(theta1, theta2, theta3)`` (rad, rad, m) at which the
+#: orientational workspace is computed by default: upright, 0.9 m up.
+DEFAULT_THETA123 = (0.0, 0.0, 0.9)
 
 
 def central_from_platform1_batch(params: Params, points: np.ndarray):
@@ -68,11 +78,15 @@ def central_from_platform1_batch(params: Params, points: np.ndarray):
         gives ``t3 > 0``.
     """
     check_params(params)
-    P = as_matrix(points, 3, "points")
-    x, y, z = P[:, 0], P[:, 1], P[:, 2]
+    return central_from_platform1(params, as_matrix(points, 3, "points"))
+
+
+def central_from_platform1(params: Params, points: np.ndarray):
+    """:func:`central_from_platform1_batch` for checked points (N, 3)."""
+    x, y, z = points[:, 0], points[:, 1], points[:, 2]
     n = np.hypot(y, z)
     e = n - params.cp
-    theta = np.empty((P.shape[0], 3))
+    theta = np.empty((points.shape[0], 3))
     theta[:, 0] = np.arctan2(-y, z)
     theta[:, 1] = np.arctan2(x, e)
     theta[:, 2] = np.hypot(x, e)
@@ -104,10 +118,24 @@ def positional_mask(
     """
     check_params(params)
     P = as_matrix(points, 3, "points")
+    out = compute_positional_masks(params, P, collision)
+    if both:
+        return out
+    if collision is not None:
+        return out[:, 2]
+    return out[:, 1] if limits else out[:, 0]
+
+
+def compute_positional_masks(
+    params: Params, points: np.ndarray, collision: BatchCollision | None = None
+) -> np.ndarray:
+    """:func:`positional_mask` with ``both`` for checked points (N, 3): strokes only,
+    with the limits and, with ``collision``, interference-free, shape (N, 2|3)."""
+    P = points
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
     idx = np.nonzero(ball_prefilter(params, P, params.base1_anchors))[0]
-    theta3, valid = central_from_platform1_batch(params, P[idx])
+    theta3, valid = central_from_platform1(params, P[idx])
     idx, theta3 = idx[valid], theta3[valid]
     theta = np.zeros((idx.size, 6))
     theta[:, :3] = theta3
@@ -122,11 +150,7 @@ def positional_mask(
     if collision is not None:
         q = collision.dm.configuration(theta[lim], legs[lim])
         out[idx[lim], 2] = collision.collision_free(q) if q.shape[0] else False
-    if both:
-        return out
-    if collision is not None:
-        return out[:, 2]
-    return out[:, 1] if limits else out[:, 0]
+    return out
 
 
 def positional_workspace(
@@ -155,13 +179,24 @@ def positional_workspace(
     step = check_real(step, "step", MIN_STEP, MAX_STEP)
     interference = check_bool(interference, "interference")
     collision = collision_model(params) if interference else None
+    return compute_positional_workspace(params, step, collision, progress)
+
+
+def compute_positional_workspace(
+    params: Params,
+    step: float,
+    collision: BatchCollision | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> tuple[PositionalWorkspace, ...]:
+    """:func:`positional_workspace` for a checked step; with ``collision`` (of a model of
+    ``params``) the interference-free workspace third."""
     sweep = voxel_count(
-        lambda p: positional_mask(params, p, both=True, collision=collision),
+        lambda p: compute_positional_masks(params, p, collision),
         positional_box(params),
         step,
         progress=progress,
     )
-    flags = (False, True, True) if interference else (False, True)
+    flags = (False, True, True) if collision is not None else (False, True)
     return tuple(positional_results(sweep, flags))
 
 
@@ -193,14 +228,15 @@ def positional_section(
         InputError: Non-finite ``z`` or a bad ``step``.
     """
     check_params(params)
+    limits = check_bool(limits, "limits")
     z, step, xs, ys, P = section_points(params, z, step, half_width)
     shape = (ys.size, xs.size)
     mask = np.zeros(P.shape[0], dtype=bool)
     lengths = np.full((3, P.shape[0]), np.nan)
     for lo in range(0, P.shape[0], CHUNK_POINTS):
         sl = slice(lo, min(P.shape[0], lo + CHUNK_POINTS))
-        mask[sl] = positional_mask(params, P[sl], limits=limits)
-        theta3, valid = central_from_platform1_batch(params, P[sl])
+        mask[sl] = compute_positional_masks(params, P[sl])[:, 1 if limits else 0]
+        theta3, valid = central_from_platform1(params, P[sl])
         theta = np.zeros((theta3.shape[0], 6))
         theta[:, :3] = theta3
         L = leg_lengths_batch(params, theta)[:, :3].T
@@ -212,15 +248,18 @@ def positional_section(
     return Section(z, step, xs, ys, mask, float(mask.sum()) * step * step, lengths, curves)
 
 
-def _orientational_masks(params: Params, theta123, step: float, interference: bool):
-    """The grid, leg lengths and masks (strokes, limits, interference-free or ``None``)
-    of the orientational workspace at ``theta123``."""
-    check_params(params)
+def _check_theta123(theta123: object) -> list[float]:
     t123 = as_vector(theta123, 3, "theta123").tolist()
     if not (all(abs(v) < _HALF_PI for v in t123[:2]) and 0.0 < t123[2] <= 100.0):
         raise InputError(
             "theta123", theta123, "needs |theta1|, |theta2| < 90 deg and 0 < theta3 <= 100 m"
         )
+    return t123
+
+
+def _orientational_masks(params: Params, t123, step: float, collision):
+    """The grid, leg lengths and masks (strokes, limits, interference-free or ``None``)
+    of the orientational workspace at ``t123`` (checked inputs)."""
     step, c = angle_grid(step)
     A, Bm = np.meshgrid(c, c)
     theta = np.zeros((A.size, 6))
@@ -235,11 +274,11 @@ def _orientational_masks(params: Params, theta123, step: float, interference: bo
     limits = strokes.copy()
     limits[strokes] = within_limits(params, theta[strokes], legs[strokes])
     free = None
-    if interference:
+    if collision is not None:
         free = limits.copy()
         if free.any():
-            bc = collision_model(params)
-            free[free] = bc.collision_free(bc.dm.configuration(theta[free], legs[free]))
+            q = collision.dm.configuration(theta[free], legs[free])
+            free[free] = collision.collision_free(q)
     return t123, step, c, A.shape, L, (strokes, limits, free)
 
 
@@ -261,7 +300,7 @@ def _orientational(params, t123, step, c, shape, L, mask) -> OrientationalWorksp
 
 def orientational_workspace(
     params: Params,
-    theta123: Sequence[float] = (0.0, 0.0, 0.9),
+    theta123: Sequence[float] = DEFAULT_THETA123,
     step: float = DEFAULT_ANGLE_STEP,
     *,
     limits: bool = False,
@@ -285,19 +324,34 @@ def orientational_workspace(
     check_params(params)
     limits = check_bool(limits, "limits")
     interference = check_bool(interference, "interference")
-    t123, step, c, shape, L, (s, lim, free) = _orientational_masks(
-        params, theta123, step, interference
-    )
+    t123 = _check_theta123(theta123)
+    step = check_real(step, "angle step", MIN_ANGLE_STEP, MAX_ANGLE_STEP)
+    collision = collision_model(params) if interference else None
+    t123, step, c, shape, L, (s, lim, free) = _orientational_masks(params, t123, step, collision)
     mask = free if interference else lim if limits else s
     return _orientational(params, t123, step, c, shape, L, mask)
 
 
 def orientational_workspaces(
     params: Params,
-    theta123: Sequence[float] = (0.0, 0.0, 0.9),
+    theta123: Sequence[float] = DEFAULT_THETA123,
     step: float = DEFAULT_ANGLE_STEP,
 ) -> tuple[OrientationalWorkspace, OrientationalWorkspace, OrientationalWorkspace]:
     """The three orientational workspaces of :func:`orientational_workspace` (strokes
     only, with limits, interference-free) from one computation of the grid."""
-    t123, step, c, shape, L, masks = _orientational_masks(params, theta123, step, True)
-    return tuple(_orientational(params, t123, step, c, shape, L, m) for m in masks)
+    check_params(params)
+    t123 = _check_theta123(theta123)
+    step = check_real(step, "angle step", MIN_ANGLE_STEP, MAX_ANGLE_STEP)
+    return compute_orientational_workspaces(params, t123, step, collision_model(params))
+
+
+def compute_orientational_workspaces(
+    params: Params,
+    theta123: Sequence[float],
+    step: float,
+    collision: BatchCollision | None = None,
+) -> tuple[OrientationalWorkspace, ...]:
+    """The orientational workspaces (strokes only, with limits and, with ``collision``,
+    interference-free) from one grid, for checked inputs."""
+    t123, step, c, shape, L, masks = _orientational_masks(params, list(theta123), step, collision)
+    return tuple(_orientational(params, t123, step, c, shape, L, m) for m in masks if m is not None)
