@@ -250,7 +250,7 @@ def test_an_empty_region_is_null_in_json(capsys):
 
 
 def test_non_finite_json_is_an_error_not_output(capsys):
-    from dpra_pin.cli.options import emit_json
+    from dpra_pin.cli.output import emit_json
 
     with pytest.raises(NumericalError, match=r"a\.1\.b is not finite"):
         emit_json({"a": [0.0, {"b": math.nan}]})

@@ -13,7 +13,6 @@ import pytest
 
 import dpra_pin
 from dpra_pin import sweep as sw
-from dpra_pin.sweep import run as sweep_run
 from dpra_pin.cli import main
 from dpra_pin.errors import DpraError, InputError, ParameterError, SamplingError
 from dpra_pin.jacobians import condition_numbers
@@ -24,6 +23,7 @@ from dpra_pin.mechanics.statics import static_forces
 from dpra_pin.model.collision import clearance
 from dpra_pin.model.robot import load
 from dpra_pin.params import load_params
+from dpra_pin.sweep import run as sweep_run
 from dpra_pin.sweep import table as tb
 from dpra_pin.sweep.analysis import (
     dominating,

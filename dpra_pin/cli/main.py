@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib
 import os
 import sys
 import warnings
@@ -26,24 +27,10 @@ from typing import NoReturn
 
 from .. import __version__
 from ..errors import DpraError, DpraWarning, OutputError
-from .commands import REGISTRY
-from .options import (
-    NEGATIVE_NUMBER,
-    add_numbers,
-    add_params_options,
-    emit_json,
-    get_numbers,
-    params_from_args,
-)
+from .commands import COMMANDS
+from .options import NEGATIVE_NUMBER
 
-__all__ = [
-    "add_numbers",
-    "add_params_options",
-    "emit_json",
-    "get_numbers",
-    "main",
-    "params_from_args",
-]
+__all__ = ["build_parser", "main"]
 
 
 class _HelpFormatter(argparse.HelpFormatter):
@@ -76,8 +63,16 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``dpra`` parser with every subcommand."""
+def _command_in(argv: Sequence[str]) -> str | None:
+    """The subcommand named by ``argv``: its first word that is not an option."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
+
+
+def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
+    """The ``dpra`` parser: every subcommand listed, the one ``argv`` names built whole."""
     parser = _Parser(
         prog="dpra",
         description="Double Parallel Robot Arm (Lee and Park 1998) with Pinocchio. SI units "
@@ -89,8 +84,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"dpra_pin {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for register in REGISTRY:
-        register(sub)
+    chosen = _command_in(argv)
+    for name, help_text in COMMANDS.items():
+        if name != chosen:
+            sub.add_parser(name, help=help_text)  # listed; built when it runs
+            continue
+        module = importlib.import_module(f"{__package__}.commands.{name}")
+        command = sub.add_parser(name, help=help_text, description=module.DESCRIPTION)
+        module.configure(command)
+        command.set_defaults(func=module.run)
     return parser
 
 
@@ -154,8 +156,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         The exit status: 0 on success, 1 when a check fails, 2 on bad input (or output
         that cannot be written), 130 when interrupted.
     """
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:
+        parser = build_parser(argv)
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, usage errors (already printed)
         return int(exc.code or 0)

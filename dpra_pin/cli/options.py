@@ -1,4 +1,4 @@
-"""Options shared by the ``dpra`` subcommands: design parameters, actuator values, JSON,
+"""Options shared by the ``dpra`` subcommands: design parameters, actuator values, loads,
 and the one parser of numbers, counts and seeds with their bounds.
 
 Every number on the command line goes through :func:`number` (any float form, ``-2e-1``
@@ -14,15 +14,12 @@ no import circle.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import re
-import sys
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from ..errors import NumericalError
 from ..params import ACTUATOR_NAMES, Params, load_params, parse_overrides
 from ..validation import MAX_SEED, check_actuators
 
@@ -34,7 +31,6 @@ __all__ = [
     "add_numbers",
     "add_params_options",
     "count",
-    "emit_json",
     "get_numbers",
     "number",
     "params_from_args",
@@ -243,36 +239,3 @@ def actuators_from_args(args: argparse.Namespace, params: Params) -> np.ndarray 
             return None
         values = get_numbers(args, ACTUATOR_NAMES)
     return check_actuators(params, values)
-
-
-def emit_json(data: object) -> None:
-    """Write ``data`` as JSON to stdout: strict JSON, never NaN or Infinity.
-
-    Raises:
-        NumericalError: Some value is not finite (the first one is named by its key).
-    """
-    try:
-        text = json.dumps(data, indent=2, allow_nan=False)
-    except ValueError:
-        raise NumericalError(
-            "JSON output",
-            f"{_first_non_finite(data, '') or 'a value'} is not finite (no NaN or inf in JSON)",
-        ) from None
-    sys.stdout.write(text + "\n")
-
-
-def _first_non_finite(data: object, path: str) -> str:
-    """The key path of the first non-finite float in ``data`` (``""`` if none)."""
-    if isinstance(data, float) and not math.isfinite(data):
-        return path or "a value"
-    if isinstance(data, dict):
-        items = data.items()
-    elif isinstance(data, (list, tuple)):
-        items = enumerate(data)
-    else:
-        return ""
-    for key, value in items:
-        found = _first_non_finite(value, f"{path}.{key}" if path else str(key))
-        if found:
-            return found
-    return ""

@@ -30,8 +30,8 @@ from ..kinematics import (
     inverse_kinematics,
     leg_joints_batch,
 )
+from ..kinematics.joints import CENTRAL_JOINTS, LEG_JOINTS
 from ..kinematics.limits import LIMIT_NAMES, limit_margins
-from ..model.robot import CENTRAL_JOINTS, LEG_JOINTS
 from ..paper import PATH, PERIODS
 from ..params import ACTUATOR_NAMES, Params
 from ..validation import (

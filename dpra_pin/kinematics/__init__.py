@@ -40,12 +40,16 @@ from .inverse import (
     inverse_kinematics_batch,
     pose_from_xyzrpy,
 )
+from .joints import CENTRAL_JOINTS, JOINT_NAMES, LEG_JOINTS, joint_values
 from .newton import DEFAULT_FTOL, DEFAULT_MAX_ITER, DEFAULT_TOL
 
 __all__ = [
+    "CENTRAL_JOINTS",
     "DEFAULT_FTOL",
     "DEFAULT_MAX_ITER",
     "DEFAULT_TOL",
+    "JOINT_NAMES",
+    "LEG_JOINTS",
     "BatchDirectKinematics",
     "BatchInverseKinematics",
     "CentralFrames",
@@ -61,6 +65,7 @@ __all__ = [
     "initial_second",
     "inverse_kinematics",
     "inverse_kinematics_batch",
+    "joint_values",
     "kin_center",
     "leg_joints",
     "leg_joints_batch",

@@ -16,18 +16,12 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InputError, InputTypeError
+from ..kinematics.joints import CENTRAL_JOINTS, LEG_JOINTS
 from ..params import Params, load_params
 from ..validation import MAX_ANGLE, as_vector, check_params, real_array
 from .description import ClosureSpec, load_closures, srdf_string, urdf_string
 
-__all__ = ["CENTRAL_JOINTS", "LEG_JOINTS", "DpraModel", "check_model", "load"]
-
-#: The central axis joints theta1..theta6 (docs/geometry.md).
-CENTRAL_JOINTS: tuple[str, ...] = tuple(f"theta{k}" for k in range(1, 7))
-#: The joints of each leg, in chain order: (u1, u2, prismatic), legs 1..5.
-LEG_JOINTS: tuple[tuple[str, str, str], ...] = tuple(
-    (f"leg{i}_u1", f"leg{i}_u2", f"leg{i}_prismatic") for i in range(1, 6)
-)
+__all__ = ["DpraModel", "check_model", "load"]
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,38 +1,30 @@
-"""Subcommands of ``dpra``: each module has ``register(subparsers)``.
+"""The subcommands of ``dpra``, one module each, named for the command.
 
-``register`` adds the subcommand's parser and sets ``func`` to a function taking the
-parsed arguments and returning the exit status.
+Each module has ``DESCRIPTION`` (the text of ``dpra COMMAND --help``), ``configure(parser)``
+(its options) and ``run(args)`` (the work; returns the exit status). :data:`COMMANDS`
+lists them with their one-line help, in the order ``dpra --help`` shows them; the parser
+imports a command's module only when that command runs, so each command pays only for
+the libraries it uses.
 """
 
 from __future__ import annotations
 
-from . import (
-    bench,
-    check,
-    clearance,
-    jacobian,
-    kinematics,
-    mjcf,
-    simulate,
-    sweep,
-    torques,
-    urdf,
-    view,
-    workspace,
-)
+__all__ = ["COMMANDS"]
 
-#: The registration functions, in the order ``dpra --help`` lists them.
-REGISTRY = [
-    urdf.register,
-    kinematics.register,
-    clearance.register,
-    jacobian.register,
-    check.register,
-    view.register,
-    simulate.register,
-    workspace.register,
-    sweep.register,
-    torques.register,
-    mjcf.register,
-    bench.register,
-]
+#: ``{command: one-line help}``, in the order of ``dpra --help``.
+COMMANDS: dict[str, str] = {
+    "urdf": "write the open-tree URDF (SI units)",
+    "dk": "direct kinematics: actuators -> tool pose",
+    "ik": "inverse kinematics: tool pose -> actuators",
+    "clearance": "smallest distance between links, colliding pairs, joint-limit margins",
+    "jacobian": "the 6x6 Jacobian (tool twist -> actuator rates) at given actuators",
+    "statics": "actuator forces and motor torques for a tool wrench and payload",
+    "check": "run the closed-loop checks (exit 1 if any fails)",
+    "view": "show the robot in a meshcat viewer; write HTML or a PNG",
+    "simulate": "velocity-control simulation along the paper's straight path",
+    "workspace": "workspace volume, section, orientation ranges; Stewart comparison",
+    "sweep": "design sweep: workspace, conditioning, loads of many designs (local or Dask)",
+    "torques": "static and dynamic actuator forces and motor torques along the path (Fig. 15)",
+    "mjcf": "write the MuJoCo model (MJCF) with the five loops closed",
+    "bench": "time each step of the paper's Table 1, whole cycles and Pinocchio baselines",
+}

@@ -5,21 +5,21 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..options import add_params_options, emit_json, params_from_args, seed
+from ..options import add_params_options, params_from_args, seed
+from ..output import emit_json
 from ..progress import ProgressBar
 
+DESCRIPTION = (
+    "Medians over many calls at seeded random feasible configurations, in "
+    "microseconds, beside the paper's milliseconds; Pinocchio's closed-loop solve "
+    "(warm and cold) and Jacobian as baselines in the same run; batch direct "
+    "kinematics throughput. Takes about 20 s (--quick: a few seconds); a progress bar on "
+    "stderr shows how far it is."
+)
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``bench`` subcommand."""
-    parser = sub.add_parser(
-        "bench",
-        help="time each step of the paper's Table 1, whole cycles and Pinocchio baselines",
-        description="Medians over many calls at seeded random feasible configurations, in "
-        "microseconds, beside the paper's milliseconds; Pinocchio's closed-loop solve "
-        "(warm and cold) and Jacobian as baselines in the same run; batch direct "
-        "kinematics throughput. Takes about 20 s (--quick: a few seconds); a progress bar on "
-        "stderr shows how far it is.",
-    )
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra bench``."""
     parser.add_argument(
         "--quick", action="store_true", help="few repetitions: a smoke run of a few seconds"
     )
@@ -28,7 +28,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:

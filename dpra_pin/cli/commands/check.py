@@ -6,20 +6,20 @@ import argparse
 import sys
 
 from ...checks import DEFAULT_COND_THRESHOLD, MAX_CHECK_SAMPLES
-from ..options import add_params_options, count, emit_json, params_from_args, real, seed
+from ..options import add_params_options, count, params_from_args, real, seed
+from ..output import emit_json
 from ..progress import ProgressBar
 
+DESCRIPTION = (
+    "Compare the paper's direct kinematics, inverse kinematics and "
+    "Jacobians with Pinocchio's closed-loop model over seeded random feasible "
+    "samples; print the worst errors with their tolerances. Exit status 1 if any "
+    "check exceeds its tolerance."
+)
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``check`` subcommand."""
-    parser = sub.add_parser(
-        "check",
-        help="run the closed-loop checks (exit 1 if any fails)",
-        description="Compare the paper's direct kinematics, inverse kinematics and "
-        "Jacobians with Pinocchio's closed-loop model over seeded random feasible "
-        "samples; print the worst errors with their tolerances. Exit status 1 if any "
-        "check exceeds its tolerance.",
-    )
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra check``."""
     parser.add_argument(
         "--samples",
         type=count(1, MAX_CHECK_SAMPLES),
@@ -38,7 +38,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -10,26 +10,24 @@ from ..options import (
     actuators_from_args,
     add_actuators,
     add_params_options,
-    emit_json,
     params_from_args,
+)
+from ..output import emit_json
+
+DESCRIPTION = (
+    "Close the loops for the actuators (the paper's direct kinematics), "
+    "then report the smallest distance between two links that may not touch "
+    "(Pinocchio and coal; the SRDF's allowed contacts excluded) and that pair, the "
+    "colliding pairs, and the margin of every passive joint to its limit (rad, or m "
+    "for theta3), spherical-joint cones included. Negative margins are violations."
 )
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``clearance`` subcommand."""
-    parser = sub.add_parser(
-        "clearance",
-        help="smallest distance between links, colliding pairs, joint-limit margins",
-        description="Close the loops for the actuators (the paper's direct kinematics), "
-        "then report the smallest distance between two links that may not touch "
-        "(Pinocchio and coal; the SRDF's allowed contacts excluded) and that pair, the "
-        "colliding pairs, and the margin of every passive joint to its limit (rad, or m "
-        "for theta3), spherical-joint cones included. Negative margins are violations.",
-    )
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra clearance``."""
     add_actuators(parser)
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:

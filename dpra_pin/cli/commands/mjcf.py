@@ -9,20 +9,20 @@ from ...files import check_output_file
 from ...mjcf import MAX_TIMESTEP, MIN_TIMESTEP
 from ...validation import MAX_PAYLOAD
 from ..options import add_params_options, params_from_args, real
+from ..output import report_written
+
+DESCRIPTION = (
+    "MuJoCo's import of the generated URDF plus: sites at the leg tips, the "
+    "anchors and the tool (O6); the five loop closures as connect equalities between "
+    "them; the SRDF's allowed contacts as exclusions; the motors' rotor inertia as "
+    "armature; one actuator per actuated joint (position servos, ctrl = actuator value "
+    "in m or rad, or --actuators motor: ctrl = force in N or torque in N m); a keyframe "
+    "'home'. Needs the mujoco extra (pip install 'dpra_pin[mujoco]')."
+)
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``mjcf`` subcommand."""
-    parser = sub.add_parser(
-        "mjcf",
-        help="write the MuJoCo model (MJCF) with the five loops closed",
-        description="MuJoCo's import of the generated URDF plus: sites at the leg tips, the "
-        "anchors and the tool (O6); the five loop closures as connect equalities between "
-        "them; the SRDF's allowed contacts as exclusions; the motors' rotor inertia as "
-        "armature; one actuator per actuated joint (position servos, ctrl = actuator value "
-        "in m or rad, or --actuators motor: ctrl = force in N or torque in N m); a keyframe "
-        "'home'. Needs the mujoco extra (pip install 'dpra_pin[mujoco]').",
-    )
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra mjcf``."""
     parser.add_argument("-o", "--output", metavar="FILE", help="output file (default: stdout)")
     parser.add_argument(
         "--actuators",
@@ -45,7 +45,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"time step (s, {MIN_TIMESTEP:g} to {MAX_TIMESTEP:g}, default 0.001)",
     )
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -62,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     }
     if args.output:
         path = write_mjcf(args.output, params, **kwargs)
-        sys.stderr.write(f"wrote {path}\n")
+        report_written([path])
     else:
         sys.stdout.write(mjcf_string(params, **kwargs))
     return 0

@@ -7,7 +7,8 @@ import sys
 
 from ...control.velocity_control import MAX_PERIOD, MIN_PERIOD
 from ...files import check_output_dir, check_output_file
-from ..options import add_params_options, emit_json, params_from_args, real
+from ..options import add_params_options, params_from_args, real
+from ..output import emit_json, report_written
 from ..progress import ProgressBar
 
 _period_number = real(MIN_PERIOD, MAX_PERIOD, low_open=True, unit="s")
@@ -28,16 +29,16 @@ def _period(text: str) -> float | str:
         raise argparse.ArgumentTypeError(f"{exc} (a number of seconds, or 'measured')") from None
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``simulate`` subcommand."""
-    parser = sub.add_parser(
-        "simulate",
-        help="velocity-control simulation along the paper's straight path",
-        description="The control loop of the paper's Fig. 5 (direct kinematics, "
-        "Jacobian, actuator velocity commands, ideal velocity tracking) along the line "
-        "(-0.6, 0, 1.7) -> (0.6, 0, 1.7) m, R = I, 200 mm/s with 0.1 s ramps. Reports the "
-        "path deviation (distance of O6 from the line).",
-    )
+DESCRIPTION = (
+    "The control loop of the paper's Fig. 5 (direct kinematics, "
+    "Jacobian, actuator velocity commands, ideal velocity tracking) along the line "
+    "(-0.6, 0, 1.7) -> (0.6, 0, 1.7) m, R = I, 200 mm/s with 0.1 s ramps. Reports the "
+    "path deviation (distance of O6 from the line)."
+)
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra simulate``."""
     parser.add_argument(
         "--jacobian",
         choices=("full", "simplified"),
@@ -66,7 +67,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -97,8 +97,7 @@ def run(args: argparse.Namespace) -> int:
             own = {k: measure_cycle(params, k).median_s for k in ("full", "simplified")}
             bar(0.02)
             out["table"] = deviation_table(params, own, progress=bar.part(0.02, 1.0))
-    for path in written:
-        sys.stderr.write(f"wrote {path}\n")
+    report_written(written)
     if out["over_speed_limit"] or not out["within_limits"]:
         sys.stderr.write(
             "dpra simulate: warning: "

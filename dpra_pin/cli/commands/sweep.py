@@ -14,23 +14,23 @@ from ...files import check_output_dir, check_output_file
 from ...sweep.designs import MAX_DESIGNS
 from ...sweep.evaluation import MAX_POINTS
 from ...workspace.grid import MIN_STEP
-from ..options import add_params_options, count, emit_json, params_from_args, real, seed
+from ..options import add_params_options, count, params_from_args, real, seed
+from ..output import emit_json, report_written
+
+DESCRIPTION = (
+    "Evaluate a grid (--vary NAME=START:STOP:COUNT, repeatable) or a seeded "
+    "random sample (--samples N within the --vary ranges) of designs: positional "
+    "volume and orientational area and largest centred square (strokes only, with "
+    "joint limits, interference-free), median and worst condition number of J and "
+    "the median and worst leg motor torque for the paper's load case (300 N, 60 N m, "
+    "50 kg) at seeded workspace points. Writes a table (CSV, and Parquet with "
+    "pyarrow) as results arrive, and PNG plots. Runs on local worker processes (all "
+    "cores) or a Dask scheduler. SI units; 'wrote FILE' on stderr for each file."
+)
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``sweep`` subcommand."""
-    parser = sub.add_parser(
-        "sweep",
-        help="design sweep: workspace, conditioning, loads of many designs (local or Dask)",
-        description="Evaluate a grid (--vary NAME=START:STOP:COUNT, repeatable) or a seeded "
-        "random sample (--samples N within the --vary ranges) of designs: positional "
-        "volume and orientational area and largest centred square (strokes only, with "
-        "joint limits, interference-free), median and worst condition number of J and "
-        "the median and worst leg motor torque for the paper's load case (300 N, 60 N m, "
-        "50 kg) at seeded workspace points. Writes a table (CSV, and Parquet with "
-        "pyarrow) as results arrive, and PNG plots. Runs on local worker processes (all "
-        "cores) or a Dask scheduler. SI units; 'wrote FILE' on stderr for each file.",
-    )
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra sweep``."""
     parser.add_argument(
         "--vary",
         action="append",
@@ -116,7 +116,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def _designs(args: argparse.Namespace):
@@ -252,7 +251,7 @@ def _report(args, results, names, base, n_resumed, files, seconds) -> int:
                 "files": [str(f) for f in files],
             }
         )
-        _wrote(files)
+        report_written(files)
         return 0
     n = len(results)
     lines = [f"{n} designs ({n_resumed} from the table, {len(failed)} failed) in {seconds:.1f} s"]
@@ -279,18 +278,13 @@ def _report(args, results, names, base, n_resumed, files, seconds) -> int:
     for k, e in effects.items():
         lines.append(f"  {k:48s} " + "  ".join(f"{name} {_percent(v)}" for name, v in e.items()))
     sys.stdout.write("\n".join(lines) + "\n")
-    _wrote(files)
+    report_written(files)
     return 0
 
 
 def _percent(v: float) -> str:
     """``v`` as a percentage, or ``n/a`` (no successful design to compare)."""
     return f"{100 * v:6.1f} %" if math.isfinite(v) else "   n/a  "
-
-
-def _wrote(files) -> None:
-    for f in files:
-        sys.stderr.write(f"wrote {f}\n")
 
 
 def _bench(args, base, settings, designs) -> int:

@@ -17,11 +17,20 @@ from ...control.velocity_control import (
 from ...errors import InputError
 from ...files import check_output_dir
 from ...params import ACTUATOR_NAMES
-from ..options import add_load_options, add_params_options, count, emit_json, params_from_args, real
+from ..options import add_load_options, add_params_options, count, params_from_args, real
+from ..output import emit_json, report_written
+
+DESCRIPTION = (
+    "Along the velocity-control path (straight line, trapezoidal speed "
+    "profile, R = I; or an actuator trajectory from `dpra simulate --csv`), at a fixed "
+    "number of instants: the static loads (statics) and the dynamic ones (closed-loop "
+    "inverse dynamics with the payload's and the motors' rotor inertia), as actuator "
+    "forces and motor torques. Default load case: the paper's 300 N, 60 N m, 50 kg."
+)
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``torques`` subcommand."""
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra torques``."""
     from ...mechanics.torques import (
         DEFAULT_POINTS,
         MAX_POINTS,
@@ -29,15 +38,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     from ...paper import LOAD_CASE
 
-    parser = sub.add_parser(
-        "torques",
-        help="static and dynamic actuator forces and motor torques along the path (Fig. 15)",
-        description="Along the velocity-control path (straight line, trapezoidal speed "
-        "profile, R = I; or an actuator trajectory from `dpra simulate --csv`), at a fixed "
-        "number of instants: the static loads (statics) and the dynamic ones (closed-loop "
-        "inverse dynamics with the payload's and the motors' rotor inertia), as actuator "
-        "forces and motor torques. Default load case: the paper's 300 N, 60 N m, 50 kg.",
-    )
     parser.add_argument(
         "--speed",
         type=real(MIN_SPEED, MAX_SPEED, unit="m/s"),
@@ -85,7 +85,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def _path(args: argparse.Namespace):
@@ -132,8 +131,7 @@ def run(args: argparse.Namespace) -> int:
         emit_json(out)
     else:
         sys.stdout.write(_table(out) + "\n")
-    for path in written:
-        sys.stderr.write(f"wrote {path}\n")
+    report_written(written)
     return 0
 
 

@@ -8,19 +8,18 @@ import sys
 from ...files import check_output_file
 from ...model.description import urdf_string, write_urdf
 from ..options import add_params_options, params_from_args
+from ..output import report_written
+
+DESCRIPTION = (
+    "Generate the open-tree URDF from the xacro description and the "
+    "parameters; the five spherical joints are the loop cuts listed in closures.yaml."
+)
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``urdf`` subcommand."""
-    parser = sub.add_parser(
-        "urdf",
-        help="write the open-tree URDF (SI units)",
-        description="Generate the open-tree URDF from the xacro description and the "
-        "parameters; the five spherical joints are the loop cuts listed in closures.yaml.",
-    )
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra urdf``."""
     parser.add_argument("-o", "--output", metavar="FILE", help="output file (default: stdout)")
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -30,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     params = params_from_args(args)
     if args.output:
         path = write_urdf(args.output, params)
-        sys.stderr.write(f"wrote {path}\n")
+        report_written([path])
     else:
         sys.stdout.write(urdf_string(params))
     return 0

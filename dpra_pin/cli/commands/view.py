@@ -19,23 +19,24 @@ from ..options import (
     params_from_args,
     real,
 )
+from ..output import report_written
 from ..progress import ProgressBar
 
 #: Time step of ``--animate`` when neither ``--dt`` nor a ``t`` column gives one, s.
 DEFAULT_DT = 0.05
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``view`` subcommand."""
-    parser = sub.add_parser(
-        "view",
-        help="show the robot in a meshcat viewer; write HTML or a PNG",
-        description="Start a meshcat server on 127.0.0.1, display the DPRA in the "
-        "closed-loop configuration of the given actuators (or pose; default: home), print "
-        "the viewer URL and serve until Ctrl-C; links in collision are drawn red. With "
-        "--html, --screenshot or --no-wait: write the files (wrote FILE on stderr) and "
-        "exit, printing no URL (the server stops with the command). SI units (m, rad).",
-    )
+DESCRIPTION = (
+    "Start a meshcat server on 127.0.0.1, display the DPRA in the "
+    "closed-loop configuration of the given actuators (or pose; default: home), print "
+    "the viewer URL and serve until Ctrl-C; links in collision are drawn red. With "
+    "--html, --screenshot or --no-wait: write the files (wrote FILE on stderr) and "
+    "exit, printing no URL (the server stops with the command). SI units (m, rad)."
+)
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra view``."""
     where = parser.add_mutually_exclusive_group()
     add_actuators(where, "--actuators")
     where.add_argument(
@@ -96,7 +97,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="build the scene, write the files asked for and exit (no server is kept)",
     )
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def _pose_configuration(dm, pose_values):
@@ -180,10 +180,10 @@ def run(args: argparse.Namespace) -> int:
         if not serving:
             html = dv.static_html() if args.html or args.screenshot else None
             if args.html:
-                sys.stderr.write(f"wrote {atomic_write(args.html, html, '--html')}\n")
+                report_written([atomic_write(args.html, html, "--html")])
             if args.screenshot:
                 path = dv.screenshot(args.screenshot, html=html, size=tuple(args.size))
-                sys.stderr.write(f"wrote {path}\n")
+                report_written([path])
             return 0
         sys.stdout.write(dv.url + "\n")
         sys.stdout.flush()

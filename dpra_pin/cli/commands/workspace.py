@@ -17,7 +17,8 @@ from ...workspace.grid import (
     MIN_SECTION_STEP,
     MIN_STEP,
 )
-from ..options import add_params_options, emit_json, number, params_from_args, real
+from ..options import add_params_options, number, params_from_args, real
+from ..output import emit_json, report_written
 from ..progress import ProgressBar
 
 #: Most voxels a run sweeps without --allow-long (each of the two sweeps, DPRA and
@@ -25,20 +26,20 @@ from ..progress import ProgressBar
 MAX_QUICK_VOXELS = 30_000_000
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``workspace`` subcommand."""
-    parser = sub.add_parser(
-        "workspace",
-        help="workspace volume, section, orientation ranges; Stewart comparison",
-        description="The DPRA's positional workspace (Platform-1 centres O3 reachable with "
-        "L1..L3 in their strokes: volume by voxel counting, the section at height z, "
-        "height and width), its orientational workspace (theta4, theta5 with L4, L5 in "
-        "their strokes) and the same for a Stewart platform with the DPRA's leg "
-        "parameters (paper, section 5). Each is reported with strokes only, with every "
-        "joint limit (universal joints, spherical-joint cones, central axis) and "
-        "interference-free (limits and no collision among the links, the paper's "
-        "definition). SI units.",
-    )
+DESCRIPTION = (
+    "The DPRA's positional workspace (Platform-1 centres O3 reachable with "
+    "L1..L3 in their strokes: volume by voxel counting, the section at height z, "
+    "height and width), its orientational workspace (theta4, theta5 with L4, L5 in "
+    "their strokes) and the same for a Stewart platform with the DPRA's leg "
+    "parameters (paper, section 5). Each is reported with strokes only, with every "
+    "joint limit (universal joints, spherical-joint cones, central axis) and "
+    "interference-free (limits and no collision among the links, the paper's "
+    "definition). SI units."
+)
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra workspace``."""
     parser.add_argument(
         "--step",
         type=real(MIN_STEP, MAX_STEP, unit="m"),
@@ -92,7 +93,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
-    parser.set_defaults(func=run)
 
 
 def _pair(pair) -> list[float] | None:
@@ -233,8 +233,7 @@ def run(args: argparse.Namespace) -> int:
                 progress=bar,
             )
         out["plots"] = [str(p) for p in written]
-        for path in written:
-            sys.stderr.write(f"wrote {path}\n")
+        report_written(written)
     out["total_time_s"] = time.perf_counter() - t0
     if args.json:
         emit_json(out)

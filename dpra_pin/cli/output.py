@@ -1,0 +1,66 @@
+"""What the commands print: strict JSON, human tables in SI with mm and degrees beside,
+and the ``wrote FILE`` line of each file written (on stderr)."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Iterable, Sequence
+
+from ..errors import NumericalError
+
+__all__ = ["emit_json", "joint_lines", "report_written"]
+
+#: The coordinates that are lengths (m), printed with mm beside; the others are angles.
+_LENGTHS = ("theta3", "L1", "L2", "L3", "L4", "L5")
+
+
+def emit_json(data: object) -> None:
+    """Write ``data`` as JSON to stdout: strict JSON, never NaN or Infinity.
+
+    Raises:
+        NumericalError: Some value is not finite (the first one is named by its key).
+    """
+    try:
+        text = json.dumps(data, indent=2, allow_nan=False)
+    except ValueError:
+        raise NumericalError(
+            "JSON output",
+            f"{_first_non_finite(data, '') or 'a value'} is not finite (no NaN or inf in JSON)",
+        ) from None
+    sys.stdout.write(text + "\n")
+
+
+def _first_non_finite(data: object, path: str) -> str:
+    """The key path of the first non-finite float in ``data`` (``""`` if none)."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return path or "a value"
+    if isinstance(data, dict):
+        items = data.items()
+    elif isinstance(data, (list, tuple)):
+        items = enumerate(data)
+    else:
+        return ""
+    for key, value in items:
+        found = _first_non_finite(value, f"{path}.{key}" if path else str(key))
+        if found:
+            return found
+    return ""
+
+
+def joint_lines(names: Sequence[str], values: Sequence[float]) -> list[str]:
+    """One line per coordinate: m with mm beside, or rad with degrees beside."""
+    out = []
+    for name, v in zip(names, values, strict=True):
+        if name in _LENGTHS:
+            out.append(f"  {name:<7} {v: .9f} m    ({v * 1e3: .3f} mm)")
+        else:
+            out.append(f"  {name:<7} {v: .9f} rad  ({math.degrees(v): .4f} deg)")
+    return out
+
+
+def report_written(paths: Iterable[object]) -> None:
+    """``wrote FILE`` on stderr for each file written."""
+    for path in paths:
+        sys.stderr.write(f"wrote {path}\n")
