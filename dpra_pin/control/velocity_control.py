@@ -31,7 +31,7 @@ from ..kinematics import (
     leg_joints_batch,
 )
 from ..kinematics.joints import CENTRAL_JOINTS, LEG_JOINTS
-from ..kinematics.limits import LIMIT_NAMES, limit_margins
+from ..kinematics.limits import LIMIT_NAMES, compute_limit_margins
 from ..paper import PATH, PERIODS
 from ..params import ACTUATOR_NAMES, Params
 from ..validation import (
@@ -249,7 +249,7 @@ class SimulationResult:
     def limit_margins(self) -> np.ndarray:
         """Margins of every joint limit at each t_k, (N+1, 26) (:mod:`.kinematics.limits`)."""
         th = self.central_joints
-        return limit_margins(self.params, th, leg_joints_batch(self.params, th))
+        return compute_limit_margins(self.params, th, leg_joints_batch(self.params, th))
 
     def summary(self) -> dict:
         """JSON-ready figures of the run, SI (the units are in ``units``)."""

@@ -33,7 +33,7 @@ from ..validation import (
 )
 from .constraints import FIRST, SECOND, Mechanism
 from .geometry import KinematicConstants, constants, leg_joints, tool_pose
-from .limits import LimitReport, check_limits
+from .limits import LimitReport, limit_report
 from .newton import (
     DEFAULT_FTOL,
     DEFAULT_MAX_ITER,
@@ -248,7 +248,7 @@ class DirectKinematicsResult:
         """The :class:`~dpra_pin.kinematics.limits.LimitReport` of the solution (built lazily)."""
         r = self._limits
         if r is None:
-            r = self._limits = check_limits(self._params, self.central_joints, self.leg_joints)
+            r = self._limits = limit_report(self._params, self.central_joints, self.leg_joints)
         return r
 
     @property

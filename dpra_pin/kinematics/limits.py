@@ -34,7 +34,11 @@ __all__ = [
     "PASSIVE_LIMIT_NAMES",
     "LimitReport",
     "check_limits",
+    "compute_limit_margins",
+    "compute_within_limits",
+    "cone_angles",
     "limit_margins",
+    "limit_report",
     "spherical_cone_angles",
     "within_limits",
 ]
@@ -79,7 +83,11 @@ def spherical_cone_angles(params: Params, central: object, legs: object) -> np.n
     Returns:
         Shape (..., 5), rad, in ``[0, pi]``.
     """
-    c, g = _arrays(central, legs)
+    return cone_angles(*_arrays(central, legs))
+
+
+def cone_angles(c: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """:func:`spherical_cone_angles` of checked arrays (..., 6) and (..., 5, 3)."""
     t1, t2, t4, t5 = c[..., 0:1], c[..., 1:2], c[..., 3:4], c[..., 4:5]
     u1, u2 = g[..., 0], g[..., 1]
     su2, cu2 = np.sin(u2), np.cos(u2)
@@ -100,8 +108,12 @@ def limit_margins(params: Params, central: object, legs: object) -> np.ndarray:
     Returns:
         Shape (..., 26): rad, or m for ``theta3`` and the strokes; negative outside.
     """
+    return compute_limit_margins(params, *_arrays(central, legs))
+
+
+def compute_limit_margins(params: Params, c: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """:func:`limit_margins` of checked arrays: central (..., 6), legs (..., 5, 3)."""
     p = params
-    c, g = _arrays(central, legs)
     out = np.empty((*c.shape[:-1], len(LIMIT_NAMES)))
     out[..., 0] = p.theta12_limit - np.abs(c[..., 0])
     out[..., 1] = p.theta12_limit - np.abs(c[..., 1])
@@ -115,7 +127,7 @@ def limit_margins(params: Params, central: object, legs: object) -> np.ndarray:
     low, high = p.stroke_low[:5], p.stroke_high[:5]
     legs_m[..., 2] = np.minimum(g[..., 2] - low, high - g[..., 2])
     cone = np.array([p.sph13_cone_limit] * 3 + [p.sph45_cone_limit] * 2)
-    legs_m[..., 3] = cone - spherical_cone_angles(p, c, g)
+    legs_m[..., 3] = cone - cone_angles(c, g)
     return out
 
 
@@ -129,6 +141,11 @@ def within_limits(
     """
     ok = np.all(limit_margins(params, central, legs) >= -tol, axis=-1)
     return bool(ok) if np.ndim(ok) == 0 else ok
+
+
+def compute_within_limits(params: Params, c: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """:func:`within_limits` of checked batch arrays (N, 6), (N, 5, 3): a mask (N,)."""
+    return np.all(compute_limit_margins(params, c, g) >= -LIMIT_TOLERANCE, axis=-1)
 
 
 @dataclass(frozen=True)
@@ -153,9 +170,15 @@ class LimitReport:
 
 def check_limits(params: Params, central: object, legs: object) -> LimitReport:
     """The :class:`LimitReport` of one configuration (central (6,), legs (5, 3))."""
-    m = limit_margins(params, central, legs)
-    if m.ndim != 1:
+    c, g = _arrays(central, legs)
+    if c.ndim != 1:
         raise InputError("central", central, "check_limits takes one configuration")
+    return limit_report(params, c, g)
+
+
+def limit_report(params: Params, c: np.ndarray, g: np.ndarray) -> LimitReport:
+    """:func:`check_limits` of checked arrays (6,) and (5, 3)."""
+    m = compute_limit_margins(params, c, g)
     margins = {n: float(v) for n, v in zip(LIMIT_NAMES, m, strict=True)}
     bad = sorted((v, n) for n, v in margins.items() if v < -LIMIT_TOLERANCE)
     return LimitReport(margins, not bad, tuple(n for _, n in bad))

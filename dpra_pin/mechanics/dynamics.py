@@ -15,6 +15,7 @@ on the motor side, without losses.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -104,14 +105,26 @@ def inverse_dynamics(
 
 
 def compute_inverse_dynamics(
-    dyn: ClosedLoopDynamics, ws: DynamicsWorkspace, state: ClosedLoopState, wrench: np.ndarray
+    dyn: ClosedLoopDynamics,
+    ws: DynamicsWorkspace,
+    state: ClosedLoopState,
+    wrench: np.ndarray,
+    *,
+    at_rest: bool = False,
 ) -> InverseDynamicsResult:
     """:func:`inverse_dynamics` for checked inputs (``wrench`` the (6,) ``(f, m)``).
+
+    With ``at_rest`` the statics at the configuration of ``state``: the same solve with
+    ``dq = ddq = 0``, so ``rnea(q, 0, 0) = g(q)`` (the payload's weight included), the
+    loads that :func:`dpra_pin.static_forces` gives there.
 
     Raises:
         SingularityError: ``[S^T K^T]`` singular.
         NumericalError: Loads that are not finite.
     """
+    if at_rest:
+        zero = np.zeros(dyn.model.nv)
+        state = dataclasses.replace(state, dq=zero, ddq=zero, da=zero[:6], dda=zero[:6])
     model, dm = dyn.model, dyn.dm
     tau = np.array(pin.rnea(model, ws.data, state.q, state.dq, state.ddq))
     x = actuator_loads(state.K, state.J_tool, tau, wrench, dm.actuated_idx, DEFAULT_THRESHOLD)

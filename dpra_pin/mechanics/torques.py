@@ -32,7 +32,7 @@ import pinocchio as pin
 from ..control.velocity_control import MAX_SPEED, MIN_SPEED, LinePath, WorkspaceExitError
 from ..errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
 from ..files import atomic_write, check_output_dir
-from ..kinematics.limits import check_limits
+from ..kinematics.limits import limit_report
 from ..model.robot import DpraModel
 from ..paper import LOAD_CASE, MAX_MOTOR_TORQUE
 from ..params import ACTUATOR_NAMES, Params
@@ -53,7 +53,6 @@ from .drives import drive_use
 from .dynamic_model import ClosedLoopDynamics, DynamicsWorkspace, build_dynamics
 from .dynamics import compute_inverse_dynamics
 from .motion import ClosedLoopState, compute_closed_loop_state, compute_tool_state
-from .statics import compute_static_forces
 
 __all__ = [
     "DEFAULT_POINTS",
@@ -151,7 +150,7 @@ class TorqueProfile:
 
 def _check_limits_at(dm: DpraModel, q: np.ndarray, t: float, position: np.ndarray) -> None:
     """Refuse a point beyond a passive joint limit (the strokes are checked by the IK)."""
-    report = check_limits(dm.params, q[dm.central_idx], q[dm.leg_idx])
+    report = limit_report(dm.params, q[dm.central_idx], q[dm.leg_idx])
     if not report.within_limits:
         names = ", ".join(report.violations)
         where = ", ".join(f"{x:.4f}" for x in position)
@@ -176,14 +175,10 @@ def _check_speeds(dm: DpraModel, times: np.ndarray, rates: np.ndarray, speed: fl
 
 
 def _loads(
-    dyn: ClosedLoopDynamics,
-    ws: DynamicsWorkspace,
-    data: pin.Data,
-    cdatas: list,
-    state: ClosedLoopState,
-    wrench: np.ndarray,
+    dyn: ClosedLoopDynamics, ws: DynamicsWorkspace, state: ClosedLoopState, wrench: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    s = compute_static_forces(dyn.dm, data, cdatas, state.q, wrench, dyn.payload)
+    """Static loads (the inverse dynamics at rest) and dynamic ones at a state."""
+    s = compute_inverse_dynamics(dyn, ws, state, wrench, at_rest=True)
     d = compute_inverse_dynamics(dyn, ws, state, wrench)
     return s.tau_a, s.motor_torques, d.tau_a, d.motor_torques
 
@@ -234,7 +229,6 @@ def compute_torques_along_path(
     """
     dyn = build_dynamics(dm, payload)
     ws = dyn.create_workspace()
-    data, cdatas = dm.create_data()
     times = np.linspace(0.0, path.duration, points)
     h = 1e-7 * path.duration
     ahead = np.minimum(times + h, path.duration)
@@ -263,7 +257,7 @@ def compute_torques_along_path(
     rates = np.array([st.da for st in states])
     _check_speeds(dm, times, rates, path.speed)
     with collect_condition_warnings("along the path"):
-        loads = [_loads(dyn, ws, data, cdatas, st, wrench) for st in states]
+        loads = [_loads(dyn, ws, st, wrench) for st in states]
     return _profile(dm, times, states, loads, path.speed, wrench, payload, "path")
 
 
@@ -349,7 +343,6 @@ def compute_torques_along_trajectory(
     rows = np.unique(np.linspace(0, t.size - 1, points).round().astype(int))
     dyn = build_dynamics(dm, payload)
     ws = dyn.create_workspace()
-    data, cdatas = dm.create_data()
     states = []
     for k in rows:
         st = compute_closed_loop_state(dyn, ws, A[k], dA[k], ddA[k])
@@ -371,7 +364,7 @@ def compute_torques_along_trajectory(
     rates = np.array([st.da for st in states])
     _check_speeds(dm, sample_t, rates, peak * scale)
     with collect_condition_warnings("along the trajectory"):
-        loads = [_loads(dyn, ws, data, cdatas, st, wrench) for st in states]
+        loads = [_loads(dyn, ws, st, wrench) for st in states]
     return _profile(dm, sample_t, states, loads, peak * scale, wrench, payload, source)
 
 

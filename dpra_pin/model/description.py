@@ -27,6 +27,7 @@ __all__ = [
     "ClosureSpec",
     "closures_path",
     "load_closures",
+    "render_urdf",
     "srdf_path",
     "srdf_string",
     "urdf_string",
@@ -103,7 +104,12 @@ def load_closures() -> ClosureSpec:
 
 
 @functools.lru_cache(maxsize=16)
-def _urdf_cached(params: Params) -> str:
+def render_urdf(params: Params) -> str:
+    """:func:`urdf_string` for checked parameters: xacro run once per design (cached).
+
+    Raises:
+        ParameterError: xacro failed on these values.
+    """
     import xacro
 
     with tempfile.TemporaryDirectory(prefix="dpra_") as tmp:
@@ -134,7 +140,7 @@ def urdf_string(params: Params | None = None) -> str:
         params: Design parameters; ``None`` uses the packaged defaults.
     """
     params = check_params(params if params is not None else load_params())
-    return _urdf_cached(params)
+    return render_urdf(params)
 
 
 def write_urdf(path: str | Path, params: Params | None = None) -> Path:

@@ -19,7 +19,7 @@ from ..errors import InputError, InputTypeError
 from ..kinematics.joints import CENTRAL_JOINTS, LEG_JOINTS
 from ..params import Params, load_params
 from ..validation import MAX_ANGLE, as_vector, check_params, real_array
-from .description import ClosureSpec, load_closures, srdf_string, urdf_string
+from .description import ClosureSpec, load_closures, render_urdf, srdf_string
 
 __all__ = ["DpraModel", "check_model", "load"]
 
@@ -184,7 +184,7 @@ def load(params: Params | None = None) -> DpraModel:
         A :class:`DpraModel`.
     """
     params = check_params(params if params is not None else load_params())
-    urdf = urdf_string(params)
+    urdf = render_urdf(params)
     model = pin.buildModelFromXML(urdf)
     visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
     collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)

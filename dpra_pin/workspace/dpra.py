@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics import leg_joints_batch, leg_lengths_batch
-from ..kinematics.limits import within_limits
+from ..kinematics.limits import compute_within_limits
 from ..model.collision import BatchCollision
 from ..params import Params
 from ..validation import as_matrix, as_vector, check_bool, check_params, check_real
@@ -145,7 +145,7 @@ def compute_positional_masks(
     ok = np.all((params.L13_min <= L) & (params.L13_max >= L) & (np.abs(u2) < _HALF_PI), axis=1)
     out[idx, 0] = ok
     idx, theta, legs = idx[ok], theta[ok], legs[ok]
-    lim = within_limits(params, theta, legs)
+    lim = compute_within_limits(params, theta, legs)
     out[idx, 1] = lim
     if collision is not None:
         q = collision.dm.configuration(theta[lim], legs[lim])
@@ -272,7 +272,7 @@ def _orientational_masks(params: Params, t123, step: float, collision):
     L[~positive] = np.nan
     strokes = np.all(positive & (params.L45_min <= L) & (params.L45_max >= L), axis=0)
     limits = strokes.copy()
-    limits[strokes] = within_limits(params, theta[strokes], legs[strokes])
+    limits[strokes] = compute_within_limits(params, theta[strokes], legs[strokes])
     free = None
     if collision is not None:
         free = limits.copy()

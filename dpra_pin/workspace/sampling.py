@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import InputError, SamplingError
 from ..kinematics import leg_joints_batch
-from ..kinematics.limits import within_limits
+from ..kinematics.limits import compute_within_limits
 from ..model.collision import BatchCollision
 from ..params import Params
 
@@ -59,7 +59,7 @@ def sample_central_joints(
     while drawn < budget:
         theta = rng.uniform(low, high, size=(batch, 6))
         legs = leg_joints_batch(p, theta)
-        ok = within_limits(p, theta, legs)
+        ok = compute_within_limits(p, theta, legs)
         if collision is not None and ok.any():
             q = collision.dm.configuration(theta[ok], legs[ok])
             ok[ok] = collision.collision_free(q)
