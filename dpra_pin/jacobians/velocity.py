@@ -6,13 +6,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics.geometry import constants, leg_length, leg_vectors
+from ..kinematics.geometry import KinematicConstants, constants, leg_length, leg_vectors
 from ..kinematics.xp import SCALAR
 from ..params import Params
 from ..validation import DEFAULT_THRESHOLD, theta_list
 from .central import central_inverse
 
-__all__ = ["JACOBIAN_KINDS", "velocity_jacobian"]
+__all__ = ["JACOBIAN_KINDS", "compute_velocity_jacobian", "velocity_jacobian"]
 
 #: The ``kind`` arguments: the paper's full Jacobian (Eq. 28) or the simplified one (28').
 JACOBIAN_KINDS = ("full", "simplified")
@@ -69,13 +69,24 @@ def velocity_jacobian(
     """
     if kind not in JACOBIAN_KINDS:
         raise InputError("kind", kind, "must be 'full' or 'simplified'")
-    k = constants(params)
-    t = theta_list(theta)
+    return compute_velocity_jacobian(
+        constants(params), theta_list(theta), kind == "full", threshold
+    )
+
+
+def compute_velocity_jacobian(
+    k: KinematicConstants, t: list, full: bool = True, threshold: float = DEFAULT_THRESHOLD
+) -> np.ndarray:
+    """:func:`velocity_jacobian` for checked central joints ``t`` (six floats) and the
+    constants ``k`` of the parameters; ``full`` is Eq. 28, else Eq. 28'.
+
+    Raises:
+        SingularityError: ``J_c`` is singular or too ill-conditioned.
+    """
     q, _, X = central_inverse(k, t, threshold)
     c1, s1, c2, s2, _, _, c5, s5, _, _, _ = q
     X1, X2, X3, X4, X5, X6 = X
     cp = k.cp
-    full = kind == "full"
     out: list = []
     add = out.extend
     # per leg i: n = the iS_3 direction in its U-joint's frame, then the row n . iJ_c

@@ -320,5 +320,5 @@ def compute_tool_state(
         SingularityError: A singular configuration.
     """
     theta = inverse_kinematics(dyn.params, pose).central_joints
-    q = dyn.dm.configuration(theta, leg_joints(dyn.params, theta))
+    q = dyn.dm.assemble(theta, leg_joints(dyn.params, theta))
     return compute_state(dyn, ws, q, twist=twist, accel=acceleration, threshold=threshold)

@@ -301,7 +301,7 @@ class LoadCaseResult:
 def _path_configuration(dm: DpraModel, pose: pin.SE3) -> np.ndarray:
     """The closed configuration ``q`` at a tool pose, by the closed-form inverse kinematics."""
     theta = inverse_kinematics(dm.params, pose).central_joints
-    return dm.configuration(theta, leg_joints(dm.params, theta))
+    return dm.assemble(theta, leg_joints(dm.params, theta))
 
 
 def load_case_along_path(

@@ -414,6 +414,10 @@ class BatchCollision:
         qv = real_array(q, "q", f"an (N, {self.dm.model.nq}) array")
         if qv.ndim != 2 or qv.shape[1] != self.dm.model.nq or not np.all(np.abs(qv) <= MAX_ANGLE):
             raise InputError("q", q, f"must be finite, of shape (N, {self.dm.model.nq})")
+        return self.compute_link_distances(qv, cutoff)
+
+    def compute_link_distances(self, qv: np.ndarray, cutoff: float = math.inf) -> np.ndarray:
+        """:meth:`link_distances` of checked configurations, a finite float array (N, nq)."""
         R, p = self.joint_placements(qv)
         # a pair whose relative placement no varying coordinate changes is computed once
         moving = self._path[:, np.ptp(qv, axis=0) > 0].any(axis=1)
@@ -505,3 +509,7 @@ class BatchCollision:
         Uses ``cutoff = margin``, so only the pairs that come close are computed exactly.
         """
         return self.link_distances(q, cutoff=margin).min(axis=1) > margin
+
+    def compute_collision_free(self, qv: np.ndarray, margin: float = 0.0) -> np.ndarray:
+        """:meth:`collision_free` of checked configurations (N, nq)."""
+        return self.compute_link_distances(qv, cutoff=margin).min(axis=1) > margin

@@ -68,5 +68,5 @@ def home_configuration(dm: DpraModel | None = None) -> ClosedLoopSolution:
     """
     dm = check_model(dm if dm is not None else load())
     theta = home_central_joints(dm.params)
-    q = dm.configuration(theta, leg_joints(dm.params, theta))
+    q = dm.assemble(theta, leg_joints(dm.params, theta))
     return ClosedLoopSolution(q=q, iterations=0, residual=float(closure_distances(dm, q).max()))

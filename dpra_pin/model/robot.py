@@ -91,6 +91,10 @@ class DpraModel:
                 f"expected central (..., 6) and legs (..., 5, 3), got {central.shape} and "
                 f"{legs.shape}",
             )
+        return self.assemble(central, legs)
+
+    def assemble(self, central: np.ndarray, legs: np.ndarray) -> np.ndarray:
+        """:meth:`configuration` of checked float arrays (..., 6) and (..., 5, 3)."""
         q = np.empty((*central.shape[:-1], self.model.nq))
         q[..., self.central_idx] = central
         q[..., self.leg_idx.ravel()] = legs.reshape(*legs.shape[:-2], 15)

@@ -59,8 +59,9 @@ from importlib.metadata import version
 import numpy as np
 
 from ..errors import DpraError, SingularityError
-from ..jacobians.velocity import velocity_jacobian
+from ..jacobians.velocity import compute_velocity_jacobian
 from ..kinematics import leg_joints_batch
+from ..kinematics.geometry import constants
 from ..mechanics.drives import motor_torques
 from ..mechanics.statics import compute_static_forces, worst_case_loads
 from ..model.collision import BatchCollision
@@ -304,10 +305,11 @@ def design_metrics(
         out[f"orientational_area{suffix}_rad2"] = orient.area
         out[f"orientational_half_square{suffix}_rad"] = orient.half_square
     theta = design_points(params, settings, collision)
+    k = constants(params)
     conds = []
-    for th in theta:
+    for th in theta.tolist():
         try:
-            conds.append(_cond(velocity_jacobian(params, th, threshold=math.inf)))
+            conds.append(_cond(compute_velocity_jacobian(k, th, threshold=math.inf)))
         except SingularityError:
             conds.append(math.inf)
     out["jacobian_cond_median"] = float(np.median(conds))
@@ -315,7 +317,7 @@ def design_metrics(
     data, cdatas = dm.create_data()
     torques = []
     at_rest = np.zeros(6)
-    for q in dm.configuration(theta, leg_joints_batch(params, theta)):
+    for q in dm.assemble(theta, leg_joints_batch(params, theta)):
         try:
             s = compute_static_forces(dm, data, cdatas, q, at_rest, settings.payload)
         except SingularityError:

@@ -148,8 +148,8 @@ def compute_positional_masks(
     lim = compute_within_limits(params, theta, legs)
     out[idx, 1] = lim
     if collision is not None:
-        q = collision.dm.configuration(theta[lim], legs[lim])
-        out[idx[lim], 2] = collision.collision_free(q) if q.shape[0] else False
+        q = collision.dm.assemble(theta[lim], legs[lim])
+        out[idx[lim], 2] = collision.compute_collision_free(q) if q.shape[0] else False
     return out
 
 
@@ -277,8 +277,8 @@ def _orientational_masks(params: Params, t123, step: float, collision):
     if collision is not None:
         free = limits.copy()
         if free.any():
-            q = collision.dm.configuration(theta[free], legs[free])
-            free[free] = collision.collision_free(q)
+            q = collision.dm.assemble(theta[free], legs[free])
+            free[free] = collision.compute_collision_free(q)
     return t123, step, c, A.shape, L, (strokes, limits, free)
 
 

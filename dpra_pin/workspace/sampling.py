@@ -61,8 +61,8 @@ def sample_central_joints(
         legs = leg_joints_batch(p, theta)
         ok = compute_within_limits(p, theta, legs)
         if collision is not None and ok.any():
-            q = collision.dm.configuration(theta[ok], legs[ok])
-            ok[ok] = collision.collision_free(q)
+            q = collision.dm.assemble(theta[ok], legs[ok])
+            ok[ok] = collision.compute_collision_free(q)
         drawn += batch
         out.append(theta[ok])
         count += int(ok.sum())

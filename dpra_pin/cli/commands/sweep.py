@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
 import math
 import sys
-import time
 from pathlib import Path
 
+from ...benchmark.throughput import benchmark_sweep, format_benchmark
 from ...errors import InputError
-from ...files import check_output_dir, check_output_file
-from ...sweep.designs import MAX_DESIGNS
-from ...sweep.evaluation import MAX_POINTS
+from ...paper import LOAD_CASE
+from ...sweep import MAX_DESIGNS, MAX_POINTS, SweepSettings, VaryRange, dask_available
+from ...sweep.designs import design_grid, design_samples
+from ...sweep.job import SweepJob, run_job
 from ...workspace.grid import MIN_STEP
 from ..options import add_params_options, count, params_from_args, real, seed
 from ..output import emit_json, report_written
@@ -22,9 +22,10 @@ DESCRIPTION = (
     "random sample (--samples N within the --vary ranges) of designs: positional "
     "volume and orientational area and largest centred square (strokes only, with "
     "joint limits, interference-free), median and worst condition number of J and "
-    "the median and worst leg motor torque for the paper's load case (300 N, 60 N m, "
-    "50 kg) at seeded workspace points. Writes a table (CSV, and Parquet with "
-    "pyarrow) as results arrive, and PNG plots. Runs on local worker processes (all "
+    "the median and worst leg motor torque for the paper's load case "
+    f"({LOAD_CASE.force:g} N, {LOAD_CASE.moment:g} N m, {LOAD_CASE.payload:g} kg) at seeded "
+    "workspace points. Writes a table (CSV, and Parquet with pyarrow) as results arrive, "
+    "and PNG plots. Runs on local worker processes (all "
     "cores) or a Dask scheduler. SI units; 'wrote FILE' on stderr for each file."
 )
 
@@ -119,8 +120,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def _designs(args: argparse.Namespace):
-    from ...sweep.designs import VaryRange, design_grid, design_samples
-
     if not args.vary:
         raise InputError("--vary", None, "give at least one NAME=START:STOP:COUNT")
     sample = args.samples is not None
@@ -146,11 +145,7 @@ def _design_json(r) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sweep (or its benchmark) and report."""
-    from ... import sweep as sw
-    from ...sweep import table as tb
-
-    t0 = time.perf_counter()
-    settings = sw.SweepSettings(
+    settings = SweepSettings(
         step=args.step,
         angle_step=args.angle_step,
         points=args.points,
@@ -158,108 +153,71 @@ def run(args: argparse.Namespace) -> int:
         interference=not args.no_interference,
     )
     ranges, designs = _designs(args)
-    names = [r.name for r in ranges]
     base = params_from_args(args)
-    if args.repeats < 1:
-        raise InputError("--repeats", args.repeats, "must be >= 1")
     if args.bench:
         return _bench(args, base, settings, designs)
     workers = args.workers
-    quiet = args.json or not sys.stderr.isatty()
-    if args.scheduler is None and workers is None and not sw.dask_available():
+    if args.scheduler is None and workers is None and not dask_available():
         workers = 0
         if not args.json:
             sys.stderr.write(
                 "dpra sweep: Dask distributed is not installed: running in this process "
                 "(pip install 'dpra_pin[dask]' for parallel sweeps)\n"
             )
-    config = sw.config_fingerprint(base, names, settings)
-    columns = tb.table_columns(names)
-    output = check_output_file(args.output, "--output")
-    folder = None
-    if not args.no_plots:  # bad paths fail now, not after the sweep
-        folder = Path(args.plots) if args.plots else output.with_name(output.stem + "_plots")
-        check_output_dir(folder, "--plots")
-    done = tb.resumed_results(output, designs, names, config) if args.resume else {}
-    with contextlib.ExitStack() as stack:
-        client = None  # the engine first: a scheduler that does not answer writes no file
-        if args.scheduler is not None or workers != 0:
-            client = stack.enter_context(sw.dask_client(workers, args.scheduler, args.timeout))
-        writer = stack.enter_context(tb.TableWriter(output, columns, append=args.resume))
-
-        def record(result) -> None:
-            writer.append(tb.result_row(result, settings, config))
-
-        new = sw.run_sweep(
-            designs,
-            base,
-            settings,
-            workers=0,
-            client=client,
-            skip=done,
-            on_result=record,
-            progress=not quiet,
-        )
-    results = sorted([*done.values(), *new], key=lambda r: r.index)
-    rows = [tb.result_row(r, settings, config) for r in results]
-    files = [tb.write_csv(output, columns, rows)]
-    if tb.parquet_available():
-        files.append(tb.write_parquet(output.with_suffix(".parquet"), columns, rows))
-    if folder is not None:
-        from ...sweep.plots import plot_sweep
-
-        files += plot_sweep(results, folder, base=base)
-    return _report(args, results, names, base, len(done), files, time.perf_counter() - t0)
-
-
-def _base_index(results, base) -> int | None:
-    b = base.as_dict()
-    for i, r in enumerate(results):
-        if all(math.isclose(v, b[n], rel_tol=1e-9, abs_tol=1e-12) for n, v in r.values.items()):
-            return i
-    return None
+    output = Path(args.output)
+    plots = None if args.no_plots else Path(args.plots or output.with_name(output.stem + "_plots"))
+    job = SweepJob(
+        designs=designs,
+        names=[r.name for r in ranges],
+        base=base,
+        settings=settings,
+        output=output,
+        plots=plots,
+        resume=args.resume,
+        workers=workers,
+        scheduler=args.scheduler,
+        timeout=args.timeout,
+        progress=not (args.json or not sys.stderr.isatty()),
+    )
+    outcome = run_job(job)
+    if args.json:
+        emit_json(_json(outcome, job.names))
+    else:
+        sys.stdout.write(_table(outcome) + "\n")
+    report_written(outcome.files)
+    return 0
 
 
 def _values(r) -> str:
     return ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
 
 
-def _report(args, results, names, base, n_resumed, files, seconds) -> int:
-    from ...sweep.analysis import dominating, main_effects, pareto_designs, pareto_objectives
+def _json(o, names) -> dict:
+    results, ib = o.results, o.base_index
+    return {
+        "designs": [_design_json(r) for r in results],
+        "seconds": o.seconds,
+        "varied": list(names),
+        "failed": len(o.failed),
+        "resumed": o.resumed,
+        "pareto_objectives": [{"metric": k, "maximize": m} for k, m in o.objectives],
+        "pareto": [r.index for r, f in zip(results, o.front, strict=True) if f],
+        "base_design": None if ib is None else results[ib].index,
+        "base_dominated_by": [results[i].index for i in o.dominated_by],
+        "effects": {k: {n: _finite_or_none(v) for n, v in e.items()} for k, e in o.effects.items()},
+        "files": [str(f) for f in o.files],
+    }
 
-    objectives = pareto_objectives(results)
-    front = pareto_designs(results, objectives)
-    effects = main_effects(results, names)
-    failed = [r for r in results if not r.ok]
-    ib = _base_index(results, base)
-    beaten = dominating(results, ib, objectives) if ib is not None else []
-    if args.json:
-        emit_json(
-            {
-                "designs": [_design_json(r) for r in results],
-                "seconds": seconds,
-                "varied": names,
-                "failed": len(failed),
-                "resumed": n_resumed,
-                "pareto_objectives": [{"metric": k, "maximize": m} for k, m in objectives],
-                "pareto": [r.index for r, f in zip(results, front, strict=True) if f],
-                "base_design": None if ib is None else results[ib].index,
-                "base_dominated_by": [results[i].index for i in beaten],
-                "effects": {
-                    k: {n: _finite_or_none(v) for n, v in e.items()} for k, e in effects.items()
-                },
-                "files": [str(f) for f in files],
-            }
-        )
-        report_written(files)
-        return 0
+
+def _table(o) -> str:
+    results, failed, front, ib = o.results, o.failed, o.front, o.base_index
     n = len(results)
-    lines = [f"{n} designs ({n_resumed} from the table, {len(failed)} failed) in {seconds:.1f} s"]
+    lines = [f"{n} designs ({o.resumed} from the table, {len(failed)} failed) in {o.seconds:.1f} s"]
     for r in failed[:5]:
         lines.append(f"  failed: {_values(r)}: {r.error}")
     if len(failed) > 5:
         lines.append(f"  ... and {len(failed) - 5} more (see the table)")
-    (kv, _), (ka, _), (kc, _) = objectives
+    (kv, _), (ka, _), (kc, _) = o.objectives
     lines.append(f"Pareto front ({kv}, {ka} up; {kc} down): {int(front.sum())} of {n} designs")
     shown = [r for r, f in zip(results, front, strict=True) if f]
     for r in shown[:10]:
@@ -268,6 +226,7 @@ def _report(args, results, names, base, n_resumed, files, seconds) -> int:
     if len(shown) > 10:
         lines.append(f"  ... and {len(shown) - 10} more (see the plots)")
     if ib is not None:
+        beaten = o.dominated_by
         verdict = (
             "on the front"
             if front[ib]
@@ -275,11 +234,9 @@ def _report(args, results, names, base, n_resumed, files, seconds) -> int:
         )
         lines.append(f"the parameters' own design ({_values(results[ib])}): {verdict}")
     lines.append("main effects (range of the mean over each parameter / mean):")
-    for k, e in effects.items():
+    for k, e in o.effects.items():
         lines.append(f"  {k:48s} " + "  ".join(f"{name} {_percent(v)}" for name, v in e.items()))
-    sys.stdout.write("\n".join(lines) + "\n")
-    report_written(files)
-    return 0
+    return "\n".join(lines)
 
 
 def _percent(v: float) -> str:
@@ -288,8 +245,6 @@ def _percent(v: float) -> str:
 
 
 def _bench(args, base, settings, designs) -> int:
-    from ...benchmark.throughput import benchmark_sweep, format_benchmark
-
     report = benchmark_sweep(
         designs,
         base,

@@ -7,15 +7,29 @@ import argparse
 import json
 import sys
 
+import numpy as np
+
+from ...control.trajectory import read_actuator_csv
 from ...control.velocity_control import (
     MAX_ACCEL_TIME,
     MAX_COORDINATE,
     MAX_SPEED,
     MIN_ACCEL_TIME,
     MIN_SPEED,
+    LinePath,
 )
 from ...errors import InputError
 from ...files import check_output_dir
+from ...mechanics.torques import (
+    DEFAULT_POINTS,
+    MAX_POINTS,
+    MIN_POINTS,
+    compute_torques_along_path,
+    plot_torques,
+    torques_along_trajectory,
+)
+from ...model.robot import load
+from ...paper import LOAD_CASE
 from ...params import ACTUATOR_NAMES
 from ..options import add_load_options, add_params_options, count, params_from_args, real
 from ..output import emit_json, report_written
@@ -25,18 +39,13 @@ DESCRIPTION = (
     "profile, R = I; or an actuator trajectory from `dpra simulate --csv`), at a fixed "
     "number of instants: the static loads (statics) and the dynamic ones (closed-loop "
     "inverse dynamics with the payload's and the motors' rotor inertia), as actuator "
-    "forces and motor torques. Default load case: the paper's 300 N, 60 N m, 50 kg."
+    "forces and motor torques. Default load case: the paper's "
+    f"{LOAD_CASE.force:g} N, {LOAD_CASE.moment:g} N m, {LOAD_CASE.payload:g} kg."
 )
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra torques``."""
-    from ...mechanics.torques import (
-        DEFAULT_POINTS,
-        MAX_POINTS,
-        MIN_POINTS,
-    )
-    from ...paper import LOAD_CASE
 
     parser.add_argument(
         "--speed",
@@ -87,9 +96,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_params_options(parser)
 
 
-def _path(args: argparse.Namespace):
-    from ...control.velocity_control import LinePath
-
+def _path(args: argparse.Namespace) -> LinePath:
     base = LinePath()
     return LinePath(
         start=tuple(args.start) if args.start else base.start,
@@ -102,30 +109,33 @@ def _path(args: argparse.Namespace):
 
 def run(args: argparse.Namespace) -> int:
     """Compute the profile, print the maxima, write the plot on request."""
-    from ...mechanics.torques import plot_torques, torques_along_path, torques_along_trajectory
-    from ...model.robot import load
-
     if args.plots:
         check_output_dir(args.plots, "--plots")
-    dm = load(params_from_args(args))
-    load_case = {"force": args.force, "moment": args.moment, "payload": args.payload}
+    params = params_from_args(args)
+    dm = load(params)
     if args.csv:
         if args.start or args.end or args.accel_time is not None:
             raise InputError("--csv", args.csv, "takes no --start, --end or --accel-time")
-        from ...control.trajectory import read_actuator_csv
-
-        t, A = read_actuator_csv(args.csv, dm.params)
+        t, A = read_actuator_csv(args.csv, params)
         if t is None:
             raise InputError(f"CSV {args.csv}", args.csv, "needs a time column t (s)")
         profile = torques_along_trajectory(
-            dm, t, A, points=args.points, speed=args.speed, source=args.csv, **load_case
+            dm,
+            t,
+            A,
+            points=args.points,
+            speed=args.speed,
+            source=args.csv,
+            force=args.force,
+            moment=args.moment,
+            payload=args.payload,
         )
-    else:
-        profile = torques_along_path(dm, _path(args), points=args.points, **load_case)
+    else:  # every value checked by the parser: the trusting path
+        wrench = np.array([*args.force, *args.moment])
+        profile = compute_torques_along_path(dm, _path(args), args.points, wrench, args.payload)
     out = profile.summary()
-    written = []
-    if args.plots:
-        written = [str(p) for p in plot_torques(profile, args.plots)]
+    written = [str(p) for p in plot_torques(profile, args.plots)] if args.plots else []
+    if written:
         out["plots"] = written
     if args.json:
         emit_json(out)

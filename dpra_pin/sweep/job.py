@@ -1,0 +1,164 @@
+"""A sweep with its files, as ``dpra sweep`` runs it (and a script can): the table written
+row by row as the results arrive (so an interrupted sweep keeps its rows and
+``resume`` evaluates only the rest), the final CSV (and Parquet) table in design order,
+the plots, and the analysis of the results (the Pareto front, the main effects, where
+the base design stands).
+
+Output paths are checked before any design is evaluated, and the Dask engine is
+started before any file is written (a scheduler that does not answer writes nothing).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..files import check_output_dir, check_output_file
+from ..params import Params
+from .analysis import dominating, main_effects, pareto_designs, pareto_objectives
+from .cluster import DEFAULT_TIMEOUT, dask_client
+from .evaluation import DesignResult, SweepSettings, config_fingerprint
+from .plots import plot_sweep
+from .run import run_sweep
+from .table import (
+    TableWriter,
+    parquet_available,
+    result_row,
+    resumed_results,
+    table_columns,
+    write_csv,
+    write_parquet,
+)
+
+__all__ = ["SweepJob", "SweepOutcome", "run_job"]
+
+
+@dataclass(frozen=True)
+class SweepJob:
+    """What to sweep and where to write it.
+
+    Attributes:
+        designs: One ``{name: value}`` per design, all varying ``names``.
+        names: The varied parameters.
+        base: The parameters the designs change.
+        settings: How each design is evaluated.
+        output: The table (CSV; a Parquet twin beside it with pyarrow).
+        plots: The plots' folder, or ``None`` for none.
+        resume: Keep the designs already in ``output`` (computed with the same
+            settings) and evaluate the others.
+        workers: Local Dask workers (``None``: all cores; 0: in this process).
+        scheduler: A Dask scheduler's address (overrides ``workers``).
+        timeout: Seconds to wait for the scheduler and its first worker.
+        progress: A progress bar on stderr.
+    """
+
+    designs: Sequence[Mapping[str, float]]
+    names: Sequence[str]
+    base: Params
+    settings: SweepSettings
+    output: Path
+    plots: Path | None = None
+    resume: bool = False
+    workers: int | None = 0
+    scheduler: str | None = None
+    timeout: float = DEFAULT_TIMEOUT
+    progress: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class SweepOutcome:
+    """The results of a :class:`SweepJob`, its files and its analysis.
+
+    Attributes:
+        results: Every design's result (resumed ones included), in design order.
+        resumed: How many came from the table.
+        files: The files written (table, Parquet, plots).
+        seconds: Wall time of the job.
+        objectives: The Pareto objectives ``(metric, maximize)``.
+        front: Whether each result is on the Pareto front, (n,).
+        effects: ``{metric: {parameter: effect}}`` (:func:`.analysis.main_effects`).
+        base_index: Position in ``results`` of the base design, if it was swept.
+        dominated_by: Positions of the results that dominate the base design.
+    """
+
+    results: tuple[DesignResult, ...]
+    resumed: int
+    files: tuple[Path, ...]
+    seconds: float
+    objectives: tuple[tuple[str, bool], ...]
+    front: np.ndarray
+    effects: dict
+    base_index: int | None
+    dominated_by: tuple[int, ...] = field(default=())
+
+    @property
+    def failed(self) -> tuple[DesignResult, ...]:
+        """The results of the designs that failed."""
+        return tuple(r for r in self.results if not r.ok)
+
+
+def _base_index(results: Sequence[DesignResult], base: Params) -> int | None:
+    b = base.as_dict()
+    for i, r in enumerate(results):
+        if all(math.isclose(v, b[n], rel_tol=1e-9, abs_tol=1e-12) for n, v in r.values.items()):
+            return i
+    return None
+
+
+def run_job(job: SweepJob) -> SweepOutcome:
+    """Run the sweep of ``job``: table, plots, analysis.
+
+    Raises:
+        InputError: An output path that cannot be written, or a ``resume`` table of
+            other settings.
+        SchedulerError: The Dask scheduler did not answer.
+    """
+    t0 = time.perf_counter()
+    names = list(job.names)
+    config = config_fingerprint(job.base, names, job.settings)
+    columns = table_columns(names)
+    output = check_output_file(job.output, "--output")
+    if job.plots is not None:  # bad paths fail now, not after the sweep
+        check_output_dir(job.plots, "--plots")
+    done = resumed_results(output, job.designs, names, config) if job.resume else {}
+    with contextlib.ExitStack() as stack:
+        client = None  # the engine first: a scheduler that does not answer writes no file
+        if job.scheduler is not None or job.workers != 0:
+            client = stack.enter_context(dask_client(job.workers, job.scheduler, job.timeout))
+        writer = stack.enter_context(TableWriter(output, columns, append=job.resume))
+        new = run_sweep(
+            job.designs,
+            job.base,
+            job.settings,
+            workers=0,
+            client=client,
+            skip=done,
+            on_result=lambda r: writer.append(result_row(r, job.settings, config)),
+            progress=job.progress,
+        )
+    results = sorted([*done.values(), *new], key=lambda r: r.index)
+    rows = [result_row(r, job.settings, config) for r in results]
+    files = [write_csv(output, columns, rows)]
+    if parquet_available():
+        files.append(write_parquet(output.with_suffix(".parquet"), columns, rows))
+    if job.plots is not None:
+        files += plot_sweep(results, job.plots, base=job.base)
+    objectives = pareto_objectives(results)
+    ib = _base_index(results, job.base)
+    return SweepOutcome(
+        results=tuple(results),
+        resumed=len(done),
+        files=tuple(files),
+        seconds=time.perf_counter() - t0,
+        objectives=tuple(objectives),
+        front=pareto_designs(results, objectives),
+        effects=main_effects(results, names),
+        base_index=ib,
+        dominated_by=tuple(dominating(results, ib, objectives)) if ib is not None else (),
+    )
