@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import subprocess
 import sys
 from pathlib import Path
 
@@ -25,3 +26,35 @@ def dm():
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261214)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """``(address, [Popen])`` of a Dask scheduler with two workers on 127.0.0.1 (the
+    sweep's cluster tests); stopped afterwards, the workers first."""
+    distributed = pytest.importorskip("distributed")
+    from helpers import DASK, free_port, start_worker
+
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [
+        subprocess.Popen(
+            [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
+    try:
+        procs += [start_worker(address, f"w{i}") for i in (1, 2)]
+        with distributed.Client(address, timeout=60, set_as_default=False) as c:
+            c.wait_for_workers(2, timeout=60)
+        yield address, procs
+    finally:  # the workers first, then the scheduler; each by its own process handle
+        for p in [*procs[1:], procs[0]]:
+            if p.poll() is None:
+                p.terminate()
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()

@@ -59,18 +59,6 @@ def _site_gap(m, d):
     )
 
 
-def test_cli_writes_the_file_atomically(tmp_path, capsys):
-    out = tmp_path / "sub" / "dpra.xml"
-    assert main(["mjcf", "-o", str(out), "--actuators", "motor", "--payload", "5"]) == 0
-    assert capsys.readouterr().err == f"wrote {out}\n"
-    assert [p.name for p in out.parent.iterdir()] == ["dpra.xml"]
-    m = mujoco.MjModel.from_xml_path(str(out))
-    assert m.body_mass[m.body("tool").id] == 5.0
-    assert main(["mjcf", "--actuators", "nonsense"]) == 2
-    assert main(["mjcf", "--payload", "-1"]) == 2
-    assert capsys.readouterr().err.count("\n") == 2
-
-
 def test_file_compiles_to_the_in_memory_model_bit_for_bit(model):
     """MuJoCo's writer rounds to 6 digits; ours restores every number it wrote."""
     ref = build_spec().compile()

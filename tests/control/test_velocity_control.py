@@ -1,14 +1,12 @@
 """Velocity-control simulation: error bound, scaling with the period, stroke guard."""
 
 import csv
-import json
 
 import numpy as np
 import pinocchio as pin
 import pytest
 from reference import central_chain
 
-from dpra_pin.cli import main
 from dpra_pin.control.velocity_control import LinePath, WorkspaceExitError, simulate, write_csv
 from dpra_pin.errors import InputError
 from dpra_pin.jacobians import paper_jacobian
@@ -137,32 +135,3 @@ def test_csv_round_trip(full_1ms, tmp_path, dm, params):
         np.testing.assert_allclose(row[[col["x"], col["y"], col["z"]]], tool[1], atol=1e-12)
         R = pin.rpy.rpyToMatrix(row[col["roll"]], row[col["pitch"]], row[col["yaw"]])
         np.testing.assert_allclose(R, tool[0], atol=1e-12)
-
-
-def test_cli_simulate_json(tmp_path, capsys):
-    csv_path = tmp_path / "t.csv"
-    argv = ["simulate", "--period", "0.005", "--json", "--csv", str(csv_path)]
-    argv += ["--plots", str(tmp_path / "plots")]
-    assert main(argv) == 0
-    out = json.loads(capsys.readouterr().out)
-    for key in ("max_deviation_m", "rms_deviation_m", "period_s", "jacobian", "cycles", "units"):
-        assert key in out
-    assert out["period_s"] == 0.005 and out["cycles"] == 1220
-    assert csv_path.exists() and len(out["plots"]) == 2
-    assert all(
-        (tmp_path / "plots" / p.split("/")[-1]).stat().st_size > 10_000 for p in out["plots"]
-    )
-
-
-@pytest.mark.parametrize(
-    ("argv", "words"),
-    [
-        (["simulate", "--period", "-1"], "period"),
-        (["simulate", "--period", "fast"], "invalid period"),
-        (["simulate", "--jacobian", "exact"], "invalid choice"),
-    ],
-)
-def test_cli_simulate_bad_input(argv, words, capsys):
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and words in err

@@ -204,25 +204,3 @@ def test_pinocchio_total_mass_is_the_parameter_sum(dm, params):
     data = dm.model.createData()
     pin.computeTotalMass(dm.model, data)  # the moving links: base_1 is fixed to the world
     assert data.mass[0] == pytest.approx(total - p.mass_base_1, rel=1e-12)
-
-
-def test_cli_clearance(dm, capsys):
-    from dpra_pin.cli import main
-
-    home = home_configuration(dm).q
-    a = dm.actuators(home)
-    assert main(["clearance", *(repr(float(x)) for x in a), "--json"]) == 0
-    out = __import__("json").loads(capsys.readouterr().out)
-    ref = clearance(dm, home)
-    assert out["min_distance_m"] == pytest.approx(ref.min_distance, abs=1e-9)
-    assert tuple(out["closest_pair"]) in ref.distances
-    assert out["colliding_pairs"] == [] and out["within_limits"] is True
-    assert set(out["limit_margins"]) >= {"theta1", "leg1_u1", "leg5_spherical"}
-    assert all(m > 0 for m in out["limit_margins"].values())
-    argv = ["clearance", "0.754", "0.754", "1.1236", "0.7", "0.7", "0", "--json"]
-    assert main(argv) == 0
-    out = __import__("json").loads(capsys.readouterr().out)
-    assert out["within_limits"] is False and out["colliding_pairs"]
-    assert out["limit_margins"]["theta2"] < 0
-    assert main(["clearance", "0.941", "0.941", "0.941", "0.7", "0.7"]) == 2
-    assert capsys.readouterr().err.count("\n") == 1

@@ -4,7 +4,6 @@ The references are independent of :mod:`dpra_pin.workspace`: analytic volumes, t
 step-by-step chain of ``reference.py`` and the paper's closed-form inverse kinematics.
 """
 
-import json
 import math
 
 import numpy as np
@@ -12,7 +11,6 @@ import pytest
 from reference import Ry, Rz, central_chain, leg_joint_angles, leg_length, leg_vectors
 
 from dpra_pin import workspace as ws
-from dpra_pin.cli import main
 from dpra_pin.errors import InputError, OutOfStrokeError
 from dpra_pin.kinematics import inverse_kinematics, leg_joints_batch, leg_lengths_batch
 from dpra_pin.model.collision import BatchCollision, clearance
@@ -239,36 +237,6 @@ def test_stewart_yaw_pitch_and_workspaces(params):
 def test_bad_steps_are_input_errors(params, step):
     with pytest.raises(InputError):
         ws.positional_workspace(params, step)
-
-
-def test_cli_json(capsys):
-    argv = ["workspace", "--step", "0.05", "--section-step", "0.01", "--angle-step", "0.03"]
-    assert main([*argv, "--json", "--limits"]) == 0
-    captured = capsys.readouterr()
-    out = json.loads(captured.out)
-    assert captured.err == ""
-    for key in ("positional_volume_m3", "section", "height_m", "width_m", "orientational"):
-        assert key in out
-    assert set(out["section"]) >= {"z", "area_m2"} and out["section"]["z"] == 0.83
-    assert set(out["orientational"]) >= {"theta4_range", "theta5_range", "area_rad2"}
-    assert set(out["stewart"]) >= {"positional_volume_m3", "layout"}
-    assert out["time_s"] > 0 and out["points_per_second"] > 0
-    assert "positional_volume_limits_m3" in out
-    assert 0.2 < out["positional_volume_m3"] < 0.6
-    free = out["positional_volume_interference_free_m3"]
-    assert free <= out["positional_volume_limits_m3"] <= out["positional_volume_m3"]
-    for key in ("orientational_limits", "orientational_interference_free"):
-        assert key in out and key in out["stewart"]
-    assert out["stewart"]["positional_volume_interference_free_m3"] > 0
-
-
-@pytest.mark.parametrize(
-    "bad", [["--step", "0"], ["--step", "-1"], ["--step", "1e-7"], ["--z", "nan"]]
-)
-def test_cli_bad_input_is_one_line_exit_2(capsys, bad):
-    assert main(["workspace", *bad, "--json"]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("dpra workspace: error:")
 
 
 # --- joint limits and interference ----------------------------------------------------

@@ -14,7 +14,7 @@ import pytest
 
 from dpra_pin.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SLOW = (
     "dpra check",
     "dpra bench",

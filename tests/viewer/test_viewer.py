@@ -15,11 +15,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import umsgpack
+from helpers import COMMAND, OTHER, scene_commands
 from matplotlib.colors import rgb_to_hsv
 from matplotlib.image import imread
 
 from dpra_pin import BrowserNotFoundError, InputError, OutOfStrokeError
-from dpra_pin.cli import main
 from dpra_pin.model.closed_loop import closure_distances
 from dpra_pin.model.home import home_actuators, home_configuration
 from dpra_pin.viewer import (
@@ -38,27 +38,13 @@ from dpra_pin.viewer import (
 #: Every test here starts a meshcat server (or a browser): the quick subset skips them.
 pytestmark = pytest.mark.slow
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 CHROMIUM = os.environ.get("DPRA_CHROMIUM") or next(
     (shutil.which(n) for n in CHROMIUM_NAMES if shutil.which(n)), None
 )
 needs_chromium = pytest.mark.skipif(
     CHROMIUM is None, reason="no Chromium (chromium, chromium-browser, google-chrome) on PATH"
 )
-
-#: A pose away from home, inside the strokes.
-OTHER = np.array([1.02, 0.88, 0.97, 0.76, 0.67, 0.7])
-
-_COMMAND = re.compile(
-    r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)\s*'
-    r"\.then\(res => res\.arrayBuffer\(\)\)\s*"
-    r"\.then\(buffer => viewer\.handle_command_bytearray\(new Uint8Array\(buffer\)\)\);"
-)
-
-
-def scene_commands(html: str) -> list[dict]:
-    """The meshcat commands embedded in a static HTML page, decoded."""
-    return [umsgpack.unpackb(base64.b64decode(b)) for b in _COMMAND.findall(html)]
 
 
 def without_robot(html: str) -> str:
@@ -68,7 +54,7 @@ def without_robot(html: str) -> str:
         cmd = umsgpack.unpackb(base64.b64decode(m.group(1)))
         return "" if cmd.get("path", "").startswith(f"/meshcat/{ROOT}") else m.group(0)
 
-    return _COMMAND.sub(keep, html)
+    return COMMAND.sub(keep, html)
 
 
 @pytest.fixture(scope="module")
@@ -239,48 +225,6 @@ def test_read_actuator_csv(tmp_path, params):
         read_actuator_csv(tmp_path / "missing.csv", params)
 
 
-def test_cli_view_writes_html_and_prints_no_dead_url(tmp_path, capsys):
-    out = tmp_path / "sub" / "view.html"  # the folder is created
-    assert main(["view", "--actuators", *map(str, OTHER), "--html", str(out)]) == 0
-    cap = capsys.readouterr()
-    assert "http" not in cap.out  # the server is gone when the command returns
-    assert cap.err.strip() == f"wrote {out}"
-    assert "/meshcat/dpra/anchors/base_2_anchor_5" in {
-        c.get("path") for c in scene_commands(out.read_text())
-    }
-
-
-def test_cli_view_pose_and_demo_animation(tmp_path, capsys):
-    pytest.importorskip("dpra_pin.kinematics")
-    out = tmp_path / "pose.html"
-    argv = ["view", "--pose", "0.05", "0.02", "1.7", "0.1", "0.2", "0.3", "--html", str(out)]
-    assert main(argv) == 0
-    out2 = tmp_path / "demo.html"
-    assert main(["view", "--animate", "demo", "--dt", "0.5", "--html", str(out2)]) == 0
-    assert any(c["type"] == "set_animation" for c in scene_commands(out2.read_text()))
-    capsys.readouterr()
-
-
-@pytest.mark.parametrize(
-    ("argv", "message"),
-    [
-        (["--actuators", "2", "0.9", "0.9", "0.7", "0.7", "0"], "out of stroke: L1"),
-        (["--animate", "missing.csv"], "cannot read"),
-        (["--animate", "bad.csv"], "6 columns"),
-        (["--animate", "demo", "--dt", "-1"], "--dt"),
-        (["--pose", "0", "0", "5", "0", "0", "0"], ""),
-    ],
-)
-def test_cli_view_bad_input_is_one_line_exit_2(tmp_path, monkeypatch, capsys, argv, message):
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "bad.csv").write_text("0.9,0.9\n")
-    assert main(["view", "--no-wait", *argv]) == 2
-    captured = capsys.readouterr()
-    err = captured.err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("dpra view: error:") and message in err[0]
-    assert captured.out == ""  # rejected before any server starts
-
-
 def test_find_chromium_raises_when_absent(monkeypatch, tmp_path):
     monkeypatch.setenv("PATH", str(tmp_path))
     monkeypatch.setenv("DPRA_CHROMIUM", str(tmp_path / "no-such-browser"))
@@ -360,26 +304,6 @@ def test_live_server_page_renders_the_robot(dm, tmp_path):
     # the page built from websocket messages shows the same scene as the static file
     for name, n in counts.items():
         assert abs(n - static[name]) <= 0.05 * static[name] + 50, name
-
-
-#: Actuators whose direct kinematics puts Platform-1 below the base (another assembly mode).
-COLLIDING = ["0.754", "0.754", "1.1236", "0.7", "0.7", "0"]
-
-
-def test_colliding_links_are_drawn_red(dm, tmp_path, capsys):
-    out = tmp_path / "view.html"
-    argv = ["view", "--actuators", *COLLIDING, "--collisions", "--html", str(out)]
-    assert main(argv) == 0
-    lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0].startswith("colliding pairs (drawn red): ") and "central_guide" in lines[0]
-    red = {
-        c["path"].split("/")[-1]
-        for c in scene_commands(out.read_text())
-        if c.get("property") == "color" and list(c.get("value")) == [1.0, 0.0, 0.0, 1.0]
-    }
-    links = {dm.model.frames[o.parentFrame].name: o.name for o in dm.visual_model.geometryObjects}
-    assert links["central_guide"] in red and links["base_1"] in red
-    assert links["platform_2"] not in red  # not in any colliding pair
 
 
 def test_home_has_no_red(home_view):

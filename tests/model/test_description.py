@@ -6,7 +6,6 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from dpra_pin.cli import main
 from dpra_pin.model.description import load_closures, urdf_string, write_urdf
 from dpra_pin.params import load_params
 
@@ -83,29 +82,3 @@ def test_override_changes_the_urdf():
     root = ET.fromstring(changed)
     u2 = next(j for j in root.iter("joint") if j.get("name") == "leg4_u2")
     assert u2.find("origin").get("xyz") == "0 0 -0.03"
-
-
-def test_cli_urdf_stdout_and_file(tmp_path, capsys):
-    assert main(["urdf"]) == 0
-    out = capsys.readouterr().out
-    assert out.startswith("<?xml") and "leg5_prismatic" in out
-    target = tmp_path / "x.urdf"
-    assert main(["urdf", "-o", str(target), "--set", "cp=0.025"]) == 0
-    assert "0 0 0.025" in target.read_text()
-
-
-@pytest.mark.parametrize(
-    "argv",
-    [
-        ["urdf", "--set", "cp=abc"],
-        ["urdf", "--set", "cp=-1"],
-        ["urdf", "--set", "nope=1"],
-        ["urdf", "--set", "L13_min=2"],
-        ["urdf", "--params", "/no/such.yaml"],
-        ["urdf", "--frobnicate"],
-    ],
-)
-def test_cli_urdf_bad_input_is_one_line(argv, capsys):
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "error" in err and "Traceback" not in err

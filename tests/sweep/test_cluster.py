@@ -5,19 +5,15 @@ SIGKILL keeps its finished rows and ``--resume`` completes it."""
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 import signal
-import subprocess
-import sys
 import time
-from pathlib import Path
 
 import pytest
+from helpers import start_worker
 
 from dpra_pin import sweep as sw
-from dpra_pin.cli import main
 from dpra_pin.params import load_params
 
 distributed = pytest.importorskip("distributed")
@@ -41,63 +37,6 @@ DESIGNS = [
         (0.21, 0.76),
     ]
 ]
-DASK = Path(sys.executable).with_name("dask")
-
-
-def _free_port() -> int:
-    import socket
-
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _start_worker(address: str, name: str) -> subprocess.Popen:
-    return subprocess.Popen(
-        [
-            str(DASK),
-            "worker",
-            address,
-            "--name",
-            name,
-            "--nthreads",
-            "1",
-            "--no-nanny",
-            "--host",
-            "127.0.0.1",
-            "--no-dashboard",
-        ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-
-
-@pytest.fixture(scope="module")
-def cluster():
-    """``(address, {pid: Popen})`` of a scheduler with two workers; stopped afterwards."""
-    port = _free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    procs = [
-        subprocess.Popen(
-            [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-    ]
-    try:
-        procs += [_start_worker(address, f"w{i}") for i in (1, 2)]
-        with distributed.Client(address, timeout=60, set_as_default=False) as c:
-            c.wait_for_workers(2, timeout=60)
-        yield address, procs
-    finally:  # the workers first, then the scheduler; each by its own process handle
-        for p in [*procs[1:], procs[0]]:
-            if p.poll() is None:
-                p.terminate()
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
 
 
 @pytest.fixture(scope="module")
@@ -164,49 +103,7 @@ def test_worker_killed_mid_task_costs_a_retry(cluster, serial):
         story = monitor.run_on_scheduler(processing_count, killed["keys"])
         assert all(n >= 2 for n in story.values()), story
     _same(remote, serial)  # every design done once more elsewhere: nothing lost
-    procs.append(_start_worker(address, "w3"))  # for later tests
-
-
-def _rows(path: Path) -> list[dict]:
-    with path.open() as f:
-        return list(csv.DictReader(f))
-
-
-def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
-    address, _ = cluster
-    out = tmp_path / "s.csv"
-    args = ["sweep", "--vary", "rB1=0.21:0.29:9", "-o", str(out), "--no-plots"]
-    args += ["--step", "0.02", "--angle-step", str(math.radians(0.5)), "--points", "40"]
-    args += ["--no-interference"]
-    # killed with SIGKILL (no clean-up at all) after a few rows were written
-    proc = subprocess.Popen(
-        [str(Path(sys.executable).with_name("dpra")), *args, "--workers", "0"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (not out.exists() or len(_rows(out)) < 3):
-        time.sleep(0.02)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait(timeout=20)
-    kept = _rows(out)
-    assert 3 <= len(kept) < 9  # interrupted, and what finished is there
-    # resumed on the cluster: only the missing designs run there
-    assert main([*args, "--resume", "--scheduler", address, "--json"]) == 0
-    import json
-
-    data = json.loads(capsys.readouterr().out)
-    assert data["resumed"] == len(kept) and len(data["designs"]) == 9
-    full = _rows(out)
-    assert [r["design"] for r in full] == [str(i) for i in range(9)]
-    fresh = tmp_path / "fresh.csv"
-    assert main([*args[:4], str(fresh), *args[5:], "--workers", "0"]) == 0
-    capsys.readouterr()
-
-    def strip(rows):
-        return [{k: v for k, v in r.items() if k != "time_s"} for r in rows]
-
-    assert strip(full) == strip(_rows(fresh))
+    procs.append(start_worker(address, "w3"))  # for later tests
 
 
 def test_benchmark_runs_on_a_local_cluster_and_the_scheduler(cluster):

@@ -1,0 +1,57 @@
+"""Helpers shared by test modules in several folders (``tests/`` is on ``sys.path``)."""
+
+from __future__ import annotations
+
+import base64
+import re
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import umsgpack
+
+#: Actuators away from home, inside the strokes.
+OTHER = np.array([1.02, 0.88, 0.97, 0.76, 0.67, 0.7])
+#: The ``dask`` command of this environment.
+DASK = Path(sys.executable).with_name("dask")
+#: One meshcat command embedded in a static HTML page.
+COMMAND = re.compile(
+    r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)\s*'
+    r"\.then\(res => res\.arrayBuffer\(\)\)\s*"
+    r"\.then\(buffer => viewer\.handle_command_bytearray\(new Uint8Array\(buffer\)\)\);"
+)
+
+
+def scene_commands(html: str) -> list[dict]:
+    """The meshcat commands embedded in a static HTML page, decoded."""
+    return [umsgpack.unpackb(base64.b64decode(b)) for b in COMMAND.findall(html)]
+
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that nothing listens on (now)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start_worker(address: str, name: str) -> subprocess.Popen:
+    """A single-threaded Dask worker (no nanny) for the scheduler at ``address``."""
+    return subprocess.Popen(
+        [
+            str(DASK),
+            "worker",
+            address,
+            "--name",
+            name,
+            "--nthreads",
+            "1",
+            "--no-nanny",
+            "--host",
+            "127.0.0.1",
+            "--no-dashboard",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
