@@ -1,21 +1,16 @@
-"""Every argument check of the library, in one place: types, ranges, arrays, strokes,
-wrenches, poses and the checks of computed results.
+"""Every check of the library, in one place: argument types, ranges, arrays, strokes,
+wrenches, poses, and the guards of computed results.
 
-The public functions call these at their boundary and then hand the checked values to
-internal functions that trust them. Every check raises an
-:class:`~dpra_pin.errors.InputError` naming the argument and the allowed range; a wrong
-*type* raises :class:`~dpra_pin.errors.InputTypeError` (also a ``TypeError``). Arrays are
-real: a complex array is refused, never cast (numpy would drop the imaginary part with
-only a warning). Strokes are checked with the slack :data:`LIMIT_TOLERANCE`: a value that
-far outside its stroke, as an actuator exactly on its stroke end comes back from a round
-trip through the kinematics, counts as on the end and is clipped onto it.
-
-Results: :func:`require_finite` turns a result that overflowed into a
-:class:`~dpra_pin.errors.NumericalError` rather than returning NaN or inf,
-:func:`require_conditioned` refuses a matrix too ill-conditioned to invert
-(:class:`~dpra_pin.errors.SingularityError`) and :func:`warn_condition` issues an
-:class:`~dpra_pin.errors.IllConditionedWarning` for a result computed through a
-near-singular matrix.
+Checks once, at the boundary: a public function checks its arguments here and hands them
+to a ``compute_*`` function (Pinocchio's ``(model, data, q)`` order) that trusts them;
+internal callers and the CLI (whose parsers check every value) call the ``compute_*``
+functions. A check raises :class:`~dpra_pin.errors.InputError` naming the argument and
+the allowed range, :class:`~dpra_pin.errors.InputTypeError` for a wrong type. Arrays are
+real (a complex one is refused, never cast). Strokes have the slack
+:data:`LIMIT_TOLERANCE`: a value that close outside is clipped onto its end. Results:
+:func:`require_finite` (overflow: :class:`~dpra_pin.errors.NumericalError`),
+:func:`require_conditioned` (:class:`~dpra_pin.errors.SingularityError`) and
+:func:`warn_condition` (:class:`~dpra_pin.errors.IllConditionedWarning`).
 """
 
 from __future__ import annotations
@@ -86,11 +81,9 @@ __all__ = [
 #: inverse kinematics) counts as within it.
 LIMIT_TOLERANCE = 1e-12
 #: The 2-norm condition number above which a result gets an
-#: :class:`~dpra_pin.errors.IllConditionedWarning` (the same value as ``dpra check``'s
-#: default ``--cond-threshold``). Over 3000 random configurations within every joint
-#: limit the paper's Jacobian ``J`` stays below 30 (median 17); beyond 1e3 the
-#: configuration is near a singularity, where modest tool loads need tens of kN in the
-#: legs (the drives give 2.7 kN).
+#: :class:`~dpra_pin.errors.IllConditionedWarning` (``dpra check``'s default
+#: ``--cond-threshold``). Within every joint limit ``J`` stays below 30 (median 17, 3000
+#: random configurations); beyond 1e3 modest tool loads need tens of kN in the legs.
 WARN_CONDITION = 1e3
 #: Largest condition number accepted before a matrix counts as singular (the default
 #: ``threshold`` of the Jacobians, the statics and the dynamics).
@@ -112,11 +105,6 @@ MAX_PAYLOAD = 1e4
 ROTATION_TOLERANCE = 1e-9
 
 _isfinite = math.isfinite
-
-
-# ------------------------------------------------------------------------------------
-# types and scalars
-# ------------------------------------------------------------------------------------
 
 
 def check_instance(value: object, cls: type | tuple[type, ...], what: str, expected: str) -> None:
@@ -191,14 +179,8 @@ def check_real(
     high_open: bool = False,
     unit: str = "",
 ) -> float:
-    """``value`` as a finite ``float`` within the given bounds.
-
-    Args:
-        value: The number.
-        what: Its name, for the message.
-        low, high: Bounds (``None``: none).
-        low_open, high_open: Whether the bound itself is excluded.
-        unit: The unit, for the message (e.g. ``"s"``).
+    """``value`` as a finite ``float`` within ``[low, high]`` (``None``: no bound; an open
+    end excludes the bound); ``what`` and ``unit`` name it in the message.
 
     Raises:
         InputTypeError: Not a real number (a string, ``None``, a complex, a bool).
@@ -222,22 +204,16 @@ def check_real(
 
 
 def check_bool(value: object, what: str) -> bool:
-    """``value`` as a ``bool`` (``True``/``False`` or numpy's).
-
-    Raises:
-        InputTypeError: Anything else (``0``, ``"yes"``, ``None``).
-    """
+    """``value`` as a ``bool`` (``True``/``False`` or numpy's); anything else (``0``,
+    ``"yes"``, ``None``) is an :class:`InputTypeError`."""
     if not isinstance(value, (bool, np.bool_)):
         raise InputTypeError(what, value, "must be True or False")
     return bool(value)
 
 
 def check_choice(value: object, what: str, choices: Iterable[str]) -> str:
-    """``value`` if it is one of ``choices``.
-
-    Raises:
-        InputError: Anything else (an :class:`InputTypeError` for a non-string).
-    """
+    """``value`` if it is one of ``choices``; an :class:`InputError` else (an
+    :class:`InputTypeError` for a non-string)."""
     options = tuple(choices)
     allowed = "must be one of " + ", ".join(repr(c) for c in options)
     if not isinstance(value, str):
@@ -278,11 +254,6 @@ def reduce_angle(value: object, what: str) -> float:
     v = check_real(value, what, -MAX_ANGLE, MAX_ANGLE, unit="rad")
     r = math.remainder(v, 2.0 * math.pi)  # in [-pi, pi]
     return math.pi if r <= -math.pi else r
-
-
-# ------------------------------------------------------------------------------------
-# arrays
-# ------------------------------------------------------------------------------------
 
 
 def real_array(value: object, what: str, expected: str = "numbers") -> np.ndarray:
@@ -494,11 +465,6 @@ def as_rotations(rotations: object, n: int) -> np.ndarray:
     return R
 
 
-# ------------------------------------------------------------------------------------
-# actuator strokes
-# ------------------------------------------------------------------------------------
-
-
 def stroke_violations(
     low: Sequence[float], high: Sequence[float], a: Sequence[float], tol: float = LIMIT_TOLERANCE
 ) -> list[tuple[str, float, float, float]]:
@@ -568,19 +534,9 @@ def check_actuators(params: Params, a: object) -> np.ndarray:
     return np.clip(arr, low, high)
 
 
-# ------------------------------------------------------------------------------------
-# computed results
-# ------------------------------------------------------------------------------------
-
-
 def require_finite(values: object, what: str, hint: str = "") -> None:
-    """Raise :class:`NumericalError` if a computed result holds NaN or inf.
-
-    Args:
-        values: The result (a number or an array).
-        what: What it is.
-        hint: Which input is likely too large, appended to the message.
-    """
+    """Raise :class:`NumericalError` if a computed result ``values`` (``what``) holds NaN
+    or inf; ``hint`` (which input is likely too large) is appended to the message."""
     if not np.all(np.isfinite(values)):
         extra = f"; {hint}" if hint else ""
         raise NumericalError(what, "the result is not finite (overflow)" + extra)

@@ -25,16 +25,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
 from ..validation import check_int, check_real
 from .xp import ARRAY, SCALAR
 
-if TYPE_CHECKING:
-    from .constraints import Mechanism
-    from .geometry import KinematicConstants
+
+class Iteration(Protocol):
+    """What :func:`line_search` needs of a mechanism: its Newton iteration on its GC
+    equations, ``iterate(xp, k, x, Lsq, newton, stop) -> stop``
+    (:class:`~dpra_pin.kinematics.constraints.Mechanism`)."""
+
+    def iterate(self, xp, k, x, Lsq, newton, stop): ...
+
 
 __all__ = [
     "COMPRESS",
@@ -44,6 +49,7 @@ __all__ = [
     "FALLBACK_MIN_ITER",
     "MAX_STEP",
     "BatchStop",
+    "Iteration",
     "Probe",
     "ScalarStop",
     "check_solver_options",
@@ -212,8 +218,8 @@ class Probe:
 
 
 def line_search(
-    mech: Mechanism,
-    k: KinematicConstants,
+    mech: Iteration,
+    k: object,
     x: Sequence[float],
     Lsq: Sequence[float],
     tol: float,
