@@ -30,6 +30,7 @@ from .model.closed_loop import closure_distances, constraint_jacobian, solve_clo
 from .model.collision import BatchCollision, clearance, make_geometry_data
 from .model.home import home_actuators
 from .model.robot import DpraModel, check_model
+from .paper import LOAD_CASE
 from .validation import check_int, check_real, check_seed
 from .workspace.sampling import sample_actuators, sample_central_joints
 
@@ -127,7 +128,7 @@ def _pose_rows(dm: DpraModel, A: np.ndarray) -> tuple[list[CheckRow], dict]:
         tool = data.oMf[dm.tool_frame]
         pos_err = max(pos_err, float(np.linalg.norm(tool.translation - dk.pose.translation)))
         rot_err = max(rot_err, _rotation_error(tool.rotation, dk.pose.rotation))
-        q_paper = dm.configuration(dk.central_joints, dk.leg_joints)
+        q_paper = dm.assemble(dk.central_joints, dk.leg_joints)
         closure_paper = max(closure_paper, float(closure_distances(dm, q_paper, data).max()))
         closure_pin = max(closure_pin, sol.residual)
     rows = [
@@ -241,7 +242,7 @@ def _jacobian_rows(
     condition numbers over every sample.
     """
     from .jacobians import condition_numbers
-    from .mechanics.statics import static_forces
+    from .mechanics.statics import compute_static_forces
 
     p = dm.params
     jac = check_jacobians(dm, min(len(A), 500), rng)
@@ -251,7 +252,7 @@ def _jacobian_rows(
     flagged = 0
     for k, a in enumerate(A):
         dk = direct_kinematics(p, a)
-        q = dm.configuration(dk.central_joints, dk.leg_joints)
+        q = dm.assemble(dk.central_joints, dk.leg_joints)
         c = condition_numbers(dm, dk.central_joints, dk.leg_joints, threshold=np.inf)
         for name in conds:
             conds[name].append(getattr(c, name))
@@ -261,8 +262,8 @@ def _jacobian_rows(
             fd = fd_inverse_jacobian(dm, q, data=data, cdatas=cdatas)
             fd_pin = max(fd_pin, float(np.linalg.norm(cl.J_inverse - fd) / np.linalg.norm(fd)))
         if k < 50:
-            w = rng.normal(size=6) * np.array([300, 300, 300, 60, 60, 60])
-            res = static_forces(dm, q, force=w[:3], moment=w[3:], gravity=False)
+            w = rng.normal(size=6) * np.repeat([LOAD_CASE.force, LOAD_CASE.moment], 3)
+            res = compute_static_forces(dm, data, cdatas, q, w, 0.0, False)
             J = paper_jacobian(p, dk.central_joints, dk.leg_joints).J
             expected = -np.linalg.solve(J.T, w)
             statics_err = max(
@@ -303,14 +304,14 @@ def _feasibility_rows(dm: DpraModel, A: np.ndarray, n_coal: int) -> tuple[list[C
     data, gd = dm.model.createData(), make_geometry_data(dm)
     home = direct_kinematics(p, home_actuators(dm=dm))
     ch = clearance(
-        dm, dm.configuration(home.central_joints, home.leg_joints), data=data, geometry_data=gd
+        dm, dm.assemble(home.central_joints, home.leg_joints), data=data, geometry_data=gd
     )
     path = LinePath()
     worst_path, worst_pair = math.inf, ("", "")
     for t in np.linspace(0.0, path.duration, 25):
         theta = inverse_kinematics(p, path.pose(t)).central_joints
         c = clearance(
-            dm, dm.configuration(theta, leg_joints(p, theta)), data=data, geometry_data=gd
+            dm, dm.assemble(theta, leg_joints(p, theta)), data=data, geometry_data=gd
         )
         if c.min_distance < worst_path:
             worst_path, worst_pair = c.min_distance, c.closest_pair
@@ -320,7 +321,7 @@ def _feasibility_rows(dm: DpraModel, A: np.ndarray, n_coal: int) -> tuple[list[C
     qs = []
     for a in sub:
         dk = direct_kinematics(p, a)
-        qs.append(dm.configuration(dk.central_joints, dk.leg_joints))
+        qs.append(dm.assemble(dk.central_joints, dk.leg_joints))
     qs = np.array(qs)
     D = batch.link_distances(qs)
     diff, signs = 0.0, 0
@@ -393,7 +394,7 @@ def run_checks(
     A = sample_actuators(dm.params, samples, rng)
     home = home_actuators(dm=dm)
     home_dk = direct_kinematics(dm.params, home)
-    home_q = dm.configuration(home_dk.central_joints, home_dk.leg_joints)
+    home_q = dm.assemble(home_dk.central_joints, home_dk.leg_joints)
     home_gap = float(closure_distances(dm, home_q).max())
     rows = [CheckRow("home configuration closes", home_gap, 1e-12, "m")]
     stats: dict = {"home_actuators": home.tolist()}
@@ -560,7 +561,7 @@ def check_jacobians(dm: DpraModel, n_samples: int, rng: np.random.Generator) -> 
     simp = []
     conds = []
     for s, (th, legs) in enumerate(_random_configurations(dm, rng, n_samples)):
-        q = dm.configuration(th, legs)
+        q = dm.assemble(th, legs)
         pj = paper_jacobian(dm.params, th, legs)
         cl = closed_loop_jacobians(dm, q, data, cdatas)
         worst_pin = max(worst_pin, _rel(pj.J, cl.J_inverse))
