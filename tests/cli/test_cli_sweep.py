@@ -138,6 +138,7 @@ def _all_rows(path: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
+@pytest.mark.slow
 def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
     address, _ = cluster
     out = tmp_path / "s.csv"

@@ -10,6 +10,8 @@ from dpra_pin.cli import main
 #: Actuators whose direct kinematics puts Platform-1 below the base (another assembly mode).
 COLLIDING = ["0.754", "0.754", "1.1236", "0.7", "0.7", "0"]
 
+pytestmark = pytest.mark.slow
+
 
 def test_cli_view_writes_html_and_prints_no_dead_url(tmp_path, capsys):
     out = tmp_path / "sub" / "view.html"  # the folder is created
