@@ -310,9 +310,7 @@ def _feasibility_rows(dm: DpraModel, A: np.ndarray, n_coal: int) -> tuple[list[C
     worst_path, worst_pair = math.inf, ("", "")
     for t in np.linspace(0.0, path.duration, 25):
         theta = inverse_kinematics(p, path.pose(t)).central_joints
-        c = clearance(
-            dm, dm.assemble(theta, leg_joints(p, theta)), data=data, geometry_data=gd
-        )
+        c = clearance(dm, dm.assemble(theta, leg_joints(p, theta)), data=data, geometry_data=gd)
         if c.min_distance < worst_path:
             worst_path, worst_pair = c.min_distance, c.closest_pair
     outside = sum(not direct_kinematics(p, a).within_limits for a in A)
