@@ -172,6 +172,8 @@ def real_array(value: object, what: str, expected: str = "numbers") -> np.ndarra
         raise InputTypeError(what, value, f"must be {expected}") from None
     kind = arr.dtype.kind
     if kind in "iuf":
+        if isinstance(value, (list, tuple)) and _has_bool(value):  # [True, 0.9] is float
+            raise InputTypeError(what, value, f"must be {expected} (not booleans)")
         return arr.astype(np.float64, copy=False)
     if kind == "c":
         raise InputTypeError(what, value, f"must be {expected} (real, not complex)")
@@ -185,6 +187,14 @@ def real_array(value: object, what: str, expected: str = "numbers") -> np.ndarra
         except (TypeError, ValueError, OverflowError, np.exceptions.ComplexWarning):
             raise InputTypeError(what, value, f"must be {expected}") from None
     raise InputTypeError(what, value, f"must be {expected}")
+
+
+def _has_bool(value: list | tuple) -> bool:
+    """Whether a (nested) list holds a boolean, which numpy turns into 0 or 1."""
+    for v in value:
+        if isinstance(v, (bool, np.bool_)) or (isinstance(v, (list, tuple)) and _has_bool(v)):
+            return True
+    return False
 
 
 def _real_item(v: object, what: str, value: object, expected: str) -> float:

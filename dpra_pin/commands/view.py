@@ -11,6 +11,7 @@ from ..files import atomic_write, check_output_file
 from ..progress import ProgressBar
 from ..viewer.scene import MAX_DT, MIN_DT
 from ..viewer.screenshot import MAX_SIZE, MIN_SIZE
+from ..viewer.webapp import MAX_PORT
 from ._options import (
     actuators_from_args,
     add_actuators,
@@ -34,7 +35,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "closed-loop configuration of the given actuators (or pose; default: home), print "
         "the viewer URL and serve until Ctrl-C; links in collision are drawn red. With "
         "--html, --screenshot or --no-wait: write the files (wrote FILE on stderr) and "
-        "exit, printing no URL (the server stops with the command). SI units (m, rad).",
+        "exit, printing no URL (the server stops with the command). With --interactive: "
+        "a page with actuator sliders, tool-pose fields and a readout, and its JSON API "
+        "(docs/viewer.md). SI units (m, rad).",
     )
     where = parser.add_mutually_exclusive_group()
     add_actuators(where, "--actuators")
@@ -80,7 +83,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--size",
         nargs=2,
         type=count(MIN_SIZE, MAX_SIZE),
-        default=(1024, 768),
         metavar=("W", "H"),
         help=f"screenshot size in pixels, {MIN_SIZE} to {MAX_SIZE} each (default: 1024 768)",
     )
@@ -89,6 +91,20 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="list the colliding link pairs of the displayed configuration (they are "
         "drawn red in any case) and the smallest distance between links",
+    )
+    parser.add_argument(
+        "--interactive",
+        action="store_true",
+        help="serve a page on 127.0.0.1 to move the robot: actuator sliders (direct "
+        "kinematics), tool-pose fields (inverse kinematics), a readout of limits, "
+        "clearance, conditioning and drive use, and a JSON API (GET /state, POST "
+        "/actuators, POST /pose); prints the URL and serves until Ctrl-C",
+    )
+    parser.add_argument(
+        "--port",
+        type=count(0, MAX_PORT),
+        metavar="N",
+        help=f"port of --interactive on 127.0.0.1, 0 to {MAX_PORT} (default 0: a free one)",
     )
     parser.add_argument(
         "--no-wait",
@@ -134,6 +150,10 @@ def _trajectory(args: argparse.Namespace, params, home):
 
 def run(args: argparse.Namespace) -> int:
     """Show the robot; write ``--html`` / ``--screenshot``; serve unless told not to."""
+    if args.interactive or args.port is not None:
+        from .view_interactive import run_interactive
+
+        return run_interactive(args)
     from ..home import home_configuration
     from ..model import load
     from ..viewer import find_chromium, show
@@ -182,7 +202,8 @@ def run(args: argparse.Namespace) -> int:
             if args.html:
                 sys.stderr.write(f"wrote {atomic_write(args.html, html, '--html')}\n")
             if args.screenshot:
-                path = dv.screenshot(args.screenshot, html=html, size=tuple(args.size))
+                size = tuple(args.size or (1024, 768))
+                path = dv.screenshot(args.screenshot, html=html, size=size)
                 sys.stderr.write(f"wrote {path}\n")
             return 0
         sys.stdout.write(dv.url + "\n")

@@ -2,7 +2,9 @@
 
 * :mod:`.scene`: the scene (:func:`show`, :class:`DpraViewer`, the demo trajectory);
 * :mod:`.server`: a meshcat server bound to 127.0.0.1 on free ports;
-* :mod:`.screenshot`: PNG screenshots in headless Chromium.
+* :mod:`.screenshot`: PNG screenshots in headless Chromium;
+* :mod:`.interactive`, :mod:`.recorder`, :mod:`.webapp`: ``dpra view --interactive``, the
+  robot moved from a browser page and its JSON API (docs/viewer.md).
 
 Trajectory CSV files are read and written by :mod:`dpra_pin.trajectory`.
 """
@@ -11,6 +13,8 @@ from __future__ import annotations
 
 from ..errors import ViewerError
 from ..trajectory import read_actuator_csv
+from .interactive import InteractiveSession, ViewerState
+from .recorder import SceneRecorder
 from .scene import (
     ANCHOR_NAMES,
     COLLISION_COLOR,
@@ -31,6 +35,7 @@ from .screenshot import (
     screenshot_url,
 )
 from .server import MeshcatServer, start_server
+from .webapp import InteractiveServer
 
 __all__ = [
     "ANCHOR_NAMES",
@@ -43,8 +48,12 @@ __all__ = [
     "GROUND_PATH",
     "ROOT",
     "DpraViewer",
+    "InteractiveServer",
+    "InteractiveSession",
     "MeshcatServer",
+    "SceneRecorder",
     "ViewerError",
+    "ViewerState",
     "demo_trajectory",
     "find_chromium",
     "read_actuator_csv",
