@@ -233,6 +233,7 @@
   function onSlider(ev) {
     const a = NAMES.map((n) => Number(sliders[n].value));
     labelSliders(a);
+    editingPose = false; // the fields follow the sliders again
     queued = { path: "/actuators", body: { actuators: a }, time: ev.timeStamp };
     pump();
   }
