@@ -154,12 +154,8 @@ def _is_real_scalar(value: object) -> bool:
 
 
 def check_int(value: object, what: str, low: int, high: int | None = None) -> int:
-    """``value`` as an ``int`` in ``[low, high]`` (``high=None``: no upper bound).
-
-    Raises:
-        InputTypeError: Not an integer (a float such as ``1.5`` or ``3.0``, a bool, ...).
-        InputError: Out of range.
-    """
+    """``value`` as an ``int`` in ``[low, high]`` (``high=None``: no upper bound); not an
+    integer (``1.5``, ``3.0``, a bool): :class:`InputTypeError`; out of range: InputError."""
     span = f"in [{low}, {high}]" if high is not None else f">= {low}"
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral)):
         raise InputTypeError(what, value, f"must be an integer {span}")
@@ -273,6 +269,8 @@ def real_array(value: object, what: str, expected: str = "numbers") -> np.ndarra
         raise InputTypeError(what, value, f"must be {expected}") from None
     kind = arr.dtype.kind
     if kind in "iuf":
+        if isinstance(value, (list, tuple)) and _has_bool(value):  # [True, 0.9] is float
+            raise InputTypeError(what, value, f"must be {expected} (not booleans)")
         return arr.astype(np.float64, copy=False)
     if kind == "c":
         raise InputTypeError(what, value, f"must be {expected} (real, not complex)")
@@ -288,6 +286,14 @@ def real_array(value: object, what: str, expected: str = "numbers") -> np.ndarra
     raise InputTypeError(what, value, f"must be {expected}")
 
 
+def _has_bool(value: list | tuple) -> bool:
+    """Whether a (nested) list holds a boolean, which numpy turns into 0 or 1."""
+    for v in value:
+        if isinstance(v, (bool, np.bool_)) or (isinstance(v, (list, tuple)) and _has_bool(v)):
+            return True
+    return False
+
+
 def _real_item(v: object, what: str, value: object, expected: str) -> float:
     if not _is_real_scalar(v):
         raise InputTypeError(what, value, f"must be {expected}")
@@ -295,11 +301,8 @@ def _real_item(v: object, what: str, value: object, expected: str) -> float:
 
 
 def as_vector(value: object, n: int, what: str) -> np.ndarray:
-    """``value`` as a float array of shape (n,).
-
-    Raises:
-        InputError: Not ``n`` finite numbers (``what`` names the input).
-    """
+    """``value`` as a float array of shape (n,); an :class:`InputError` naming ``what``
+    unless it is ``n`` finite numbers."""
     arr = real_array(value, what, f"a sequence of {n} numbers")
     if arr.shape != (n,):
         raise InputError(what, value, f"must have shape ({n},), got {arr.shape}")
@@ -326,11 +329,7 @@ def as_bounded_vector(value: object, n: int, what: str, unit: str, bound: float)
 
 
 def as_matrix(value: object, ncols: int, what: str) -> np.ndarray:
-    """``value`` as a float array of shape (N, ncols).
-
-    Raises:
-        InputError: Not an (N, ncols) array of finite numbers.
-    """
+    """``value`` as a float array (N, ncols) of finite numbers, else an InputError."""
     arr = real_array(value, what, f"an (N, {ncols}) array of numbers")
     if arr.ndim != 2 or arr.shape[1] != ncols:
         raise InputError(what, value, f"must have shape (N, {ncols}), got {arr.shape}")

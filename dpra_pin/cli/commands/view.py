@@ -10,6 +10,7 @@ from ...errors import InputError
 from ...files import atomic_write, check_output_file
 from ...viewer.scene import MAX_DT, MIN_DT
 from ...viewer.screenshot import MAX_SIZE, MIN_SIZE
+from ...viewer.webapp import MAX_PORT
 from ..options import (
     actuators_from_args,
     add_actuators,
@@ -25,13 +26,25 @@ from ..progress import ProgressBar
 #: Time step of ``--animate`` when neither ``--dt`` nor a ``t`` column gives one, s.
 DEFAULT_DT = 0.05
 
+#: Options of ``dpra view`` that ``--interactive`` does not take (attribute, option).
+INCOMPATIBLE: tuple[tuple[str, str], ...] = (
+    ("html", "--html"),
+    ("screenshot", "--screenshot"),
+    ("animate", "--animate"),
+    ("dt", "--dt"),
+    ("size", "--size"),
+    ("collisions", "--collisions"),
+)
+
 
 DESCRIPTION = (
     "Start a meshcat server on 127.0.0.1, display the DPRA in the "
     "closed-loop configuration of the given actuators (or pose; default: home), print "
     "the viewer URL and serve until Ctrl-C; links in collision are drawn red. With "
     "--html, --screenshot or --no-wait: write the files (wrote FILE on stderr) and "
-    "exit, printing no URL (the server stops with the command). SI units (m, rad)."
+    "exit, printing no URL (the server stops with the command). With --interactive: "
+    "a page with actuator sliders, tool-pose fields and a readout, and its JSON API "
+    "(docs/viewer.md). SI units (m, rad)."
 )
 
 
@@ -81,7 +94,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--size",
         nargs=2,
         type=count(MIN_SIZE, MAX_SIZE),
-        default=(1024, 768),
         metavar=("W", "H"),
         help=f"screenshot size in pixels, {MIN_SIZE} to {MAX_SIZE} each (default: 1024 768)",
     )
@@ -90,6 +102,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="list the colliding link pairs of the displayed configuration (they are "
         "drawn red in any case) and the smallest distance between links",
+    )
+    parser.add_argument(
+        "--interactive",
+        action="store_true",
+        help="serve a page on 127.0.0.1 to move the robot: actuator sliders (direct "
+        "kinematics), tool-pose fields (inverse kinematics), a readout of limits, "
+        "clearance, conditioning and drive use, and a JSON API (GET /state, POST "
+        "/actuators, POST /pose); prints the URL and serves until Ctrl-C",
+    )
+    parser.add_argument(
+        "--port",
+        type=count(0, MAX_PORT),
+        metavar="N",
+        help=f"port of --interactive on 127.0.0.1, 0 to {MAX_PORT} (default 0: a free one)",
     )
     parser.add_argument(
         "--no-wait",
@@ -134,6 +160,8 @@ def _trajectory(args: argparse.Namespace, params, home):
 
 def run(args: argparse.Namespace) -> int:
     """Show the robot; write ``--html`` / ``--screenshot``; serve unless told not to."""
+    if args.interactive or args.port is not None:
+        return _run_interactive(args)
     from ...model.home import home_configuration
     from ...model.robot import load
     from ...viewer import find_chromium, show
@@ -182,7 +210,8 @@ def run(args: argparse.Namespace) -> int:
             if args.html:
                 report_written([atomic_write(args.html, html, "--html")])
             if args.screenshot:
-                path = dv.screenshot(args.screenshot, html=html, size=tuple(args.size))
+                size = tuple(args.size or (1024, 768))
+                path = dv.screenshot(args.screenshot, html=html, size=size)
                 report_written([path])
             return 0
         sys.stdout.write(dv.url + "\n")
@@ -197,3 +226,42 @@ def run(args: argparse.Namespace) -> int:
         return 1
     finally:
         dv.close()
+
+
+def _run_interactive(args: argparse.Namespace) -> int:
+    """Build the session (first configuration: ``--actuators``, ``--pose`` or home),
+    then serve it on 127.0.0.1 (``--no-wait``: bind the port, serve nothing, exit 0).
+
+    Raises:
+        InputError: ``--port`` without ``--interactive``, or an option it does not take.
+        OutOfStrokeError, UnreachablePoseError, NoAssemblyError: A bad first
+            configuration.
+        ViewerError: The port cannot be bound.
+    """
+    from ...kinematics import inverse_kinematics, pose_from_xyzrpy
+    from ...model.robot import load
+    from ...viewer.interactive import InteractiveSession
+    from ...viewer.webapp import InteractiveServer
+
+    if not args.interactive:
+        raise InputError("--port", args.port, "is the port of --interactive: add --interactive")
+    for attribute, option in INCOMPATIBLE:
+        if getattr(args, attribute) not in (None, False):
+            raise InputError("--interactive", option, f"does not take {option}")
+    params = params_from_args(args)
+    if args.pose is not None:
+        first = inverse_kinematics(params, pose_from_xyzrpy(*args.pose)).actuators
+    else:
+        first = actuators_from_args(args, params)
+    session = InteractiveSession(load(params), first, frames=args.frames, anchors=args.anchors)
+    server = InteractiveServer(session, args.port or 0)
+    try:
+        if args.no_wait:
+            return 0
+        sys.stdout.write(f"{server.url}\n")
+        sys.stdout.write("serving the interactive viewer; press Ctrl-C to stop\n")
+        sys.stdout.flush()
+        server.serve_forever()  # until Ctrl-C: KeyboardInterrupt, exit 130
+        return 0
+    finally:
+        server.close()
