@@ -1,8 +1,8 @@
 """The home configuration of docs/geometry.md, in closed form.
 
-theta1 = theta2 = theta4 = theta5 = theta6 = 0 and theta3 such that L1 = L2 =
-(L13_min + L13_max) / 2 (mid-stroke; 941 mm with the paper's strokes). The other leg
-lengths follow: L3 = 941.242 mm (the offset's first axis is x0 for all three legs) and
+theta1 = theta2 = theta4 = theta5 = theta6 = 0 and theta3 such that L1 (and, with the
+drawing's anchors, L2) = (L13_min + L13_max) / 2 (mid-stroke; 941 mm with the paper's
+strokes). The other leg lengths follow (with the drawing's anchors): L3 = 941.242 mm (the offset's first axis is x0 for all three legs) and
 L4 = L5 = 714.898 mm.
 """
 
@@ -25,16 +25,18 @@ def home_central_joints(params: Params | None = None) -> np.ndarray:
     """Central joints theta1..theta6 at home (rad; theta3 in m).
 
     At home ``O3 = (0, 0, cp + theta3)`` and ``R3 = I``, so leg 1's vector is
-    ``d = (p_x - B_x, p_y - B_y, cp + theta3)`` and ``L1^2 = d_x^2 + (sqrt(d_y^2 +
-    d_z^2) - cp)^2`` (Eq. 12-13) gives
-    ``theta3 = sqrt((cp + sqrt(L1^2 - d_x^2))^2 - d_y^2) - cp``.
+    ``d = (p_x - B_x, p_y - B_y, cp + theta3 + p_z - B_z)`` and its true length
+    ``L = L1 + leg1_offset`` obeys ``L^2 = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2``
+    (Eq. 12-13), so ``theta3 = sqrt((cp + sqrt(L^2 - d_x^2))^2 - d_y^2) - cp - p_z +
+    B_z``. With the drawing's anchors (``p_z = B_z = 0``, no offset) leg 2 reads the same.
     """
     p = check_params(params if params is not None else load_params())
     target = 0.5 * (p.L13_min + p.L13_max)
-    dx, dy, _ = p.platform1_anchors[0] - p.base1_anchors[0]
-    inner = target**2 - dx**2
+    length = target + p.leg1_offset
+    dx, dy, dz = p.platform1_anchors[0] - p.base1_anchors[0]
+    inner = length**2 - dx**2
     outer = (p.cp + math.sqrt(max(inner, 0.0))) ** 2 - dy**2
-    theta3 = math.sqrt(max(outer, 0.0)) - p.cp
+    theta3 = math.sqrt(max(outer, 0.0)) - p.cp - dz
     if inner <= 0.0 or outer <= 0.0 or not theta3 > 0.0:
         raise ParameterError(
             "L13_min, L13_max",

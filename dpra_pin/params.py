@@ -28,6 +28,8 @@ T = TypeVar("T")
 
 __all__ = [
     "ACTUATOR_NAMES",
+    "DEVIATION_NAMES",
+    "MAX_DEVIATION",
     "Params",
     "check_params",
     "default_params_path",
@@ -75,6 +77,32 @@ def _efficiency() -> dict:
 
 def _mass() -> dict:
     return _spec("closed", 0.0, 1e5)
+
+
+#: Largest deviation of an anchor coordinate or a leg's length offset from the drawing (m):
+#: manufacturing errors are tenths of a millimetre to millimetres; 50 mm is far beyond any
+#: of them (a larger change is a different design: change ``rB1`` and the like) and keeps
+#: the derived bounds of the workspace and the leg rods valid (docs/calibration.md).
+MAX_DEVIATION = 0.05
+
+
+def _deviation() -> dict:
+    """A deviation of the built robot from the drawing: [-50 mm, 50 mm]."""
+    return _spec("closed", -MAX_DEVIATION, MAX_DEVIATION)
+
+
+#: Names of the 35 calibration deviations, leg by leg: ``leg{i}_base_d{x,y,z}`` (the base
+#: anchor: Base-1 for legs 1-3, Base-2 for legs 4-5), ``leg{i}_platform_d{x,y,z}`` (the
+#: platform anchor: Platform-1 for legs 1-3, Platform-2 for legs 4-5), each in the frame
+#: of the body that carries it, and ``leg{i}_offset`` (true length minus reading), all m.
+DEVIATION_NAMES: tuple[str, ...] = tuple(
+    f"leg{i}_{name}"
+    for i in range(1, 6)
+    for name in (
+        *(f"{body}_d{axis}" for body in ("base", "platform") for axis in "xyz"),
+        "offset",
+    )
+)
 
 
 @dataclass(frozen=True)
@@ -135,6 +163,42 @@ class Params:
     spherical_housing_radius: float = field(metadata=_length())
     central_guide_length: float = field(metadata=_length())
     central_rod_length: float = field(metadata=_length())
+    # calibration deviations (DEVIATION_NAMES; 0 for the drawing, docs/calibration.md)
+    leg1_base_dx: float = field(metadata=_deviation())
+    leg1_base_dy: float = field(metadata=_deviation())
+    leg1_base_dz: float = field(metadata=_deviation())
+    leg1_platform_dx: float = field(metadata=_deviation())
+    leg1_platform_dy: float = field(metadata=_deviation())
+    leg1_platform_dz: float = field(metadata=_deviation())
+    leg1_offset: float = field(metadata=_deviation())
+    leg2_base_dx: float = field(metadata=_deviation())
+    leg2_base_dy: float = field(metadata=_deviation())
+    leg2_base_dz: float = field(metadata=_deviation())
+    leg2_platform_dx: float = field(metadata=_deviation())
+    leg2_platform_dy: float = field(metadata=_deviation())
+    leg2_platform_dz: float = field(metadata=_deviation())
+    leg2_offset: float = field(metadata=_deviation())
+    leg3_base_dx: float = field(metadata=_deviation())
+    leg3_base_dy: float = field(metadata=_deviation())
+    leg3_base_dz: float = field(metadata=_deviation())
+    leg3_platform_dx: float = field(metadata=_deviation())
+    leg3_platform_dy: float = field(metadata=_deviation())
+    leg3_platform_dz: float = field(metadata=_deviation())
+    leg3_offset: float = field(metadata=_deviation())
+    leg4_base_dx: float = field(metadata=_deviation())
+    leg4_base_dy: float = field(metadata=_deviation())
+    leg4_base_dz: float = field(metadata=_deviation())
+    leg4_platform_dx: float = field(metadata=_deviation())
+    leg4_platform_dy: float = field(metadata=_deviation())
+    leg4_platform_dz: float = field(metadata=_deviation())
+    leg4_offset: float = field(metadata=_deviation())
+    leg5_base_dx: float = field(metadata=_deviation())
+    leg5_base_dy: float = field(metadata=_deviation())
+    leg5_base_dz: float = field(metadata=_deviation())
+    leg5_platform_dx: float = field(metadata=_deviation())
+    leg5_platform_dy: float = field(metadata=_deviation())
+    leg5_platform_dz: float = field(metadata=_deviation())
+    leg5_offset: float = field(metadata=_deviation())
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -150,10 +214,13 @@ class Params:
             lo, hi = getattr(self, low), getattr(self, high)
             if not lo < hi:
                 raise ParameterError(low, lo, f"must be less than {high} = {hi!r}")
-        shortest = min(self.L13_min, self.L45_min)
+        shortest = float(np.min(self.stroke_low[:5] + self.leg_offsets))
         if self.cp >= shortest:
             raise ParameterError(
-                "cp", self.cp, f"must be less than the shortest stroke end {shortest!r} m"
+                "cp",
+                self.cp,
+                f"must be less than the shortest leg length {shortest!r} m (stroke end plus "
+                "the leg's offset)",
             )
         top = self.theta3_min - self.visual_disc_thickness / 2
         if self.central_guide_length > top:
@@ -178,14 +245,16 @@ class Params:
                 f"must exceed theta3_max - central_guide_length = {engaged:.6g} m (the "
                 "sliding rod must stay in its guide over the whole travel of theta3)",
             )
-        for name, lmin in (("L13_min", self.L13_min), ("L45_min", self.L45_min)):
-            shortest = self.visual_leg_radius + self.visual_rod_radius
-            if lmin <= shortest:
+        rods = self.visual_leg_radius + self.visual_rod_radius
+        for i, lmin in enumerate(self.stroke_low[:5].tolist()):
+            name = "L13_min" if i < 3 else "L45_min"
+            if lmin + self.leg_offsets[i] <= rods:
                 raise ParameterError(
                     name,
                     lmin,
-                    f"must exceed visual_leg_radius + visual_rod_radius = {shortest:.6g} m "
-                    "(the length of the leg rods)",
+                    f"plus leg{i + 1}_offset = {self.leg_offsets[i]!r} m must exceed "
+                    f"visual_leg_radius + visual_rod_radius = {rods:.6g} m (the length of "
+                    "the leg rods)",
                 )
 
     # --- derived quantities (the anchor points of docs/geometry.md) -------------------------
@@ -206,26 +275,61 @@ class Params:
         return np.radians([120.0, 240.0, 0.0])
 
     @cached_property
+    def leg_offsets(self) -> np.ndarray:
+        """``leg{i}_offset``, i = 1..5, shape (5,) (m): the true length of leg i is its
+        actuator reading plus its offset."""
+        return np.array([getattr(self, f"leg{i}_offset") for i in range(1, 6)])
+
+    @cached_property
+    def base_deviations(self) -> np.ndarray:
+        """``leg{i}_base_d{x,y,z}``, shape (5, 3) (m): rows 0-2 in {0} (Base-1), rows 3-4
+        in {2} (Base-2)."""
+        return self._deviations("base")
+
+    @cached_property
+    def platform_deviations(self) -> np.ndarray:
+        """``leg{i}_platform_d{x,y,z}``, shape (5, 3) (m): rows 0-2 in {3} (Platform-1),
+        rows 3-4 in {5} (Platform-2)."""
+        return self._deviations("platform")
+
+    def _deviations(self, body: str) -> np.ndarray:
+        return np.array(
+            [[getattr(self, f"leg{i}_{body}_d{axis}") for axis in "xyz"] for i in range(1, 6)]
+        )
+
+    @cached_property
     def base1_anchors(self) -> np.ndarray:
-        """``B_i`` in {0}, i = 1..3, shape (3, 3), one row per leg (Eq. 6a)."""
-        return self.rB1 * np.stack([np.cos(self.phi), np.sin(self.phi), np.zeros(3)], axis=1)
+        """``B_i`` in {0}, i = 1..3, shape (3, 3), one row per leg: the drawing's (Eq. 6a,
+        in the plane ``z = 0``) plus ``leg{i}_base_d{x,y,z}``."""
+        drawing = self.rB1 * np.stack([np.cos(self.phi), np.sin(self.phi), np.zeros(3)], axis=1)
+        return drawing + self.base_deviations[:3]
 
     @cached_property
     def platform1_anchors(self) -> np.ndarray:
-        """``p_i`` in {3}, i = 1..3, shape (3, 3) (Eq. 6b)."""
-        return self.rP1 * np.stack([np.cos(self.phi), np.sin(self.phi), np.zeros(3)], axis=1)
+        """``p_i`` in {3}, i = 1..3, shape (3, 3): the drawing's (Eq. 6b) plus
+        ``leg{i}_platform_d{x,y,z}``."""
+        drawing = self.rP1 * np.stack([np.cos(self.phi), np.sin(self.phi), np.zeros(3)], axis=1)
+        return drawing + self.platform_deviations[:3]
 
     @cached_property
     def base2_anchors(self) -> np.ndarray:
-        """``b_i`` in {2}, i = 4, 5, shape (2, 3); leg 4 takes +zeta1, leg 5 -zeta1."""
+        """``b_i`` in {2}, i = 4, 5, shape (2, 3): the drawing's (leg 4 at +zeta1, leg 5 at
+        -zeta1) plus ``leg{i}_base_d{x,y,z}``."""
         c, s = math.cos(self.zeta1), math.sin(self.zeta1)
-        return self.rB2 * np.array([[c, s, 0.0], [c, -s, 0.0]])
+        return self.rB2 * np.array([[c, s, 0.0], [c, -s, 0.0]]) + self.base_deviations[3:]
 
     @cached_property
     def platform2_anchors(self) -> np.ndarray:
-        """``p_i`` in {5}, i = 4, 5, shape (2, 3); leg 4 takes +zeta2, leg 5 -zeta2."""
+        """``p_i`` in {5}, i = 4, 5, shape (2, 3): the drawing's (leg 4 at +zeta2, leg 5 at
+        -zeta2) plus ``leg{i}_platform_d{x,y,z}``."""
         c, s = math.cos(self.zeta2), math.sin(self.zeta2)
-        return self.rP2 * np.array([[c, s, 0.0], [c, -s, 0.0]])
+        return self.rP2 * np.array([[c, s, 0.0], [c, -s, 0.0]]) + self.platform_deviations[3:]
+
+    @property
+    def deviations(self) -> dict[str, float]:
+        """The 35 calibration deviations ``{name: value}`` (m), in :data:`DEVIATION_NAMES`
+        order."""
+        return {name: getattr(self, name) for name in DEVIATION_NAMES}
 
     # --- drives (the paper's lead and worm ratio, the assumed motor ratings) ---------
 

@@ -69,3 +69,48 @@ visual_cylinder_length: 0.500   # length of each leg cylinder, from its universa
 spherical_housing_radius: 0.025 # housing of each spherical joint, at its anchor
 central_guide_length: 0.650     # guide of the central prismatic joint, from U1 up
 central_rod_length: 0.600       # Platform-1's sliding rod, from O3 down into the guide
+
+# --- calibration: deviations of the built robot from the drawing (docs/calibration.md) ---
+# Each anchor's deviation is given in the frame of the body that carries it: Base-1 {0}
+# and Platform-1 {3} for legs 1-3, Base-2 {2} and Platform-2 {5} for legs 4-5. The
+# offset of leg i: its true length is the actuator reading plus the offset. All 0 for
+# the drawing; `dpra calibrate` identifies them from measured tool poses.
+leg1_base_dx: 0.0       # leg 1: base anchor, in Base-1 {0} (m)
+leg1_base_dy: 0.0
+leg1_base_dz: 0.0
+leg1_platform_dx: 0.0   # leg 1: platform anchor, in Platform-1 {3} (m)
+leg1_platform_dy: 0.0
+leg1_platform_dz: 0.0
+leg1_offset: 0.0        # leg 1: true length - reading (m)
+
+leg2_base_dx: 0.0       # leg 2: base anchor, in Base-1 {0} (m)
+leg2_base_dy: 0.0
+leg2_base_dz: 0.0
+leg2_platform_dx: 0.0   # leg 2: platform anchor, in Platform-1 {3} (m)
+leg2_platform_dy: 0.0
+leg2_platform_dz: 0.0
+leg2_offset: 0.0        # leg 2: true length - reading (m)
+
+leg3_base_dx: 0.0       # leg 3: base anchor, in Base-1 {0} (m)
+leg3_base_dy: 0.0
+leg3_base_dz: 0.0
+leg3_platform_dx: 0.0   # leg 3: platform anchor, in Platform-1 {3} (m)
+leg3_platform_dy: 0.0
+leg3_platform_dz: 0.0
+leg3_offset: 0.0        # leg 3: true length - reading (m)
+
+leg4_base_dx: 0.0       # leg 4: base anchor, in Base-2 {2} (m)
+leg4_base_dy: 0.0
+leg4_base_dz: 0.0
+leg4_platform_dx: 0.0   # leg 4: platform anchor, in Platform-2 {5} (m)
+leg4_platform_dy: 0.0
+leg4_platform_dz: 0.0
+leg4_offset: 0.0        # leg 4: true length - reading (m)
+
+leg5_base_dx: 0.0       # leg 5: base anchor, in Base-2 {2} (m)
+leg5_base_dy: 0.0
+leg5_base_dz: 0.0
+leg5_platform_dx: 0.0   # leg 5: platform anchor, in Platform-2 {5} (m)
+leg5_platform_dy: 0.0
+leg5_platform_dz: 0.0
+leg5_offset: 0.0        # leg 5: true length - reading (m)

@@ -33,6 +33,32 @@
   <xacro:property name="r_rod" value="${p.visual_rod_radius}"/>
   <xacro:property name="r_sph" value="${p.spherical_housing_radius}"/>
 
+  <!-- The anchors (docs/geometry.md, Eq. 6): the drawing's plus the calibration
+       deviations leg{i}_{base,platform}_d{x,y,z} of ../config/dpra.yaml, each in the frame
+       of the body that carries it (docs/calibration.md). B_i on Base-1 and p_i on
+       Platform-1 at 120, 240, 0 deg (legs 1-3); b_i on Base-2 at +-zeta1 and p_i on
+       Platform-2 at +-zeta2 (legs 4, 5). The z components are the deviations alone. -->
+  <xacro:property name="b1x1" value="${p.rB1 * cos(radians(120)) + p.leg1_base_dx}"/>
+  <xacro:property name="b1y1" value="${p.rB1 * sin(radians(120)) + p.leg1_base_dy}"/>
+  <xacro:property name="b1x2" value="${p.rB1 * cos(radians(240)) + p.leg2_base_dx}"/>
+  <xacro:property name="b1y2" value="${p.rB1 * sin(radians(240)) + p.leg2_base_dy}"/>
+  <xacro:property name="b1x3" value="${p.rB1 + p.leg3_base_dx}"/>
+  <xacro:property name="b1y3" value="${p.leg3_base_dy}"/>
+  <xacro:property name="p1x1" value="${p.rP1 * cos(radians(120)) + p.leg1_platform_dx}"/>
+  <xacro:property name="p1y1" value="${p.rP1 * sin(radians(120)) + p.leg1_platform_dy}"/>
+  <xacro:property name="p1x2" value="${p.rP1 * cos(radians(240)) + p.leg2_platform_dx}"/>
+  <xacro:property name="p1y2" value="${p.rP1 * sin(radians(240)) + p.leg2_platform_dy}"/>
+  <xacro:property name="p1x3" value="${p.rP1 + p.leg3_platform_dx}"/>
+  <xacro:property name="p1y3" value="${p.leg3_platform_dy}"/>
+  <xacro:property name="b2x4" value="${p.rB2 * cos(p.zeta1) + p.leg4_base_dx}"/>
+  <xacro:property name="b2y4" value="${p.rB2 * sin(p.zeta1) + p.leg4_base_dy}"/>
+  <xacro:property name="b2x5" value="${p.rB2 * cos(p.zeta1) + p.leg5_base_dx}"/>
+  <xacro:property name="b2y5" value="${-p.rB2 * sin(p.zeta1) + p.leg5_base_dy}"/>
+  <xacro:property name="p2x4" value="${p.rP2 * cos(p.zeta2) + p.leg4_platform_dx}"/>
+  <xacro:property name="p2y4" value="${p.rP2 * sin(p.zeta2) + p.leg4_platform_dy}"/>
+  <xacro:property name="p2x5" value="${p.rP2 * cos(p.zeta2) + p.leg5_platform_dx}"/>
+  <xacro:property name="p2y5" value="${-p.rP2 * sin(p.zeta2) + p.leg5_platform_dy}"/>
+
   <!-- MuJoCo: keep the massless frame links (leg tips, anchors, tool) as bodies; other
        URDF readers ignore this element. -->
   <mujoco>
@@ -91,17 +117,19 @@
         material="platform_1_blue"/>
     <xacro:capsule_shape radius="${r_rod}" z0="${-p.central_rod_length}" z1="0"
         material="rod_silver"/>
-    <xacro:sphere_shape radius="${r_sph}" x="${p.rP1 * cos(radians(120))}"
-        y="${p.rP1 * sin(radians(120))}" material="joint_grey"/>
-    <xacro:sphere_shape radius="${r_sph}" x="${p.rP1 * cos(radians(240))}"
-        y="${p.rP1 * sin(radians(240))}" material="joint_grey"/>
-    <xacro:sphere_shape radius="${r_sph}" x="${p.rP1}" material="joint_grey"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${p1x1}" y="${p1y1}" z="${p.leg1_platform_dz}"
+        material="joint_grey"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${p1x2}" y="${p1y2}" z="${p.leg2_platform_dz}"
+        material="joint_grey"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${p1x3}" y="${p1y3}" z="${p.leg3_platform_dz}"
+        material="joint_grey"/>
   </link>
   <xacro:fixed_frame name="platform_1_anchor_1" parent="platform_1"
-      xyz="${p.rP1 * cos(radians(120))} ${p.rP1 * sin(radians(120))} 0"/>
+      xyz="${p1x1} ${p1y1} ${p.leg1_platform_dz}"/>
   <xacro:fixed_frame name="platform_1_anchor_2" parent="platform_1"
-      xyz="${p.rP1 * cos(radians(240))} ${p.rP1 * sin(radians(240))} 0"/>
-  <xacro:fixed_frame name="platform_1_anchor_3" parent="platform_1" xyz="${p.rP1} 0 0"/>
+      xyz="${p1x2} ${p1y2} ${p.leg2_platform_dz}"/>
+  <xacro:fixed_frame name="platform_1_anchor_3" parent="platform_1"
+      xyz="${p1x3} ${p1y3} ${p.leg3_platform_dz}"/>
 
   <!-- Base-2, frame {2} at O2 = O3 + h2 z3, rigid with Platform-1: a plate with the
        housings of the spherical joints of legs 4-5, and the central post to O4 (it ends
@@ -118,15 +146,15 @@
         material="base_2_cyan"/>
     <xacro:capsule_shape radius="${r_post}" z0="0" z1="${p.l2 - 2 * r_post}"
         material="base_2_cyan"/>
-    <xacro:sphere_shape radius="${r_sph}" x="${p.rB2 * cos(p.zeta1)}"
-        y="${p.rB2 * sin(p.zeta1)}" material="joint_grey"/>
-    <xacro:sphere_shape radius="${r_sph}" x="${p.rB2 * cos(p.zeta1)}"
-        y="${-p.rB2 * sin(p.zeta1)}" material="joint_grey"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${b2x4}" y="${b2y4}" z="${p.leg4_base_dz}"
+        material="joint_grey"/>
+    <xacro:sphere_shape radius="${r_sph}" x="${b2x5}" y="${b2y5}" z="${p.leg5_base_dz}"
+        material="joint_grey"/>
   </link>
   <xacro:fixed_frame name="base_2_anchor_4" parent="base_2"
-      xyz="${p.rB2 * cos(p.zeta1)} ${p.rB2 * sin(p.zeta1)} 0"/>
+      xyz="${b2x4} ${b2y4} ${p.leg4_base_dz}"/>
   <xacro:fixed_frame name="base_2_anchor_5" parent="base_2"
-      xyz="${p.rB2 * cos(p.zeta1)} ${-p.rB2 * sin(p.zeta1)} 0"/>
+      xyz="${b2x5} ${b2y5} ${p.leg5_base_dz}"/>
 
   <!-- Central axis, second part: universal joint U3 at O4 (theta4 about y2, offset cp,
        theta5 about the moving x) to Platform-2 {5} (Eq. 14), then the roll theta6, whose
@@ -179,15 +207,20 @@
   <xacro:fixed_frame name="tool" parent="tool_flange" xyz="0 0 ${p.d6}"/>
 
   <!-- Legs 1-3 from Base-1 at B_i (Eq. 6a, 8); legs 4-5 from Platform-2 at p_i (Eq. 15). -->
-  <xacro:leg i="1" parent="base_1" xyz="${p.rB1 * cos(radians(120))} ${p.rB1 * sin(radians(120))} 0"
-      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" material="leg_green"/>
-  <xacro:leg i="2" parent="base_1" xyz="${p.rB1 * cos(radians(240))} ${p.rB1 * sin(radians(240))} 0"
-      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" material="leg_green"/>
-  <xacro:leg i="3" parent="base_1" xyz="${p.rB1} 0 0"
-      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" material="leg_green"/>
-  <xacro:leg i="4" parent="platform_2" xyz="${p.rP2 * cos(p.zeta2)} ${p.rP2 * sin(p.zeta2)} 0"
-      sign="-1" lower="${p.L45_min}" upper="${p.L45_max}" material="leg_purple"/>
-  <xacro:leg i="5" parent="platform_2" xyz="${p.rP2 * cos(p.zeta2)} ${-p.rP2 * sin(p.zeta2)} 0"
-      sign="-1" lower="${p.L45_min}" upper="${p.L45_max}" material="leg_purple"/>
+  <xacro:leg i="1" parent="base_1" xyz="${b1x1} ${b1y1} ${p.leg1_base_dz}"
+      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" offset="${p.leg1_offset}"
+      material="leg_green"/>
+  <xacro:leg i="2" parent="base_1" xyz="${b1x2} ${b1y2} ${p.leg2_base_dz}"
+      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" offset="${p.leg2_offset}"
+      material="leg_green"/>
+  <xacro:leg i="3" parent="base_1" xyz="${b1x3} ${b1y3} ${p.leg3_base_dz}"
+      sign="1" lower="${p.L13_min}" upper="${p.L13_max}" offset="${p.leg3_offset}"
+      material="leg_green"/>
+  <xacro:leg i="4" parent="platform_2" xyz="${p2x4} ${p2y4} ${p.leg4_platform_dz}"
+      sign="-1" lower="${p.L45_min}" upper="${p.L45_max}" offset="${p.leg4_offset}"
+      material="leg_purple"/>
+  <xacro:leg i="5" parent="platform_2" xyz="${p2x5} ${p2y5} ${p.leg5_platform_dz}"
+      sign="-1" lower="${p.L45_min}" upper="${p.L45_max}" offset="${p.leg5_offset}"
+      material="leg_purple"/>
 
 </robot>

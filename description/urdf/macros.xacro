@@ -85,11 +85,14 @@
        moving sign*z, whose value is the leg length L_i. sign = +1 for legs 1-3 (from
        Base-1 up), -1 for legs 4-5 (from Platform-2 down). The leg ends at leg{i}_tip,
        the centre of the spherical joint that the loop closure attaches to its anchor.
-       The cylinder is a capsule from the u2 axis; the rod a capsule from the tip back
-       by L_min - visual_leg_radius - visual_rod_radius, so that it never reaches the
-       cross. effort and velocity of the prismatic joint: the drive limits at the
-       motor's rated torque and speed (2 pi eta T / lead, w lead / (2 pi)). -->
-  <xacro:macro name="leg" params="i parent xyz sign lower upper material">
+       The joint value is the actuator reading; the leg's true length, from the u2 axis
+       to the tip, is the reading plus offset (leg{i}_offset, docs/calibration.md): the
+       joint's origin lies offset along its axis. The cylinder is a capsule from the u2
+       axis; the rod a capsule from the tip back by L_min + offset - visual_leg_radius -
+       visual_rod_radius, so that it never reaches the cross. effort and velocity of the
+       prismatic joint: the drive limits at the motor's rated torque and speed
+       (2 pi eta T / lead, w lead / (2 pi)). -->
+  <xacro:macro name="leg" params="i parent xyz sign lower upper offset material">
     <joint name="leg${i}_u1" type="revolute">
       <parent link="${parent}"/>
       <child link="leg${i}_cross"/>
@@ -117,13 +120,14 @@
     <joint name="leg${i}_prismatic" type="prismatic">
       <parent link="leg${i}_cylinder"/>
       <child link="leg${i}_rod"/>
-      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <origin xyz="0 0 ${sign * offset}" rpy="0 0 0"/>
       <axis xyz="0 0 ${sign}"/>
       <limit lower="${lower}" upper="${upper}"
           effort="${2 * pi * p.screw_efficiency * p.leg_motor_rated_torque / p.screw_lead}"
           velocity="${p.leg_motor_rated_speed * p.screw_lead / (2 * pi)}"/>
     </joint>
-    <xacro:property name="rod" value="${lower - p.visual_leg_radius - p.visual_rod_radius}"/>
+    <xacro:property name="rod"
+        value="${lower + offset - p.visual_leg_radius - p.visual_rod_radius}"/>
     <link name="leg${i}_rod">
       <xacro:cylinder_inertial mass="${p.mass_leg_rod}" radius="${p.visual_rod_radius}"
           length="${rod}" z="${-sign * rod / 2}"/>

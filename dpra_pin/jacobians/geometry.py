@@ -56,7 +56,9 @@ class JacobianGeometry:
     Legs 1-3 (with ``legs``): ``B_i -> u1 (x0) -> cp Rx(u1) ez -> u2 (Rx(u1) ey, through
     A_i) -> L n`` with ``n = Rx(u1) Ry(u2) ez``. Legs 4-5 (from ``P_i`` on Platform-2):
     ``u1 (x5) -> -cp Rx(u1) ez -> u2 (through A_i) -> L n`` with ``n = -R5 Rx(u1) Ry(u2)
-    ez``, towards ``B_i`` on Base-2.
+    ez``, towards ``B_i`` on Base-2. ``L`` is the true length: the joint value of
+    ``legs`` (the reading) plus the leg's offset. The anchors are general points (the
+    drawing plus the calibration deviations).
     """
 
     __slots__ = (
@@ -100,7 +102,8 @@ class JacobianGeometry:
             return
         cp = k.cp
         self.ey123, self.n123, self.A123, self.tip123 = [], [], [], []
-        for (u1, u2, L), B in zip(legs[:3], k.B123, strict=True):
+        for (u1, u2, reading), B, off in zip(legs[:3], k.B123, k.offsets[:3], strict=True):
+            L = reading + off
             cu1, su1, cu2, su2 = _cos(u1), _sin(u1), _cos(u2), _sin(u2)
             n = (su2, -su1 * cu2, cu1 * cu2)
             A = (B[0], B[1] - cp * su1, B[2] + cp * cu1)
@@ -109,7 +112,8 @@ class JacobianGeometry:
             self.A123.append(A)
             self.tip123.append((A[0] + L * n[0], A[1] + L * n[1], A[2] + L * n[2]))
         self.ex45, self.ey45, self.n45, self.A45, self.tip45 = [], [], [], [], []
-        for (u1, u2, L), P in zip(legs[3:], self.P45, strict=True):
+        for (u1, u2, reading), P, off in zip(legs[3:], self.P45, k.offsets[3:], strict=True):
+            L = reading + off
             cu1, su1, cu2, su2 = _cos(u1), _sin(u1), _cos(u2), _sin(u2)
             # R5 Rx(u1) ey, R5 Rx(u1) ez, R5 Rx(u1) Ry(u2) ex, -R5 Rx(u1) Ry(u2) ez
             ey = (cu1 * y5[0] + su1 * z5[0], cu1 * y5[1] + su1 * z5[1], cu1 * y5[2] + su1 * z5[2])

@@ -110,8 +110,9 @@ def velocity_jacobian(
         else:
             # legs 4-5, in {4}: n rotated by Rx(t5); u = B - O5 = Rx(t5) (d + p)
             mx, my, mz = nx, c5 * ny - s5 * nz, s5 * ny + c5 * nz
-            px, py, _ = k.p45[i - 3]
-            ux, uy, uz = dx + px, c5 * (dy + py) - s5 * dz, s5 * (dy + py) + c5 * dz
+            px, py, pz = k.p45[i - 3]
+            wy, wz = dy + py, dz + pz
+            ux, uy, uz = dx + px, c5 * wy - s5 * wz, s5 * wy + c5 * wz
             m4 = mz * ux - mx * (uz + cp)  # n . ((B - O4) x y2)
             m5 = uz * my - uy * mz  # n . ((B - O5) x x4)
             add(

@@ -2,17 +2,21 @@
 method on them, and the initial values from the simplified DPRA (paper section 3).
 
 For each leg the GC equation is ``cf_i = L(d_i)^2 - L_i^2`` (m^2) with ``d_i`` the leg
-vector of :func:`~dpra_pin.kinematics.geometry.leg_vectors` and
+vector of :func:`~dpra_pin.kinematics.geometry.leg_vectors`,
 ``L(d)^2 = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2`` (Eq. 12-13 and 17, in the form of
-docs/geometry.md). The two mechanisms are written out with the mirror symmetry of their
-anchors (legs 1 and 2 are mirror images in the x-z plane and leg 3 lies on the x axis;
-legs 4 and 5 are mirror images), so that legs of a pair share their terms; their
-Jacobians are analytic. :func:`iterate_first` and :func:`iterate_second` hold them, each
-inside its mechanism's Newton iteration (Eq. 18): the one place where each mechanism's
-equations are written, run with floats by the scalar solver and with arrays by the
-batch solver, stepped once by :func:`gc_first` / :func:`gc_second` and by the
-line-search fallback (:class:`~.newton.Probe`). Each function takes the namespace ``xp``
-of :mod:`.xp`.
+docs/geometry.md) and ``L_i`` the true length (the actuator reading plus the leg's
+offset). The equations are written for general anchors (:class:`~.constants.FirstLeg`,
+:class:`~.constants.SecondLeg`: the drawing plus the calibration deviations, in no plane
+and with no symmetry); the drawing's symmetric design is one case of them. Each leg
+vector is evaluated in the frame where it costs least: {1} = Rx(t1) for legs 1-3 and
+{4} = {2} Ry(t4) for legs 4-5 (a rotation about x leaves ``L(d)`` unchanged), so that
+each iteration needs four sines and cosines and one square root per leg. Their Jacobians
+are analytic. :func:`iterate_first` and :func:`iterate_second` hold them, each inside
+its mechanism's Newton iteration (Eq. 18): the one place where each mechanism's
+equations are written, run with floats by the scalar solver and with arrays by the batch
+solver, stepped once by :func:`gc_first` / :func:`gc_second` and by the line-search
+fallback (:class:`~.newton.Probe`). Each function takes the namespace ``xp`` of
+:mod:`.xp`.
 """
 
 from __future__ import annotations
@@ -24,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..params import Params
-from .geometry import KinematicConstants, constants
+from .constants import KinematicConstants, constants
 from .inputs import as_vector
 from .linalg import inverse2, inverse3
 from .newton import MAX_STEP, Probe
@@ -51,37 +55,44 @@ def iterate_first(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton,
     """Newton's method (Eq. 18) on the GC equations of the first mechanism, from
     ``X1 = x = (t1, t2, t3)`` until the stop record says so.
 
-    ``cf_i = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2 - L_i^2`` (Eq. 12-13). With
-    ``v = (t3 s2 + c2 p_x, p_y, cp + t3 c2 - s2 p_x)`` the anchor ``P_i`` in {1} (so
-    ``d = Rx(t1) v - B_i``, :func:`~dpra_pin.kinematics.geometry.leg_vectors`),
-    ``|(d_y, d_z)|^2 = K + v_z^2 - G c1 +- H s1 v_z`` for legs 1 and 2 (shared ``v_z``,
-    ``d_x``; ``K, G, H`` of :class:`~dpra_pin.kinematics.geometry.KinematicConstants`)
-    and ``v_z^2`` for leg 3. With ``r = |(d_y, d_z)|``, ``e = r - cp``, ``g = 2 e / r``
-    and ``w = v_z + s1 B_y``: ``d cf / d t1 = g d_z B_y``,
-    ``d cf / d t2 = 2 d_x (t3 c2 - s2 p_x) - g v_x w``, ``d cf / d t3 = 2 d_x s2 + g c2 w``.
+    For each of legs 1-3, ``cf_i = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2 - L_i^2``
+    (Eq. 12-13) with the leg vector ``d`` of
+    :func:`~dpra_pin.kinematics.geometry.leg_vectors` taken in the frame {1} = Rx(t1),
+    where it is ``d' = v - Rx(t1)^T B_i`` (the same lengths: Rx turns about x): the
+    anchor ``P_i`` in {1} is ``v = (v_x, p_y, cp + h)`` with ``a = t3 + p_z``,
+    ``v_x = a s2 + p_x c2``, ``h = a c2 - p_x s2``, and ``B_i`` in {1} is
+    ``(B_x, beta_y, beta_z) = (B_x, c1 B_y + s1 B_z, c1 B_z - s1 B_y)``. With
+    ``r = |(d'_y, d'_z)|``, ``e = r - cp`` and ``g = 2 e / r``:
+    ``d cf / d t1 = g (d'_z beta_y - d'_y beta_z)``, ``d cf / d t2 = 2 d_x h - g v_x d'_z``,
+    ``d cf / d t3 = 2 d_x s2 + g c2 d'_z``. The anchors are general points (no symmetry,
+    not in the ``z = 0`` planes): the three legs run through the same formulas, one line
+    per formula.
 
     Args:
         xp: Function namespace (floats or arrays of N samples).
         k: The constants of the parameters.
         x: The starting point ``(t1, t2, t3)`` (rad, rad, m).
-        Lsq: The squared leg lengths ``L1^2, L2^2, L3^2`` (m^2).
+        Lsq: The squared true leg lengths ``L1^2, L2^2, L3^2`` (m^2): each reading plus
+            its offset, squared.
         newton: ``False``: the paper's constant matrix ``M = J(X^0)^-1``; ``True``: full
             Newton, ``M = J(X)^-1`` at every step.
-        stop: A stop record of :mod:`.newton` (``tol``, ``max_iter``, ``ends`` and
-            ``settle``), which receives each step that ``ends(|step|, |previous
-            step|, tol)``: ``settle(iteration, |step|, |previous step|, F, X after the
-            step, J)``
-            with ``F`` (m^2) and the row-major ``J = dF/dX1`` (m^2/rad, m) at the
-            point the step was taken from (for the paper's method, ``J(X^0)``).
+        stop: A stop record of :mod:`.newton` (``tol``, ``max_iter``, ``every_step``
+            and ``settle``), which receives each step that may end the iteration
+            (:func:`~.newton.step_ends`, or every step if ``every_step``):
+            ``settle(iteration, |step|, |previous step|, F, X after the step, J)`` with
+            ``F`` (m^2) and the row-major ``J = dF/dX1`` (m^2/rad, m) at the point the
+            step was taken from (for the paper's method, ``J(X^0)``).
 
     Returns:
         ``stop``.
     """
     t1, t2, t3 = x
     q1, q2, q3 = Lsq
-    cp, px, Bx, py, By, K, G, H, p3x, B3x = k.first
+    (px1, py1, pz1, Bx1, By1, Bz1), (px2, py2, pz2, Bx2, By2, Bz2), leg3 = k.legs_first
+    px3, py3, pz3, Bx3, By3, Bz3 = leg3
+    cp = k.cp
     sin, cos, sqrt = xp.sin, xp.cos, xp.sqrt
-    tol, ends, settle = stop.tol, stop.ends, stop.settle
+    tol, every, settle = stop.tol, stop.every_step, stop.settle
     prev = MAX_STEP  # the first step has no predecessor: take the largest allowed
     jacobian = True
     for it in range(1, stop.max_iter + 1):
@@ -89,37 +100,33 @@ def iterate_first(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton,
         c1 = cos(t1)
         s2 = sin(t2)
         c2 = cos(t2)
-        a = t3 * s2
-        tc = t3 * c2
-        b = cp + tc
-        vx = a + c2 * px
-        vz = b - s2 * px
-        dx = vx - Bx
-        u = K + vz * vz - G * c1
-        w = H * s1 * vz
-        vx3 = a + c2 * p3x
-        vz3 = b - s2 * p3x
-        dx3 = vx3 - B3x
-        r1 = sqrt(u + w)
-        r2 = sqrt(u - w)
-        r3 = abs(vz3)
+        # each line: one formula for legs 1, 2, 3 (a loop over the legs costs 1.5-1.9x
+        # the time of these lines with floats: docs/calibration.md)
+        a1, a2, a3 = t3 + pz1, t3 + pz2, t3 + pz3
+        vx1, vx2, vx3 = a1 * s2 + px1 * c2, a2 * s2 + px2 * c2, a3 * s2 + px3 * c2
+        h1, h2, h3 = a1 * c2 - px1 * s2, a2 * c2 - px2 * s2, a3 * c2 - px3 * s2
+        by1, by2, by3 = c1 * By1 + s1 * Bz1, c1 * By2 + s1 * Bz2, c1 * By3 + s1 * Bz3
+        bz1, bz2, bz3 = c1 * Bz1 - s1 * By1, c1 * Bz2 - s1 * By2, c1 * Bz3 - s1 * By3
+        dx1, dx2, dx3 = vx1 - Bx1, vx2 - Bx2, vx3 - Bx3
+        dy1, dy2, dy3 = py1 - by1, py2 - by2, py3 - by3
+        dz1, dz2, dz3 = h1 + cp - bz1, h2 + cp - bz2, h3 + cp - bz3
+        r1 = sqrt(dy1 * dy1 + dz1 * dz1)
+        r2 = sqrt(dy2 * dy2 + dz2 * dz2)
+        r3 = sqrt(dy3 * dy3 + dz3 * dz3)
         e1, e2, e3 = r1 - cp, r2 - cp, r3 - cp
-        dd = dx * dx
-        f1, f2, f3 = dd + e1 * e1 - q1, dd + e2 * e2 - q2, dx3 * dx3 + e3 * e3 - q3
+        f1, f2, f3 = dx1 * dx1 + e1 * e1 - q1, dx2 * dx2 + e2 * e2 - q2, dx3 * dx3 + e3 * e3 - q3
         if jacobian:  # the first step, and every step of full Newton
-            A2, A3 = 2.0 * dx * (tc - s2 * px), 2.0 * dx * s2
             g1, g2, g3 = 2.0 * e1 / r1, 2.0 * e2 / r2, 2.0 * e3 / r3
-            s1By, s1py, c1vz = s1 * By, s1 * py, c1 * vz
-            w1, w2, w3 = g1 * (vz + s1By), g2 * (vz - s1By), g3 * vz3
+            w1, w2, w3 = g1 * dz1, g2 * dz2, g3 * dz3
             J = (
-                g1 * (s1py + c1vz) * By,
-                A2 - vx * w1,
-                A3 + c2 * w1,
-                g2 * (s1py - c1vz) * By,
-                A2 - vx * w2,
-                A3 + c2 * w2,
-                0.0 * s1,
-                2.0 * dx3 * (tc - s2 * p3x) - vx3 * w3,
+                g1 * (dz1 * by1 - dy1 * bz1),
+                2.0 * dx1 * h1 - vx1 * w1,
+                2.0 * dx1 * s2 + c2 * w1,
+                g2 * (dz2 * by2 - dy2 * bz2),
+                2.0 * dx2 * h2 - vx2 * w2,
+                2.0 * dx2 * s2 + c2 * w2,
+                g3 * (dz3 * by3 - dy3 * bz3),
+                2.0 * dx3 * h3 - vx3 * w3,
                 2.0 * dx3 * s2 + c2 * w3,
             )
             m11, m12, m13, m21, m22, m23, m31, m32, m33 = inverse3(xp, J)
@@ -128,7 +135,7 @@ def iterate_first(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton,
         d3 = m31 * f1 + m32 * f2 + m33 * f3
         t1, t2, t3 = t1 - d1, t2 - d2, t3 - d3
         size = sqrt(d1 * d1 + d2 * d2 + d3 * d3)
-        if ends(size, prev, tol):
+        if every or size <= tol or size * size <= tol * (prev - size) or not size < MAX_STEP:
             verdict = settle(it, size, prev, (f1, f2, f3), (t1, t2, t3), J)
             if verdict is True:
                 break
@@ -146,18 +153,22 @@ def iterate_second(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton
     """Newton's method (Eq. 18) on the GC equations of the second mechanism, from
     ``X2 = x = (t4, t5)``, as :func:`iterate_first` (2x2 ``J`` in m^2/rad).
 
-    Everything is in {2}, so neither ``t1..t3`` nor ``h2`` enters: with
-    ``u = Ry(t4)^T (b_i - O5) = (c4 b_x + l2 s4, b_y, s4 b_x - cp - l2 c4)`` and
-    ``d = Rx(t5)^T u - p_i`` (Eq. 14-16), ``|(d_y, d_z)|^2 = K + u_z^2 - G c5 -+ H s5 u_z``
-    for legs 4 and 5 (shared ``u_z``, ``d_x``). With ``g = 2 (r - cp) / r``:
-    ``d cf / d t4 = 2 d_x (l2 c4 - s4 b_x) + g u_x (u_z -+ s5 p_y)``,
-    ``d cf / d t5 = -+ g d_z p_y``.
+    Everything is in {2}, so neither ``t1..t3`` nor ``h2`` enters (Eq. 14-16). The leg
+    vector is taken in the frame {4} = {2} Ry(t4) at O5, where it is
+    ``d' = u - Rx(t5) p_i`` (the same lengths as in {5}): ``u = Ry(t4)^T (b_i - l2 ez) -
+    cp ez = (u_x, b_y, u_z)`` with ``l = l2 - b_z``, ``u_x = c4 b_x + s4 l``,
+    ``u_z = s4 b_x - c4 l - cp``, and ``Rx(t5) p_i = (p_x, c5 p_y - s5 p_z, s5 p_y + c5
+    p_z) = (p_x, q_y, q_z)``. With ``g = 2 (r - cp) / r``:
+    ``d cf / d t4 = -2 d_x (u_z + cp) + g u_x d'_z``,
+    ``d cf / d t5 = g (d'_y q_z - d'_z q_y)``.
     """
     t4, t5 = x
     q4, q5 = Lsq
-    l2, cp, bx, by, px, py, K, G, H = k.second
+    (bx4, by4, bz4, px4, py4, pz4), (bx5, by5, bz5, px5, py5, pz5) = k.legs_second
+    cp = k.cp
+    l4, l5 = k.l2 - bz4, k.l2 - bz5
     sin, cos, sqrt = xp.sin, xp.cos, xp.sqrt
-    tol, ends, settle = stop.tol, stop.ends, stop.settle
+    tol, every, settle = stop.tol, stop.every_step, stop.settle
     prev = MAX_STEP  # the first step has no predecessor: take the largest allowed
     jacobian = True
     for it in range(1, stop.max_iter + 1):
@@ -165,32 +176,32 @@ def iterate_second(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton
         c4 = cos(t4)
         s5 = sin(t5)
         c5 = cos(t5)
-        ux = c4 * bx + l2 * s4
-        uz = s4 * bx - (cp + l2 * c4)
-        dx = ux - px
-        u = K + uz * uz - G * c5
-        w = H * s5 * uz
-        r4 = sqrt(u - w)
-        r5 = sqrt(u + w)
+        # each line: one formula for legs 4 and 5 (as in iterate_first)
+        ux4, ux5 = c4 * bx4 + s4 * l4, c4 * bx5 + s4 * l5
+        uz4, uz5 = s4 * bx4 - c4 * l4 - cp, s4 * bx5 - c4 * l5 - cp
+        qy4, qy5 = c5 * py4 - s5 * pz4, c5 * py5 - s5 * pz5
+        qz4, qz5 = s5 * py4 + c5 * pz4, s5 * py5 + c5 * pz5
+        dx4, dx5 = ux4 - px4, ux5 - px5
+        dy4, dy5 = by4 - qy4, by5 - qy5
+        dz4, dz5 = uz4 - qz4, uz5 - qz5
+        r4 = sqrt(dy4 * dy4 + dz4 * dz4)
+        r5 = sqrt(dy5 * dy5 + dz5 * dz5)
         e4, e5 = r4 - cp, r5 - cp
-        dd = dx * dx
-        f4, f5 = dd + e4 * e4 - q4, dd + e5 * e5 - q5
+        f4, f5 = dx4 * dx4 + e4 * e4 - q4, dx5 * dx5 + e5 * e5 - q5
         if jacobian:  # the first step, and every step of full Newton
-            A1 = 2.0 * dx * (l2 * c4 - s4 * bx)
             g4, g5 = 2.0 * e4 / r4, 2.0 * e5 / r5
-            c5uz, s5by, s5py = c5 * uz, s5 * by, s5 * py
             J = (
-                A1 + g4 * ux * (uz - s5py),
-                -g4 * (c5uz - s5by) * py,
-                A1 + g5 * ux * (uz + s5py),
-                g5 * (c5uz + s5by) * py,
+                g4 * ux4 * dz4 - 2.0 * dx4 * (uz4 + cp),
+                g4 * (dy4 * qz4 - dz4 * qy4),
+                g5 * ux5 * dz5 - 2.0 * dx5 * (uz5 + cp),
+                g5 * (dy5 * qz5 - dz5 * qy5),
             )
             m11, m12, m21, m22 = inverse2(xp, J)
         d4 = m11 * f4 + m12 * f5
         d5 = m21 * f4 + m22 * f5
         t4, t5 = t4 - d4, t5 - d5
         size = sqrt(d4 * d4 + d5 * d5)
-        if ends(size, prev, tol):
+        if every or size <= tol or size * size <= tol * (prev - size) or not size < MAX_STEP:
             verdict = settle(it, size, prev, (f4, f5), (t4, t5), J)
             if verdict is True:
                 break
@@ -206,14 +217,14 @@ def first_initial(xp, k: KinematicConstants, L1, L2, L3) -> tuple:
     """``X1^0 = (t1, t2, t3)`` from the simplified DPRA (``cp = rP1 = 0``, Eq. 13').
 
     All three legs then meet at ``O3 = t3 (s2, -s1 c2, c1 c2)`` and the GC equations are
-    three spheres ``|O3 - B_i| = L_i`` centred in the plane ``z = 0``. Subtracting sphere 3
-    from spheres 1 and 2 leaves the 2x2 linear system
-    ``2 (B_3 - B_i) . (x, y) = L_i^2 - L_3^2 - |B_i|^2 + |B_3|^2`` (its inverse is a
-    constant); then ``z = +sqrt(L_3^2 - |(x, y) - B_3|^2)`` (1 micrometre if the spheres
-    do not meet above the base), ``t3 = |O3|``, ``t2 = asin(x / t3)``,
-    ``t1 = atan2(-y, z)``.
+    three spheres ``|O3 - B_i| = L_i`` (the true lengths) centred in the plane ``z = 0``
+    (the base anchors' ``z`` deviations are ignored). Subtracting sphere 3 from spheres 1
+    and 2 leaves the 2x2 linear system of
+    :class:`~dpra_pin.kinematics.constants.FirstSimplified` (its inverse is a constant);
+    then ``z = +sqrt(L_3^2 - |(x, y) - B_3|^2)`` (1 micrometre if the spheres do not meet
+    above the base), ``t3 = |O3|``, ``t2 = asin(x / t3)``, ``t1 = atan2(-y, z)``.
     """
-    i11, i12, i21, i22, bb1, bb2, B3x, B3y = k.init1
+    i11, i12, i21, i22, bb1, bb2, B3x, B3y = k.simplified_first
     q3 = L3 * L3
     r1 = L1 * L1 - q3 - bb1
     r2 = L2 * L2 - q3 - bb2
@@ -229,18 +240,21 @@ def first_initial(xp, k: KinematicConstants, L1, L2, L3) -> tuple:
 def second_initial(xp, k: KinematicConstants, L4, L5) -> tuple:
     """``X2^0 = (t4, t5)`` from the simplified DPRA (``cp = rB2 = 0``, Eq. 17').
 
-    Legs 4-5 then end at ``O2`` and ``L_i^2 = l2^2 + rP2^2 + 2 l2 rP2 (-s4 c(zeta2) +-
-    c4 s5 s(zeta2))``, ``+`` for leg 4: with ``A_i = (L_i^2 - l2^2 - rP2^2) / (2 l2 rP2)``,
-    ``s4 = -(A_4 + A_5) / (2 c(zeta2))`` and ``c4 s5 = (A_4 - A_5) / (2 s(zeta2))``; the
-    sines are clipped to [-1, 1] and ``|t4|, |t5| < 90 deg``.
+    Legs 4-5 then end at ``O2`` and ``L_i^2 = l2^2 + |p_i|^2 - 2 l2 (p_x s4 - p_y c4 s5)``
+    (the true lengths; the platform anchors' ``z`` deviations are ignored), linear in
+    ``(s4, c4 s5)`` (:class:`~dpra_pin.kinematics.constants.SecondSimplified`). With the
+    drawing's ``p = rP2 (c(zeta2), +-s(zeta2))`` it is the paper's ``L_i^2 = l2^2 + rP2^2
+    + 2 l2 rP2 (-s4 c(zeta2) +- c4 s5 s(zeta2))``. The sines are clipped to [-1, 1] and
+    ``|t4|, |t5| < 90 deg``.
     """
-    c0, c1, cz, sz = k.init2
-    A4 = (L4 * L4 - c0) / c1
-    A5 = (L5 * L5 - c0) / c1
-    s4 = xp.clip(-(A4 + A5) / (2.0 * cz), -1.0, 1.0)
+    i11, i12, i21, i22, k4, k5, h = k.simplified_second
+    A4 = (k4 - L4 * L4) * h
+    A5 = (k5 - L5 * L5) * h
+    s4 = xp.clip(i11 * A4 + i12 * A5, -1.0, 1.0)
+    c4s5 = i21 * A4 + i22 * A5
     c4 = xp.sqrt(1.0 - s4 * s4)
     ok = c4 > 1e-12
-    s5 = xp.where(ok, (A4 - A5) / (2.0 * sz * xp.where(ok, c4, 1.0)), 0.0)
+    s5 = xp.where(ok, c4s5 / xp.where(ok, c4, 1.0), 0.0)
     return xp.asin(s4), xp.asin(xp.clip(s5, -1.0, 1.0))
 
 
@@ -280,14 +294,15 @@ def gc_first(
 ) -> tuple[np.ndarray, np.ndarray]:
     """GC equations of the first parallel mechanism and their Jacobian (Eq. 9-13).
 
-    ``cf_i = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2 - L_i^2`` for ``i = 1, 2, 3`` with
-    ``d = P_i - B_i`` in {0} (Eq. 12-13: ``sb_i = d_x``, ``cb_i = sqrt(ss_i^2 + cc_i^2) -
-    cp``, the positive root); see :func:`iterate_first`.
+    ``cf_i = d_x^2 + (sqrt(d_y^2 + d_z^2) - cp)^2 - (L_i + o_i)^2`` for ``i = 1, 2, 3``
+    with ``d = P_i - B_i`` in {0} (Eq. 12-13: ``sb_i = d_x``, ``cb_i = sqrt(ss_i^2 +
+    cc_i^2) - cp``, the positive root) and ``o_i`` the leg's offset (``leg{i}_offset``);
+    see :func:`iterate_first`.
 
     Args:
         params: Design parameters.
         x1: ``X1 = (t1, t2, t3)`` (rad, rad, m).
-        L123: Leg lengths ``L1, L2, L3`` (m).
+        L123: Leg lengths ``L1, L2, L3`` as the actuators read them (m).
 
     Returns:
         ``F`` shape (3,) (m^2) and ``J = dF/dX1`` shape (3, 3) (m^2/rad, m).
@@ -296,8 +311,9 @@ def gc_first(
         InputError: Wrong shape or non-finite input.
     """
     x = as_vector(x1, 3, "x1").tolist()
-    L = as_vector(L123, 3, "L123")
-    probe = iterate_first(SCALAR, constants(params), x, (L * L).tolist(), True, Probe())
+    k = constants(params)
+    L = as_vector(L123, 3, "L123") + k.offsets[:3]
+    probe = iterate_first(SCALAR, k, x, (L * L).tolist(), True, Probe())
     return np.array(probe.F), np.array(probe.J).reshape(3, 3)
 
 
@@ -308,7 +324,8 @@ def gc_second(
 
     Written in {2}, so they depend neither on ``t1..t3`` nor on ``h2``: ``O5 = l2 ez +
     Ry(t4) cp ez``, ``R_2^5 = Ry(t4) Rx(t5)`` (Eq. 14) and ``d = R_2^5^T (b_i - O5) -
-    p_i`` (Eq. 16); see :func:`iterate_second`.
+    p_i`` (Eq. 16); see :func:`iterate_second`. ``L45`` are the readings, as for
+    :func:`gc_first`.
 
     Returns:
         ``F`` shape (2,) (m^2) and ``J = dF/dX2`` shape (2, 2) (m^2/rad).
@@ -317,15 +334,18 @@ def gc_second(
         InputError: Wrong shape or non-finite input.
     """
     x = as_vector(x2, 2, "x2").tolist()
-    L = as_vector(L45, 2, "L45")
-    probe = iterate_second(SCALAR, constants(params), x, (L * L).tolist(), True, Probe())
+    k = constants(params)
+    L = as_vector(L45, 2, "L45") + k.offsets[3:]
+    probe = iterate_second(SCALAR, k, x, (L * L).tolist(), True, Probe())
     return np.array(probe.F), np.array(probe.J).reshape(2, 2)
 
 
 def initial_first(params: Params, L123: Sequence[float] | np.ndarray) -> np.ndarray:
     """Initial value of ``X1 = (t1, t2, t3)`` from the simplified DPRA (Eq. 13').
 
-    See :func:`first_initial`; ``cp``, ``rP1`` and ``rB2`` are ignored.
+    See :func:`first_initial`; ``cp``, ``rP1``, ``rB2`` and the anchors' deviations out
+    of the ``z = 0`` planes are ignored. ``L123`` are the readings (the offsets are
+    added).
 
     Returns:
         ``(t1, t2, t3)``, shape (3,) (rad, rad, m).
@@ -333,14 +353,16 @@ def initial_first(params: Params, L123: Sequence[float] | np.ndarray) -> np.ndar
     Raises:
         InputError: Wrong shape or non-finite input.
     """
-    L = as_vector(L123, 3, "L123").tolist()
-    return np.array(first_initial(SCALAR, constants(params), *L))
+    k = constants(params)
+    L = (as_vector(L123, 3, "L123") + k.offsets[:3]).tolist()
+    return np.array(first_initial(SCALAR, k, *L))
 
 
 def initial_second(params: Params, L45: Sequence[float] | np.ndarray) -> np.ndarray:
     """Initial value of ``X2 = (t4, t5)`` from the simplified DPRA (Eq. 17').
 
-    See :func:`second_initial`; ``cp`` and ``rB2`` are ignored.
+    See :func:`second_initial`; ``cp``, ``rB2`` (the base anchors) and the platform
+    anchors' deviations out of the ``z = 0`` plane are ignored. ``L45`` are the readings.
 
     Returns:
         ``(t4, t5)``, shape (2,) (rad).
@@ -348,5 +370,6 @@ def initial_second(params: Params, L45: Sequence[float] | np.ndarray) -> np.ndar
     Raises:
         InputError: Wrong shape or non-finite input.
     """
-    L = as_vector(L45, 2, "L45").tolist()
-    return np.array(second_initial(SCALAR, constants(params), *L))
+    k = constants(params)
+    L = (as_vector(L45, 2, "L45") + k.offsets[3:]).tolist()
+    return np.array(second_initial(SCALAR, k, *L))

@@ -98,7 +98,8 @@ def solve_mechanism(
 ) -> tuple:
     """Steps 1-3 for one mechanism: ``(x, iterations, max|F|, path)``.
 
-    ``L`` are its leg lengths (m) and ``Lsq`` their squares. ``warm``: a previous
+    ``L`` are its true leg lengths (m: the readings plus the offsets) and ``Lsq`` their
+    squares. ``warm``: a previous
     solution to start from (the Jacobian is then evaluated there); if that fails, or
     ends outside :meth:`Mechanism.valid`, the cold start follows.
 
@@ -113,9 +114,12 @@ def solve_mechanism(
     stop = mech.iterate(SCALAR, k, x0, Lsq, newton, ScalarStop(tol, ftol, max_iter))
     if stop.x is not None:
         return stop.x, stop.iterations, stop.residual, _COLD[newton]
-    x, it, fm = line_search(mech, k, x0, Lsq, tol, ftol, max(2 * max_iter, FALLBACK_MIN_ITER))
+    x, it, fm = line_search(
+        mech.iterate, k, x0, Lsq, tol, ftol, max(2 * max_iter, FALLBACK_MIN_ITER)
+    )
     if x is None:
-        raise NoAssemblyError(mech.name, L, it, fm, ftol)
+        readings = [v - o for v, o in zip(L, k.offsets[mech.legs], strict=True)]
+        raise NoAssemblyError(mech.name, readings, it, fm, ftol)
     return x, it, fm, METHOD_FALLBACK
 
 
@@ -342,11 +346,13 @@ def direct_kinematics(
     if initial is not None:
         x = _initial(initial)
         w1, w2 = x[0:3], x[3:5]
+    o1, o2, o3, o4, o5 = k.offsets  # the true lengths: readings plus offsets
+    L1, L2, L3, L4, L5 = a0 + o1, a1 + o2, a2 + o3, a3 + o4, a4 + o5
     x1, it1, r1, m1 = solve_mechanism(
-        FIRST, k, (a0, a1, a2), (a0 * a0, a1 * a1, a2 * a2), newton, tol, ftol, max_iter, w1
+        FIRST, k, (L1, L2, L3), (L1 * L1, L2 * L2, L3 * L3), newton, tol, ftol, max_iter, w1
     )
     x2, it2, r2, m2 = solve_mechanism(
-        SECOND, k, (a3, a4), (a3 * a3, a4 * a4), newton, tol, ftol, max_iter, w2
+        SECOND, k, (L4, L5), (L4 * L4, L5 * L5), newton, tol, ftol, max_iter, w2
     )
     t = [x1[0], x1[1], x1[2], x2[0], x2[1], t6]
     return DirectKinematicsResult._lazy(t, av, (it1, it2), r1 if r1 > r2 else r2, (m1, m2), params)
@@ -435,7 +441,7 @@ def direct_kinematics_batch(
         for lo in range(0, N, BATCH_BLOCK):
             sl = slice(lo, min(N, lo + BATCH_BLOCK))
             for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
-                L = [A[sl, j] for j in range(mech.legs.start, mech.legs.stop)]
+                L = [A[sl, j] + k.offsets[j] for j in range(mech.legs.start, mech.legs.stop)]
                 stop = BatchStop(mech.size, sl.stop - lo, tol, ftol, max_iter)
                 mech.iterate(ARRAY, k, mech.initial(ARRAY, k, *L), [v * v for v in L], newton, stop)
                 X[rows, sl], its[m, sl], res[m, sl], ok[m, sl] = (
@@ -451,7 +457,7 @@ def direct_kinematics_batch(
         try:
             for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
                 if not ok[m, i]:
-                    L = av[mech.legs]
+                    L = [v + o for v, o in zip(av[mech.legs], k.offsets[mech.legs], strict=True)]
                     x, its[m, i], res[m, i], _ = solve_mechanism(
                         mech, k, L, [v * v for v in L], newton, tol, ftol, max_iter
                     )

@@ -15,8 +15,10 @@ numpy arrays) and wrapped by the public functions below:
 
 Frames, axes and signs are those of docs/geometry.md: {0} the world (Base-1), {3}
 Platform-1, {2} Base-2 (rigid with Platform-1), {5} Platform-2, {6} the tool. Lengths
-in m, angles in rad. The anchors ``B_i``, ``p_i``, ``b_i`` of
-:class:`~dpra_pin.params.Params` lie in the ``z = 0`` planes of their frames.
+in m, angles in rad. The anchors ``B_i``, ``p_i``, ``b_i`` are those of
+:class:`~dpra_pin.params.Params`: the drawing's, in the ``z = 0`` planes of their frames,
+plus the calibration deviations (docs/calibration.md), so they are general points; the
+legs' lengths are the actuator readings plus the offsets ``leg{i}_offset``.
 """
 
 from __future__ import annotations
@@ -27,7 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..params import Params, per_params_cache
+from ..params import Params
+from .constants import KinematicConstants, constants
 from .inputs import as_matrix, as_vector
 from .xp import ARRAY, SCALAR
 
@@ -40,6 +43,7 @@ __all__ = [
     "constants",
     "frames",
     "kin_center",
+    "leg_joint_terms",
     "leg_joints",
     "leg_joints_batch",
     "leg_length",
@@ -51,101 +55,6 @@ __all__ = [
     "rotation",
     "tool_pose",
 ]
-
-
-class KinematicConstants:
-    """Plain-float constants of one :class:`Params` (one per instance, see :func:`constants`).
-
-    Attributes:
-        params: The parameters they come from.
-        cp, h2, l2, d6: As in :class:`Params` (m); ``rho0 = h2 + l2``.
-        legs123: ``(p_x, p_y, B_x, B_y)`` of legs 1-3: ``p_i`` in {3}, ``B_i`` in {0}.
-        legs45: ``(b_x, b_y, p_x, p_y)`` of legs 4-5: ``b_i`` in {2}, ``p_i`` in {5}.
-        B123, p123, b45, p45: The same anchors as 3-tuples (``z = 0``).
-        first: ``(cp, p_x, B_x, p_y, B_y, K, G, H, p3_x, B3_x)``, leg 1's anchors (leg 2 is
-            its mirror image in the x-z plane, leg 3 lies on the x axis: docs/geometry.md's
-            phi = 120, 240, 0 deg) with ``K = p_y^2 + B_y^2``, ``G = 2 p_y B_y``,
-            ``H = 2 B_y``: the terms the GC equations of legs 1-3 share.
-        second: ``(l2, cp, b_x, b_y, p_x, p_y, K, G, H)``, leg 4's anchors (leg 5 is its mirror
-            image, +-zeta1, +-zeta2) with ``K = b_y^2 + p_y^2``, ``G = 2 p_y b_y``,
-            ``H = 2 p_y``.
-        init1: ``(i11, i12, i21, i22, bb1, bb2, B3x, B3y)``: the inverse of the 2x2 system
-            of the simplified first mechanism and its right-hand constants (Eq. 13').
-        init2: ``(l2^2 + rP2^2, 2 l2 rP2, cos zeta2, sin zeta2)`` (Eq. 17').
-        low, high: Strokes of ``a = (L1..L5, theta6)``.
-    """
-
-    __slots__ = (
-        "B123",
-        "b45",
-        "cp",
-        "d6",
-        "first",
-        "h2",
-        "high",
-        "init1",
-        "init2",
-        "l2",
-        "legs45",
-        "legs123",
-        "low",
-        "p45",
-        "p123",
-        "params",
-        "rho0",
-        "second",
-    )
-
-    def __init__(self, params: Params) -> None:
-        self.params = params
-        self.cp, self.h2, self.l2, self.d6 = (
-            float(params.cp),
-            float(params.h2),
-            float(params.l2),
-            float(params.d6),
-        )
-        self.rho0 = self.h2 + self.l2
-        B, p = params.base1_anchors.tolist(), params.platform1_anchors.tolist()
-        b, q = params.base2_anchors.tolist(), params.platform2_anchors.tolist()
-        self.legs123 = tuple((p[i][0], p[i][1], B[i][0], B[i][1]) for i in range(3))
-        self.legs45 = tuple((b[k][0], b[k][1], q[k][0], q[k][1]) for k in range(2))
-        self.B123, self.p123 = tuple(map(tuple, B)), tuple(map(tuple, p))
-        self.b45, self.p45 = tuple(map(tuple, b)), tuple(map(tuple, q))
-        # legs 1 and 2 are mirror images up to the rounding of cos/sin(120, 240 deg)
-        # (1e-17 m): average the pair
-        px, Bx = 0.5 * (p[0][0] + p[1][0]), 0.5 * (B[0][0] + B[1][0])
-        py, By = 0.5 * (p[0][1] - p[1][1]), 0.5 * (B[0][1] - B[1][1])
-        K, G, H = py * py + By * By, 2.0 * py * By, 2.0 * By
-        self.first = (self.cp, px, Bx, py, By, K, G, H, p[2][0], B[2][0])
-        bx, by, qx, qy = self.legs45[0]
-        self.second = (self.l2, self.cp, bx, by, qx, qy, by * by + qy * qy, 2.0 * qy * by, 2.0 * qy)
-        # simplified first mechanism: 2 (B3 - Bi) . (x, y) = Li^2 - L3^2 - |Bi|^2 + |B3|^2
-        a11, a12 = 2.0 * (B[2][0] - B[0][0]), 2.0 * (B[2][1] - B[0][1])
-        a21, a22 = 2.0 * (B[2][0] - B[1][0]), 2.0 * (B[2][1] - B[1][1])
-        det = a11 * a22 - a12 * a21
-        bb = [B[i][0] ** 2 + B[i][1] ** 2 for i in range(3)]
-        self.init1 = (
-            a22 / det,
-            -a12 / det,
-            -a21 / det,
-            a11 / det,
-            bb[0] - bb[2],
-            bb[1] - bb[2],
-            B[2][0],
-            B[2][1],
-        )
-        self.init2 = (
-            self.l2**2 + params.rP2**2,
-            2.0 * self.l2 * params.rP2,
-            float(np.cos(params.zeta2)),
-            float(np.sin(params.zeta2)),
-        )
-        self.low = tuple(params.stroke_low.tolist())
-        self.high = tuple(params.stroke_high.tolist())
-
-
-#: The :class:`KinematicConstants` of a :class:`Params` (cached by identity).
-constants = per_params_cache(KinematicConstants)
 
 
 # ------------------------------------------------------------------------------------
@@ -310,22 +219,24 @@ def leg_vectors(xp, k: KinematicConstants, t1, t2, t3, t4, t5) -> list[tuple]:
     """The five leg vectors ``(d_x, d_y, d_z)``, each in its offset U-joint's frame.
 
     Legs 1-3, in {0} from ``B_i`` to ``P_i`` (Eq. 8): ``d = Rx(t1) v - B_i`` with
-    ``v = (t3 s2 + c2 p_x, p_y, cp + t3 c2 - s2 p_x)`` the anchor ``P_i`` in {1}.
+    ``v = cp ez + Ry(t2) (t3 ez + p_i) = (a s2 + c2 p_x, p_y, cp + a c2 - s2 p_x)``,
+    ``a = t3 + p_z``, the anchor ``P_i`` in {1}.
     Legs 4-5, in {5} from ``P_i`` to ``B_i`` (Eq. 16): ``d = Rx(t5)^T u - p_i`` with
-    ``u = Ry(t4)^T (b_i - O5) = (c4 b_x + l2 s4, b_y, s4 b_x - cp - l2 c4)`` in {2}.
+    ``u = Ry(t4)^T (b_i - l2 ez) - cp ez = (c4 b_x + s4 l, b_y, s4 b_x - c4 l - cp)``,
+    ``l = l2 - b_z``, in the frame {4} = {2} Ry(t4) at O5.
     """
     s1, c1, s2, c2 = xp.sin(t1), xp.cos(t1), xp.sin(t2), xp.cos(t2)
     s4, c4, s5, c5 = xp.sin(t4), xp.cos(t4), xp.sin(t5), xp.cos(t5)
     cp, l2 = k.cp, k.l2
-    a, b = t3 * s2, cp + t3 * c2
     out = []
-    for px, py, Bx, By in k.legs123:
-        vz = b - s2 * px
-        out.append((a + c2 * px - Bx, c1 * py - s1 * vz - By, s1 * py + c1 * vz))
-    ux, uz = l2 * s4, -cp - l2 * c4
-    for bx, by, px, py in k.legs45:
-        vz = uz + s4 * bx
-        out.append((ux + c4 * bx - px, c5 * by + s5 * vz - py, c5 * vz - s5 * by))
+    for px, py, pz, Bx, By, Bz in k.legs_first:
+        a = t3 + pz
+        vz = cp + a * c2 - s2 * px
+        out.append((a * s2 + c2 * px - Bx, c1 * py - s1 * vz - By, s1 * py + c1 * vz - Bz))
+    for bx, by, bz, px, py, pz in k.legs_second:
+        length = l2 - bz
+        uz = s4 * bx - c4 * length - cp
+        out.append((c4 * bx + s4 * length - px, c5 * by + s5 * uz - py, c5 * uz - s5 * by - pz))
     return out
 
 
@@ -355,16 +266,28 @@ def leg_terms(xp, cp: float, d: tuple, first: bool) -> tuple:
     return xp.atan2(dy, -dz), xp.atan2(-dx, e), L, e
 
 
+def leg_joint_terms(xp, k: KinematicConstants, t1, t2, t3, t4, t5) -> list[tuple]:
+    """``(u1, u2, L, e)`` of the five legs at the central joints, with ``L`` the actuator
+    reading: the prismatic joint's value, the geometric length of :func:`leg_terms` minus
+    the leg's offset (``leg{i}_offset``, docs/calibration.md)."""
+    d = leg_vectors(xp, k, t1, t2, t3, t4, t5)
+    out = []
+    for i, off in enumerate(k.offsets):
+        u1, u2, L, e = leg_terms(xp, k.cp, d[i], i < 3)
+        out.append((u1, u2, L - off, e))
+    return out
+
+
 def _legs(xp, k: KinematicConstants, t: Sequence) -> list[tuple]:
-    """:func:`leg_terms` of the five legs at the central joints ``t``."""
-    d = leg_vectors(xp, k, t[0], t[1], t[2], t[3], t[4])
-    return [leg_terms(xp, k.cp, d[i], i < 3) for i in range(5)]
+    """:func:`leg_joint_terms` of the five legs at the central joints ``t``."""
+    return leg_joint_terms(xp, k, t[0], t[1], t[2], t[3], t[4])
 
 
 def leg_joints(params: Params, theta: Sequence[float] | np.ndarray) -> np.ndarray:
     """Passive leg joints and leg lengths from the central joints (inverse of Eq. 8, 15).
 
-    See :func:`leg_vectors` and :func:`leg_terms`.
+    See :func:`leg_vectors` and :func:`leg_terms`. The lengths are the actuator readings
+    (the prismatic joints' values), the geometric lengths minus the offsets.
 
     Args:
         params: Design parameters.
@@ -392,7 +315,8 @@ def leg_joints_batch(params: Params, theta: np.ndarray) -> np.ndarray:
 
 
 def leg_lengths(params: Params, theta: Sequence[float] | np.ndarray) -> np.ndarray:
-    """Leg lengths ``L1..L5`` from the central joints (docs/geometry.md's ``L(d)``, Eq. 12).
+    """Leg lengths ``L1..L5`` from the central joints (docs/geometry.md's ``L(d)``, Eq. 12),
+    as the actuators read them: ``L(d)`` minus ``leg{i}_offset``.
 
     Args:
         params: Design parameters.

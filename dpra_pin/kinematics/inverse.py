@@ -10,7 +10,9 @@ row ``(c5 s6, c5 c6, -s5)``: with ``c5 > 0``, ``alpha = atan2(M_02, M_22)``,
 ``v = Rx(t1)^T O5 - cp ez - cp Ry(alpha) ez = rho (s2, 0, c2)`` with
 ``rho = t3 + h2 + l2``: ``t2 = atan2(v_x, v_z)``, ``t3 = |v| - h2 - l2``,
 ``t4 = alpha - t2`` (wrapped to ``(-pi, pi]``). The actuators are the leg lengths of
-:func:`~dpra_pin.kinematics.geometry.leg_terms` and ``theta6 = t6``.
+:func:`~dpra_pin.kinematics.geometry.leg_joint_terms` (as the actuators read them: the
+geometric lengths minus the offsets) and ``theta6 = t6``. Nothing here depends on the
+anchors but the leg lengths, so the calibration deviations enter through them alone.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ import pinocchio as pin
 from ..errors import InputError, OutOfStrokeError, UnreachablePoseError
 from ..params import Params
 from ..validation import check_bool, real_array, reduce_angle
-from .geometry import KinematicConstants, constants, leg_terms, leg_vectors
+from .geometry import KinematicConstants, constants, leg_joint_terms
 from .inputs import as_matrix, as_vector, clip_strokes, clip_strokes_array, stroke_violations
 from .xp import ARRAY, SCALAR
 
@@ -75,9 +77,7 @@ def central_from_pose(xp, k: KinematicConstants, p, R) -> tuple:
     t2 = xp.atan2(vx, vz)
     t3 = xp.hypot(vx, vz) - k.rho0
     t4 = (alpha - t2 + math.pi) % _TWO_PI - math.pi
-    legs = [
-        leg_terms(xp, cp, d, i < 3) for i, d in enumerate(leg_vectors(xp, k, t1, t2, t3, t4, t5))
-    ]
+    legs = leg_joint_terms(xp, k, t1, t2, t3, t4, t5)
     checks = [
         ("O5_z <= 0: theta1 would be beyond +-90 deg", o5z, o5z),
         ("theta5 = +-90 deg (gimbal lock of the central post joint)", cb - 1e-9, -m12),

@@ -3,10 +3,10 @@ of where it stopped (one configuration or N), and the line-search fallback.
 
 ``X <- X - M F(X)``: the paper evaluates the Jacobian once, at the initial value, and
 keeps ``M = J(X^0)^-1`` (after Merlet); full Newton re-evaluates and inverts it at every
-step. The iteration itself is written once per mechanism, in :mod:`.constraints`
-(:func:`~.constraints.iterate_first`, :func:`~.constraints.iterate_second`), for floats
-and arrays alike; it reports the steps that may end it (``stop.ends``) to a *stop record*
-whose ``settle`` decides when to stop:
+step. The iteration itself is written once per mechanism (the GC equations' module), for
+floats and arrays alike; it reports the steps that may end it (:func:`step_ends`, or
+every step when the record's ``every_step`` is set) to a *stop record* whose ``settle``
+decides when to stop:
 :class:`ScalarStop` (one configuration), :class:`BatchStop` (N at once: every sample is
 recorded at the step where it stops, the iteration runs until all have stopped) or
 :class:`Probe` (one step: ``F`` and ``J`` at a point and the full Newton step from it).
@@ -24,7 +24,7 @@ the iteration fails, :func:`line_search` (full Newton with backtracking) is the 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -33,8 +33,7 @@ from ..validation import check_int, check_real
 from .xp import ARRAY, SCALAR
 
 if TYPE_CHECKING:
-    from .constraints import Mechanism
-    from .geometry import KinematicConstants
+    from .constants import KinematicConstants
 
 __all__ = [
     "COMPRESS",
@@ -93,7 +92,8 @@ def step_ends(size, prev, tol):
     ``prev``), elementwise: the stopping rule holds (``s_k <= tol`` or ``s_k^2 <= tol
     (s_(k-1) - s_k)``) or the step diverges (``>= MAX_STEP``, or NaN).
 
-    Where the rule holds, the stop records still require ``max |F| <= ftol``.
+    Where the rule holds, the stop records still require ``max |F| <= ftol``. The scalar
+    iterations inline this test (a function call per step would cost more than it).
     """
     return (
         (size <= tol) | (size * size <= tol * (prev - size)) | (size >= MAX_STEP) | (size != size)
@@ -112,8 +112,8 @@ class ScalarStop:
     """
 
     __slots__ = ("ftol", "iterations", "max_iter", "residual", "tol", "x")
-    #: Whether a step ends the iteration (then :meth:`settle` decides).
-    ends = staticmethod(step_ends)
+    #: Only the steps that :func:`step_ends` are settled.
+    every_step = False
 
     def __init__(self, tol: float, ftol: float, max_iter: int) -> None:
         self.tol, self.ftol, self.max_iter = tol, ftol, max_iter
@@ -153,10 +153,8 @@ class BatchStop:
         self._rows = np.arange(N)  # the sample of each row the iteration works on
         self._open = np.ones(N, dtype=bool)
 
-    @staticmethod
-    def ends(size, prev, tol) -> bool:
-        """Always: :meth:`settle` looks at every step, sample by sample."""
-        return True
+    #: Every step is settled: :meth:`settle` looks at them sample by sample.
+    every_step = True
 
     @property
     def ok(self) -> np.ndarray:
@@ -200,11 +198,8 @@ class Probe:
     __slots__ = ("F", "J", "x")
     tol = math.inf
     max_iter = 1
-
-    @staticmethod
-    def ends(size, prev, tol) -> bool:
-        """Always (there is one step)."""
-        return True
+    #: The one step is settled.
+    every_step = True
 
     def settle(self, it: int, size, prev, F: tuple, x: tuple, J: tuple) -> bool:
         self.F, self.J, self.x = F, J, x
@@ -212,7 +207,7 @@ class Probe:
 
 
 def line_search(
-    mech: Mechanism,
+    iterate: Callable,
     k: KinematicConstants,
     x: Sequence[float],
     Lsq: Sequence[float],
@@ -222,14 +217,15 @@ def line_search(
 ) -> tuple:
     """Full Newton with a backtracking (Armijo) line search on ``|F|^2 / 2``: the fallback.
 
-    Each evaluation is one :class:`Probe` step of the mechanism's iteration.
+    Each evaluation is one :class:`Probe` step of the mechanism's iteration ``iterate``
+    (``(xp, k, x, Lsq, newton, stop) -> stop``).
 
     Returns:
         ``(x, iterations, max|F|)``; ``x`` is ``None`` on failure.
     """
     last = fm = math.inf
     for it in range(max_iter + 1):
-        probe = mech.iterate(SCALAR, k, x, Lsq, True, Probe())
+        probe = iterate(SCALAR, k, x, Lsq, True, Probe())
         F, full = probe.F, probe.x
         fm = max(map(abs, F))
         if not math.isfinite(fm):
@@ -242,7 +238,7 @@ def line_search(
         lam = 1.0
         while True:
             trial = tuple(xi + lam * (fi - xi) for xi, fi in zip(x, full, strict=True))
-            Ft = mech.iterate(SCALAR, k, trial, Lsq, True, Probe()).F
+            Ft = iterate(SCALAR, k, trial, Lsq, True, Probe()).F
             if sum(v * v for v in Ft) <= (1.0 - 1e-4 * lam) * merit or lam < 1e-10:
                 break
             lam *= 0.5

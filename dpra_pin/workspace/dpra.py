@@ -35,6 +35,7 @@ from .regions import (
     orientational_result,
     positional_box,
     positional_results,
+    prefilter_slack,
     section_points,
 )
 
@@ -107,7 +108,8 @@ def positional_mask(
     P = as_points(points)
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
-    idx = np.nonzero(ball_prefilter(params, P, params.base1_anchors))[0]
+    slack = prefilter_slack(params)
+    idx = np.nonzero(ball_prefilter(params, P, params.base1_anchors, slack))[0]
     theta3, valid = central_from_platform1_batch(params, P[idx])
     idx, theta3 = idx[valid], theta3[valid]
     theta = np.zeros((idx.size, 6))

@@ -31,6 +31,8 @@ __all__ = [
     "PositionalWorkspace",
     "Section",
     "ball_prefilter",
+    "deviation_reach",
+    "prefilter_slack",
     "orientational_result",
     "positional_box",
     "positional_results",
@@ -38,30 +40,56 @@ __all__ = [
 ]
 
 
+def deviation_reach(params: Params) -> float:
+    """How much farther the calibration deviations can move Platform-1's centre O3 from
+    a base anchor of the drawing than its legs 1-3 reach there (m): the largest
+    ``|leg{i}_base_d| + |leg{i}_platform_d| + max(leg{i}_offset, 0)`` over legs 1-3 (0
+    for the drawing)."""
+    dev = (
+        np.linalg.norm(params.base_deviations[:3], axis=1)
+        + np.linalg.norm(params.platform_deviations[:3], axis=1)
+        + np.maximum(params.leg_offsets[:3], 0.0)
+    )
+    return float(dev.max())
+
+
+def prefilter_slack(params: Params) -> float:
+    """The ``slack`` of :func:`ball_prefilter` for the DPRA's own anchors (m): the largest
+    ``|leg{i}_platform_d| + |leg{i}_offset|`` of legs 1-3 (0 for the drawing)."""
+    dev = np.linalg.norm(params.platform_deviations[:3], axis=1) + np.abs(params.leg_offsets[:3])
+    return float(dev.max())
+
+
 def positional_box(params: Params) -> Box:
     """A box that contains the DPRA's positional workspace (and the Stewart one's).
 
     Every leg has ``|P_i - B_i| <= L_i + cp`` and ``|P_i - O3| = rP1``, so O3 lies in the
-    three balls of radius ``rho = L13_max + cp + rP1`` about ``B_i``. For a point at
-    horizontal distance ``s`` from the axis and height ``z`` the farthest ``B_i`` is at
-    least 120 deg away in azimuth, so ``z^2 + s^2 + s rB1 + rB1^2 <= rho^2``: hence
+    three balls of radius ``rho = L13_max + cp + rP1`` about ``B_i``; with calibration
+    deviations, in the balls of radius ``rho`` plus :func:`deviation_reach` about the
+    drawing's anchors. For a point at horizontal distance ``s`` from the axis and height
+    ``z`` the farthest ``B_i`` is at least 120 deg away in azimuth, so
+    ``z^2 + s^2 + s rB1 + rB1^2 <= rho^2``: hence
     ``s <= (-rB1 + sqrt(4 rho^2 - 3 rB1^2)) / 2`` and ``z <= sqrt(rho^2 - rB1^2)``.
     """
-    rho = params.L13_max + params.cp + params.rP1
+    rho = params.L13_max + params.cp + params.rP1 + deviation_reach(params)
     r = params.rB1
     s = 0.5 * (-r + math.sqrt(4.0 * rho * rho - 3.0 * r * r))
     zmax = math.sqrt(rho * rho - r * r)
     return Box((-s, -s, 0.0), (s, s, zmax))
 
 
-def ball_prefilter(params: Params, P: np.ndarray, anchors: np.ndarray) -> np.ndarray:
-    """Necessary condition ``L13_min - cp - r <= |O3 - B| <= L13_max + cp + r`` per anchor.
+def ball_prefilter(
+    params: Params, P: np.ndarray, anchors: np.ndarray, slack: float = 0.0
+) -> np.ndarray:
+    """Necessary condition ``L13_min - cp - r - slack <= |O3 - B| <= L13_max + cp + r +
+    slack`` per anchor.
 
     Because ``L - cp <= |d| <= L + cp`` for the offset universal joint and the platform
-    anchor is at distance ``rP1`` from O3.
+    anchor is at distance ``rP1`` from O3. ``slack`` (m) widens both bounds: for the
+    DPRA's own anchors with calibration deviations, :func:`prefilter_slack`.
     """
-    lo = max(params.L13_min - params.cp - params.rP1, 0.0) ** 2
-    hi = (params.L13_max + params.cp + params.rP1) ** 2
+    lo = max(params.L13_min - params.cp - params.rP1 - slack, 0.0) ** 2
+    hi = (params.L13_max + params.cp + params.rP1 + slack) ** 2
     ok = np.ones(P.shape[0], dtype=bool)
     for B in anchors:
         d2 = (P[:, 0] - B[0]) ** 2 + (P[:, 1] - B[1]) ** 2 + (P[:, 2] - B[2]) ** 2
