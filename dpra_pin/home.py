@@ -2,8 +2,8 @@
 
 theta1 = theta2 = theta4 = theta5 = theta6 = 0 and theta3 such that L1 (and, with the
 drawing's anchors, L2) = (L13_min + L13_max) / 2 (mid-stroke; 941 mm with the paper's
-strokes). The other leg lengths follow (with the drawing's anchors): L3 = 941.242 mm (the offset's first axis is x0 for all three legs) and
-L4 = L5 = 714.898 mm.
+strokes). The other leg lengths follow; with the drawing's anchors L3 = 941.242 mm (the
+offset's first axis is x0 for all three legs) and L4 = L5 = 714.898 mm.
 """
 
 from __future__ import annotations

@@ -108,20 +108,21 @@ def main(argv: list[str] | None = None) -> None:
         proc.wait()
     meds = [_medians(r) for r in rows]
     names = ["this"] + (["other"] if args.against else [])
-    print(f"medians over {args.rounds} interleaved rounds (CPU time, wall time in brackets)")
+    lines = [f"medians over {args.rounds} interleaved rounds (CPU time, wall time in brackets)"]
     for name, m in zip(names, meds, strict=True):
-        print(
+        lines.append(
             f"  {name:5}  scalar DK {m['scalar_cpu_us']:7.2f} us/call ({m['scalar_wall_us']:.2f})"
             f"   batch DK {1 / m['batch_cpu_us']:6.3f} M/s ({1 / m['batch_wall_us']:.3f})"
         )
     if args.against:
         a, b = meds
-        print(
+        lines.append(
             f"  ratio this/other: scalar {a['scalar_cpu_us'] / b['scalar_cpu_us']:.3f} "
             f"({a['scalar_wall_us'] / b['scalar_wall_us']:.3f}), batch time "
             f"{a['batch_cpu_us'] / b['batch_cpu_us']:.3f} "
             f"({a['batch_wall_us'] / b['batch_wall_us']:.3f})"
         )
+    sys.stdout.write("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

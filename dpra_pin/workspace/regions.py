@@ -32,10 +32,10 @@ __all__ = [
     "Section",
     "ball_prefilter",
     "deviation_reach",
-    "prefilter_slack",
     "orientational_result",
     "positional_box",
     "positional_results",
+    "prefilter_slack",
     "section_points",
 ]
 
