@@ -20,6 +20,7 @@ __all__ = [
     "IllConditionedWarning",
     "InputError",
     "InputTypeError",
+    "MeasurementError",
     "NoAssemblyError",
     "NumericalError",
     "OutOfStrokeError",
@@ -146,6 +147,24 @@ class InputTypeError(InputError, TypeError):
     Also a :class:`TypeError`, as Python expects of a wrong type, and an
     :class:`InputError`.
     """
+
+
+class MeasurementError(InputError):
+    """A calibration measurement file (or its content) that cannot be used: unreadable,
+    missing or unknown columns, a value that is not a finite number, a reading outside
+    its stroke, too few measurements.
+
+    Attributes:
+        what: The file (or ``"measurements"``).
+        value: The offending value, column name or row.
+        reason: What is wrong, with the row and column and the allowed range.
+    """
+
+    def __init__(self, what: str, value: object, reason: str) -> None:
+        self.what = what
+        self.value = value
+        self.reason = reason
+        DpraError.__init__(self, f"{what}: {reason}")
 
 
 class NumericalError(DpraError, ArithmeticError):

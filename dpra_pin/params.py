@@ -219,8 +219,7 @@ class Params:
             raise ParameterError(
                 "cp",
                 self.cp,
-                f"must be less than the shortest leg length {shortest!r} m (stroke end plus "
-                "the leg's offset)",
+                f"must be less than the shortest stroke end (plus its leg's offset) {shortest!r} m",
             )
         top = self.theta3_min - self.visual_disc_thickness / 2
         if self.central_guide_length > top:

@@ -28,13 +28,29 @@ def Rz(a: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def deviation(p, i, body):
+    """The calibration deviation of leg i's ``body`` ("base" or "platform") anchor, read
+    from the parameter fields ``leg{i}_{body}_d{x,y,z}`` (docs/calibration.md)."""
+    return np.array([getattr(p, f"leg{i}_{body}_d{axis}") for axis in "xyz"])
+
+
+def offset(p, i):
+    """leg i's offset: its true length minus its reading."""
+    return getattr(p, f"leg{i}_offset")
+
+
 def anchors(p):
-    """B_i, p_i (legs 1-3) and b_i, p_i (legs 4-5) from docs/geometry.md."""
+    """B_i, p_i (legs 1-3) and b_i, p_i (legs 4-5) from docs/geometry.md, plus the
+    calibration deviations of docs/calibration.md (each in its body's frame)."""
     phi = [math.radians(120), math.radians(240), 0.0]
     B = [p.rB1 * np.array([math.cos(f), math.sin(f), 0.0]) for f in phi]
     P1 = [p.rP1 * np.array([math.cos(f), math.sin(f), 0.0]) for f in phi]
     b = [p.rB2 * np.array([math.cos(p.zeta1), s * math.sin(p.zeta1), 0.0]) for s in (1, -1)]
     P2 = [p.rP2 * np.array([math.cos(p.zeta2), s * math.sin(p.zeta2), 0.0]) for s in (1, -1)]
+    B = [B[i] + deviation(p, i + 1, "base") for i in range(3)]
+    P1 = [P1[i] + deviation(p, i + 1, "platform") for i in range(3)]
+    b = [b[k] + deviation(p, k + 4, "base") for k in range(2)]
+    P2 = [P2[k] + deviation(p, k + 4, "platform") for k in range(2)]
     return B, P1, b, P2
 
 
@@ -71,18 +87,26 @@ def leg_vectors(p, th):
 
 
 def leg_length(p, d):
+    """The geometric length of a leg with vector d (from its U-joint's centre)."""
     return math.sqrt(d[0] ** 2 + (math.hypot(d[1], d[2]) - p.cp) ** 2)
 
 
+def readings(p, th):
+    """The five leg lengths as the actuators read them: geometric minus offset."""
+    return np.array([leg_length(p, d) - offset(p, i + 1) for i, d in enumerate(leg_vectors(p, th))])
+
+
 def leg_joint_angles(p, th):
-    """(u1, u2, L) of each leg, by inverting the leg chains of docs/geometry.md."""
+    """(u1, u2, L) of each leg, by inverting the leg chains of docs/geometry.md; L is the
+    prismatic joint's value, the reading (the geometric length minus the offset)."""
     out = []
     for i, d in enumerate(leg_vectors(p, th)):
         r = math.hypot(d[1], d[2]) - p.cp
-        if i < 3:  # d = Rx(u1) (cp ez + Ry(u2) L ez)
-            out.append((math.atan2(-d[1], d[2]), math.atan2(d[0], r), math.hypot(d[0], r)))
-        else:  # d = Rx(u1) (-cp ez + Ry(u2) (-L) ez)
-            out.append((math.atan2(d[1], -d[2]), math.atan2(-d[0], r), math.hypot(d[0], r)))
+        L = math.hypot(d[0], r) - offset(p, i + 1)
+        if i < 3:  # d = Rx(u1) (cp ez + Ry(u2) (L + offset) ez)
+            out.append((math.atan2(-d[1], d[2]), math.atan2(d[0], r), L))
+        else:  # d = Rx(u1) (-cp ez + Ry(u2) (-(L + offset)) ez)
+            out.append((math.atan2(d[1], -d[2]), math.atan2(-d[0], r), L))
     return np.array(out)
 
 
@@ -112,7 +136,7 @@ def random_feasible_theta(p, rng, n):
                 rng.uniform(-3.0, 3.0),
             ]
         )
-        L = [leg_length(p, d) for d in leg_vectors(p, th)]
+        L = readings(p, th)
         if all(p.L13_min < x < p.L13_max for x in L[:3]) and all(
             p.L45_min < x < p.L45_max for x in L[3:]
         ):

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from . import (
     bench,
+    calibrate,
     check,
     clearance,
     jacobian,
@@ -34,5 +35,6 @@ REGISTRY = [
     sweep.register,
     torques.register,
     mjcf.register,
+    calibrate.register,
     bench.register,
 ]
