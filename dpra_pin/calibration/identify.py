@@ -7,9 +7,12 @@ The residuals are the predicted minus the measured tool points divided by
 R_measured^T)`` divided by ``sigma_orientation`` (rad); the unknowns are the deviations
 (m). Which deviations the data can identify is judged at the drawing (no deviations:
 the design and the measured configurations decide it, not the starting values), by the
-rank of the weighted identification Jacobian. The fit is scipy's trust-region
-``least_squares`` with the exact Jacobian of :mod:`.model`, within the parameters'
-bounds, from the starting values; the deviations the data cannot identify stay there.
+rank of the weighted identification Jacobian. The fit is scipy's ``least_squares``
+(Levenberg-Marquardt, MINPACK) with the exact Jacobian of :mod:`.model`, from the
+starting values; a trial step that leaves the parameters' bounds (``+-MAX_DEVIATION``) or
+breaks an assembly is rejected. The deviations the data cannot identify stay at their
+starting values. (The trust-region solvers spend most of their time in scipy's SVD,
+which contends for the cores of a loaded machine: 10x slower here.)
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ConvergenceError, DpraError, InputError, MeasurementError
-from ..params import DEVIATION_NAMES, MAX_DEVIATION, Params
+from ..params import DEVIATION_NAMES, Params
 from ..validation import check_real
 from .measurements import Measurements, check_measurements
 from .model import Prediction, deviation_jacobian, pose_errors, predict, rotation_error_jacobian
@@ -292,8 +295,7 @@ def calibrate(
         fun,
         x0,
         jac=jac,
-        bounds=(np.full(len(names), -MAX_DEVIATION), np.full(len(names), MAX_DEVIATION)),
-        method="trf",
+        method="lm",
         x_scale="jac",
         ftol=1e-12,
         xtol=1e-12,
