@@ -34,6 +34,25 @@ def deviation(p, i, body):
     return np.array([getattr(p, f"leg{i}_{body}_d{axis}") for axis in "xyz"])
 
 
+def random_deviations(rng, anchor: float, length: float) -> dict[str, float]:
+    """Normal calibration deviations by name: sigma ``anchor`` per anchor coordinate,
+    ``length`` per leg offset (m)."""
+    names = [
+        f"leg{i}_{name}"
+        for i in range(1, 6)
+        for name in (
+            "base_dx",
+            "base_dy",
+            "base_dz",
+            "platform_dx",
+            "platform_dy",
+            "platform_dz",
+            "offset",
+        )
+    ]
+    return {n: float(rng.normal(0.0, length if n.endswith("offset") else anchor)) for n in names}
+
+
 def offset(p, i):
     """leg i's offset: its true length minus its reading."""
     return getattr(p, f"leg{i}_offset")

@@ -21,6 +21,7 @@ from reference import (
     leg_length,
     leg_vectors,
     offset,
+    random_deviations,
     random_feasible_theta,
     readings,
 )
@@ -41,14 +42,6 @@ from dpra_pin.model import load
 from dpra_pin.params import DEVIATION_NAMES, MAX_DEVIATION, load_params
 from dpra_pin.sampling import sample_actuators
 from dpra_pin.statics import static_forces
-
-
-def random_deviations(rng, anchor: float, length: float) -> dict[str, float]:
-    """Normal deviations: sigma ``anchor`` per anchor coordinate, ``length`` per offset (m)."""
-    return {
-        name: float(rng.normal(0.0, length if name.endswith("offset") else anchor))
-        for name in DEVIATION_NAMES
-    }
 
 
 @pytest.fixture(scope="module")

@@ -25,13 +25,17 @@ import numpy as np
 
 from ..errors import ConvergenceError, DpraError, InputError, MeasurementError
 from ..params import DEVIATION_NAMES, Params
-from ..validation import check_real
+from ..validation import check_int, check_real
 from .measurements import Measurements, check_measurements
 from .model import Prediction, deviation_jacobian, pose_errors, predict, rotation_error_jacobian
 
 __all__ = [
+    "DEFAULT_MAX_EVALUATIONS",
     "DEFAULT_SIGMA_ORIENTATION",
     "DEFAULT_SIGMA_POSITION",
+    "MAX_EVALUATIONS",
+    "MAX_SIGMA",
+    "MIN_SIGMA",
     "RANK_TOLERANCE",
     "CalibrationResult",
     "Identifiability",
@@ -50,6 +54,8 @@ DEFAULT_SIGMA_ORIENTATION = 2e-5
 RANK_TOLERANCE = 1e-8
 #: Sigmas outside these bounds are typos (m or rad).
 MIN_SIGMA, MAX_SIGMA = 1e-12, 1.0
+#: Residual evaluations of the fit allowed by default, and at most.
+DEFAULT_MAX_EVALUATIONS, MAX_EVALUATIONS = 100, 10_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -220,7 +226,7 @@ def calibrate(
     *,
     sigma_position: float = DEFAULT_SIGMA_POSITION,
     sigma_orientation: float = DEFAULT_SIGMA_ORIENTATION,
-    max_evaluations: int = 100,
+    max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
 ) -> CalibrationResult:
     """Identify the deviations of ``params`` from ``measurements`` (module docstring).
 
@@ -248,6 +254,7 @@ def calibrate(
     start = time.perf_counter()
     sp = check_real(sigma_position, "sigma_position", MIN_SIGMA, MAX_SIGMA)
     so = check_real(sigma_orientation, "sigma_orientation", MIN_SIGMA, MAX_SIGMA)
+    max_evaluations = check_int(max_evaluations, "max_evaluations", 1, MAX_EVALUATIONS)
     if not isinstance(measurements, Measurements):
         raise InputError("measurements", measurements, "must be a Measurements")
     m = measurements

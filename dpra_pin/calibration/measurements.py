@@ -174,10 +174,12 @@ def check_measurements(m: Measurements, params: Params, where: str = "measuremen
     bad = (m.actuators < low - LIMIT_TOLERANCE) | (m.actuators > high + LIMIT_TOLERANCE)
     if bad.any():
         r, c = (int(v) for v in np.argwhere(bad)[0])
+        value = float(m.actuators[r, c])
+        excess, side = (low[c] - value, "below") if value < low[c] else (value - high[c], "above")
         raise MeasurementError(
             where,
-            float(m.actuators[r, c]),
-            f"row {r + 1}, {ACTUATOR_NAMES[c]} = {m.actuators[r, c]:.6g} is outside its stroke "
+            value,
+            f"row {r + 1}, {ACTUATOR_NAMES[c]} = {value!r} is {excess:.3g} {side} its stroke "
             f"[{low[c]:.6g}, {high[c]:.6g}]",
         )
 

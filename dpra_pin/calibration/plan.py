@@ -20,7 +20,6 @@ import numpy as np
 from ..errors import InputError
 from ..kinematics import leg_joints_batch
 from ..params import DEVIATION_NAMES, Params
-from ..sampling import sample_central_joints
 from ..validation import check_bool, check_int, check_real
 from .identify import (
     DEFAULT_SIGMA_ORIENTATION,
@@ -31,10 +30,12 @@ from .identify import (
 )
 from .model import deviation_jacobian
 
-__all__ = ["MAX_PLAN", "MeasurementPlan", "plan_measurements"]
+__all__ = ["DEFAULT_POOL", "MAX_PLAN", "MAX_POOL", "MeasurementPlan", "plan_measurements"]
 
 #: Most configurations planned at once.
 MAX_PLAN = 10_000
+#: Candidate configurations drawn by default, and at most.
+DEFAULT_POOL, MAX_POOL = 2000, 1_000_000
 #: Random sets compared with the plan.
 RANDOM_SETS = 50
 
@@ -112,7 +113,7 @@ def plan_measurements(
     rng: np.random.Generator,
     *,
     full_pose: bool = True,
-    pool: int = 2000,
+    pool: int = DEFAULT_POOL,
     collision_free: bool = True,
     sigma_position: float = DEFAULT_SIGMA_POSITION,
     sigma_orientation: float = DEFAULT_SIGMA_ORIENTATION,
@@ -140,11 +141,13 @@ def plan_measurements(
     per = 6 if full_pose else 3
     least = len(DEVIATION_NAMES) // per + 1
     n = check_int(n, "n", least, MAX_PLAN)
-    pool = check_int(pool, "pool", 1, 100 * MAX_PLAN)
+    pool = check_int(pool, "pool", 1, MAX_POOL)
     if pool < n:
         raise InputError("pool", pool, f"must be at least the number planned, {n}")
     sp = check_real(sigma_position, "sigma_position", MIN_SIGMA, MAX_SIGMA)
     so = check_real(sigma_orientation, "sigma_orientation", MIN_SIGMA, MAX_SIGMA)
+    from ..sampling import sample_central_joints  # coal, through the collision model
+
     collision = None
     if check_bool(collision_free, "collision_free"):
         from ..collision import BatchCollision

@@ -6,10 +6,16 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..calibration.identify import (
+    DEFAULT_MAX_EVALUATIONS,
+    DEFAULT_SIGMA_ORIENTATION,
+    DEFAULT_SIGMA_POSITION,
+    MAX_EVALUATIONS,
+    MAX_SIGMA,
+    MIN_SIGMA,
+)
+from ..calibration.plan import DEFAULT_POOL, MAX_PLAN, MAX_POOL
 from ._options import add_params_options, count, emit_json, params_from_args, real, seed
-
-#: Bounds of the measurement sigmas on the command line (m or rad).
-_SIGMA = (1e-12, 1.0)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -39,9 +45,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--plan",
-        type=count(1, 10_000),
+        type=count(1, MAX_PLAN),
         metavar="N",
-        help="plan N configurations to measure instead of calibrating",
+        help="plan N configurations to measure instead of calibrating (at least 6, or 12 "
+        f"with --position-only; at most {MAX_PLAN})",
     )
     parser.add_argument(
         "--position-only",
@@ -50,33 +57,33 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--pool",
-        type=count(1, 1_000_000),
-        default=2000,
+        type=count(1, MAX_POOL),
+        default=DEFAULT_POOL,
         metavar="M",
-        help="with --plan: candidate configurations drawn (default 2000)",
+        help=f"with --plan: candidate configurations drawn (default {DEFAULT_POOL})",
     )
     parser.add_argument("--seed", type=seed, default=0, help="with --plan: random seed, >= 0")
     parser.add_argument(
         "--sigma-position",
-        type=real(*_SIGMA, unit="m"),
-        default=1e-5,
+        type=real(MIN_SIGMA, MAX_SIGMA, unit="m"),
+        default=DEFAULT_SIGMA_POSITION,
         metavar="M",
-        help="standard deviation of a measured coordinate (m, default 1e-5)",
+        help=f"standard deviation of a measured coordinate (m, default {DEFAULT_SIGMA_POSITION:g})",
     )
     parser.add_argument(
         "--sigma-orientation",
-        type=real(*_SIGMA, unit="rad"),
-        default=2e-5,
+        type=real(MIN_SIGMA, MAX_SIGMA, unit="rad"),
+        default=DEFAULT_SIGMA_ORIENTATION,
         metavar="RAD",
-        help="standard deviation of a measured angle (rad, default 2e-5)",
+        help=f"standard deviation of a measured angle (rad, default {DEFAULT_SIGMA_ORIENTATION:g})",
     )
     parser.add_argument(
         "--max-evaluations",
-        type=count(1, 10_000),
-        default=100,
+        type=count(1, MAX_EVALUATIONS),
+        default=DEFAULT_MAX_EVALUATIONS,
         metavar="K",
-        help="most residual evaluations of the fit (default 100); a fit that needs more "
-        "has not converged",
+        help=f"most residual evaluations of the fit (default {DEFAULT_MAX_EVALUATIONS}); a "
+        "fit that needs more has not converged",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
