@@ -437,8 +437,8 @@ def per_params_cache(factory: Callable[[Params], T]) -> Callable[[Params], T]:
     """Cache ``factory(params)`` per :class:`Params` object, keyed by identity.
 
     The kinematics hot paths derive plain-float constants from the parameters once;
-    looking them up by ``id`` costs tens of nanoseconds, where hashing the 39 fields of
-    a frozen dataclass would cost microseconds. The cached object must keep a reference
+    looking them up by ``id`` costs tens of nanoseconds, where hashing the fields of a
+    frozen dataclass would cost microseconds. The cached object must keep a reference
     to its ``params`` in an attribute of that name (so a recycled ``id`` is detected).
     The returned function's ``store`` attribute is the ``{id: object}`` dict itself.
 

@@ -1,6 +1,8 @@
 """The paper's own kinematics of the DPRA (Lee and Park 1998, section 3), independent of
 Pinocchio's loop closures.
 
+* :mod:`.constants`: the plain-float constants every formula reads (the anchors with
+  their calibration deviations, the leg offsets, the simplified-DPRA systems);
 * :mod:`.geometry`: the central chain (``Kin_center``, Eq. 1-3, 7, 14) and the legs
   (vectors, lengths and passive joints, Eq. 8, 12, 15-16);
 * :mod:`.constraints`: the GC equations of the two mechanisms with their Jacobians

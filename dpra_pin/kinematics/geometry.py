@@ -10,8 +10,11 @@ numpy arrays) and wrapped by the public functions below:
   joint, where the whole chain up to O5 is planar (Eq. 7, 14);
 * :func:`tool_pose` ``(R6, O6)`` (Eq. 1) and :func:`frames` (every frame of the chain);
 * :func:`leg_vectors` the five leg vectors ``d_i`` (Eq. 8, 15-16), :func:`leg_length`
-  the leg length ``L(d)`` (Eq. 12) and :func:`leg_terms` with the two universal-joint
-  angles.
+  the leg length ``L(d)`` (Eq. 12), :func:`leg_terms` with the two universal-joint
+  angles and :func:`leg_joint_terms` with the readings (``L(d)`` minus the offsets).
+
+The constants ``k`` of every formula are :class:`~.constants.KinematicConstants`
+(re-exported here).
 
 Frames, axes and signs are those of docs/geometry.md: {0} the world (Base-1), {3}
 Platform-1, {2} Base-2 (rigid with Platform-1), {5} Platform-2, {6} the tool. Lengths
