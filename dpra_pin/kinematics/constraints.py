@@ -224,13 +224,13 @@ def first_initial(xp, k: KinematicConstants, L1, L2, L3) -> tuple:
     then ``z = +sqrt(L_3^2 - |(x, y) - B_3|^2)`` (1 micrometre if the spheres do not meet
     above the base), ``t3 = |O3|``, ``t2 = asin(x / t3)``, ``t1 = atan2(-y, z)``.
     """
-    i11, i12, i21, i22, bb1, bb2, B3x, B3y = k.simplified_first
+    s = k.simplified_first
     q3 = L3 * L3
-    r1 = L1 * L1 - q3 - bb1
-    r2 = L2 * L2 - q3 - bb2
-    x = i11 * r1 + i12 * r2
-    y = i21 * r1 + i22 * r2
-    ex, ey = x - B3x, y - B3y
+    r1 = L1 * L1 - q3 - s.bb1
+    r2 = L2 * L2 - q3 - s.bb2
+    x = s.i11 * r1 + s.i12 * r2
+    y = s.i21 * r1 + s.i22 * r2
+    ex, ey = x - s.B3x, y - s.B3y
     z2 = q3 - ex * ex - ey * ey
     z = xp.sqrt(xp.maximum(z2, 1e-12))  # 1e-6 where the spheres do not meet above
     t3 = xp.sqrt(x * x + y * y + z * z)
@@ -247,11 +247,11 @@ def second_initial(xp, k: KinematicConstants, L4, L5) -> tuple:
     + 2 l2 rP2 (-s4 c(zeta2) +- c4 s5 s(zeta2))``. The sines are clipped to [-1, 1] and
     ``|t4|, |t5| < 90 deg``.
     """
-    i11, i12, i21, i22, k4, k5, h = k.simplified_second
-    A4 = (k4 - L4 * L4) * h
-    A5 = (k5 - L5 * L5) * h
-    s4 = xp.clip(i11 * A4 + i12 * A5, -1.0, 1.0)
-    c4s5 = i21 * A4 + i22 * A5
+    s = k.simplified_second
+    A4 = (s.k4 - L4 * L4) * s.h
+    A5 = (s.k5 - L5 * L5) * s.h
+    s4 = xp.clip(s.i11 * A4 + s.i12 * A5, -1.0, 1.0)
+    c4s5 = s.i21 * A4 + s.i22 * A5
     c4 = xp.sqrt(1.0 - s4 * s4)
     ok = c4 > 1e-12
     s5 = xp.where(ok, c4s5 / xp.where(ok, c4, 1.0), 0.0)
