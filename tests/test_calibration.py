@@ -278,6 +278,7 @@ BAD = {
         "nan",
         "text",
         "out of stroke",
+        "no assembly",
         "few",
         "empty",
         "none",
@@ -309,6 +310,10 @@ def test_cli_bad_input_is_one_line_and_writes_nothing(case, tmp_path, data, caps
         rows[9][2] = "1.5"
         _write(src, COLUMNS, rows)
         words = "row 10, L3 = 1.5 is 0.372 above its stroke [0.754, 1.128]"
+    elif case == "no assembly":
+        rows[4][:6] = ["0.754", "0.754", "1.128", "0.7", "0.7", "0.0"]
+        _write(src, COLUMNS, rows)
+        words = "row 5: these parameters have no assembly for the readings"
     elif case == "few":
         _write(src, COLUMNS, rows[:5])
         words = "5 measurements give 30 equations for the 35 unknown deviations"

@@ -273,8 +273,13 @@ def calibrate(
     rms0, max0, rot0 = _stats(m, first)
     # identifiability is a property of the design and the poses: judged at the drawing
     # (no deviations), where the exact symmetries show, whatever the starting values
+    # (or at the starting values if the drawing cannot assemble some readings)
     drawing = params.replace(**dict.fromkeys(DEVIATION_NAMES, 0.0))
-    ident = identifiability(weighted_jacobian(drawing, m, predict(drawing, m.actuators), sp, so))
+    try:
+        at_drawing = predict(drawing, m.actuators)
+    except ConvergenceError:
+        drawing, at_drawing = params, first
+    ident = identifiability(weighted_jacobian(drawing, m, at_drawing, sp, so))
     names = ident.identifiable
     cols = [DEVIATION_NAMES.index(n) for n in names]
     cache: dict[str, object] = {}

@@ -17,6 +17,7 @@ tool twist ``J_c dtheta`` (Eq. 21). For leg ``i`` with vector ``d`` and ``cf = d
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,12 +63,12 @@ def predict(params: Params, actuators: np.ndarray) -> Prediction:
     dk = direct_kinematics_batch(params, actuators, check_strokes=False)
     if not dk.converged.all():
         row = int(np.flatnonzero(~dk.converged)[0])
-        raise ConvergenceError(
-            f"direct kinematics of measurement {row + 1} (no assembly with these parameters)",
-            int(dk.iterations[row].sum()),
-            float("nan"),
-            0.0,
+        exc = ConvergenceError("direct kinematics", int(dk.iterations[row].sum()), math.nan, 0.0)
+        exc.args = (
+            f"row {row + 1}: these parameters have no assembly for the readings "
+            f"{', '.join(f'{v:.6g}' for v in actuators[row])} (the direct kinematics fails)",
         )
+        raise exc
     return Prediction(dk.positions, dk.rotations, dk.central_joints)
 
 
