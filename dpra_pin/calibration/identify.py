@@ -281,6 +281,8 @@ def calibrate(
         drawing, at_drawing = params, first
     ident = identifiability(weighted_jacobian(drawing, m, at_drawing, sp, so))
     names = ident.identifiable
+    if not names:
+        raise MeasurementError("measurements", m.count, "identify none of the 35 deviations")
     cols = [DEVIATION_NAMES.index(n) for n in names]
     cache: dict[str, object] = {}
 
