@@ -36,6 +36,7 @@ from .regions import (
     orientational_result,
     positional_box,
     positional_results,
+    prefilter_slack,
     section_points,
 )
 
@@ -134,7 +135,8 @@ def compute_positional_masks(
     P = points
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
-    idx = np.nonzero(ball_prefilter(params, P, params.base1_anchors))[0]
+    slack = prefilter_slack(params)
+    idx = np.nonzero(ball_prefilter(params, P, params.base1_anchors, slack))[0]
     theta3, valid = central_from_platform1(params, P[idx])
     idx, theta3 = idx[valid], theta3[valid]
     theta = np.zeros((idx.size, 6))

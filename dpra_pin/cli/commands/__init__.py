@@ -26,5 +26,6 @@ COMMANDS: dict[str, str] = {
     "sweep": "design sweep: workspace, conditioning, loads of many designs (local or Dask)",
     "torques": "static and dynamic actuator forces and motor torques along the path (Fig. 15)",
     "mjcf": "write the MuJoCo model (MJCF) with the five loops closed",
+    "calibrate": "identify the anchors' and legs' deviations from measured tool poses",
     "bench": "time each step of the paper's Table 1, whole cycles and Pinocchio baselines",
 }
