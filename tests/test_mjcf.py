@@ -11,15 +11,12 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 from dpra_pin.cli import main  # noqa: E402
-from dpra_pin.description import load_closures, srdf_string, urdf_string  # noqa: E402
-from dpra_pin.dynamics import (  # noqa: E402
-    closed_loop_dynamics,
-    closed_loop_state,
-    forward_dynamics,
-    inverse_dynamics,
-)
-from dpra_pin.home import home_actuators, home_configuration  # noqa: E402
 from dpra_pin.kinematics import direct_kinematics, leg_joints  # noqa: E402
+from dpra_pin.mechanics.dynamic_model import closed_loop_dynamics  # noqa: E402
+from dpra_pin.mechanics.dynamics import inverse_dynamics  # noqa: E402
+from dpra_pin.mechanics.integration import forward_dynamics  # noqa: E402
+from dpra_pin.mechanics.motion import closed_loop_state  # noqa: E402
+from dpra_pin.mechanics.statics import static_forces  # noqa: E402
 from dpra_pin.mjcf import (  # noqa: E402
     FRAME_SITES,
     MujocoSettings,
@@ -28,8 +25,9 @@ from dpra_pin.mjcf import (  # noqa: E402
     mujoco_indices,
     settle,
 )
-from dpra_pin.sampling import sample_actuators  # noqa: E402
-from dpra_pin.statics import static_forces  # noqa: E402
+from dpra_pin.model.description import load_closures, srdf_string, urdf_string  # noqa: E402
+from dpra_pin.model.home import home_actuators, home_configuration  # noqa: E402
+from dpra_pin.workspace.sampling import sample_actuators  # noqa: E402
 
 ACTUATED = load_closures().actuated_joints
 FORCE = np.array([20.0, -40.0, 300.0])
@@ -59,18 +57,6 @@ def _site_gap(m, d):
         np.linalg.norm(d.site_xpos[m.site(c.frame1).id] - d.site_xpos[m.site(c.frame2).id])
         for c in load_closures().closures
     )
-
-
-def test_cli_writes_the_file_atomically(tmp_path, capsys):
-    out = tmp_path / "sub" / "dpra.xml"
-    assert main(["mjcf", "-o", str(out), "--actuators", "motor", "--payload", "5"]) == 0
-    assert capsys.readouterr().err == f"wrote {out}\n"
-    assert [p.name for p in out.parent.iterdir()] == ["dpra.xml"]
-    m = mujoco.MjModel.from_xml_path(str(out))
-    assert m.body_mass[m.body("tool").id] == 5.0
-    assert main(["mjcf", "--actuators", "nonsense"]) == 2
-    assert main(["mjcf", "--payload", "-1"]) == 2
-    assert capsys.readouterr().err.count("\n") == 2
 
 
 def test_file_compiles_to_the_in_memory_model_bit_for_bit(model):

@@ -7,9 +7,10 @@ from dataclasses import dataclass
 
 import pinocchio as pin
 
-from ..closed_loop import constraint_jacobian
-from ..model import DpraModel
-from .common import DEFAULT_THRESHOLD, as_legs, as_theta, condition_2, require_conditioned
+from ..model.closed_loop import constraint_jacobian
+from ..model.robot import DpraModel
+from ..validation import DEFAULT_THRESHOLD, as_legs, as_theta, require_conditioned
+from .common import condition_2
 from .paper import paper_jacobian
 
 __all__ = ["ConditionNumbers", "condition_numbers"]

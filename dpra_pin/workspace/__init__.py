@@ -61,16 +61,10 @@ from .grid import (
     Box,
     VoxelCount,
     cell_centres,
-    check_step,
     voxel_count,
     voxel_volume,
 )
-from .regions import (
-    OrientationalWorkspace,
-    PositionalWorkspace,
-    Section,
-    positional_box,
-)
+from .regions import OrientationalWorkspace, PositionalWorkspace, Section, positional_box
 from .stewart import (
     StewartLayout,
     StewartLegs,
@@ -107,7 +101,6 @@ __all__ = [
     "VoxelCount",
     "cell_centres",
     "central_from_platform1_batch",
-    "check_step",
     "orientational_workspace",
     "orientational_workspaces",
     "positional_box",

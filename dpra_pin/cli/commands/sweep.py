@@ -1,0 +1,260 @@
+"""``dpra sweep``: workspace, conditioning and loads of many designs, locally or on Dask."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from ...benchmark.throughput import benchmark_sweep, format_benchmark
+from ...errors import InputError
+from ...paper import LOAD_CASE
+from ...sweep import MAX_DESIGNS, MAX_POINTS, SweepSettings, VaryRange, dask_available
+from ...sweep.designs import design_grid, design_samples
+from ...sweep.job import SweepJob, run_job
+from ...workspace.grid import MIN_STEP
+from ..options import add_params_options, count, params_from_args, real, seed
+from ..output import emit_json, report_written
+
+DESCRIPTION = (
+    "Evaluate a grid (--vary NAME=START:STOP:COUNT, repeatable) or a seeded "
+    "random sample (--samples N within the --vary ranges) of designs: positional "
+    "volume and orientational area and largest centred square (strokes only, with "
+    "joint limits, interference-free), median and worst condition number of J and "
+    "the median and worst leg motor torque for the paper's load case "
+    f"({LOAD_CASE.force:g} N, {LOAD_CASE.moment:g} N m, {LOAD_CASE.payload:g} kg) at seeded "
+    "workspace points. Writes a table (CSV, and Parquet with pyarrow) as results arrive, "
+    "and PNG plots. Runs on local worker processes (all "
+    "cores) or a Dask scheduler. SI units; 'wrote FILE' on stderr for each file."
+)
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The options of ``dpra sweep``."""
+    parser.add_argument(
+        "--vary",
+        action="append",
+        default=[],
+        metavar="NAME=START:STOP:COUNT",
+        help="a parameter and its grid (repeatable); with --samples COUNT may be left out",
+    )
+    parser.add_argument(
+        "--samples",
+        type=count(1, MAX_DESIGNS),
+        metavar="N",
+        help="N random designs within the ranges",
+    )
+    parser.add_argument(
+        "--seed", type=seed, default=0, help="seed of the sample and of the points (0)"
+    )
+    parser.add_argument(
+        "--step",
+        type=real(MIN_STEP, 0.25, unit="m"),
+        default=0.02,
+        metavar="M",
+        help="voxel edge (m), default 0.02",
+    )
+    parser.add_argument(
+        "--angle-step",
+        type=real(math.radians(0.01), math.radians(10.0), unit="rad"),
+        default=math.radians(0.5),
+        metavar="RAD",
+        help="pixel edge of the orientational grid (rad), 0.5 deg",
+    )
+    parser.add_argument(
+        "--no-interference",
+        action="store_true",
+        help="skip the interference-free metrics (about 20x faster a design)",
+    )
+    parser.add_argument(
+        "--points",
+        type=count(1, MAX_POINTS),
+        default=200,
+        metavar="N",
+        help="workspace points per design for cond(J) and the torques (200)",
+    )
+    parser.add_argument(
+        "-o", "--output", default="sweep.csv", metavar="FILE", help="the table (sweep.csv)"
+    )
+    parser.add_argument(
+        "--plots",
+        metavar="DIR",
+        help="folder of the plots (default: the table's name with _plots)",
+    )
+    parser.add_argument("--no-plots", action="store_true", help="write no plots")
+    parser.add_argument(
+        "--resume", action="store_true", help="keep the designs already in the table"
+    )
+    parser.add_argument(
+        "--workers",
+        type=count(0, 1024),
+        metavar="N",
+        help="local worker processes (default: all cores; 0: in this process)",
+    )
+    parser.add_argument(
+        "--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786"
+    )
+    parser.add_argument(
+        "--timeout",
+        type=real(0.0, 3600.0, low_open=True, unit="s"),
+        default=10.0,
+        metavar="S",
+        help="seconds to wait for the scheduler and its first worker (10)",
+    )
+    parser.add_argument(
+        "--bench",
+        action="store_true",
+        help="measure designs/s in this process, on 1 and 2 local workers (and on "
+        "--scheduler) and the per-task overhead; writes no table",
+    )
+    parser.add_argument(
+        "--repeats",
+        type=count(1, 1000),
+        default=3,
+        metavar="N",
+        help="--bench: runs per figure (3)",
+    )
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_params_options(parser)
+
+
+def _designs(args: argparse.Namespace):
+    if not args.vary:
+        raise InputError("--vary", None, "give at least one NAME=START:STOP:COUNT")
+    sample = args.samples is not None
+    ranges = [VaryRange.parse(v, need_count=not sample) for v in args.vary]
+    if sample:
+        return ranges, design_samples(ranges, args.samples, args.seed)
+    return ranges, design_grid(ranges)
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _design_json(r) -> dict:
+    d: dict = {"design": r.index, **r.values}
+    d.update({k: _finite_or_none(v) for k, v in r.metrics.items()})
+    d["time_s"] = _finite_or_none(r.seconds)
+    if r.error:
+        d["error"] = r.error
+        d["error_kind"] = r.error_kind
+    return d
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sweep (or its benchmark) and report."""
+    settings = SweepSettings(
+        step=args.step,
+        angle_step=args.angle_step,
+        points=args.points,
+        seed=args.seed,
+        interference=not args.no_interference,
+    )
+    ranges, designs = _designs(args)
+    base = params_from_args(args)
+    if args.bench:
+        return _bench(args, base, settings, designs)
+    workers = args.workers
+    if args.scheduler is None and workers is None and not dask_available():
+        workers = 0
+        if not args.json:
+            sys.stderr.write(
+                "dpra sweep: Dask distributed is not installed: running in this process "
+                "(pip install 'dpra_pin[dask]' for parallel sweeps)\n"
+            )
+    output = Path(args.output)
+    plots = None if args.no_plots else Path(args.plots or output.with_name(output.stem + "_plots"))
+    job = SweepJob(
+        designs=designs,
+        names=[r.name for r in ranges],
+        base=base,
+        settings=settings,
+        output=output,
+        plots=plots,
+        resume=args.resume,
+        workers=workers,
+        scheduler=args.scheduler,
+        timeout=args.timeout,
+        progress=not (args.json or not sys.stderr.isatty()),
+    )
+    outcome = run_job(job)
+    if args.json:
+        emit_json(_json(outcome, job.names))
+    else:
+        sys.stdout.write(_table(outcome) + "\n")
+    report_written(outcome.files)
+    return 0
+
+
+def _values(r) -> str:
+    return ", ".join(f"{k}={v:.6g}" for k, v in r.values.items())
+
+
+def _json(o, names) -> dict:
+    results, ib = o.results, o.base_index
+    return {
+        "designs": [_design_json(r) for r in results],
+        "seconds": o.seconds,
+        "varied": list(names),
+        "failed": len(o.failed),
+        "resumed": o.resumed,
+        "pareto_objectives": [{"metric": k, "maximize": m} for k, m in o.objectives],
+        "pareto": [r.index for r, f in zip(results, o.front, strict=True) if f],
+        "base_design": None if ib is None else results[ib].index,
+        "base_dominated_by": [results[i].index for i in o.dominated_by],
+        "effects": {k: {n: _finite_or_none(v) for n, v in e.items()} for k, e in o.effects.items()},
+        "files": [str(f) for f in o.files],
+    }
+
+
+def _table(o) -> str:
+    results, failed, front, ib = o.results, o.failed, o.front, o.base_index
+    n = len(results)
+    lines = [f"{n} designs ({o.resumed} from the table, {len(failed)} failed) in {o.seconds:.1f} s"]
+    for r in failed[:5]:
+        lines.append(f"  failed: {_values(r)}: {r.error}")
+    if len(failed) > 5:
+        lines.append(f"  ... and {len(failed) - 5} more (see the table)")
+    (kv, _), (ka, _), (kc, _) = o.objectives
+    lines.append(f"Pareto front ({kv}, {ka} up; {kc} down): {int(front.sum())} of {n} designs")
+    shown = [r for r, f in zip(results, front, strict=True) if f]
+    for r in shown[:10]:
+        m = r.metrics
+        lines.append(f"  {_values(r)}: {m[kv]:.4f} m^3, {m[ka]:.4f} rad^2, cond {m[kc]:.2f}")
+    if len(shown) > 10:
+        lines.append(f"  ... and {len(shown) - 10} more (see the plots)")
+    if ib is not None:
+        beaten = o.dominated_by
+        verdict = (
+            "on the front"
+            if front[ib]
+            else f"dominated by {len(beaten)} designs, e.g. {_values(results[beaten[0]])}"
+        )
+        lines.append(f"the parameters' own design ({_values(results[ib])}): {verdict}")
+    lines.append("main effects (range of the mean over each parameter / mean):")
+    for k, e in o.effects.items():
+        lines.append(f"  {k:48s} " + "  ".join(f"{name} {_percent(v)}" for name, v in e.items()))
+    return "\n".join(lines)
+
+
+def _percent(v: float) -> str:
+    """``v`` as a percentage, or ``n/a`` (no successful design to compare)."""
+    return f"{100 * v:6.1f} %" if math.isfinite(v) else "   n/a  "
+
+
+def _bench(args, base, settings, designs) -> int:
+    report = benchmark_sweep(
+        designs,
+        base,
+        settings,
+        scheduler=args.scheduler,
+        timeout=args.timeout,
+        repeats=args.repeats,
+    )
+    if args.json:
+        emit_json(report)
+    else:
+        sys.stdout.write(format_benchmark(report) + "\n")
+    return 0
