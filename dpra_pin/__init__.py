@@ -19,10 +19,7 @@ matplotlib until they are needed. The modules, in the order the data flows:
 from __future__ import annotations
 
 import importlib
-from importlib.metadata import version
 from typing import TYPE_CHECKING
-
-__version__ = version("dpra_pin")
 
 #: Public name -> the module that defines it.
 _EXPORTS: dict[str, str] = {
@@ -205,6 +202,11 @@ if TYPE_CHECKING:
 
 
 def __getattr__(name: str) -> object:
+    if name == "__version__":  # read on first use: the dpra executable starts sooner
+        from importlib.metadata import version
+
+        globals()[name] = value = version("dpra_pin")
+        return value
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'dpra_pin' has no attribute {name!r}")

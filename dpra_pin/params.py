@@ -22,7 +22,8 @@ from typing import ClassVar
 import numpy as np
 import yaml
 
-from .errors import ParameterError
+from .errors import InputError, ParameterError
+from .files import read_input_file
 
 __all__ = [
     "ACTUATOR_NAMES",
@@ -392,10 +393,22 @@ class Params:
 def _as_float(name: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterError(name, value, "must be a number (SI units)")
-    value = float(value)
+    try:
+        value = float(value)
+    except (OverflowError, ValueError):  # an integer of hundreds of digits
+        raise ParameterError(
+            name, _digits(value), "is beyond the largest float (about 1.8e308)"
+        ) from None
     if not math.isfinite(value):
         raise ParameterError(name, value, "must be finite")
     return value
+
+
+def _digits(value: object) -> str:
+    """A huge integer named by its size, not printed whole."""
+    if isinstance(value, numbers.Integral):
+        return f"an integer of about {int(int(value).bit_length() * 0.30103) + 1} digits"
+    return repr(value)[:40]
 
 
 def _check_range(name: str, value: float, spec: Mapping[str, object]) -> None:
@@ -443,6 +456,13 @@ class _ParamsLoader(yaml.SafeLoader):
     def construct_mapping(self, node, deep=False):
         seen = set()
         for key_node, _ in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):  # a list or a mapping as a key
+                raise yaml.constructor.ConstructorError(
+                    None,
+                    None,
+                    "a key must be a parameter name, not a list or a mapping",
+                    key_node.start_mark,
+                )
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
@@ -466,17 +486,13 @@ def _yaml_message(exc: yaml.YAMLError) -> str:
 def _read_yaml(path: object) -> dict:
     if not isinstance(path, (str, os.PathLike)) or isinstance(path, bytes):
         raise ParameterError("params", path, "must be the path of a YAML file")
-    path = Path(path)
+    try:  # a regular file only (a FIFO would block), at most the limit
+        raw = read_input_file(path, "params", MAX_PARAMS_FILE)
+    except InputError as exc:
+        reason = exc.reason + (": not a parameter file" if "larger" in exc.reason else "")
+        raise ParameterError("params", str(exc.value), reason) from None
     try:
-        with path.open("rb") as fh:  # at most the limit: a device like /dev/zero never ends
-            raw = fh.read(MAX_PARAMS_FILE + 1)
-        if len(raw) > MAX_PARAMS_FILE:
-            raise ParameterError(
-                "params", str(path), f"is larger than {MAX_PARAMS_FILE} bytes: not a parameter file"
-            )
         text = raw.decode("utf-8")
-    except OSError as exc:
-        raise ParameterError("params", str(path), f"cannot read: {exc.strerror}") from None
     except UnicodeDecodeError:
         raise ParameterError("params", str(path), "is not UTF-8 text") from None
     try:
@@ -485,6 +501,10 @@ def _read_yaml(path: object) -> dict:
         raise ParameterError("params", str(path), _yaml_message(exc)) from None
     except RecursionError:
         raise ParameterError("params", str(path), "is nested too deeply") from None
+    except ValueError:  # Python reads integers of at most 4300 digits
+        raise ParameterError(
+            "params", str(path), "holds an integer of thousands of digits: not a parameter value"
+        ) from None
     if not isinstance(data, dict):
         raise ParameterError("params", str(path), "must be a mapping of name: value")
     return data
@@ -494,7 +514,8 @@ def parse_overrides(items: Iterable[str]) -> dict[str, float]:
     """Parse ``NAME=VALUE`` strings (the CLI's ``--set``) into a mapping.
 
     Raises:
-        ParameterError: A malformed item or a value that is not a number.
+        ParameterError: A malformed item, a value that is not a number, or a name
+            given twice (the second would silently win).
     """
     out: dict[str, float] = {}
     for item in items:
@@ -502,6 +523,10 @@ def parse_overrides(items: Iterable[str]) -> dict[str, float]:
         name = name.strip()
         if not sep or not name:
             raise ParameterError(item, item, "expected NAME=VALUE")
+        if name in out:
+            raise ParameterError(
+                name, text, f"is set twice ({out[name]!r}, then {text}): set it once"
+            )
         try:
             out[name] = float(text)
         except ValueError:

@@ -7,8 +7,13 @@ turns what can go wrong into one line on stderr, never a traceback:
 * a bad argument or a library error (:class:`~dpra_pin.errors.DpraError`): ``dpra
   COMMAND: error: ...``, exit status 2;
 * stdout that cannot be written (a full device, a closed pipe): the same, exit 2;
-* Ctrl-C: ``dpra COMMAND: interrupted``, exit status 130 (files are written atomically,
-  so none is left half-written);
+* Ctrl-C (SIGINT) and SIGTERM, whenever they arrive (:mod:`dpra_pin.cli.signals`):
+  ``dpra COMMAND: interrupted``, exit status 130, or ``dpra COMMAND: terminated``, 143
+  (files are written atomically, so none is left half-written; temporary files, worker
+  processes and the browser are removed on the way out);
+* an option given twice that takes one value (``--params A --params B``): a usage
+  error (options that collect values, ``--set`` and ``--vary``, may repeat; a flag
+  repeated means the same as once);
 * each warning (:class:`~dpra_pin.errors.DpraWarning`, e.g. an ill-conditioned result):
   one ``dpra COMMAND: warning: ...`` line after the command's output (none when the
   command fails: the error line is then the only one).
@@ -25,8 +30,8 @@ import warnings
 from collections.abc import Sequence
 from typing import NoReturn
 
-from .. import __version__
 from ..errors import DpraError, DpraWarning, OutputError
+from . import signals
 from .commands import COMMANDS
 from .options import NEGATIVE_NUMBER
 
@@ -49,14 +54,46 @@ class _HelpFormatter(argparse.HelpFormatter):
         return f"{text} (default: %(default)s)"
 
 
+class _StoreOnce(argparse.Action):
+    """argparse's ``store``, but an option given twice is a usage error: ``--params A
+    --params B`` would otherwise use B alone, silently."""
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        if option_string is not None:
+            given = vars(namespace).setdefault("_options_given", set())
+            if self.dest in given:
+                parser.error(f"argument {option_string}: given twice; give it once")
+            given.add(self.dest)
+        setattr(namespace, self.dest, values)
+
+
+class _Version(argparse.Action):
+    """``--version``: the version read (from the package metadata) only when asked."""
+
+    def __init__(
+        self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None
+    ):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        from .. import __version__
+
+        sys.stdout.write(f"dpra_pin {__version__}\n")
+        parser.exit()
+
+
 class _Parser(argparse.ArgumentParser):
-    """An argument parser whose usage errors are one line on stderr, exit status 2, and
-    which takes every negative number (``-2e-1`` too) for a value, not an option."""
+    """An argument parser whose usage errors are one line on stderr, exit status 2,
+    which takes every word that starts like a negative number (``-2e-1``, and ``-1e``,
+    refused then as a bad number) for a value, not an option, and refuses an option
+    given twice (:class:`_StoreOnce`)."""
 
     def __init__(self, *args, **kwargs) -> None:
         kwargs.setdefault("formatter_class", _HelpFormatter)
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = NEGATIVE_NUMBER
+        self.register("action", None, _StoreOnce)
+        self.register("action", "store", _StoreOnce)
 
     def error(self, message: str) -> NoReturn:
         message = " ".join(message.split())
@@ -81,7 +118,7 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
         "'dpra view --screenshot' (default: chromium, chromium-browser or google-chrome on "
         "PATH). Progress bars go to stderr when it is a terminal, never with --json.",
     )
-    parser.add_argument("--version", action="version", version=f"dpra_pin {__version__}")
+    parser.add_argument("--version", action=_Version, help="show the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     chosen = _command_in(argv)
@@ -146,6 +183,16 @@ def _warning_lines(command: str, caught: list) -> list[str]:
     return lines
 
 
+def _say(text: str) -> None:
+    """Write to stderr, if there is one (``2>&-`` closes it: then say nothing)."""
+    stream = sys.stderr
+    if stream is None:
+        return
+    with contextlib.suppress(OSError, ValueError):
+        stream.write(text)
+        stream.flush()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI.
 
@@ -154,18 +201,42 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     Returns:
         The exit status: 0 on success, 1 when a check fails, 2 on bad input (or output
-        that cannot be written), 130 when interrupted.
+        that cannot be written), 130 when interrupted (SIGINT), 143 when terminated
+        (SIGTERM).
     """
     argv = sys.argv[1:] if argv is None else list(argv)
+    command = _command_in(argv)
+    with signals.handled():
+        try:
+            status, message = _run(argv)
+        except (KeyboardInterrupt, signals.Terminated):
+            status, message = 130, None  # replaced by the signal's own status below
+        except BaseException:
+            if signals.received() is None:
+                raise
+            status, message = 130, None  # an error the signal caused: the signal tells
+        received = signals.received()
+        if received is not None:  # whatever happened since (a library that went on)
+            status = signals.EXIT_STATUS[received]
+            message = f"dpra {command or ''}: {signals.MESSAGES[received]}\n".replace(" :", ":")
+        if message:
+            _say(message)
+    return status
+
+
+def _run(argv: list[str]) -> tuple[int, str | None]:
+    """Parse and run: ``(exit status, the error line or None)``; the warning lines and
+    a failed stdout are dealt with here."""
     try:
         parser = build_parser(argv)
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, usage errors (already printed)
-        return int(exc.code or 0)
-    except KeyboardInterrupt:
-        sys.stderr.write("dpra: interrupted\n")
-        return 130
+        return int(exc.code or 0), None
+    if signals.received() is not None:  # during the imports of the command's module
+        return 130, None
     stdout = sys.stdout
+    if stdout is None:  # started with stdout closed (>&-)
+        return 2, f"dpra {args.command}: error: cannot write to stdout: it is closed\n"
     out = sys.stdout = _Output(stdout)
     status, message = 0, None
     with warnings.catch_warnings(record=True) as caught:
@@ -177,15 +248,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             status, message = 2, f"dpra {args.command}: error: {' '.join(str(exc).split())}\n"
         except MemoryError:
             status, message = 2, f"dpra {args.command}: error: out of memory\n"
-        except KeyboardInterrupt:
-            status, message = 130, f"dpra {args.command}: interrupted\n"
         finally:
             sys.stdout = stdout
     if out.failed:
         _discard_stdout(stdout)
     if message is None:
         for line in _warning_lines(args.command, caught):
-            sys.stderr.write(line)
-    else:  # the error alone: one line
-        sys.stderr.write(message)
-    return int(status or 0)
+            _say(line)
+    return int(status or 0), message

@@ -38,13 +38,11 @@ __all__ = [
     "seed",
 ]
 
-#: A command-line word that is a negative number (so a value, not an option): every
-#: float form, ``-2e-1``, ``-1.73e-17``, ``-.5``, ``-1_000``, and ``-inf`` / ``-nan``
-#: (refused by :func:`number` with a clear message rather than as unknown options).
-NEGATIVE_NUMBER = re.compile(
-    r"^-(?:(?:\d[\d_]*(?:\.[\d_]*)?|\.\d[\d_]*)(?:[eE][-+]?\d+)?|inf|infinity|nan)$",
-    re.IGNORECASE,
-)
+#: A command-line word taken for a value, not an option: every word that starts like a
+#: negative number (``-2e-1``, ``-1.73e-17``, ``-.5``, ``-1_000``), and ``-inf`` / ``-nan``.
+#: One that is not a number after all (``-1e``, ``-2x``) is then refused by :func:`number`
+#: naming it, rather than as an unknown option or a missing argument.
+NEGATIVE_NUMBER = re.compile(r"^-(?:\.?\d|inf$|infinity$|nan$)", re.IGNORECASE)
 
 
 def number(text: str) -> float:

@@ -11,8 +11,11 @@ row ``(c5 s6, c5 c6, -s5)``: with ``c5 > 0``, ``alpha = atan2(M_02, M_22)``,
 ``rho = t3 + h2 + l2``: ``t2 = atan2(v_x, v_z)``, ``t3 = |v| - h2 - l2``,
 ``t4 = alpha - t2`` (wrapped to ``(-pi, pi]``). The actuators are the leg lengths of
 :func:`~dpra_pin.kinematics.geometry.leg_joint_terms` (as the actuators read them: the
-geometric lengths minus the offsets) and ``theta6 = t6``. Nothing here depends on the
-anchors but the leg lengths, so the calibration deviations enter through them alone.
+geometric lengths minus the offsets) and ``theta6 = t6 + 2 pi k``, the value of the roll
+inside its stroke ``[theta6_min, theta6_max]`` (:func:`~.limits.roll_in_stroke`; a
+stroke wider than one turn holds two, and the result names the other one). Nothing here
+depends on the anchors but the leg lengths, so the calibration deviations enter through
+them alone.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from ..validation import (
     stroke_violations,
 )
 from .geometry import KinematicConstants, constants, leg_joint_terms
+from .limits import roll_in_stroke
 from .xp import ARRAY, SCALAR
 
 __all__ = [
@@ -124,12 +128,16 @@ class InverseKinematicsResult:
     """Result of :func:`inverse_kinematics`.
 
     Attributes:
-        actuators: ``a = (L1..L5, theta6)`` (m, rad), shape (6,).
+        actuators: ``a = (L1..L5, theta6)`` (m, rad), shape (6,); ``theta6`` is the value
+            of the roll inside its stroke.
         central_joints: ``(t1..t6)`` (rad, rad, m, rad, rad, rad), shape (6,).
+        other_roll: The second value of the roll inside its stroke (``theta6 +- 2 pi``),
+            when the stroke is wider than one turn and holds two; else ``None``.
     """
 
     actuators: np.ndarray
     central_joints: np.ndarray
+    other_roll: float | None = None
 
 
 def inverse_kinematics(
@@ -144,7 +152,8 @@ def inverse_kinematics(
         check_strokes: Raise :class:`OutOfStrokeError` if an actuator is out of stroke.
 
     Returns:
-        Actuators and central joints.
+        Actuators (the roll's value inside its stroke), central joints, and the other
+        value of the roll where the stroke holds two.
 
     Raises:
         InputError: A malformed pose or a rotation that is not orthonormal.
@@ -161,7 +170,9 @@ def inverse_kinematics(
     for reason, margin, value in checks:
         if not margin > 0.0:
             raise UnreachablePoseError(reason, value)
-    a = [*lengths, theta[5]]
+    roll, other = roll_in_stroke(SCALAR, theta[5], k.low[5], k.high[5])
+    theta = (*theta[:5], roll)
+    a = [*lengths, roll]
     low, high = k.low, k.high
     if not (
         low[0] <= a[0] <= high[0]
@@ -182,7 +193,9 @@ def inverse_kinematics(
         if viol:
             raise OutOfStrokeError(viol)
         a = clip_strokes(low, high, a)
-    return InverseKinematicsResult(np.array(a), np.array(theta))
+    return InverseKinematicsResult(
+        np.array(a), np.array(theta), None if math.isnan(other) else float(other)
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -195,12 +208,15 @@ class BatchInverseKinematics:
         reachable: The closed form has a valid solution (the conditions of
             :func:`inverse_kinematics`), shape (N,).
         in_stroke: Reachable and every actuator inside its stroke, shape (N,).
+        other_roll: The second value of the roll inside its stroke per sample (a stroke
+            wider than one turn), NaN where there is one value only, shape (N,).
     """
 
     actuators: np.ndarray
     central_joints: np.ndarray
     reachable: np.ndarray
     in_stroke: np.ndarray
+    other_roll: np.ndarray
 
 
 def inverse_kinematics_batch(
@@ -215,7 +231,8 @@ def inverse_kinematics_batch(
             (orthonormal to ``ROTATION_TOLERANCE``, det +1).
 
     Returns:
-        Actuators, central joints and the ``reachable`` / ``in_stroke`` masks. Actuators
+        Actuators (the roll inside its stroke, as :func:`inverse_kinematics`), central
+        joints, the ``reachable`` / ``in_stroke`` masks and ``other_roll``. Actuators
         within :data:`~dpra_pin.limits.LIMIT_TOLERANCE` of a stroke end count as in
         stroke and are clipped onto it.
 
@@ -232,12 +249,14 @@ def inverse_kinematics_batch(
         reach = np.ones(P.shape[0], dtype=bool)
         for _, margin, _ in checks:
             reach &= margin > 0.0
-        th = np.stack(theta, axis=1)
-        act = np.stack([*lengths, theta[5]], axis=1)
+        roll, other = roll_in_stroke(ARRAY, theta[5], params.theta6_min, params.theta6_max)
+        th = np.stack([*theta[:5], roll], axis=1)
+        act = np.stack([*lengths, roll], axis=1)
         reach &= np.all(np.isfinite(act), axis=1) & np.all(np.isfinite(th), axis=1)
         th[~reach] = np.nan
         act[~reach] = np.nan
         clipped, within = clip_strokes_array(params.stroke_low, params.stroke_high, act)
         in_stroke = reach & within
         act[in_stroke] = clipped[in_stroke]
-    return BatchInverseKinematics(act, th, reach, in_stroke)
+        other[~reach] = np.nan
+    return BatchInverseKinematics(act, th, reach, in_stroke, other)

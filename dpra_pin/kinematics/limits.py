@@ -15,12 +15,16 @@ when every margin below is non-negative (to :data:`LIMIT_TOLERANCE`):
   ``sph45_cone_limit``.
 
 The margin of a limit is the distance to its nearest bound (rad, or m for ``theta3`` and
-the leg lengths): positive inside, negative outside. Collisions are the business of
-:mod:`dpra_pin.model.collision`. All functions take arrays with any leading batch shape.
+the leg lengths): positive inside, negative outside. An angle computed from a pose (the
+roll ``theta6`` of the inverse kinematics) has many values, ``theta6 + 2 pi k``: before it
+is compared with its stroke it is taken inside it (:func:`roll_in_stroke`). Collisions are
+the business of :mod:`dpra_pin.model.collision`. All functions take arrays with any
+leading batch shape.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +43,7 @@ __all__ = [
     "cone_angles",
     "limit_margins",
     "limit_report",
+    "roll_in_stroke",
     "spherical_cone_angles",
     "within_limits",
 ]
@@ -55,6 +60,38 @@ LIMIT_NAMES: tuple[str, ...] = _CENTRAL + _LEG
 PASSIVE_LIMIT_NAMES: tuple[str, ...] = tuple(
     n for n in LIMIT_NAMES if n != "theta6" and not n.endswith("_prismatic")
 )
+
+
+_TWO_PI = 2.0 * math.pi
+
+
+def roll_in_stroke(xp, roll, low: float, high: float, tol: float = LIMIT_TOLERANCE):
+    """The value of an angle (``roll + 2 pi k``) inside the range ``[low, high]``.
+
+    The angle itself when it lies in the range (to ``tol``), else the nearest of its
+    values that does; when none does, the angle itself (then out of its stroke). A range
+    wider than one turn holds two values of some angles: the second is returned too.
+
+    Args:
+        xp: Function namespace (:mod:`.xp`): a float or an array of angles.
+        roll: The angle (rad), e.g. ``atan2``'s in ``(-pi, pi]``.
+        low, high: The range (rad), e.g. ``theta6_min``, ``theta6_max``.
+        tol: Slack at both ends (rad).
+
+    Returns:
+        ``(value, other)``: the value to use, and the other value inside the range
+        (NaN where there is none).
+    """
+    lo, hi = low - tol, high + tol
+    up = roll - _TWO_PI * ((roll - lo) // _TWO_PI)  # the smallest value >= lo
+    down = roll + _TWO_PI * ((hi - roll) // _TWO_PI)  # the largest value <= hi
+    value = xp.where((roll < lo) & (up <= hi), up, xp.where((roll > hi) & (down >= lo), down, roll))
+    above, below = value + _TWO_PI, value - _TWO_PI
+    inside = (value >= lo) & (value <= hi)
+    other = xp.where(
+        inside & (above <= hi), above, xp.where(inside & (below >= lo), below, math.nan)
+    )
+    return value, other
 
 
 def _arrays(central: object, legs: object) -> tuple[np.ndarray, np.ndarray]:

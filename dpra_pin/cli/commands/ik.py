@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from ...kinematics import (
@@ -18,7 +19,9 @@ from ..output import emit_json, joint_lines
 
 DESCRIPTION = (
     "Actuators for a tool pose: position of O6 (m) and roll-pitch-yaw "
-    "(rad, Pinocchio's rpy convention R = Rz(yaw) Ry(pitch) Rx(roll)), closed form."
+    "(rad, Pinocchio's rpy convention R = Rz(yaw) Ry(pitch) Rx(roll)), closed form. The "
+    "roll actuator theta6 is given by its value inside its stroke (theta6 + 2 pi k); a "
+    "stroke wider than one turn may hold two, and the other is named (other_roll)."
 )
 #: The pose positionals.
 POSE_NAMES = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -44,6 +47,7 @@ def run(args: argparse.Namespace) -> int:
         "actuators": res.actuators.tolist(),
         "central_joints": res.central_joints.tolist(),
         "joints": joint_values(res.central_joints, leg_joints(params, res.central_joints)),
+        "other_roll": res.other_roll,
         "units": {
             "actuators": "m (theta6: rad)",
             "central_joints": "rad (theta3: m)",
@@ -59,5 +63,11 @@ def run(args: argparse.Namespace) -> int:
         "central joints:",
         *joint_lines(CENTRAL_JOINTS, out["central_joints"]),
     ]
+    if res.other_roll is not None:
+        lines.append(
+            f"theta6 = {res.other_roll:.9f} rad ({math.degrees(res.other_roll):.4f} deg) is "
+            f"also inside its stroke [{params.theta6_min:.6g}, {params.theta6_max:.6g}] rad: "
+            "the same tool pose"
+        )
     sys.stdout.write("\n".join(lines) + "\n")
     return 0
