@@ -70,12 +70,7 @@ def check_path_text(path: object, what: str) -> Path:
     if not isinstance(text, str) or not text:
         raise InputError(what, path, "must be a file path, not empty")
     if text == "-":
-        raise InputError(
-            what,
-            text,
-            "'-' is not a file name here (nothing is read from or "
-            "written to stdin/stdout through '-'): give a file path",
-        )
+        raise InputError(what, text, "'-' names no file (stdout is not written through '-')")
     bad = [c for c in text if ord(c) < 0x20 or ord(c) == 0x7F]
     if bad:
         raise InputError(

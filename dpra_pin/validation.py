@@ -19,7 +19,7 @@ import contextlib
 import math
 import numbers
 import warnings
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 
@@ -53,7 +53,6 @@ __all__ = [
     "as_wrench",
     "check_actuators",
     "check_bool",
-    "check_choice",
     "check_instance",
     "check_int",
     "check_params",
@@ -65,6 +64,7 @@ __all__ = [
     "clip_strokes",
     "clip_strokes_array",
     "collect_condition_warnings",
+    "int_from_text",
     "legs_list",
     "raise_out_of_stroke",
     "real_array",
@@ -165,6 +165,22 @@ def check_int(value: object, what: str, low: int, high: int | None = None) -> in
     return v
 
 
+def int_from_text(text: str, what: str, low: int, high: int | None = None) -> int:
+    """An integer in ``[low, high]`` from a command-line word: ``1000``, ``1_000``, ``1e3``
+    (a non-integer, ``x`` or ``1e400``: :class:`InputError`, as out of range)."""
+    value = None
+    with contextlib.suppress(ValueError):
+        value = int(text)
+    if value is None:  # 1e3; and int() refuses 5000 digits, whose float is inf
+        with contextlib.suppress(ValueError):
+            x = float(text)
+            value = int(x) if x.is_integer() else None
+    if value is None:
+        span = f"in [{low}, {high}]" if high is not None else f">= {low}"
+        raise InputError(what, text, f"must be an integer {span}")
+    return check_int(value, what, low, high)
+
+
 def check_real(
     value: object,
     what: str,
@@ -205,18 +221,6 @@ def check_bool(value: object, what: str) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise InputTypeError(what, value, "must be True or False")
     return bool(value)
-
-
-def check_choice(value: object, what: str, choices: Iterable[str]) -> str:
-    """``value`` if it is one of ``choices``; an :class:`InputError` else (an
-    :class:`InputTypeError` for a non-string)."""
-    options = tuple(choices)
-    allowed = "must be one of " + ", ".join(repr(c) for c in options)
-    if not isinstance(value, str):
-        raise InputTypeError(what, value, allowed)
-    if value not in options:
-        raise InputError(what, value, allowed)
-    return value
 
 
 def check_seed(seed: object, what: str = "seed") -> int:

@@ -20,8 +20,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from ..errors import InputError
+from ..files import check_path_text
 from ..params import ACTUATOR_NAMES, Params, load_params, parse_overrides
-from ..validation import MAX_SEED, check_actuators
+from ..validation import MAX_SEED, check_actuators, int_from_text
 
 __all__ = [
     "NEGATIVE_NUMBER",
@@ -34,6 +36,7 @@ __all__ = [
     "get_numbers",
     "number",
     "params_from_args",
+    "path",
     "real",
     "seed",
 ]
@@ -92,7 +95,8 @@ def real(
 
 
 def count(low: int, high: int, span: str | None = None) -> Callable[[str], int]:
-    """An argparse ``type``: an integer in ``[low, high]`` (``1e3`` is read as 1000).
+    """An argparse ``type``: an integer in ``[low, high]`` (``1e3`` is read as 1000;
+    :func:`dpra_pin.validation.int_from_text`).
 
     ``span`` words the range in the message (default ``"in [low, high]"``).
     """
@@ -100,17 +104,27 @@ def count(low: int, high: int, span: str | None = None) -> Callable[[str], int]:
 
     def parse(text: str) -> int:
         try:
-            value = int(text)
-        except ValueError:
-            as_float = number(text)
-            if not as_float.is_integer():
-                raise argparse.ArgumentTypeError(f"{text}: must be an integer") from None
-            value = int(as_float)
-        if not low <= value <= high:
-            raise argparse.ArgumentTypeError(f"{text}: must be an integer {span}")
-        return value
+            return int_from_text(text, "count", low, high)
+        except InputError:
+            raise argparse.ArgumentTypeError(f"{text}: must be an integer {span}") from None
 
     parse.__name__ = "integer"
+    return parse
+
+
+def path(what: str) -> Callable[[str], str]:
+    """An argparse ``type``: a file or folder path, checked as text
+    (:func:`dpra_pin.files.check_path_text`: not empty, not ``-``, no line break, no
+    over-long name), so ``--html ""`` is a usage error rather than no file."""
+
+    def parse(text: str) -> str:
+        try:
+            check_path_text(text, what)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(exc.reason) from None
+        return text
+
+    parse.__name__ = "path"
     return parse
 
 
@@ -159,7 +173,10 @@ def add_params_options(parser: argparse.ArgumentParser) -> None:
     """Add ``--params YAML`` and ``--set NAME=VALUE`` to a subcommand."""
     group = parser.add_argument_group("design parameters")
     group.add_argument(
-        "--params", metavar="YAML", help="a YAML file of parameters (SI) overriding the defaults"
+        "--params",
+        type=path("--params"),
+        metavar="YAML",
+        help="a YAML file of parameters (SI) overriding the defaults (once)",
     )
     group.add_argument(
         "--set",
@@ -167,7 +184,7 @@ def add_params_options(parser: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         dest="overrides",
-        help="override one parameter, SI units (repeatable), e.g. --set cp=0.03",
+        help="override one parameter, SI units (repeatable, each name once), e.g. --set cp=0.03",
     )
 
 

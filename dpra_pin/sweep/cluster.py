@@ -3,6 +3,13 @@ scheduler reached within a timeout.
 
 Dask ``distributed`` is the optional extra ``dpra_pin[dask]``; every function here
 imports it when called, so the rest of the library works without it.
+
+Every wait is bounded by ``timeout`` and every failure of Dask becomes one
+:class:`~dpra_pin.errors.SchedulerError` (or an :class:`~dpra_pin.errors.InputError`
+for an address of a kind this module does not speak): a scheduler that does not answer,
+answers garbage or HTTP, accepts and says nothing, or has no worker. Dask's own log lines
+are silenced while it runs (:func:`quiet_dask`), and a local cluster's scratch folders
+(``dask-scratch-space``) live in a temporary folder removed with the cluster.
 """
 
 from __future__ import annotations
@@ -11,21 +18,32 @@ import contextlib
 import logging
 import math
 import os
+import shutil
+import tempfile
 from collections.abc import Iterator
 
 from ..errors import InputError, SchedulerError
 
 __all__ = [
     "DEFAULT_TIMEOUT",
+    "SCHEMES",
     "check_workers",
+    "count_workers",
     "dask_available",
     "dask_client",
+    "quiet_dask",
     "require_distributed",
 ]
 
 #: Seconds to wait for a scheduler (and for its first worker).
 DEFAULT_TIMEOUT = 10.0
 _MAX_WORKERS = 512
+#: The address schemes a scheduler may be reached by (``host:port`` alone is ``tcp``):
+#: ``tls``/``wss`` need certificates this module does not configure, ``inproc`` is a
+#: scheduler in this process, ``ucx`` needs UCX.
+SCHEMES = ("tcp", "ws")
+#: Loggers silenced while Dask runs (their warnings and tracebacks would bury the one line).
+_NOISY = ("distributed", "tornado", "asyncio", "bokeh")
 
 
 def dask_available() -> bool:
@@ -74,25 +92,63 @@ def check_workers(workers: object) -> int:
     return int(workers)
 
 
+@contextlib.contextmanager
+def quiet_dask() -> Iterator[None]:
+    """Silence Dask's loggers (and those of its tornado and asyncio loops) in the block;
+    the failures that matter reach the caller as exceptions."""
+    known = list(logging.Logger.manager.loggerDict)  # Dask sets levels on its children too
+    names = [n for n in known if any(n == m or n.startswith(m + ".") for m in _NOISY)]
+    loggers = [logging.getLogger(name) for name in {*_NOISY, *names}]
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, levels, strict=True):
+            lg.setLevel(level)
+
+
 def _check_address(address: str) -> None:
     from distributed.comm.addressing import parse_address, parse_host_port
 
     try:
         scheme, loc = parse_address(address)
-        if scheme in ("tcp", "tls"):
-            parse_host_port(loc)
+    except ValueError as exc:
+        raise InputError(
+            "scheduler", address, f"{exc}; expected an address such as tcp://host:8786"
+        ) from None
+    if scheme not in SCHEMES:
+        raise InputError(
+            "scheduler",
+            address,
+            f"{scheme}:// is not supported here (tcp:// or ws://, e.g. tcp://host:8786; "
+            "tls:// and wss:// need certificates: connect a distributed.Client yourself "
+            "and pass it to run_sweep)",
+        )
+    try:
+        parse_host_port(loc)
     except ValueError as exc:
         raise InputError(
             "scheduler", address, f"{exc}; expected an address such as tcp://host:8786"
         ) from None
 
 
+def _failure(exc: BaseException) -> str:
+    """One line naming a Dask failure: its type and its first line."""
+    if isinstance(exc, MemoryError):  # a length field read from an HTTP reply or garbage
+        return "it announced a message too large to be Dask's"
+    text = " ".join(str(exc).split())[:160]
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
 def _probe(address: str, timeout: float) -> None:
     """Connect to the scheduler and shake hands within ``timeout`` s, or raise.
 
     ``distributed.Client`` waits without a time limit for the handshake of a server that
-    accepts the connection but does not answer; this bounds it. Run on a thread of its
-    own, so it works when the caller has an event loop running (a notebook).
+    accepts the connection but does not answer; this bounds it, and names a server that
+    answers something else than Dask (HTTP, garbage, a short frame). Run on a thread of
+    its own, so it works when the caller has an event loop running (a notebook).
     """
     import asyncio
     from concurrent.futures import ThreadPoolExecutor
@@ -103,13 +159,31 @@ def _probe(address: str, timeout: float) -> None:
         comm = await connect(address, timeout=timeout)
         await comm.close()
 
-    with ThreadPoolExecutor(1) as pool:
+    with ThreadPoolExecutor(1) as pool, quiet_dask():
         try:
             pool.submit(asyncio.run, asyncio.wait_for(shake(), timeout)).result()
         except TimeoutError:
             raise SchedulerError(address, timeout, "does not answer") from None
         except OSError as exc:
-            raise SchedulerError(address, timeout, f"does not answer ({exc})") from None
+            raise SchedulerError(address, timeout, f"does not answer ({_failure(exc)})") from None
+        except Exception as exc:  # garbage, HTTP, a frame too large (MemoryError)
+            raise SchedulerError(
+                address, timeout, f"answers, but not as a Dask scheduler ({_failure(exc)})"
+            ) from None
+
+
+def count_workers(client, timeout: float) -> int:
+    """How many workers the scheduler of ``client`` has, asked within ``timeout`` s.
+
+    Raises:
+        SchedulerError: The scheduler does not answer.
+    """
+    address = str(getattr(client.scheduler, "address", "?"))
+    try:
+        with quiet_dask():
+            return len(client.nthreads(callback_timeout=timeout))
+    except Exception as exc:  # a lost connection, a timeout, a closed client
+        raise SchedulerError(address, timeout, f"stopped answering ({_failure(exc)})") from None
 
 
 @contextlib.contextmanager
@@ -137,18 +211,23 @@ def dask_client(
             raise InputError("scheduler", scheduler, "must be an address, e.g. tcp://host:8786")
         _check_address(address)
         _probe(address, timeout)
-        try:
-            client = distributed.Client(address, timeout=timeout, set_as_default=False)
-        except (OSError, TimeoutError) as exc:
-            raise SchedulerError(address, timeout, f"does not answer ({exc})") from None
-        try:
+        with quiet_dask():  # also while the sweep runs: a scheduler lost mid-sweep is logged
             try:
-                client.wait_for_workers(1, timeout=timeout)
-            except (OSError, TimeoutError) as exc:
-                raise SchedulerError(address, timeout, f"no worker joined ({exc})") from None
-            yield client
-        finally:
-            client.close()
+                client = distributed.Client(address, timeout=timeout, set_as_default=False)
+            except Exception as exc:  # every Dask failure: one line
+                raise SchedulerError(
+                    address, timeout, f"does not answer ({_failure(exc)})"
+                ) from None
+            try:
+                try:
+                    client.wait_for_workers(1, timeout=timeout)
+                except Exception as exc:
+                    raise SchedulerError(
+                        address, timeout, f"no worker joined ({_failure(exc)})"
+                    ) from None
+                yield client
+            finally:
+                _close(client, timeout)
         return
     n = check_workers(workers)
     if n < 1:
@@ -160,20 +239,43 @@ def dask_client(
     # more wall time a design here. Not for our workers (also when a nanny restarts one).
     env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     env.pop("MALLOC_TRIM_THRESHOLD_", None)
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
-        cluster = distributed.LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address="127.0.0.1:0",  # its HTTP server starts anyway: not on 8787
-            silence_logs=logging.ERROR,
-        )
-        try:
-            client = distributed.Client(cluster, set_as_default=False)
+    scratch = tempfile.mkdtemp(prefix="dpra-dask-")  # the workers' dask-scratch-space
+    try:
+        with (
+            dask.config.set(
+                {"distributed.nanny.pre-spawn-environ": env, "temporary-directory": scratch}
+            ),
+            quiet_dask(),
+        ):
+            cluster = None
+            try:
+                cluster = distributed.LocalCluster(
+                    n_workers=n,
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",
+                    dashboard_address="127.0.0.1:0",  # its HTTP server starts anyway
+                    silence_logs=logging.CRITICAL,
+                    local_directory=scratch,
+                )
+                client = distributed.Client(cluster, set_as_default=False)
+            except Exception as exc:
+                if cluster is not None:
+                    _close(cluster, timeout)
+                raise SchedulerError(
+                    "local cluster", timeout, f"did not start ({_failure(exc)})"
+                ) from None
             try:
                 yield client
             finally:
-                client.close()
-        finally:
-            cluster.close()
+                _close(client, timeout)
+                _close(cluster, timeout)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _close(thing, timeout: float) -> None:
+    """Close a client or a cluster within about ``timeout`` s, quietly (what it fails to
+    close, a dead scheduler's connection, is left to Dask's exit handlers)."""
+    with quiet_dask(), contextlib.suppress(Exception):
+        thing.close(timeout=timeout)

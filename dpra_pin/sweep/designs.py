@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import InputError, ParameterError
 from ..params import Params
-from ..validation import check_seed
+from ..validation import check_seed, int_from_text
 
 __all__ = ["MAX_DESIGNS", "PARAMETER_NAMES", "VaryRange", "design_grid", "design_samples"]
 
@@ -81,10 +81,12 @@ class VaryRange:
 
     @classmethod
     def parse(cls, text: str, *, need_count: bool = True) -> VaryRange:
-        """Parse ``NAME=START:STOP:COUNT`` (``:COUNT`` optional unless ``need_count``).
+        """Parse ``NAME=START:STOP:COUNT`` (a grid, ``need_count``) or ``NAME=START:STOP``
+        (a random sample, whose values are drawn: a COUNT there is refused, not ignored).
 
         Raises:
-            ParameterError, InputError: As the constructor, or a malformed text.
+            ParameterError, InputError: As the constructor, a malformed text, or a COUNT
+                that is not an integer in ``[1, MAX_DESIGNS]`` (``1e3`` is 1000).
         """
         name, sep, spec = str(text).partition("=")
         name = name.strip()
@@ -96,10 +98,17 @@ class VaryRange:
         start, stop = (_number(name, p) for p in parts[:2])
         count = None
         if len(parts) == 3:
-            try:
-                count = int(parts[2])
-            except ValueError:
-                raise InputError(name, parts[2], "COUNT must be an integer >= 1") from None
+            if not need_count:
+                raise InputError(
+                    "--vary",
+                    text,
+                    f"{name}: a random sample draws its own values: leave out :COUNT "
+                    "(NAME=START:STOP)",
+                )
+            try:  # 1e3 is 1000, as every count of the command line
+                count = int_from_text(parts[2].strip(), f"{name} COUNT", 1, MAX_DESIGNS)
+            except InputError as exc:
+                raise InputError(name, parts[2], f"COUNT {exc.reason}") from None
         return cls(name, start, stop, count)
 
     def values(self) -> np.ndarray:

@@ -6,6 +6,9 @@ the base design stands).
 
 Output paths are checked before any design is evaluated, and the Dask engine is
 started before any file is written (a scheduler that does not answer writes nothing).
+A table that holds rows is never replaced unasked: ``resume`` keeps them, ``overwrite``
+replaces them, and without either the job is refused. Two jobs on one table are refused
+too (:mod:`.lock`).
 """
 
 from __future__ import annotations
@@ -19,15 +22,18 @@ from pathlib import Path
 
 import numpy as np
 
-from ..files import check_output_dir, check_output_file
+from ..errors import InputError
+from ..files import check_distinct_outputs, check_output_dir, check_output_file
 from ..params import Params
 from .analysis import dominating, main_effects, pareto_designs, pareto_objectives
 from .cluster import DEFAULT_TIMEOUT, dask_client
 from .evaluation import DesignResult, SweepSettings, config_fingerprint
+from .lock import table_lock
 from .plots import plot_sweep
 from .run import run_sweep
 from .table import (
     TableWriter,
+    count_rows,
     parquet_available,
     result_row,
     resumed_results,
@@ -52,6 +58,8 @@ class SweepJob:
         plots: The plots' folder, or ``None`` for none.
         resume: Keep the designs already in ``output`` (computed with the same
             settings) and evaluate the others.
+        overwrite: Replace a table that holds rows (without ``resume`` or ``overwrite``
+            such a table is refused, so that no result is lost unasked).
         workers: Local Dask workers (``None``: all cores; 0: in this process).
         scheduler: A Dask scheduler's address (overrides ``workers``).
         timeout: Seconds to wait for the scheduler and its first worker.
@@ -65,6 +73,7 @@ class SweepJob:
     output: Path
     plots: Path | None = None
     resume: bool = False
+    overwrite: bool = False
     workers: int | None = 0
     scheduler: str | None = None
     timeout: float = DEFAULT_TIMEOUT
@@ -115,18 +124,52 @@ def run_job(job: SweepJob) -> SweepOutcome:
     """Run the sweep of ``job``: table, plots, analysis.
 
     Raises:
-        InputError: An output path that cannot be written, or a ``resume`` table of
-            other settings.
-        SchedulerError: The Dask scheduler did not answer.
+        InputError: An output path that cannot be written, two outputs on one file, a
+            table with rows and neither ``resume`` nor ``overwrite``, a ``resume`` table
+            of other settings, or a table another job is writing.
+        SchedulerError: The Dask scheduler did not answer, or lost every worker.
     """
     t0 = time.perf_counter()
+    if job.resume and job.overwrite:
+        raise InputError("--overwrite", True, "and --resume exclude each other: give one")
     names = list(job.names)
     config = config_fingerprint(job.base, names, job.settings)
     columns = table_columns(names)
     output = check_output_file(job.output, "--output")
+    parquet = output.with_suffix(".parquet")
     if job.plots is not None:  # bad paths fail now, not after the sweep
         check_output_dir(job.plots, "--plots")
-    done = resumed_results(output, job.designs, names, config) if job.resume else {}
+    check_distinct_outputs(
+        [("--output", output), ("the Parquet table", parquet), ("--plots", job.plots)]
+    )
+    with table_lock(output):
+        if not (job.resume or job.overwrite):
+            _refuse_to_replace(output)
+        done = resumed_results(output, job.designs, names, config) if job.resume else {}
+        return _run_locked(job, names, config, columns, output, parquet, done, t0)
+
+
+def _refuse_to_replace(output: Path) -> None:
+    """Refuse a table that holds rows, or a file that is not a table."""
+    rows = count_rows(output)
+    if rows is None:
+        raise InputError(
+            "--output",
+            str(output),
+            "exists and is not a sweep table: give another --output (or --overwrite to "
+            "replace the file)",
+        )
+    if rows:
+        raise InputError(
+            "--output",
+            str(output),
+            f"holds the rows of {rows} designs: --resume keeps them (and evaluates only "
+            "the rest), --overwrite replaces them; or give another --output",
+        )
+
+
+def _run_locked(job, names, config, columns, output, parquet, done, t0) -> SweepOutcome:
+    """:func:`run_job` once its table is locked and the resumed rows read."""
     with contextlib.ExitStack() as stack:
         client = None  # the engine first: a scheduler that does not answer writes no file
         if job.scheduler is not None or job.workers != 0:
@@ -141,12 +184,13 @@ def run_job(job: SweepJob) -> SweepOutcome:
             skip=done,
             on_result=lambda r: writer.append(result_row(r, job.settings, config)),
             progress=job.progress,
+            timeout=job.timeout,
         )
     results = sorted([*done.values(), *new], key=lambda r: r.index)
     rows = [result_row(r, job.settings, config) for r in results]
     files = [write_csv(output, columns, rows)]
     if parquet_available():
-        files.append(write_parquet(output.with_suffix(".parquet"), columns, rows))
+        files.append(write_parquet(parquet, columns, rows))
     if job.plots is not None:
         files += plot_sweep(results, job.plots, base=job.base)
     objectives = pareto_objectives(results)

@@ -4,20 +4,32 @@ local cluster of worker processes or on a scheduler. Both run the same code: one
 design (:func:`~dpra_pin.sweep.evaluation.evaluate_design`), results taken as they
 complete. A worker that dies mid-task is replaced by the scheduler, which runs the task
 again on another worker (Dask's ``allowed-failures``, 3 by default); only a task that kills
-its workers that often becomes an error row.
+its workers that often becomes an error row. Every wait is bounded: when the scheduler has
+had no worker for ``timeout`` seconds (all of them killed mid-sweep), or stops answering,
+the sweep ends with a :class:`~dpra_pin.errors.SchedulerError` (the rows done so far are
+kept by the caller's ``on_result``; ``--resume`` evaluates the rest).
 """
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import math
 import sys
+import time
 import uuid
 from collections.abc import Callable, Collection, Iterator, Mapping, Sequence
 
-from ..errors import InputError, InputTypeError
+from ..errors import InputError, InputTypeError, SchedulerError
 from ..params import Params, load_params
-from .cluster import DEFAULT_TIMEOUT, check_workers, dask_client, require_distributed
+from .cluster import (
+    DEFAULT_TIMEOUT,
+    check_workers,
+    count_workers,
+    dask_client,
+    quiet_dask,
+    require_distributed,
+)
 from .designs import MAX_DESIGNS
 from .evaluation import DesignResult, SweepSettings, evaluate_design, nan_metrics
 
@@ -39,41 +51,102 @@ def _progress_bar(total: int, enabled: bool):
 
 
 def _lost(index: int, values: Mapping[str, float], exc: BaseException) -> DesignResult:
-    text = str(exc) or type(exc).__name__
+    text = " ".join(str(exc).split()) or type(exc).__name__  # one line in the table
     return DesignResult(
         index, dict(values), nan_metrics(), math.nan, f"{type(exc).__name__}: {text}", "worker"
     )
 
 
-def _dask_results(client, designs, todo, base, settings) -> Iterator[DesignResult]:
+#: Seconds between two looks for results while none arrives (and for workers, each
+#: second of such a wait).
+_POLL = 0.02
+
+
+def _dask_results(client, designs, todo, base, settings, timeout) -> Iterator[DesignResult]:
     distributed = require_distributed()
     token = uuid.uuid4().hex[:8]
     futures = {}
-    for i in todo:
-        fut = client.submit(
-            evaluate_design,
-            i,
-            designs[i],
-            base,
-            settings,
-            key=f"dpra-design-{token}-{i}",
-            pure=False,
-        )
-        futures[fut] = i
+    with quiet_dask():
+        for i in todo:
+            fut = client.submit(
+                evaluate_design,
+                i,
+                designs[i],
+                base,
+                settings,
+                key=f"dpra-design-{token}-{i}",
+                pure=False,
+            )
+            futures[fut] = i
+        pending = distributed.as_completed(futures, loop=client.loop)
     try:
-        for fut in distributed.as_completed(futures, loop=client.loop):
-            i = futures.pop(fut)
-            try:
-                result = fut.result()
-            except (KeyboardInterrupt, SystemExit):
-                raise
-            except BaseException as exc:  # KilledWorker, CancelledError, lost comms
-                result = _lost(i, designs[i], exc)
-            fut.release()
-            yield result
+        watch = _WorkerWatch(client, timeout, len(futures))
+        while not pending.is_empty():
+            batch = pending.next_batch(block=False)
+            if not batch:
+                time.sleep(_POLL)
+                watch.check(len(futures))
+                continue
+            watch.progress()
+            for fut in batch:
+                i = futures.pop(fut)
+                try:
+                    result = fut.result()
+                except (Exception, asyncio.CancelledError) as exc:  # KilledWorker, lost comms
+                    watch.require_scheduler(len(futures) + 1)
+                    result = _lost(i, designs[i], exc)
+                fut.release()
+                yield result
     finally:
-        for fut in futures:
-            fut.cancel()
+        with quiet_dask():
+            for fut in futures:
+                fut.cancel()
+
+
+class _WorkerWatch:
+    """Bounds the wait for results: a scheduler with no worker for ``timeout`` seconds,
+    or one that no longer answers, ends the sweep with a :class:`SchedulerError`."""
+
+    def __init__(self, client, timeout: float, total: int) -> None:
+        self.client = client
+        self.timeout = timeout
+        self.total = total
+        self.last_look = time.monotonic()
+        self.idle_since: float | None = None
+
+    def progress(self) -> None:
+        self.idle_since = None
+
+    def require_scheduler(self, left: int) -> None:
+        """After a failed design: raise if the client lost its scheduler (its futures are
+        then cancelled, not failed; they are not error rows but designs not evaluated)."""
+        if getattr(self.client, "status", "running") != "running":
+            raise SchedulerError(
+                str(getattr(self.client.scheduler, "address", "?")),
+                self.timeout,
+                f"the connection to the scheduler was lost mid-sweep: {left} of "
+                f"{self.total} designs were not evaluated (the rows done are kept; --resume "
+                "evaluates the rest)",
+            )
+
+    def check(self, left: int) -> None:
+        now = time.monotonic()
+        if now - self.last_look < 1.0:
+            return
+        self.last_look = now
+        address = str(getattr(self.client.scheduler, "address", "?"))
+        n = count_workers(self.client, self.timeout)  # SchedulerError if it does not answer
+        if n:
+            self.idle_since = None
+            return
+        self.idle_since = self.idle_since or now
+        if now - self.idle_since >= self.timeout:
+            raise SchedulerError(
+                address,
+                self.timeout,
+                f"every worker left mid-sweep: {left} of {self.total} designs were not "
+                "evaluated (the rows done are kept; --resume evaluates the rest)",
+            )
 
 
 def run_sweep(
@@ -101,7 +174,8 @@ def run_sweep(
         scheduler: Address of a Dask scheduler (e.g. ``tcp://10.0.0.5:8786``); its
             workers must have ``dpra_pin`` installed. Overrides ``workers``.
         client: An existing :class:`distributed.Client` to use instead (overrides both).
-        timeout: Seconds to wait for the scheduler and its first worker.
+        timeout: Seconds to wait for the scheduler and its first worker, and for a
+            worker when every worker has left mid-sweep.
         skip: Indices of designs not to evaluate (already done, ``--resume``).
         on_result: Called with each result as it arrives (in completion order).
         progress: Show a tqdm bar on stderr: designs done, failed, time left.
@@ -111,7 +185,8 @@ def run_sweep(
 
     Raises:
         InputError: Designs with other names than the first's, or bad options.
-        SchedulerError: As :func:`dask_client`.
+        SchedulerError: As :func:`dask_client`; or the scheduler had no worker for
+            ``timeout`` seconds mid-sweep, or stopped answering.
     """
     base = load_params() if base is None else base
     settings = SweepSettings() if settings is None else settings
@@ -135,7 +210,7 @@ def run_sweep(
     with contextlib.ExitStack() as stack:
         if client is not None:
             results: Iterator[DesignResult] = stack.enter_context(
-                contextlib.closing(_dask_results(client, designs, todo, base, settings))
+                contextlib.closing(_dask_results(client, designs, todo, base, settings, timeout))
             )
         elif scheduler is None and check_workers(workers) == 0:
             results = (evaluate_design(i, designs[i], base, settings) for i in todo)
@@ -143,7 +218,7 @@ def run_sweep(
             c = stack.enter_context(dask_client(workers, scheduler, timeout))
             # closed before the client: cancels what is left while the client is up
             results = stack.enter_context(
-                contextlib.closing(_dask_results(c, designs, todo, base, settings))
+                contextlib.closing(_dask_results(c, designs, todo, base, settings, timeout))
             )
         bar = stack.enter_context(_progress_bar(len(todo), progress and bool(todo)))
         for result in results:

@@ -11,8 +11,12 @@ settings the row was computed with (``step_m``, ``angle_step_rad``, ``points``,
 
 While a sweep runs, :class:`TableWriter` appends each row as it arrives and flushes it,
 so an interrupted sweep keeps every finished design; :func:`resumed_results` reads
-those rows back for ``--resume``. At the end the table is rewritten in design order
-(:func:`write_csv`, :func:`write_parquet`), atomically.
+those rows back for ``--resume``. A row cut short by a crash (anywhere, its last field
+``config`` included: a line without its line end) is dropped and its design evaluated
+again, like a row that does not parse; when the writer appends to a table, it first cuts
+such a last line off. At the end the table is rewritten in design order
+(:func:`write_csv`, :func:`write_parquet`), atomically. No message advises a step that
+would delete rows: a table of other settings is kept, and another ``--output`` asked for.
 """
 
 from __future__ import annotations
@@ -24,12 +28,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from ..errors import InputError
-from ..files import atomic_write
+from ..files import atomic_write, read_input_file
 from .evaluation import METRICS, DesignResult, SweepSettings
 
 __all__ = [
+    "MAX_TABLE_BYTES",
     "SETTINGS_COLUMNS",
     "TableWriter",
+    "count_rows",
     "parquet_available",
     "read_rows",
     "result_row",
@@ -54,6 +60,8 @@ _TEXT_COLUMNS = ("error", "error_kind", "config")
 #: Rows whose error is of these kinds are done; ``--resume`` evaluates the others
 #: (``"crash"``, ``"worker"``) again.
 _DONE_KINDS = ("", "design")
+#: Largest table read back for ``--resume`` (bytes): a million designs of ~400 bytes.
+MAX_TABLE_BYTES = 1 << 30
 
 
 def table_columns(names: Sequence[str]) -> list[str]:
@@ -117,18 +125,23 @@ def _parse(column: str, text: str) -> object:
 def read_rows(path: str | Path) -> tuple[list[str], list[dict[str, object]]]:
     """The header and rows of a sweep table.
 
-    Lines that do not parse (a row cut short by a crash while it was written) are
-    skipped.
+    Rows that do not parse are skipped (their designs are evaluated again): a last line
+    without its line end (a row cut short by a crash while it was written, whichever
+    field it was cut in), a row of the wrong length, a number that is not one, a field
+    beyond the CSV reader's limit.
 
     Raises:
-        InputError: The file cannot be read or has no header.
+        InputError: The file cannot be read, is not a regular file, is larger than
+            :data:`MAX_TABLE_BYTES`, is not UTF-8 text or has no header.
     """
-    path = Path(path)
+    raw = read_input_file(path, str(path), MAX_TABLE_BYTES)
     try:
-        text = path.read_text()
-    except OSError as exc:
-        raise InputError(str(path), str(path), f"cannot read: {exc.strerror}") from None
-    records = list(csv.reader(io.StringIO(text)))
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError(str(path), str(path), "is not UTF-8 text (not a sweep table)") from None
+    if text and not text.endswith("\n"):  # the last row was cut while it was written
+        text = text[: text.rfind("\n") + 1]
+    records = _records(text)
     if not records or "design" not in records[0]:
         raise InputError(str(path), str(path), "is not a sweep table (no header)")
     columns = records[0]
@@ -141,6 +154,32 @@ def read_rows(path: str | Path) -> tuple[list[str], list[dict[str, object]]]:
         except ValueError:
             continue
     return columns, rows
+
+
+def _records(text: str) -> list[list[str]]:
+    """The CSV records of ``text``, skipping those the reader refuses (a field over its
+    size limit)."""
+    reader = csv.reader(io.StringIO(text))
+    records = []
+    while True:
+        try:
+            records.append(next(reader))
+        except StopIteration:
+            return records
+        except csv.Error:
+            continue
+
+
+def count_rows(path: str | Path) -> int | None:
+    """How many rows the table at ``path`` holds (0 if it is missing or empty); ``None``
+    when the file is not a sweep table."""
+    p = Path(path)
+    if not p.exists() or p.stat().st_size == 0:
+        return 0
+    try:
+        return len(read_rows(p)[1])
+    except InputError:
+        return None
 
 
 def _key(values: Mapping[str, float], names: Sequence[str]) -> tuple[float, ...]:
@@ -157,15 +196,19 @@ def resumed_results(
     """The designs of a sweep already done in the table at ``path`` (for ``--resume``).
 
     A row is done when it succeeded or its design failed (``error_kind`` ``""`` or
-    ``"design"``); rows lost by a worker or crashed are evaluated again. Rows are
-    matched to designs by their values (to 12 significant digits).
+    ``"design"``); rows lost by a worker or crashed, and rows cut short (see
+    :func:`read_rows`; a ``config`` that is the start of this sweep's, from a table
+    whose cut line was ended rather than cut off), are evaluated again. Rows are matched
+    to designs by their values (to 12 significant digits).
 
     Returns:
         ``{design index: result}``; empty if ``path`` does not exist.
 
     Raises:
         InputError: The table has other columns, was computed with other settings,
-            fixed parameters or version (another ``config``), or holds designs not in ``designs``.
+            fixed parameters or version (another ``config``), or holds designs not in
+            ``designs``; the message asks for another output, never for a step that
+            would delete the table's rows.
     """
     path = Path(path)
     if not path.exists():
@@ -176,25 +219,29 @@ def resumed_results(
         raise InputError(
             str(path),
             columns,
-            "has other columns than this sweep (another --vary?); use another --output "
-            "or drop --resume",
+            "has other columns than this sweep (another --vary?): it is kept as it is; "
+            "give this sweep another --output",
         )
     index = {_key(d, names): i for i, d in enumerate(designs)}
     done: dict[int, DesignResult] = {}
     for row in rows:
         if row["config"] != config:
+            if config.startswith(str(row["config"])):  # a row cut inside its last field
+                continue
             raise InputError(
                 str(path),
                 row["config"],
                 "was computed with other settings, fixed parameters (step, points, "
-                "seed, --set ...) or dpra_pin version; use another --output or drop --resume",
+                "seed, --set ...) or dpra_pin version: it is kept as it is; give this "
+                "sweep another --output",
             )
         i = index.get(_key(row, names))
         if i is None:
             raise InputError(
                 str(path),
                 {n: row[n] for n in names},
-                "holds a design that is not in this sweep; use another --output or drop --resume",
+                "holds a design that is not in this sweep: it is kept as it is; give this "
+                "sweep another --output",
             )
         if row["error_kind"] not in _DONE_KINDS:
             continue
@@ -215,22 +262,25 @@ class TableWriter:
     Args:
         path: The CSV file.
         columns: Its columns (:func:`table_columns`).
-        append: Keep the rows already in ``path`` (``--resume``); otherwise the file
-            starts anew with the header (written atomically).
+        append: Keep the rows already in ``path`` (``--resume``; a last line cut short is
+            cut off first); otherwise the file starts anew with the header (written
+            atomically).
     """
 
     def __init__(self, path: str | Path, columns: Sequence[str], *, append: bool = False):
         self.path = Path(path)
         self.columns = list(columns)
         header = _line(self.columns, {c: c for c in self.columns})
-        if not (append and self.path.exists()):
+        if not (append and self.path.exists() and self.path.stat().st_size):
             atomic_write(self.path, header, "table")
         else:
-            text = self.path.read_text()
-            if text and not text.endswith("\n"):  # a line cut short: end it
-                with self.path.open("a") as f:
-                    f.write("\n")
-        self._file = self.path.open("a")
+            with self.path.open("rb+") as f:  # a last line cut short: cut it off
+                data = f.read()
+                if not data.endswith(b"\n"):
+                    f.truncate(data.rfind(b"\n") + 1)
+            if self.path.stat().st_size == 0:  # even the header was cut
+                atomic_write(self.path, header, "table")
+        self._file = self.path.open("a", encoding="utf-8")
 
     def append(self, row: Mapping[str, object]) -> None:
         """Write one row and flush it to the file."""

@@ -15,7 +15,7 @@ from ...calibration.identify import (
     MIN_SIGMA,
 )
 from ...calibration.plan import DEFAULT_POOL, MAX_PLAN, MAX_POOL
-from ..options import add_params_options, count, params_from_args, real, seed
+from ..options import add_params_options, count, params_from_args, path, real, seed
 from ..output import emit_json, report_written
 
 DESCRIPTION = (
@@ -34,11 +34,16 @@ DESCRIPTION = (
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra calibrate``."""
     parser.add_argument(
-        "measurements", nargs="?", metavar="MEASUREMENTS.csv", help="the measured poses"
+        "measurements",
+        nargs="?",
+        type=path("MEASUREMENTS.csv"),
+        metavar="MEASUREMENTS.csv",
+        help="the measured poses",
     )
     parser.add_argument(
         "-o",
         "--output",
+        type=path("-o"),
         metavar="FILE",
         required=True,
         help="the calibrated parameter file (YAML), or with --plan the CSV of configurations",

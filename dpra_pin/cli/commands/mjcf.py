@@ -8,7 +8,7 @@ import sys
 from ...files import check_output_file
 from ...mjcf import MAX_TIMESTEP, MIN_TIMESTEP
 from ...validation import MAX_PAYLOAD
-from ..options import add_params_options, params_from_args, real
+from ..options import add_params_options, params_from_args, path, real
 from ..output import report_written
 
 DESCRIPTION = (
@@ -23,7 +23,9 @@ DESCRIPTION = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra mjcf``."""
-    parser.add_argument("-o", "--output", metavar="FILE", help="output file (default: stdout)")
+    parser.add_argument(
+        "-o", "--output", type=path("-o"), metavar="FILE", help="output file (default: stdout)"
+    )
     parser.add_argument(
         "--actuators",
         choices=("position", "motor"),

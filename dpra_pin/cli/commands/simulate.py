@@ -7,7 +7,7 @@ import sys
 
 from ...control.velocity_control import MAX_PERIOD, MIN_PERIOD
 from ...files import check_output_dir, check_output_file
-from ..options import add_params_options, params_from_args, real
+from ..options import add_params_options, params_from_args, path, real
 from ..output import emit_json, report_written
 from ..progress import ProgressBar
 
@@ -58,9 +58,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
     )
-    parser.add_argument("--plots", metavar="DIR", help="write Fig. 13/14-like PNGs to DIR")
+    parser.add_argument(
+        "--plots", type=path("--plots"), metavar="DIR", help="write Fig. 13/14-like PNGs to DIR"
+    )
     parser.add_argument(
         "--csv",
+        type=path("--csv"),
         metavar="FILE",
         help="write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
         "yaw and the 21 joints by name (s, m, rad); 'dpra view --animate FILE' plays it",

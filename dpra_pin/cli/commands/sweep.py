@@ -14,7 +14,7 @@ from ...sweep import MAX_DESIGNS, MAX_POINTS, SweepSettings, VaryRange, dask_ava
 from ...sweep.designs import design_grid, design_samples
 from ...sweep.job import SweepJob, run_job
 from ...workspace.grid import MIN_STEP
-from ..options import add_params_options, count, params_from_args, real, seed
+from ..options import add_params_options, count, params_from_args, path, real, seed
 from ..output import emit_json, report_written
 
 DESCRIPTION = (
@@ -75,16 +75,31 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="workspace points per design for cond(J) and the torques (200)",
     )
     parser.add_argument(
-        "-o", "--output", default="sweep.csv", metavar="FILE", help="the table (sweep.csv)"
+        "-o",
+        "--output",
+        type=path("-o"),
+        default="sweep.csv",
+        metavar="FILE",
+        help="the table (sweep.csv)",
     )
     parser.add_argument(
         "--plots",
+        type=path("--plots"),
         metavar="DIR",
         help="folder of the plots (default: the table's name with _plots)",
     )
-    parser.add_argument("--no-plots", action="store_true", help="write no plots")
+    parser.add_argument("--no-plots", action="store_true", help="write no plots (not with --plots)")
     parser.add_argument(
-        "--resume", action="store_true", help="keep the designs already in the table"
+        "--resume",
+        action="store_true",
+        help="keep the designs already in the table (computed with the same settings) and "
+        "evaluate the rest",
+    )
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace a table that holds rows (without --resume or --overwrite such a table "
+        "is refused: no result is lost unasked)",
     )
     parser.add_argument(
         "--workers",
@@ -164,6 +179,8 @@ def run(args: argparse.Namespace) -> int:
                 "dpra sweep: Dask distributed is not installed: running in this process "
                 "(pip install 'dpra_pin[dask]' for parallel sweeps)\n"
             )
+    if args.no_plots and args.plots is not None:
+        raise InputError("--no-plots", args.plots, "and --plots exclude each other: give one")
     output = Path(args.output)
     plots = None if args.no_plots else Path(args.plots or output.with_name(output.stem + "_plots"))
     job = SweepJob(
@@ -174,6 +191,7 @@ def run(args: argparse.Namespace) -> int:
         output=output,
         plots=plots,
         resume=args.resume,
+        overwrite=args.overwrite,
         workers=workers,
         scheduler=args.scheduler,
         timeout=args.timeout,

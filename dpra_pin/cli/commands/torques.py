@@ -31,7 +31,7 @@ from ...mechanics.torques import (
 from ...model.robot import load
 from ...paper import LOAD_CASE
 from ...params import ACTUATOR_NAMES
-from ..options import add_load_options, add_params_options, count, params_from_args, real
+from ..options import add_load_options, add_params_options, count, params_from_args, path, real
 from ..output import emit_json, report_written
 
 DESCRIPTION = (
@@ -63,7 +63,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help=f"instants evaluated along the motion (default {DEFAULT_POINTS})",
     )
     parser.add_argument(
-        "--csv", metavar="FILE", help="actuator trajectory t,L1..theta6 (s, m, rad)"
+        "--csv",
+        type=path("--csv"),
+        metavar="FILE",
+        help="actuator trajectory t,L1..theta6 (s, m, rad)",
     )
     parser.add_argument(
         "--start",
@@ -89,6 +92,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_load_options(parser, LOAD_CASE.force_vector, LOAD_CASE.moment_vector, LOAD_CASE.payload)
     parser.add_argument(
         "--plots",
+        type=path("--plots"),
         metavar="DIR",
         help="write a Fig. 15-like PNG to DIR (atomically; 'wrote FILE' on stderr)",
     )

@@ -18,6 +18,7 @@ from ..options import (
     count,
     number,
     params_from_args,
+    path,
     real,
 )
 from ..output import report_written
@@ -71,14 +72,18 @@ def configure(parser: argparse.ArgumentParser) -> None:
         default=True,
         help="draw the loop-closure anchors (default: yes)",
     )
-    parser.add_argument("--html", metavar="FILE", help="write a self-contained HTML file")
+    parser.add_argument(
+        "--html", type=path("--html"), metavar="FILE", help="write a self-contained HTML file"
+    )
     parser.add_argument(
         "--screenshot",
+        type=path("--screenshot"),
         metavar="FILE.png",
         help="render a PNG with headless Chromium (DPRA_CHROMIUM=/path selects the browser)",
     )
     parser.add_argument(
         "--animate",
+        type=path("--animate"),
         metavar="FILE.csv|demo",
         help="play an actuator trajectory: a CSV with columns [t,]L1,L2,L3,L4,L5,theta6 "
         "(header optional), or 'demo' for a built-in one",

@@ -17,7 +17,7 @@ from ...workspace.grid import (
     MIN_SECTION_STEP,
     MIN_STEP,
 )
-from ..options import add_params_options, number, params_from_args, real
+from ..options import add_params_options, number, params_from_args, path, real
 from ..output import emit_json, report_written
 from ..progress import ProgressBar
 
@@ -78,7 +78,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="RAD",
         help="Stewart layout: half angle of a platform anchor pair (rad; default 0.2618 = 15 deg)",
     )
-    parser.add_argument("--plots", metavar="DIR", help="write PNG and SVG plots to DIR")
+    parser.add_argument(
+        "--plots", type=path("--plots"), metavar="DIR", help="write PNG and SVG plots to DIR"
+    )
     parser.add_argument(
         "--limits",
         action="store_true",
