@@ -17,9 +17,11 @@ from __future__ import annotations
 import contextlib
 import logging
 import math
+import multiprocessing
 import os
 import shutil
 import tempfile
+import time
 from collections.abc import Iterator
 
 from ..errors import InputError, SchedulerError
@@ -42,6 +44,9 @@ _MAX_WORKERS = 512
 #: ``tls``/``wss`` need certificates this module does not configure, ``inproc`` is a
 #: scheduler in this process, ``ucx`` needs UCX.
 SCHEMES = ("tcp", "ws")
+#: Seconds an interrupted command waits for a local cluster to finish starting (so that it
+#: can close it).
+_START_LIMIT = 60.0
 #: Loggers silenced while Dask runs (their warnings and tracebacks would bury the one line).
 _NOISY = ("distributed", "tornado", "asyncio", "bokeh")
 
@@ -240,6 +245,7 @@ def dask_client(
     env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     env.pop("MALLOC_TRIM_THRESHOLD_", None)
     scratch = tempfile.mkdtemp(prefix="dpra-dask-")  # the workers' dask-scratch-space
+    others = {p.pid for p in multiprocessing.active_children()}
     try:
         with (
             dask.config.set(
@@ -247,31 +253,80 @@ def dask_client(
             ),
             quiet_dask(),
         ):
-            cluster = None
+            cluster = _start_local_cluster(distributed, n, scratch, timeout)
             try:
-                cluster = distributed.LocalCluster(
-                    n_workers=n,
-                    threads_per_worker=1,
-                    processes=True,
-                    host="127.0.0.1",
-                    dashboard_address="127.0.0.1:0",  # its HTTP server starts anyway
-                    silence_logs=logging.CRITICAL,
-                    local_directory=scratch,
-                )
-                client = distributed.Client(cluster, set_as_default=False)
-            except Exception as exc:
-                if cluster is not None:
-                    _close(cluster, timeout)
-                raise SchedulerError(
-                    "local cluster", timeout, f"did not start ({_failure(exc)})"
-                ) from None
-            try:
-                yield client
+                try:
+                    client = distributed.Client(cluster, set_as_default=False)
+                except Exception as exc:
+                    raise SchedulerError(
+                        "local cluster", timeout, f"did not start ({_failure(exc)})"
+                    ) from None
+                try:
+                    yield client
+                finally:
+                    _close(client, timeout)
             finally:
-                _close(client, timeout)
                 _close(cluster, timeout)
     finally:
+        _reap(others, timeout)  # no worker process left to write into the scratch space
         shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _reap(others: set[int], timeout: float) -> None:
+    """Wait (at most ``timeout`` s) for the worker processes of a closed local cluster to
+    end, then kill those left; the processes in ``others`` (not the cluster's) are left
+    alone."""
+    deadline = time.monotonic() + timeout
+    while True:
+        alive = [p for p in multiprocessing.active_children() if p.pid not in others]
+        if not alive:
+            return
+        if time.monotonic() > deadline:
+            for p in alive:
+                p.kill()
+                p.join(1.0)
+            return
+        time.sleep(0.05)
+
+
+def _start_local_cluster(distributed, n: int, scratch: str, timeout: float):
+    """A :class:`distributed.LocalCluster` built on a thread of its own: an interrupt
+    (SIGINT, SIGTERM) reaches the waiting main thread, never Dask halfway through starting
+    its processes, and the cluster is then closed once built (no worker process is left,
+    no exit handler waits for one)."""
+    import threading
+
+    box: dict[str, object] = {}
+    built = threading.Event()  # not Thread.join: an interrupted join can mark it stopped
+
+    def build() -> None:
+        try:
+            box["cluster"] = distributed.LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address="127.0.0.1:0",  # its HTTP server starts anyway: not 8787
+                silence_logs=logging.CRITICAL,
+                local_directory=scratch,
+            )
+        except Exception as exc:
+            box["error"] = exc
+        finally:
+            built.set()
+
+    threading.Thread(target=build, name="dpra-local-cluster", daemon=True).start()
+    try:
+        while not built.wait(0.05):
+            pass
+    except BaseException:
+        built.wait(_START_LIMIT)
+        if "cluster" in box:
+            _close(box["cluster"], timeout)
+        raise
+    if "error" in box:
+        raise SchedulerError("local cluster", timeout, f"did not start ({_failure(box['error'])})")
+    return box["cluster"]
 
 
 def _close(thing, timeout: float) -> None:
