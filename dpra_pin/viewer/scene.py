@@ -292,7 +292,7 @@ class DpraViewer:
             The closed configurations, (N, 21).
 
         Raises:
-            InputError: Bad shape or ``dt``.
+            InputError: Bad shape, or ``dt`` outside ``[MIN_DT, MAX_DT]``.
             OutOfStrokeError: Some row outside the strokes (the row is named).
             ConvergenceError: A row whose loops do not close.
         """
@@ -301,7 +301,7 @@ class DpraViewer:
             raise InputError(
                 "actuator trajectory", A.shape, f"expected shape (N, 6), 1 <= N <= {MAX_FRAMES}"
             )
-        dt = check_real(dt, "dt", 0.0, MAX_DT, low_open=True, unit="s")
+        dt = check_real(dt, "dt", MIN_DT, MAX_DT, unit="s")
         play = check_bool(play, "play")
         repetitions = check_int(repetitions, "repetitions", 1, 1_000_000)
         data, cdatas = self.dm.create_data()

@@ -1,24 +1,36 @@
-"""PNG screenshots of meshcat pages in headless Chromium (software WebGL, no network)."""
+"""PNG screenshots of meshcat pages in headless Chromium (software WebGL, no network).
+
+Chromium is started in a session of its own (so that a Ctrl-C in the terminal does not
+reach it before the command has cleaned up), is killed with its whole process group when
+the screenshot is done, fails, times out or is interrupted, and is asked by the kernel to
+die with the command (``PR_SET_PDEATHSIG`` on Linux) when the command is killed outright.
+Headless Chromium does not finish a WebGL page in a window less than about 90 pixels
+high: a screenshot smaller than :data:`MIN_RENDER` pixels on a side is rendered at a
+multiple of its size (same aspect ratio, so the same picture) and scaled down.
+"""
 
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import shutil
 import signal
 import subprocess
+import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import BrowserNotFoundError, InputError, ViewerError
-from ..files import check_output_file
+from ..files import check_output_file, staged_file
 from ..validation import check_int, check_real
 
 __all__ = [
     "CHROMIUM_FLAGS",
     "CHROMIUM_NAMES",
     "MAX_SIZE",
+    "MIN_RENDER",
     "MIN_SIZE",
     "find_chromium",
     "screenshot_html",
@@ -27,6 +39,9 @@ __all__ = [
 
 #: Range of a screenshot's width and height (pixels).
 MIN_SIZE, MAX_SIZE = 16, 4096
+#: Smallest window edge Chromium renders at (pixels); smaller screenshots are rendered at
+#: a multiple of their size and scaled down.
+MIN_RENDER = 128
 
 #: Executables tried, in order, after the environment variable ``DPRA_CHROMIUM``.
 CHROMIUM_NAMES: tuple[str, ...] = ("chromium", "chromium-browser", "google-chrome")
@@ -46,19 +61,20 @@ CHROMIUM_FLAGS: tuple[str, ...] = (
 
 
 def find_chromium() -> str:
-    """The Chromium executable: ``$DPRA_CHROMIUM``, else the first of
+    """The Chromium executable: ``$DPRA_CHROMIUM`` when it is set (and only it: a browser
+    asked for by name is never replaced silently by another), else the first of
     :data:`CHROMIUM_NAMES` on ``PATH``.
 
     Raises:
-        BrowserNotFoundError: None found.
+        BrowserNotFoundError: ``$DPRA_CHROMIUM`` names no executable, or none is found.
     """
     tried = []
     env = os.environ.get("DPRA_CHROMIUM")
-    if env:
-        tried.append(f"$DPRA_CHROMIUM={env}")
-        found = shutil.which(env)
+    if env is not None:
+        found = shutil.which(env) if env.strip() else None
         if found:
             return found
+        raise BrowserNotFoundError([f"$DPRA_CHROMIUM={env!r} (not an executable)"])
     for name in CHROMIUM_NAMES:
         tried.append(name)
         found = shutil.which(name)
@@ -107,12 +123,17 @@ def screenshot_url(
     timeout = check_real(timeout, "timeout", 0.0, 3600.0, low_open=True, unit="s")
     virtual_time_ms = check_int(virtual_time_ms, "virtual_time_ms", 0, 600_000)
     exe = find_chromium()
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".png", dir=out.parent)
-    os.close(fd)
-    tmp = Path(tmp_name)
-    try:
+    scale = _render_scale(width, height)
+    with staged_file(out, "screenshot", ".png") as tmp:
         log, returncode = _run_chromium(
-            exe, url, tmp, width, height, timeout, virtual_time_ms, extra_flags
+            exe,
+            url,
+            tmp.resolve(),
+            width * scale,
+            height * scale,
+            timeout,
+            virtual_time_ms,
+            extra_flags,
         )
         if tmp.stat().st_size == 0:
             error = ViewerError("screenshot", f"Chromium (exit {returncode}) wrote no PNG")
@@ -121,16 +142,34 @@ def screenshot_url(
         with open(tmp, "rb") as fh:
             if fh.read(8) != b"\x89PNG\r\n\x1a\n":
                 raise ViewerError("screenshot", "Chromium wrote a file that is not a PNG")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, out.stat().st_mode & 0o7777 if out.exists() else 0o666 & ~umask)
-        os.replace(tmp, out)
-    except OSError as exc:
-        raise ViewerError("screenshot", f"cannot write {out}: {exc.strerror}") from None
-    finally:
-        with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
+        if scale > 1:
+            _scale_down(tmp, width, height)
     return out
+
+
+def _render_scale(width: int, height: int) -> int:
+    """The integer factor that brings the smaller edge to :data:`MIN_RENDER` pixels."""
+    return max(1, math.ceil(MIN_RENDER / min(width, height)))
+
+
+def _scale_down(png: Path, width: int, height: int) -> None:
+    """Resize the PNG at ``png`` to ``width`` x ``height`` pixels (in place)."""
+    from PIL import Image
+
+    with Image.open(png) as image:
+        small = image.resize((width, height), Image.Resampling.LANCZOS)
+    small.save(png, format="PNG")
+
+
+def _die_with_parent() -> None:
+    """In the child, before Chromium starts: the kernel kills it when this process dies
+    (Linux ``prctl(PR_SET_PDEATHSIG, SIGKILL)``; elsewhere nothing)."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
 
 
 def _run_chromium(
@@ -155,13 +194,17 @@ def _run_chromium(
             f"--screenshot={out}",
             url,
         ]
-        proc = subprocess.Popen(
-            cmd,
-            stdin=subprocess.DEVNULL,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
+        try:
+            proc = subprocess.Popen(
+                cmd,
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+                preexec_fn=_die_with_parent,
+            )
+        except OSError as exc:
+            raise ViewerError("screenshot", f"cannot start {exe}: {exc.strerror}") from None
         try:
             log, _ = proc.communicate(timeout=timeout)
         except subprocess.TimeoutExpired:
@@ -172,6 +215,8 @@ def _run_chromium(
         finally:
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(proc.pid, signal.SIGKILL)  # helpers left behind, if any
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                proc.wait(5.0)  # gone before its profile folder is removed
     return log.decode("utf-8", "replace"), proc.returncode
 
 

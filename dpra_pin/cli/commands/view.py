@@ -7,7 +7,7 @@ import sys
 import time
 
 from ...errors import InputError
-from ...files import atomic_write, check_output_file
+from ...files import atomic_write, check_distinct_outputs, check_output_file
 from ...viewer.scene import MAX_DT, MIN_DT
 from ...viewer.screenshot import MAX_SIZE, MIN_SIZE
 from ...viewer.webapp import MAX_PORT
@@ -160,6 +160,12 @@ def _trajectory(args: argparse.Namespace, params, home):
             )
     else:
         dt = DEFAULT_DT
+    if not MIN_DT <= dt <= MAX_DT:  # from the t column: the bounds of --dt
+        raise InputError(
+            "--animate",
+            args.animate,
+            f"the t column's step {dt:.3g} s is outside [{MIN_DT:g}, {MAX_DT:g}] s; give --dt",
+        )
     return A, dt
 
 
@@ -175,6 +181,7 @@ def run(args: argparse.Namespace) -> int:
         check_output_file(args.html, "--html")
     if args.screenshot:
         check_output_file(args.screenshot, "--screenshot")
+    check_distinct_outputs([("--html", args.html), ("--screenshot", args.screenshot)])
     params = params_from_args(args)
     if args.screenshot:
         find_chromium()  # fail before starting anything
@@ -222,11 +229,8 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(dv.url + "\n")
         sys.stdout.flush()
         sys.stderr.write("serving the viewer at the URL above; press Ctrl-C to stop\n")
-        try:
-            while dv.server is None or dv.server.process.poll() is None:
-                time.sleep(0.5)
-        except KeyboardInterrupt:
-            return 0
+        while dv.server is None or dv.server.process.poll() is None:
+            time.sleep(0.5)  # until Ctrl-C: KeyboardInterrupt, exit 130
         sys.stderr.write("dpra view: the meshcat server stopped\n")
         return 1
     finally:
