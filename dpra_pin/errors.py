@@ -107,7 +107,8 @@ class DriveSpeedError(DpraError, ValueError):
         self.time = time
         self.max_speed = max_speed
         parts = [f"{n} at {v:.4g} (limit {lim:.4g})" for n, v, lim in self.violations]
-        hint = f"; the drives allow about {max_speed:.4g} m/s on this path" if max_speed else ""
+        known = max_speed is not None and 0 < max_speed < float("inf")  # never "nan m/s"
+        hint = f"; the drives allow about {max_speed:.4g} m/s on this path" if known else ""
         super().__init__(f"faster than the drives: at t = {time:.4f} s " + ", ".join(parts) + hint)
 
 

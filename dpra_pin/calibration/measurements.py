@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ..errors import MeasurementError
-from ..files import atomic_write
+from ..errors import InputError, MeasurementError
+from ..files import atomic_write, read_input_file
 from ..params import ACTUATOR_NAMES, Params
 from ..validation import LIMIT_TOLERANCE
 
@@ -100,13 +100,10 @@ def _read_text(path: object) -> tuple[str, str]:
     if isinstance(path, bytes) or not isinstance(path, (str, os.PathLike)):
         raise MeasurementError("measurements", path, "must be the path of a CSV file")
     p = Path(path)
-    try:
-        with p.open("rb") as fh:
-            raw = fh.read(MAX_MEASUREMENT_FILE + 1)
-    except OSError as exc:
-        raise MeasurementError(str(p), str(p), f"cannot read: {exc.strerror}") from None
-    if len(raw) > MAX_MEASUREMENT_FILE:
-        raise MeasurementError(str(p), str(p), f"is larger than {MAX_MEASUREMENT_FILE} bytes")
+    try:  # a regular file only: a FIFO would block
+        raw = read_input_file(p, str(p), MAX_MEASUREMENT_FILE)
+    except InputError as exc:
+        raise MeasurementError(str(p), str(p), exc.reason) from None
     try:
         return raw.decode("utf-8-sig"), str(p)
     except UnicodeDecodeError:

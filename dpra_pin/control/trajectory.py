@@ -17,14 +17,51 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, InputTypeError, OutOfStrokeError
-from ..files import atomic_write
+from ..files import atomic_write, read_input_file
 from ..params import ACTUATOR_NAMES, Params
 from ..validation import check_actuators, check_params, real_array
 
-__all__ = ["MAX_CSV_BYTES", "read_actuator_csv", "write_trajectory_csv"]
+__all__ = [
+    "MAX_CSV_BYTES",
+    "MAX_TIME",
+    "MIN_TIME_STEP",
+    "check_times",
+    "read_actuator_csv",
+    "write_trajectory_csv",
+]
 
 #: Largest trajectory file read (bytes): about 500 000 rows of full-precision floats.
 MAX_CSV_BYTES = 64 << 20
+#: Largest magnitude of a time in a trajectory (s): 11.6 days; beyond it rates and
+#: their finite differences overflow or lose every digit.
+MAX_TIME = 1e6
+#: Smallest step between two times of a trajectory (s): rates up to 1e9 times a
+#: displacement stay finite (the simulation's periods are above 1e-6 s).
+MIN_TIME_STEP = 1e-9
+
+
+def check_times(t: np.ndarray, what: str = "times") -> np.ndarray:
+    """The times of a trajectory (N,): finite, within ``+-MAX_TIME`` s, increasing by at
+    least ``MIN_TIME_STEP`` s from row to row.
+
+    Raises:
+        InputError: Anything else (the first bad row is named).
+    """
+    if not np.all(np.abs(t) <= MAX_TIME):
+        row = int(np.flatnonzero(~(np.abs(t) <= MAX_TIME))[0])
+        raise InputError(
+            what, float(t[row]), f"times[{row}]: each time must be finite, within +-{MAX_TIME:g} s"
+        )
+    steps = np.diff(t)
+    if not np.all(steps >= MIN_TIME_STEP):
+        row = int(np.flatnonzero(~(steps >= MIN_TIME_STEP))[0]) + 1
+        raise InputError(
+            what,
+            float(t[row]),
+            f"times[{row}]: the times must increase strictly, by at least "
+            f"{MIN_TIME_STEP:g} s a row",
+        )
+    return t
 
 
 def write_trajectory_csv(
@@ -89,8 +126,9 @@ def read_actuator_csv(
     or write): every file :func:`write_trajectory_csv` writes ends with one.
 
     Raises:
-        InputError: Unreadable, larger than :data:`MAX_CSV_BYTES`, not UTF-8, truncated,
-            bad header, wrong column count, non-numbers.
+        InputError: Unreadable, not a regular file, larger than :data:`MAX_CSV_BYTES`,
+            not UTF-8, truncated, bad header, wrong column count, non-numbers, times
+            beyond :func:`check_times`.
         OutOfStrokeError: Some row outside the strokes (the row is named).
     """
     if isinstance(path, bytes) or not isinstance(path, (str, os.PathLike)) or not str(path):
@@ -98,13 +136,7 @@ def read_actuator_csv(
     if params is not None:
         check_params(params)
     what = f"CSV {os.fspath(path)}"
-    try:
-        with open(path, "rb") as fh:
-            raw = fh.read(MAX_CSV_BYTES + 1)
-    except OSError as exc:
-        raise InputError(what, str(path), f"cannot read: {exc.strerror}") from None
-    if len(raw) > MAX_CSV_BYTES:
-        raise InputError(what, str(path), f"is larger than {MAX_CSV_BYTES} bytes")
+    raw = read_input_file(path, what, MAX_CSV_BYTES)  # a regular file: a FIFO would block
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
@@ -154,8 +186,8 @@ def read_actuator_csv(
         values[k, 7 - len(picked) :] = picked
     A = values[:, 1:]
     t = values[:, 0].copy() if t_col is not None else None
-    if t is not None and t.size > 1 and not np.all(np.diff(t) > 0):
-        raise InputError(what, path, "the time column t must increase strictly")
+    if t is not None:
+        check_times(t, what)
     if params is not None:
         for k, a in enumerate(A):
             try:

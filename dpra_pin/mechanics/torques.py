@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from ..control.trajectory import check_times
 from ..control.velocity_control import MAX_SPEED, MIN_SPEED, LinePath, WorkspaceExitError
 from ..errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
 from ..files import atomic_write, check_output_dir
@@ -303,8 +304,7 @@ def torques_along_trajectory(
         raise InputError("trajectory", A.shape, f"expected ({t.size}, 6) actuators for the times")
     if t.size < MIN_POINTS:
         raise InputError("trajectory", t.size, f"needs at least {MIN_POINTS} rows")
-    if not np.all(np.isfinite(t)) or not np.all(np.diff(t) > 0):
-        raise InputError("times", "t", "must be finite and increase strictly")
+    check_times(t)
     n = check_int(points, "points", MIN_POINTS, MAX_POINTS)
     if n > t.size:
         raise InputError("points", n, f"at most the {t.size} rows of the trajectory")
