@@ -15,6 +15,7 @@ from ..kinematics.limits import compute_within_limits
 from ..model.collision import BatchCollision
 from ..params import Params
 from ..validation import as_matrix, as_vector, check_bool, check_params, check_real
+from .budget import check_voxel_budget
 from .grid import (
     CHUNK_POINTS,
     DEFAULT_ANGLE_STEP,
@@ -161,6 +162,7 @@ def positional_workspace(
     *,
     progress: Callable[[float], None] | None = None,
     interference: bool = False,
+    allow_long: bool = False,
 ) -> tuple[PositionalWorkspace, ...]:
     """Volume and extents of the DPRA's positional workspace, by voxel counting.
 
@@ -174,12 +176,18 @@ def positional_workspace(
         ``(strokes_only, with_limits)``, or ``(strokes_only, with_limits,
         interference_free)`` with ``interference``.
 
+    Args:
+        allow_long: Sweep more than :data:`~.budget.MAX_QUICK_VOXELS` voxels (a step
+            below about 6 mm: many minutes, hours at 1 mm).
+
     Raises:
-        InputError: A bad ``step``.
+        InputError: A bad ``step``, or one that gives more voxels than
+            :data:`~.budget.MAX_QUICK_VOXELS` without ``allow_long``.
     """
     check_params(params)
     step = check_real(step, "step", MIN_STEP, MAX_STEP)
     interference = check_bool(interference, "interference")
+    check_voxel_budget(positional_box(params), step, check_bool(allow_long, "allow_long"))
     collision = collision_model(params) if interference else None
     return compute_positional_workspace(params, step, collision, progress)
 

@@ -15,7 +15,15 @@ from ..kinematics.geometry import leg_terms
 from ..kinematics.xp import ARRAY
 from ..model.collision import segment_distance
 from ..params import Params
-from ..validation import as_matrix, as_vector, check_instance, check_params, check_real
+from ..validation import (
+    as_matrix,
+    as_vector,
+    check_bool,
+    check_instance,
+    check_params,
+    check_real,
+)
+from .budget import check_voxel_budget
 from .grid import (
     CHUNK_POINTS,
     DEFAULT_ANGLE_STEP,
@@ -285,16 +293,22 @@ def stewart_positional_workspace(
     *,
     progress: Callable[[float], None] | None = None,
     interference: bool = False,
+    allow_long: bool = False,
 ) -> tuple[PositionalWorkspace, ...]:
     """Volume and extents of the SP's positional workspace (zero orientation).
 
     Returns:
         ``(strokes_only, with_leg_limits)`` from one sweep of :func:`positional_box`,
         and ``interference_free`` (no two legs touching) third with ``interference``.
+
+    Raises:
+        InputError: A bad ``step``, or one that gives more voxels than
+            :data:`~.budget.MAX_QUICK_VOXELS` without ``allow_long``.
     """
     check_params(params)
     layout = StewartLayout() if layout is None else layout
     step = check_real(step, "step", MIN_STEP, MAX_STEP)
+    check_voxel_budget(positional_box(params), step, check_bool(allow_long, "allow_long"))
     sweep = voxel_count(
         lambda p: stewart_positional_mask(params, layout, p, both=True, interference=interference),
         positional_box(params),

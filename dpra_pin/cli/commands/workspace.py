@@ -9,6 +9,7 @@ import time
 
 from ...errors import InputError
 from ...files import check_output_dir
+from ...workspace.budget import MAX_QUICK_VOXELS, check_voxel_budget
 from ...workspace.grid import (
     MAX_ANGLE_STEP,
     MAX_SECTION_STEP,
@@ -20,11 +21,6 @@ from ...workspace.grid import (
 from ..options import add_params_options, number, params_from_args, path, real
 from ..output import emit_json, report_written
 from ..progress import ProgressBar
-
-#: Most voxels a run sweeps without --allow-long (each of the two sweeps, DPRA and
-#: Stewart, takes about 2 us a voxel with the interference check: ~1 min each).
-MAX_QUICK_VOXELS = 30_000_000
-
 
 DESCRIPTION = (
     "The DPRA's positional workspace (Platform-1 centres O3 reachable with "
@@ -134,22 +130,17 @@ def run(args: argparse.Namespace) -> int:
     if args.plots:
         check_output_dir(args.plots, "--plots")
     params = params_from_args(args)
-    box = ws.positional_box(params)
-    voxels = math.prod(
-        ws.cell_centres(a, b, step).size for a, b in zip(box.lo, box.hi, strict=True)
-    )
-    if voxels > MAX_QUICK_VOXELS and not args.allow_long:
-        raise InputError(
-            "--step",
-            step,
-            f"gives {voxels:.3g} voxels per sweep (more than {MAX_QUICK_VOXELS:.3g}: many "
-            "minutes); give a larger step or --allow-long",
-        )
+    # each of the two sweeps (DPRA, Stewart) about 2 us a voxel: refused now, not later
+    check_voxel_budget(ws.positional_box(params), step, args.allow_long, "--step")
 
     t0 = time.perf_counter()
     with ProgressBar("dpra workspace", enabled=not args.json) as bar:
         full, lim, free = ws.positional_workspace(
-            params, step, progress=bar.part(0.0, 0.55, "DPRA positional"), interference=True
+            params,
+            step,
+            progress=bar.part(0.0, 0.55, "DPRA positional"),
+            interference=True,
+            allow_long=args.allow_long,
         )
         if full.sweep.counts[0] == 0:
             raise InputError(
@@ -167,6 +158,7 @@ def run(args: argparse.Namespace) -> int:
             layout,
             step,
             progress=bar.part(0.7, 0.85, "Stewart positional"),
+            allow_long=args.allow_long,
             interference=True,
         )
         bar.part(0.85, 0.9, "Stewart section")
