@@ -25,6 +25,7 @@ import argparse
 import contextlib
 import importlib
 import os
+import signal
 import sys
 import warnings
 from collections.abc import Sequence
@@ -207,16 +208,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     command = _command_in(argv)
     with signals.handled():
+        received = None
         try:
             status, message = _run(argv)
-        except (KeyboardInterrupt, signals.Terminated):
-            status, message = 130, None  # replaced by the signal's own status below
+        except KeyboardInterrupt:
+            received = signal.SIGINT
+        except signals.Terminated:
+            received = signal.SIGTERM
         except BaseException:
             if signals.received() is None:
                 raise
-            status, message = 130, None  # an error the signal caused: the signal tells
-        received = signals.received()
-        if received is not None:  # whatever happened since (a library that went on)
+        received = signals.received() or received  # a signal tells, whatever happened since
+        if received is not None:
             status = signals.EXIT_STATUS[received]
             message = f"dpra {command or ''}: {signals.MESSAGES[received]}\n".replace(" :", ":")
         if message:

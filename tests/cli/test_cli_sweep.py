@@ -57,7 +57,9 @@ def test_cli_writes_table_parquet_plots_and_json(tmp_path, capsys):
     assert not [p for p in tmp_path.rglob(".*tmp*")]  # no temporary file left
 
     more = ["--vary", "L13_min=0.754:1.1:2", "--json", "--no-plots", "--no-interference"]
-    assert main([*args, *FAST_ARGS, *more]) == 0
+    assert main([*args, *FAST_ARGS, *more]) == 2  # the table's 4 rows are not replaced unasked
+    assert "--overwrite" in capsys.readouterr().err and len(_rows(out)) == 4
+    assert main([*args, *FAST_ARGS, *more, "--overwrite"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data) >= {"designs", "seconds"} and len(data["designs"]) == 8
     d0 = data["designs"][0]
@@ -94,8 +96,11 @@ def test_cli_interrupted_and_resumed(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(sweep_run, "evaluate_design", real)
     assert main([*args[:4], str(tmp_path / "fresh.csv"), *args[5:]]) == 0
     assert resumed == _rows(tmp_path / "fresh.csv")
-    assert main([*args, "--step", "0.04", "--resume"]) == 2
-    assert "other settings" in capsys.readouterr().err
+    other = [("0.04" if w == "0.05" else w) for w in args]  # another --step
+    assert main([*other, "--resume"]) == 2
+    err = capsys.readouterr().err
+    assert "other settings" in err and "drop --resume" not in err and "another --output" in err
+    assert _rows(out) == resumed  # the table is kept
 
 
 @pytest.mark.parametrize(
