@@ -102,13 +102,23 @@ def _nearest_existing(folder: Path) -> Path:
 
 
 def _check_folder_chain(folder: Path, what: str) -> None:
-    """The folder an output goes into: it exists and is writable, or its nearest existing
-    ancestor is a folder (not a file) that is writable."""
+    """The folder an output goes into: it exists and a file can be made in it, or its
+    nearest existing ancestor is a folder (not a file) in which the missing folders can
+    be made (they are made and removed again: nothing is left)."""
     existing = _nearest_existing(folder)
     if not existing.is_dir():
         raise InputError(what, str(existing), f"{existing} is a file, not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
         raise InputError(what, str(existing), f"{existing} is not writable")
+    if existing != folder:
+        remove_empty_folders(make_folders(folder, what))
+        return
+    try:  # os.access says yes to root everywhere, /proc included: try it
+        fd, probe = tempfile.mkstemp(prefix=".dpra-probe.", dir=folder)
+    except OSError as exc:
+        raise InputError(what, str(folder), f"cannot write in {folder}: {exc.strerror}") from None
+    os.close(fd)
+    os.unlink(probe)
 
 
 def check_output_file(path: object, what: str = "output") -> Path:

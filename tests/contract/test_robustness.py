@@ -367,7 +367,12 @@ def _home(dm):
         ),
         (lambda p, dm: dpra_pin.load("x"), InputTypeError, TypeError, "Params"),
         (lambda p, dm: dpra_pin.load_params(5), ParameterError, ValueError, "path"),
-        (lambda p, dm: dpra_pin.load_params("/dev/zero"), ParameterError, ValueError, "larger"),
+        (
+            lambda p, dm: dpra_pin.load_params("/dev/zero"),
+            ParameterError,
+            ValueError,
+            "not a regular file",
+        ),
         (lambda p, dm: p.replace(cp="x"), ParameterError, ValueError, "cp"),
         (lambda p, dm: p.replace(cp=math.inf), ParameterError, ValueError, "finite"),
         (
