@@ -135,7 +135,16 @@ class _WorkerWatch:
             return
         self.last_look = now
         address = str(getattr(self.client.scheduler, "address", "?"))
-        n = count_workers(self.client, self.timeout)  # SchedulerError if it does not answer
+        try:
+            n = count_workers(self.client, self.timeout)
+        except SchedulerError as exc:
+            raise SchedulerError(
+                address,
+                self.timeout,
+                f"the scheduler stopped answering mid-sweep ({exc.reason}): {left} of "
+                f"{self.total} designs were not evaluated (the rows done are kept; --resume "
+                "evaluates the rest)",
+            ) from None
         if n:
             self.idle_since = None
             return
