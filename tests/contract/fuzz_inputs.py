@@ -196,6 +196,9 @@ SET_WORDS = (
     "cp",
     "=1",
     "cp=nan",
+    "cp=" + "9" * 400,
+    "theta6_min=-6",
+    "theta6_max=6.2",
 )
 
 
@@ -232,10 +235,13 @@ def output_path(base, kind: str = "file") -> st.SearchStrategy[str]:
     folder for a file, a path under a file, an unwritable place, a full device)."""
     good = [str(base / f"out.{kind}"), str(base / "new" / "deeper" / f"x.{kind}")]
     bad = [str(base), str(base / "a_file" / "x"), "/proc/dpra/x", "/dev/full", ""]
+    # issue 25: '-', a line break, a name over 255 bytes, a device, a FIFO (``base/fifo``)
+    bad += ["-", str(base / "a\nb"), str(base / ("x" * 300)), "/dev/null", str(base / "fifo")]
     if kind == "dir":
         good = [str(base / "plots"), str(base / "new" / "plots")]
         bad = [str(base / "a_file"), str(base / "a_file" / "sub"), "/proc/dpra", ""]
-    return st.sampled_from(good + good + bad)
+        bad += ["-", str(base / "p\nq"), str(base / ("p" * 300) / "x")]
+    return st.sampled_from(good + good + good + bad)
 
 
 def mixed_array(shape: tuple[int, ...], low: float, high: float) -> st.SearchStrategy:

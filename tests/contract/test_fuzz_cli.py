@@ -16,6 +16,8 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import math
+import os
 import signal
 import time
 from collections import Counter
@@ -65,6 +67,7 @@ def _report(request):
 def base(tmp_path_factory):
     root = tmp_path_factory.mktemp("fuzz")
     (root / "a_file").write_text("not a folder\n")
+    os.mkfifo(root / "fifo")  # no writer: reading or writing it would block
     return root
 
 
@@ -346,6 +349,148 @@ def test_fuzz_sweep(base, data):
         )
     )
     fuzz(argv)
+
+
+# --- issue 25: repeated options, the roll's strokes, parameter files, resumed tables ------
+
+#: Commands with an option that takes one value, and two values for it.
+REPEATED = [
+    (["urdf"], "--params", ["a.yaml", "b.yaml"]),
+    (
+        ["dk", *map(str, (0.941, 0.941, 0.94124206, 0.71489817, 0.71489817, 0.0))],
+        "--method",
+        ["paper", "pinocchio"],
+    ),
+    (["simulate"], "--period", ["0.05", "0.02"]),
+    (["workspace"], "--step", ["0.2", "0.25"]),
+    (["sweep", "--vary", "cp=0:0.04:2"], "-o", ["a.csv", "b.csv"]),
+    (["view", "--no-wait"], "--dt", ["0.1", "0.2"]),
+    (["torques"], "--points", ["3", "4"]),
+    (["statics", "0.9", "0.9", "0.9", "0.7", "0.7", "0"], "--payload", ["1", "2"]),
+]
+
+
+@settings(FUZZ, max_examples=16)
+@given(case=st.sampled_from(REPEATED), same=st.booleans(), late=st.booleans())
+def test_fuzz_repeated_options(case, same, late):
+    """An option that takes one value, given twice (the same value or not, next to each
+    other or apart): refused, never the last one silently."""
+    head, option, (first, second) = case
+    twice = [option, first, *(["--json"] if late and head[0] != "view" else []), option]
+    argv = [*head, *twice, first if same else second]
+    status, out, err = run(argv)
+    check_outcome(argv, status, out, err)
+    assert status == 2 and "given twice" in err, (argv, err)
+
+
+@settings(FUZZ, max_examples=25)
+@given(
+    row=st.integers(0, 59),
+    low=st.floats(-2 * math.pi, 2 * math.pi - 0.2),
+    width=st.floats(0.2, 4 * math.pi),
+    at=st.floats(0.0, 1.0),
+)
+def test_fuzz_ik_roll_in_any_stroke(row, low, width, at):
+    """dk then ik with the same roll stroke anywhere in [-2 pi, 2 pi]: ik gives back the
+    roll dk was given (its value inside the stroke; in a stroke of more than one turn,
+    the roll or the other value it names), every other actuator too."""
+    from fuzz_inputs import ACTUATOR_POOL
+
+    high = min(low + width, 2 * math.pi)
+    a = ACTUATOR_POOL[row].copy()
+    a[5] = low + at * (high - low)
+    strokes = ["--set", f"theta6_min={low!r}", "--set", f"theta6_max={high!r}"]
+    status, out, err = run(["dk", *(repr(float(x)) for x in a), *strokes, "--json"])
+    check_outcome(["dk", "--json"], status, out, err)
+    assert status == 0, err
+    dk = json.loads(out)
+    pose = [repr(v) for v in (*dk["position"], *dk["rpy"])]
+    status, out, err = run(["ik", *pose, *strokes, "--json"])
+    check_outcome(["ik", "--json"], status, out, err)
+    assert status == 0, (a, low, high, err)
+    ik = json.loads(out)
+    got, other = ik["actuators"], ik["other_roll"]
+    assert max(abs(g - x) for g, x in zip(got[:5], a[:5], strict=True)) < 1e-9, (a, got)
+    assert low - 1e-12 <= got[5] <= high + 1e-12
+    assert abs(got[5] - a[5]) < 1e-9 or (other is not None and abs(other - a[5]) < 1e-9)
+
+
+PARAM_FILES = [
+    b"cp: 0.021\n",
+    b"cp: " + b"9" * 400 + b"\n",
+    b"cp: " + b"9" * 5000 + b"\n",
+    b"cp: -" + b"1" * 40 + b"\n",
+    b"[1, 2]: 3\n",
+    b"{a: 1}: 3\n",
+    b"? [cp, h2]\n: 1\n",
+    b"cp: [0.02]\n",
+    b"cp: {x: 1}\n",
+    b"1: 2\n",
+    b"\xff\xfe\x00",
+    b"cp: 0.02\ncp: 0.03\n",
+    b"a: &x 1\nb: *x\n",
+    b"[" * 200 + b"]" * 200 + b"\n",
+    b"",
+    b"null\n",
+]
+
+
+@settings(FUZZ, max_examples=30)
+@given(
+    content=st.sampled_from([*PARAM_FILES, "fifo", "dir", "/dev/zero", "missing", ""]),
+    command=st.sampled_from(["dk", "urdf"]),
+)
+def test_fuzz_parameter_files(base, content, command):
+    """Any parameter file, or a FIFO, a folder, a device: one line or a result, at once."""
+    if isinstance(content, bytes):
+        path = base / "p.yaml"
+        path.write_bytes(content)
+    else:
+        path = {"fifo": base / "fifo", "dir": base, "missing": base / "nope.yaml"}.get(
+            content, content
+        )
+    head = ["dk", "0.941", "0.941", "0.94124206", "0.71489817", "0.71489817", "0"]
+    fuzz([*(head if command == "dk" else ["urdf"]), "--params", str(path)])
+
+
+TABLE_ARGS = ["sweep", "--vary", "cp=0.01:0.03:3", "--no-plots", "--workers", "0"]
+TABLE_ARGS += ["--step", "0.25", "--angle-step", "0.17", "--points", "5", "--no-interference"]
+
+
+@pytest.fixture(scope="module")
+def full_table(tmp_path_factory):
+    path = tmp_path_factory.mktemp("table") / "full.csv"
+    assert main([*TABLE_ARGS, "-o", str(path)]) == 0
+    return path.read_bytes()
+
+
+def _results(raw: bytes) -> list[list[str]]:
+    import csv
+
+    rows = list(csv.reader(io.StringIO(raw.decode())))
+    drop = rows[0].index("time_s")
+    return [r[:drop] + r[drop + 1 :] for r in rows]
+
+
+@settings(FUZZ, max_examples=15)
+@given(
+    cut=st.integers(1, 400),
+    extra=st.sampled_from([b"", b"", b"", b"\xff\n", b"2," + b"7" * 200_000 + b"\n", b"x,y\n"]),
+)
+def test_fuzz_resumed_tables(base, full_table, cut, extra):
+    """A table cut anywhere in its last rows (as a crash leaves it), sometimes with a bad
+    line after: --resume completes it to the table of one uninterrupted sweep, or (bytes
+    that are not UTF-8) refuses it in one line and keeps it."""
+    out = base / "resumed.csv"
+    damaged = full_table[: max(len(full_table) - cut, full_table.index(b"\n") + 1)] + extra
+    out.write_bytes(damaged)
+    argv = [*TABLE_ARGS, "-o", str(out), "--resume"]
+    status, text, err = run(argv)
+    check_outcome(argv, status, text, err)
+    if status == 2:
+        assert "UTF-8" in err and out.read_bytes() == damaged, err
+    else:
+        assert _results(out.read_bytes()) == _results(full_table)
 
 
 def test_the_generators_reach_both_sides():

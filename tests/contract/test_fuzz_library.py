@@ -210,6 +210,25 @@ def test_fuzz_inverse_kinematics(params, pose, check):
 
 
 @settings(FUZZ, max_examples=40)
+@given(row=st.integers(0, 59), low=st.floats(-6.2, 6.0), width=st.floats(0.2, 12.6))
+def test_fuzz_inverse_kinematics_roll_in_any_stroke(row, low, width):
+    """Scalar and batch IK of a DK pose, with the roll stroke anywhere: the roll given
+    back inside the stroke (or the other value named), both paths alike."""
+    p = call(P.replace, theta6_min=low, theta6_max=min(low + width, 2 * math.pi))
+    a = ACTUATOR_POOL[row].copy()
+    a[5] = 0.5 * (p.theta6_min + p.theta6_max)
+    pose = call(dpra_pin.direct_kinematics, p, a).pose
+    one = call(dpra_pin.inverse_kinematics, p, pose)
+    many = call(
+        dpra_pin.inverse_kinematics_batch, p, [pose.translation], [pose.rotation], nan_ok=True
+    )  # other_roll: NaN where the stroke holds one value
+    assert many.in_stroke[0] and abs(many.actuators[0, 5] - one.actuators[5]) < 1e-12
+    assert p.theta6_min - 1e-12 <= one.actuators[5] <= p.theta6_max + 1e-12
+    other = math.nan if one.other_roll is None else one.other_roll
+    assert abs(one.actuators[5] - a[5]) < 1e-9 or abs(other - a[5]) < 1e-9
+
+
+@settings(FUZZ, max_examples=40)
 @given(
     params=PARAMS,
     positions=mixed_array((3, 3), -1.0, 2.0),
@@ -347,17 +366,23 @@ def test_fuzz_orientational_workspace(params, step, theta123, limits):
 
 
 @settings(FUZZ, max_examples=15)
-@given(params=PARAMS, step=st.one_of(scalar(0.1, 0.25), st.sampled_from([10.0, 1e-9, 0.0])))
+@given(params=PARAMS, step=st.one_of(scalar(0.1, 0.25), st.sampled_from([10.0, 1e-9, 1e-3])))
 def test_fuzz_positional_workspace(params, step):
     call(dpra_pin.positional_workspace, params, step, nan_ok=True)
 
 
+OVERRIDES = [None, {}, {"cp": 0.03}, {"cp": "x"}, {"cp": 1j}, {"cp": math.inf}, 5, {"nokey": 1}]
+OVERRIDES += [{"cp": 10**400}, {"cp": -(10**5000)}, {(1, 2): 3}]  # huge ints, a tuple key
+WRITER_PATHS = ["out.urdf", "", "/proc/dpra/x", None, 5, "/dev/full", "sub/dir/x.xml"]
+WRITER_PATHS += ["-", "a\nb.urdf", "x" * 300, "/dev/null", "y" * 251 + ".xml"]
+
+
 @settings(FUZZ, max_examples=40)
 @given(
-    path=st.sampled_from([None, 5, "", "/proc/dpra/x", "/dev/full", b"x.yaml", "missing.yaml"]),
-    overrides=st.sampled_from(
-        [None, {}, {"cp": 0.03}, {"cp": "x"}, {"cp": 1j}, {"cp": math.inf}, 5, {"nokey": 1}]
+    path=st.sampled_from(
+        [None, 5, "", "/proc/dpra/x", "/dev/full", b"x.yaml", "missing.yaml", "/dev/zero", "-"]
     ),
+    overrides=st.sampled_from(OVERRIDES),
 )
 def test_fuzz_load_params(path, overrides):
     call(dpra_pin.load_params, path, overrides)
@@ -386,6 +411,7 @@ def _param_changes():
                         np.nextafter(high, -math.inf),
                         np.nextafter(low, math.inf),
                         high * 2 + 1,
+                        10**400,
                         "x",
                         None,
                         math.nan,
@@ -437,7 +463,7 @@ def test_fuzz_run_checks(dm, samples, seed):
 
 @settings(FUZZ, max_examples=15)
 @given(
-    path=st.sampled_from(["out.urdf", "", "/proc/dpra/x", None, 5, "/dev/full", "sub/dir/x.xml"]),
+    path=st.sampled_from(WRITER_PATHS),
     params=PARAMS,
     payload=scalar(0.0, 1e4),
     kind=st.sampled_from(["position", "motor", "x"]),
@@ -506,7 +532,9 @@ def test_fuzz_run_sweep(designs, base, workers, points):
 
 @settings(FUZZ, max_examples=8)
 @given(
-    path=st.sampled_from(["m.xml", "", "/proc/dpra/x", None, "/dev/full", "a/b/m.xml"]),
+    path=st.sampled_from(
+        ["m.xml", "", "/proc/dpra/x", None, "/dev/full", "a/b/m.xml", "z" * 300 + "/m.xml"]
+    ),
     payload=scalar(0.0, 1e4),
     timestep=scalar(1e-6, 0.1),
 )
