@@ -116,8 +116,10 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
         description="Double Parallel Robot Arm (Lee and Park 1998) with Pinocchio. SI units "
         "(m, rad, N, N m, kg) in and out; human tables add mm and degrees.",
         epilog="environment: DPRA_CHROMIUM=/path/to/chromium selects the browser of "
-        "'dpra view --screenshot' (default: chromium, chromium-browser or google-chrome on "
-        "PATH). Progress bars go to stderr when it is a terminal, never with --json.",
+        "'dpra view --screenshot' (when set, the only one tried; default: chromium, "
+        "chromium-browser or google-chrome on PATH). Progress bars go to stderr when it "
+        "is a terminal, never with --json. An option that takes one value is given once. "
+        "Exit status: 0 done, 1 a failed check, 2 bad input, 130 Ctrl-C, 143 SIGTERM.",
     )
     parser.add_argument("--version", action=_Version, help="show the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
