@@ -9,6 +9,8 @@ from __future__ import annotations
 import json
 import math
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -289,3 +291,48 @@ def test_the_library_workspace_is_bounded_like_the_cli(params):
         dpra_pin.positional_workspace(params, 0.001)
     with pytest.raises(InputError, match="allow_long"):
         dpra_pin.workspace.stewart_positional_workspace(params, None, 0.001)
+
+
+# --- an interrupt that a library turns into another error, or swallows --------------------
+
+#: A stand-in for a library whose import meets a Ctrl-C: it catches the interrupt and
+#: either raises an ImportError ("MuJoCo is not installed" followed) or goes on.
+FAKE_MUJOCO = """
+import os, signal, time
+try:
+    os.kill(os.getpid(), signal.SIGINT)
+    time.sleep(2)
+except BaseException:
+    if {raise_import_error}:
+        raise ImportError("no mujoco after the interrupt")
+"""
+
+
+@pytest.mark.parametrize("raise_import_error", [True, False])
+def test_an_interrupt_a_library_turns_into_an_error_or_swallows(
+    raise_import_error, tmp_path, monkeypatch, capsys
+):
+    (tmp_path / "mujoco.py").write_text(FAKE_MUJOCO.format(raise_import_error=raise_import_error))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "mujoco", raising=False)
+    status, _, err = run(capsys, ["mjcf"])
+    assert status == 130 and err == "dpra mjcf: interrupted\n", err
+    assert "not installed" not in err
+
+
+_MAIN = "import sys; from dpra_pin.cli import main; sys.exit(main(sys.argv[1:]))"
+
+
+def test_a_closed_stdout_is_one_line(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-c", _MAIN, "ik", "0", "0", "1.7", "0", "0", "0", "--json"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
+        close_fds=True,
+        preexec_fn=lambda: os.close(1),  # as `>&-`
+    )
+    assert proc.returncode == 2
+    assert proc.stderr == "dpra ik: error: cannot write to stdout: it is closed\n"
