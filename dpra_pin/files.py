@@ -101,22 +101,26 @@ def _nearest_existing(folder: Path) -> Path:
     return Path(".")
 
 
-def _check_folder_chain(folder: Path, what: str) -> None:
+def _check_folder_chain(folder: Path, what: str, target: Path | None = None) -> None:
     """The folder an output goes into: it exists and a file can be made in it, or its
     nearest existing ancestor is a folder (not a file) in which the missing folders can
     be made (they are made and removed again: nothing is left)."""
+    named = str(target if target is not None else folder)  # the path as given, in the error
     existing = _nearest_existing(folder)
     if not existing.is_dir():
-        raise InputError(what, str(existing), f"{existing} is a file, not a folder")
+        raise InputError(what, named, f"{existing} is a file, not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
-        raise InputError(what, str(existing), f"{existing} is not writable")
+        raise InputError(what, named, f"{existing} is not writable")
     if existing != folder:
-        remove_empty_folders(make_folders(folder, what))
+        try:
+            remove_empty_folders(make_folders(folder, what))
+        except InputError as exc:
+            raise InputError(what, named, exc.reason) from None
         return
     try:  # os.access says yes to root everywhere, /proc included: try it
         fd, probe = tempfile.mkstemp(prefix=".dpra-probe.", dir=folder)
     except OSError as exc:
-        raise InputError(what, str(folder), f"cannot write in {folder}: {exc.strerror}") from None
+        raise InputError(what, named, f"cannot write in {folder}: {exc.strerror}") from None
     os.close(fd)
     os.unlink(probe)
 
@@ -143,7 +147,7 @@ def check_output_file(path: object, what: str = "output") -> Path:
                 )
             if not os.access(p, os.W_OK):
                 raise InputError(what, str(p), f"{p} exists and is not writable")
-        _check_folder_chain(p.parent, what)
+        _check_folder_chain(p.parent, what, p)
     except OSError as exc:
         raise InputError(what, str(p), f"cannot use {p}: {exc.strerror}") from None
     return p
