@@ -315,49 +315,55 @@ def _full_precision(xml: str, model, note: str = "") -> str:
                 geom,
                 {"size": model.geom_size[g], "pos": model.geom_pos[g], "quat": model.geom_quat[g]},
             )
-    for joint in root.iter("joint"):
-        j = obj_id(mujoco.mjtObj.mjOBJ_JOINT, joint)
-        if j >= 0:
-            fill(
-                joint,
-                {
-                    "range": model.jnt_range[j],
-                    "axis": model.jnt_axis[j],
-                    "pos": model.jnt_pos[j],
-                    "armature": model.dof_armature[model.jnt_dofadr[j]],
-                    "actuatorfrcrange": model.jnt_actfrcrange[j],
-                },
-            )
-    for site in root.iter("site"):
-        s = obj_id(mujoco.mjtObj.mjOBJ_SITE, site)
-        if s >= 0:
-            fill(
-                site,
-                {"pos": model.site_pos[s], "quat": model.site_quat[s], "size": model.site_size[s]},
-            )
-    actuators = root.find("actuator")
-    for act in actuators if actuators is not None else ():
-        a = obj_id(mujoco.mjtObj.mjOBJ_ACTUATOR, act)
-        if a >= 0:
-            fill(
-                act,
-                {
-                    "gainprm": model.actuator_gainprm[a],
-                    "biasprm": model.actuator_biasprm[a],
-                    "ctrlrange": model.actuator_ctrlrange[a],
-                    "forcerange": model.actuator_forcerange[a],
-                    "gear": model.actuator_gear[a],
-                },
-            )
-    equality = root.find("equality")
-    for eq in equality if equality is not None else ():
-        e = obj_id(mujoco.mjtObj.mjOBJ_EQUALITY, eq)
-        if e >= 0:
-            fill(eq, {"solref": model.eq_solref[e], "solimp": model.eq_solimp[e]})
-    for key in root.iter("key"):
-        k = obj_id(mujoco.mjtObj.mjOBJ_KEY, key)
-        if k >= 0:
-            fill(key, {"qpos": model.key_qpos[k], "ctrl": model.key_ctrl[k]})
+    # named elements: (tag, object type, {attribute: the compiled array, by index})
+    named = (
+        (
+            "joint",
+            mujoco.mjtObj.mjOBJ_JOINT,
+            lambda j: {
+                "range": model.jnt_range[j],
+                "axis": model.jnt_axis[j],
+                "pos": model.jnt_pos[j],
+                "armature": model.dof_armature[model.jnt_dofadr[j]],
+                "actuatorfrcrange": model.jnt_actfrcrange[j],
+            },
+        ),
+        (
+            "site",
+            mujoco.mjtObj.mjOBJ_SITE,
+            lambda s: {
+                "pos": model.site_pos[s],
+                "quat": model.site_quat[s],
+                "size": model.site_size[s],
+            },
+        ),
+        (
+            "actuator/*",
+            mujoco.mjtObj.mjOBJ_ACTUATOR,
+            lambda a: {
+                "gainprm": model.actuator_gainprm[a],
+                "biasprm": model.actuator_biasprm[a],
+                "ctrlrange": model.actuator_ctrlrange[a],
+                "forcerange": model.actuator_forcerange[a],
+                "gear": model.actuator_gear[a],
+            },
+        ),
+        (
+            "equality/*",
+            mujoco.mjtObj.mjOBJ_EQUALITY,
+            lambda e: {"solref": model.eq_solref[e], "solimp": model.eq_solimp[e]},
+        ),
+        (
+            "key",
+            mujoco.mjtObj.mjOBJ_KEY,
+            lambda k: {"qpos": model.key_qpos[k], "ctrl": model.key_ctrl[k]},
+        ),
+    )
+    for path, kind, table in named:
+        for elem in root.iterfind(f".//{path}"):
+            index = obj_id(kind, elem)
+            if index >= 0:
+                fill(elem, table(index))
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="unicode") + "\n"
 

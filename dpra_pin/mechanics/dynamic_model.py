@@ -136,10 +136,7 @@ def closed_loop_dynamics(
 
 
 def build_dynamics(
-    dm: DpraModel,
-    payload: float = 0.0,
-    rotor_inertia: bool = True,
-    baumgarte: tuple[float, float] = DEFAULT_BAUMGARTE,
+    dm: DpraModel, payload: float, rotor_inertia: bool, baumgarte: tuple[float, float]
 ) -> ClosedLoopDynamics:
     """:func:`closed_loop_dynamics` for checked inputs (the torques' path)."""
     model = pin.Model(dm.model)

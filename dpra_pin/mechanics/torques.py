@@ -50,7 +50,7 @@ from ..validation import (
     stroke_violations,
 )
 from .drives import drive_use
-from .dynamic_model import ClosedLoopDynamics, DynamicsWorkspace, build_dynamics
+from .dynamic_model import DEFAULT_BAUMGARTE, ClosedLoopDynamics, DynamicsWorkspace, build_dynamics
 from .dynamics import compute_inverse_dynamics
 from .motion import ClosedLoopState, compute_closed_loop_state, compute_tool_state
 
@@ -227,7 +227,7 @@ def compute_torques_along_path(
         WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
         DriveSpeedError: An actuator would be faster than its drive allows.
     """
-    dyn = build_dynamics(dm, payload)
+    dyn = build_dynamics(dm, payload, True, DEFAULT_BAUMGARTE)
     ws = dyn.create_workspace()
     times = np.linspace(0.0, path.duration, points)
     h = 1e-7 * path.duration
@@ -341,7 +341,7 @@ def compute_torques_along_trajectory(
     dA = np.gradient(A, t, axis=0, edge_order=2)
     ddA = np.gradient(dA, t, axis=0, edge_order=2)
     rows = np.unique(np.linspace(0, t.size - 1, points).round().astype(int))
-    dyn = build_dynamics(dm, payload)
+    dyn = build_dynamics(dm, payload, True, DEFAULT_BAUMGARTE)
     ws = dyn.create_workspace()
     states = []
     for k in rows:
