@@ -22,6 +22,7 @@ import select
 import signal
 import subprocess
 import sys
+import tempfile
 
 import numpy as np
 
@@ -48,6 +49,7 @@ def _start_viewer() -> tuple[subprocess.Popen, str]:
         [sys.executable, "-m", "dpra_pin", "view", "--interactive", "--port", "0"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
+        cwd=tempfile.gettempdir(),  # the installed package, not a source tree in the cwd
     )
     ready, _, _ = select.select([proc.stdout], [], [], 120)
     line = proc.stdout.readline().decode().strip() if ready else ""

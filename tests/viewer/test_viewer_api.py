@@ -21,7 +21,6 @@ import sys
 import threading
 import urllib.error
 import urllib.request
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -42,7 +41,6 @@ from dpra_pin.viewer import COLLISION_COLOR, ROOT, InteractiveServer, Interactiv
 from dpra_pin.viewer.recorder import SceneRecorder
 from dpra_pin.viewer.webapp import MAX_BODY
 
-REPO = Path(__file__).resolve().parent.parent
 #: Actuators away from home, inside the strokes (as in test_viewer.py).
 OTHER = [0.95, 0.9, 1.0, 0.7, 0.74, 0.3]
 #: Actuators whose direct kinematics is another assembly mode: beyond the joint limits,
@@ -434,12 +432,12 @@ def read_line(proc: subprocess.Popen, timeout: float) -> str:
 
 
 @pytest.mark.slow
-def test_cli_serves_prints_the_url_first_and_exits_130_on_sigint(params):
+def test_cli_serves_prints_the_url_first_and_exits_130_on_sigint(params, tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "dpra_pin", "view", "--interactive", "--port", "0"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
-        cwd=REPO,
+        cwd=tmp_path,  # the installed package, not a source tree in the cwd
     )
     try:
         first = read_line(proc, 120)
