@@ -13,6 +13,7 @@ import numpy as np
 
 __all__ = [
     "BrowserNotFoundError",
+    "CompilerError",
     "ConvergenceError",
     "DpraError",
     "DpraWarning",
@@ -367,3 +368,17 @@ class ViewerError(DpraError, RuntimeError):
         self.operation = operation
         self.reason = reason
         super().__init__(f"{operation}: {reason}")
+
+
+class CompilerError(DpraError, RuntimeError):
+    """No C compiler, or the generated C did not compile (:mod:`dpra_pin.codegen.build`).
+
+    Attributes:
+        compiler: The compiler tried (``None``: none found).
+        reason: What went wrong (the compiler's first lines of output).
+    """
+
+    def __init__(self, compiler: str | None, reason: str) -> None:
+        self.compiler = compiler
+        self.reason = reason
+        super().__init__(f"{compiler or 'C compiler'}: {reason}")

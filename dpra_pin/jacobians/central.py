@@ -10,16 +10,20 @@ triangular sequence of 1x1 and 2x2 solves (:func:`jc_inverse_rows`).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from ..errors import SingularityError
 from ..kinematics.geometry import KinematicConstants, chain_points, constants
 from ..kinematics.xp import SCALAR
 from ..params import Params
-from ..validation import DEFAULT_THRESHOLD, require_conditioned, theta_list
+from ..validation import DEFAULT_THRESHOLD, check_threshold, require_conditioned, theta_list
 from .common import condition_1
 
 __all__ = [
     "central_inverse",
+    "central_inverse_terms",
     "central_jacobian",
     "central_jacobian_inverse",
     "central_terms",
@@ -27,10 +31,8 @@ __all__ = [
     "jc_inverse_rows",
 ]
 
-_sin, _cos = SCALAR.sin, SCALAR.cos
 
-
-def central_terms(k: KinematicConstants, t: list) -> tuple:
+def central_terms(xp, k: KinematicConstants, t: list) -> tuple:
     """Scalars of the central axis in the frame {1} = Rx(t1) of the theta1 joint:
     ``(c1, s1, c2, s2, c_b, s_b, c5, s5, rho, O5'_x, O5'_z)``.
 
@@ -39,14 +41,15 @@ def central_terms(k: KinematicConstants, t: list) -> tuple:
     ``b = t2 + t4``; the axes are ``x0``, ``y`` (theta2 and theta4), ``z3 = (s2, 0, c2)``,
     ``x4 = (c_b, 0, -s_b)`` (theta5) and ``z5 = (c5 s_b, -s5, c5 c_b)`` (theta6).
     """
+    sin, cos = xp.sin, xp.cos
     t1, t2, t3, t4, t5 = t[0], t[1], t[2], t[3], t[4]
     b = t2 + t4
-    c2, s2, cb, sb = _cos(t2), _sin(t2), _cos(b), _sin(b)
+    c2, s2, cb, sb = cos(t2), sin(t2), cos(b), sin(b)
     x5, z5 = chain_points(k, s2, c2, sb, cb, t3)[4:]
-    return _cos(t1), _sin(t1), c2, s2, cb, sb, _cos(t5), _sin(t5), t3 + k.rho0, x5, z5
+    return cos(t1), sin(t1), c2, s2, cb, sb, cos(t5), sin(t5), t3 + k.rho0, x5, z5
 
 
-def jc_inverse_rows(k: KinematicConstants, q: tuple) -> tuple | None:
+def jc_inverse_rows(k: KinematicConstants, q: tuple) -> tuple:
     """The six rows of ``J_c^-1`` (functionals of the twist ``(v_O6, w)``), closed form.
 
     With primes for {1} components: ``v5 = v - d6 w x z5`` is the velocity of O5, on the
@@ -59,11 +62,10 @@ def jc_inverse_rows(k: KinematicConstants, q: tuple) -> tuple | None:
 
     a triangular system: ``th1'``, then ``(th5', th6')`` (determinant ``c5``), ``sigma``,
     ``(th2', th3')`` (determinant ``rho``), ``th4' = sigma - th2'``. It is singular only at
-    ``O5'_z = 0``, ``c5 = 0`` (theta5 = +-90 deg) or ``rho = 0``; ``None`` there.
+    ``O5'_z = 0``, ``c5 = 0`` (theta5 = +-90 deg) or ``rho = 0``: there the divisions raise
+    ``ZeroDivisionError`` with floats (and give inf or NaN in the C kernel).
     """
     c1, s1, c2, s2, cb, sb, c5, s5, rho, _, wz = q
-    if wz == 0.0 or c5 == 0.0 or rho == 0.0:
-        return None
     cp, d6 = k.cp, k.d6
     zx, zy, zz = c5 * sb, -s5, c5 * cb
     iw = 1.0 / wz
@@ -128,6 +130,13 @@ def jc_columns(k: KinematicConstants, q: tuple) -> tuple:
     )
 
 
+def central_inverse_terms(xp, k: KinematicConstants, t: list) -> tuple:
+    """``(central_terms, columns of J_c, rows of J_c^-1)`` at the central joints ``t``,
+    unchecked (see :func:`jc_inverse_rows` for where they do not exist)."""
+    q = central_terms(xp, k, t)
+    return q, jc_columns(k, q), jc_inverse_rows(k, q)
+
+
 def central_inverse(k: KinematicConstants, t: list, threshold: float) -> tuple:
     """``(central_terms, columns of J_c, rows of J_c^-1)``.
 
@@ -135,10 +144,11 @@ def central_inverse(k: KinematicConstants, t: list, threshold: float) -> tuple:
         SingularityError: ``J_c`` is singular or its 1-norm condition number exceeds
             ``threshold``.
     """
-    q = central_terms(k, t)
-    rows = jc_inverse_rows(k, q)
-    cols = jc_columns(k, q)
-    require_conditioned("J_c", float("inf") if rows is None else condition_1(cols, rows), threshold)
+    try:
+        q, cols, rows = central_inverse_terms(SCALAR, k, t)
+    except ZeroDivisionError:  # exactly singular: "nothing is singular but" that (inf)
+        raise SingularityError("J_c", math.inf, check_threshold(threshold)) from None
+    require_conditioned("J_c", condition_1(cols, rows), threshold)
     return q, cols, rows
 
 
@@ -149,7 +159,7 @@ def central_jacobian(params: Params, theta: object) -> np.ndarray:
         InputError: ``theta`` is not 6 finite numbers.
     """
     k = constants(params)
-    return np.array(jc_columns(k, central_terms(k, theta_list(theta)))).T
+    return np.array(jc_columns(k, central_terms(SCALAR, k, theta_list(theta)))).T
 
 
 def central_jacobian_inverse(

@@ -10,13 +10,18 @@ from ..kinematics.geometry import KinematicConstants, constants, leg_length, leg
 from ..kinematics.xp import SCALAR
 from ..params import Params
 from ..validation import DEFAULT_THRESHOLD, theta_list
-from .central import central_inverse
+from .central import central_inverse, central_inverse_terms
 
-__all__ = ["JACOBIAN_KINDS", "compute_velocity_jacobian", "velocity_jacobian"]
+__all__ = [
+    "JACOBIAN_KINDS",
+    "compute_velocity_jacobian",
+    "jacobian_rows",
+    "velocity_jacobian",
+    "velocity_jacobian_terms",
+]
 
 #: The ``kind`` arguments: the paper's full Jacobian (Eq. 28) or the simplified one (28').
 JACOBIAN_KINDS = ("full", "simplified")
-_sqrt = SCALAR.sqrt
 
 
 def velocity_jacobian(
@@ -84,20 +89,36 @@ def compute_velocity_jacobian(
         SingularityError: ``J_c`` is singular or too ill-conditioned.
     """
     q, _, X = central_inverse(k, t, threshold)
+    return np.fromiter(jacobian_rows(SCALAR, k, t, q, X, full), float, 36).reshape(6, 6)
+
+
+def velocity_jacobian_terms(xp, k: KinematicConstants, t: list, full: bool = True) -> tuple:
+    """``(columns of J_c, rows of J_c^-1, J)`` at the central joints ``t``, unchecked:
+    the formulas of :func:`compute_velocity_jacobian` before the conditioning check (``J``
+    the 36 entries, row-major; see
+    :func:`~dpra_pin.jacobians.central.jc_inverse_rows` for where ``J_c^-1`` does not
+    exist). The C kernel (:mod:`dpra_pin.codegen`) is generated from this."""
+    q, cols, X = central_inverse_terms(xp, k, t)
+    return cols, X, jacobian_rows(xp, k, t, q, X, full)
+
+
+def jacobian_rows(xp, k: KinematicConstants, t: list, q: tuple, X: tuple, full: bool) -> list:
+    """The 36 entries of ``J = M J_c^-1`` (row-major) from the central terms ``q`` and the
+    rows ``X`` of ``J_c^-1`` (see :func:`velocity_jacobian`)."""
     c1, s1, c2, s2, _, _, c5, s5, _, _, _ = q
     X1, X2, X3, X4, X5, X6 = X
     cp = k.cp
     out: list = []
     add = out.extend
     # per leg i: n = the iS_3 direction in its U-joint's frame, then the row n . iJ_c
-    for i, d in enumerate(leg_vectors(SCALAR, k, t[0], t[1], t[2], t[3], t[4])):
+    for i, d in enumerate(leg_vectors(xp, k, t[0], t[1], t[2], t[3], t[4])):
         dx, dy, dz = d
         if full:
-            L, e = leg_length(SCALAR, cp, d)
+            L, e = leg_length(xp, cp, d)
             h = e / ((e + cp) * L)
             nx, ny, nz = dx / L, dy * h, dz * h
         else:
-            iL = 1.0 / _sqrt(dx * dx + dy * dy + dz * dz)
+            iL = 1.0 / xp.sqrt(dx * dx + dy * dy + dz * dz)
             nx, ny, nz = dx * iL, dy * iL, dz * iL
         if i < 3:
             # legs 1-3, world axes: y1 = (0, c1, s1), z3 = (s2, -s1 c2, c1 c2),
@@ -137,4 +158,4 @@ def compute_velocity_jacobian(
                 )
             )
     add(X6)
-    return np.fromiter(out, float, 36).reshape(6, 6)
+    return out

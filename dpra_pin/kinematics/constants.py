@@ -21,6 +21,7 @@ from ..validation import check_params
 __all__ = [
     "FirstLeg",
     "FirstSimplified",
+    "JointLimits",
     "KinematicConstants",
     "SecondLeg",
     "SecondSimplified",
@@ -135,6 +136,29 @@ class SecondSimplified(NamedTuple):
     h: float
 
 
+class JointLimits(NamedTuple):
+    """The passive joints' limits of :mod:`.limits` (rad; m for ``theta3``).
+
+    Attributes:
+        theta12: ``theta12_limit``, the bound of ``|theta1|`` and ``|theta2|``.
+        theta3_min, theta3_max: The travel of the central prismatic joint (m).
+        theta45: ``theta45_limit``, the bound of ``|theta4|`` and ``|theta5|``.
+        theta6_min, theta6_max: The roll range.
+        leg_u: ``leg_u_limit``, the bound of every ``|leg{i}_u1|``, ``|leg{i}_u2|``.
+        cones: The cone limit of each leg's spherical joint, legs 1..5
+            (``sph13_cone_limit`` three times, ``sph45_cone_limit`` twice).
+    """
+
+    theta12: float
+    theta3_min: float
+    theta3_max: float
+    theta45: float
+    theta6_min: float
+    theta6_max: float
+    leg_u: float
+    cones: tuple
+
+
 def _inverse2(a11: float, a12: float, a21: float, a22: float, what: str) -> tuple:
     det = a11 * a22 - a12 * a21
     if not abs(det) > 1e-12 * max(abs(a11), abs(a12), abs(a21), abs(a22)) ** 2:
@@ -159,6 +183,7 @@ class KinematicConstants:
         simplified_first, simplified_second: The :class:`FirstSimplified` and
             :class:`SecondSimplified` systems of the initial values.
         low, high: Strokes of ``a = (L1..L5, theta6)`` (the readings).
+        limits: The :class:`JointLimits` of the passive joints.
     """
 
     __slots__ = (
@@ -171,6 +196,7 @@ class KinematicConstants:
         "l2",
         "legs_first",
         "legs_second",
+        "limits",
         "low",
         "offsets",
         "p45",
@@ -221,6 +247,14 @@ class KinematicConstants:
         )
         self.low = tuple(params.stroke_low.tolist())
         self.high = tuple(params.stroke_high.tolist())
+        p = params
+        self.limits = JointLimits(
+            *(float(v) for v in (p.theta12_limit, p.theta3_min, p.theta3_max, p.theta45_limit)),
+            float(p.theta6_min),
+            float(p.theta6_max),
+            float(p.leg_u_limit),
+            (float(p.sph13_cone_limit),) * 3 + (float(p.sph45_cone_limit),) * 2,
+        )
 
 
 #: The :class:`KinematicConstants` of a :class:`Params` (cached by identity).

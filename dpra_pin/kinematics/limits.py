@@ -21,6 +21,7 @@ the leg lengths): positive inside, negative outside. Collisions are the business
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,15 +29,23 @@ import numpy as np
 from ..errors import InputError
 from ..params import Params
 from ..validation import LIMIT_TOLERANCE, real_array
+from .constants import JointLimits, KinematicConstants, constants
+from .xp import ARRAY, SCALAR
 
 __all__ = [
     "LIMIT_NAMES",
     "PASSIVE_LIMIT_NAMES",
     "LimitReport",
+    "central_margins",
     "check_limits",
     "compute_limit_margins",
     "compute_within_limits",
+    "cone_angle",
     "cone_angles",
+    "cone_cosine_first",
+    "cone_cosine_second",
+    "configuration_margins",
+    "leg_margins",
     "limit_margins",
     "limit_report",
     "spherical_cone_angles",
@@ -86,15 +95,83 @@ def spherical_cone_angles(params: Params, central: object, legs: object) -> np.n
     return cone_angles(*_arrays(central, legs))
 
 
+# ------------------------------------------------------------------------------------
+# the formulas, over a function namespace xp (floats, arrays, or traced into C)
+# ------------------------------------------------------------------------------------
+
+
+def cone_cosine_first(xp, t1, t2, u1, u2):
+    """``cos`` of the cone angle of a leg 1-3 (see :func:`spherical_cone_angles`)."""
+    return xp.sin(t2) * xp.sin(u2) + xp.cos(t2) * xp.cos(u2) * xp.cos(t1 - u1)
+
+
+def cone_cosine_second(xp, t4, t5, u1, u2):
+    """``cos`` of the cone angle of a leg 4-5 (see :func:`spherical_cone_angles`)."""
+    return -xp.sin(t4) * xp.sin(u2) + xp.cos(t4) * xp.cos(u2) * xp.cos(t5 + u1)
+
+
+def cone_angle(xp, cosine):
+    """The angle (rad, in ``[0, pi]``) of a cosine, clipped to ``[-1, 1]`` first."""
+    return xp.acos(xp.clip(cosine, -1.0, 1.0))
+
+
+def central_margins(xp, lim: JointLimits, t1, t2, t3, t4, t5, t6) -> tuple:
+    """The margins of ``theta1..theta6`` (the first six of :data:`LIMIT_NAMES`)."""
+    return (
+        lim.theta12 - abs(t1),
+        lim.theta12 - abs(t2),
+        xp.minimum(t3 - lim.theta3_min, lim.theta3_max - t3),
+        lim.theta45 - abs(t4),
+        lim.theta45 - abs(t5),
+        xp.minimum(t6 - lim.theta6_min, lim.theta6_max - t6),
+    )
+
+
+def leg_margins(xp, u_limit, low, high, cone_limit, u1, u2, L, cone_cosine) -> tuple:
+    """The margins ``(u1, u2, prismatic, spherical)`` of one leg: its universal joint
+    against ``u_limit``, its reading ``L`` against the stroke ``[low, high]`` (m), the
+    cone angle of ``cone_cosine`` against ``cone_limit``."""
+    return (
+        u_limit - abs(u1),
+        u_limit - abs(u2),
+        xp.minimum(L - low, high - L),
+        cone_limit - cone_angle(xp, cone_cosine),
+    )
+
+
+def configuration_margins(xp, k: KinematicConstants, t: Sequence, legs: Sequence) -> list:
+    """The 26 margins of one configuration, in the order of :data:`LIMIT_NAMES`.
+
+    Args:
+        xp: Function namespace.
+        k: The constants of the parameters (their strokes and :class:`JointLimits`).
+        t: The central joints ``theta1..theta6``.
+        legs: Five ``(u1, u2, L)``, ``L`` the reading.
+    """
+    t1, t2, _, t4, t5, _ = t
+    lim = k.limits
+    out = list(central_margins(xp, lim, *t))
+    for i, (u1, u2, L) in enumerate(legs):
+        if i < 3:
+            cosine = cone_cosine_first(xp, t1, t2, u1, u2)
+        else:
+            cosine = cone_cosine_second(xp, t4, t5, u1, u2)
+        out.extend(leg_margins(xp, lim.leg_u, k.low[i], k.high[i], lim.cones[i], u1, u2, L, cosine))
+    return out
+
+
+def _cone_cosines(c: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """The cone cosines of arrays (..., 6) and (..., 5, 3), shape (..., 5)."""
+    u1, u2 = g[..., 0], g[..., 1]
+    cos = np.empty(u1.shape)
+    cos[..., :3] = cone_cosine_first(ARRAY, c[..., 0:1], c[..., 1:2], u1[..., :3], u2[..., :3])
+    cos[..., 3:] = cone_cosine_second(ARRAY, c[..., 3:4], c[..., 4:5], u1[..., 3:], u2[..., 3:])
+    return cos
+
+
 def cone_angles(c: np.ndarray, g: np.ndarray) -> np.ndarray:
     """:func:`spherical_cone_angles` of checked arrays (..., 6) and (..., 5, 3)."""
-    t1, t2, t4, t5 = c[..., 0:1], c[..., 1:2], c[..., 3:4], c[..., 4:5]
-    u1, u2 = g[..., 0], g[..., 1]
-    su2, cu2 = np.sin(u2), np.cos(u2)
-    cos = np.empty(u1.shape)
-    cos[..., :3] = np.sin(t2) * su2[..., :3] + np.cos(t2) * cu2[..., :3] * np.cos(t1 - u1[..., :3])
-    cos[..., 3:] = -np.sin(t4) * su2[..., 3:] + np.cos(t4) * cu2[..., 3:] * np.cos(t5 + u1[..., 3:])
-    return np.arccos(np.clip(cos, -1.0, 1.0))
+    return cone_angle(ARRAY, _cone_cosines(c, g))
 
 
 def limit_margins(params: Params, central: object, legs: object) -> np.ndarray:
@@ -112,22 +189,31 @@ def limit_margins(params: Params, central: object, legs: object) -> np.ndarray:
 
 
 def compute_limit_margins(params: Params, c: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """:func:`limit_margins` of checked arrays: central (..., 6), legs (..., 5, 3)."""
-    p = params
+    """:func:`limit_margins` of checked arrays: central (..., 6), legs (..., 5, 3).
+
+    One configuration is computed with floats (:func:`configuration_margins`), a batch
+    with arrays, the five legs at once.
+    """
+    k = constants(params)
+    if c.ndim == 1:
+        return np.array(configuration_margins(SCALAR, k, c.tolist(), g.tolist()))
     out = np.empty((*c.shape[:-1], len(LIMIT_NAMES)))
-    out[..., 0] = p.theta12_limit - np.abs(c[..., 0])
-    out[..., 1] = p.theta12_limit - np.abs(c[..., 1])
-    out[..., 2] = np.minimum(c[..., 2] - p.theta3_min, p.theta3_max - c[..., 2])
-    out[..., 3] = p.theta45_limit - np.abs(c[..., 3])
-    out[..., 4] = p.theta45_limit - np.abs(c[..., 4])
-    out[..., 5] = np.minimum(c[..., 5] - p.theta6_min, p.theta6_max - c[..., 5])
+    for j, m in enumerate(central_margins(ARRAY, k.limits, *np.moveaxis(c, -1, 0))):
+        out[..., j] = m
     legs_m = out[..., 6:].reshape(*c.shape[:-1], 5, 4)
-    legs_m[..., 0] = p.leg_u_limit - np.abs(g[..., 0])
-    legs_m[..., 1] = p.leg_u_limit - np.abs(g[..., 1])
-    low, high = p.stroke_low[:5], p.stroke_high[:5]
-    legs_m[..., 2] = np.minimum(g[..., 2] - low, high - g[..., 2])
-    cone = np.array([p.sph13_cone_limit] * 3 + [p.sph45_cone_limit] * 2)
-    legs_m[..., 3] = cone - cone_angles(c, g)
+    margins = leg_margins(
+        ARRAY,
+        k.limits.leg_u,
+        np.array(k.low[:5]),
+        np.array(k.high[:5]),
+        np.array(k.limits.cones),
+        g[..., 0],
+        g[..., 1],
+        g[..., 2],
+        _cone_cosines(c, g),
+    )
+    for j, m in enumerate(margins):
+        legs_m[..., j] = m
     return out
 
 

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy import arccos as acos
 from numpy import arcsin as asin
 from numpy import arctan2 as atan2
-from numpy import clip, cos, hypot, isfinite, maximum, sin, sqrt, where
+from numpy import clip, cos, hypot, isfinite, maximum, minimum, sin, sqrt, where
 
 __all__ = [
     "absmax",
+    "acos",
     "asin",
     "atan2",
     "clip",
@@ -16,6 +18,7 @@ __all__ = [
     "hypot",
     "isfinite",
     "maximum",
+    "minimum",
     "reciprocal",
     "sin",
     "sqrt",

@@ -1,13 +1,14 @@
 """The function namespace of Python floats (see :mod:`.xp`): ``math`` plus numpy's
-``clip``, ``maximum``, ``where``, and ``absmax`` and ``reciprocal``, for one number at a
-time."""
+``clip``, ``maximum``, ``minimum``, ``where``, and ``absmax`` and ``reciprocal``, for one
+number at a time."""
 
 from __future__ import annotations
 
-from math import asin, atan2, cos, hypot, isfinite, nan, sin, sqrt
+from math import acos, asin, atan2, cos, hypot, isfinite, nan, sin, sqrt
 
 __all__ = [
     "absmax",
+    "acos",
     "asin",
     "atan2",
     "clip",
@@ -15,6 +16,7 @@ __all__ = [
     "hypot",
     "isfinite",
     "maximum",
+    "minimum",
     "reciprocal",
     "sin",
     "sqrt",
@@ -22,6 +24,7 @@ __all__ = [
 ]
 
 maximum = max
+minimum = min
 
 
 def clip(x: float, lo: float, hi: float) -> float:

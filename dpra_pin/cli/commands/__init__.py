@@ -27,5 +27,6 @@ COMMANDS: dict[str, str] = {
     "torques": "static and dynamic actuator forces and motor torques along the path (Fig. 15)",
     "mjcf": "write the MuJoCo model (MJCF) with the five loops closed",
     "calibrate": "identify the anchors' and legs' deviations from measured tool poses",
+    "codegen": "write the real-time kernel (DK, Jacobian, control cycle) as plain C",
     "bench": "time each step of the paper's Table 1, whole cycles and Pinocchio baselines",
 }
