@@ -37,8 +37,9 @@ def run(args: argparse.Namespace) -> int:
     """Write the kernel (atomically; "wrote FILE" on stderr), then check it if asked."""
     from ...codegen.files import run_self_test, write_kernel
 
+    params = params_from_args(args)
     folder = check_output_dir(args.output, "-o")
-    kernel, paths = write_kernel(params_from_args(args), folder)
+    kernel, paths = write_kernel(params, folder)
     report_written(paths)
     sys.stdout.write(
         f"kernel: {kernel.lines} lines, {kernel.size_bytes} bytes "
