@@ -24,6 +24,7 @@ from ..workspace.sampling import sample_actuators
 __all__ = [
     "BenchmarkReport",
     "CycleTiming",
+    "compiled_lines",
     "format_report",
     "machine_info",
     "measure_cycle",
@@ -167,6 +168,8 @@ class BenchmarkReport:
         methods: The two direct-kinematics methods side by side: per method
             (``"paper"``, ``"newton"``) the scalar time cold and warm (us), the
             iterations per mechanism (median, p99, max) and the batch throughput.
+        compiled: The generated C kernel timed in C (:mod:`.compiled`), with the Python
+            cycle and Pinocchio's warm solve in CPU time and their ratios.
     """
 
     rows: list[dict]
@@ -179,6 +182,7 @@ class BenchmarkReport:
     batch_n: int
     machine: dict
     methods: dict = field(default_factory=dict)
+    compiled: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """JSON-ready form (the keys of ``dpra bench --json``)."""
@@ -195,6 +199,7 @@ class BenchmarkReport:
             "batch_n": self.batch_n,
             "machine": self.machine,
             "methods": self.methods,
+            "compiled": self.compiled,
         }
 
 
@@ -381,6 +386,19 @@ def run_benchmark(
         ),
     }
 
+    from .compiled import measure_compiled
+
+    compiled = measure_compiled(
+        p,
+        np.array([a2 for a2, _ in warm_cases]),
+        np.array([th for _, th in warm_cases]),
+        (0.2, 0.0, 0.0, 0.0, 0.0, 0.0),
+        reps=100 if quick else 1000,
+        python_cycle=control_cycle(p),
+        pinocchio_warm=warm_fns,
+        python_reps=reps,
+    )
+
     done(0.75)
     # the two methods side by side: scalar cold and warm, iterations, batch
     Ab = sample_actuators(p, n_batch, np.random.default_rng(seed + 2))
@@ -426,7 +444,31 @@ def run_benchmark(
         batch_n=n_batch,
         machine=machine_info(),
         methods=methods,
+        compiled=compiled,
     )
+
+
+def compiled_lines(c: dict) -> list[str]:
+    """The ``compiled`` section of :func:`format_report`."""
+    if not c:
+        return []
+    if not c.get("available"):
+        return ["", f"compiled C kernel: not timed ({c.get('reason', 'no C compiler')})"]
+    return [
+        "",
+        "compiled C kernel (dpra codegen), timed in C: thread CPU time, median us (wall):",
+        f"  direct kinematics  cold {c['dk_us']:6.2f} ({c['dk_wall_us']:.2f})"
+        f"   warm {c['dk_warm_us']:6.2f} ({c['dk_warm_wall_us']:.2f})",
+        f"  Jacobian (with DK)      {c['jacobian_us']:6.2f} ({c['jacobian_wall_us']:.2f})",
+        f"  control cycle      cold {c['cycle_us']:6.2f} ({c['cycle_wall_us']:.2f})"
+        f"   warm {c['cycle_warm_us']:6.2f} ({c['cycle_warm_wall_us']:.2f})",
+        f"  Python control cycle    {c['python_cycle_us']:6.2f} ({c['python_cycle_wall_us']:.2f})"
+        f"   {c['python_cycle_over_cycle']:.0f}x the compiled cycle",
+        f"  Pinocchio warm solve    {c['pinocchio_warm_us']:6.2f} "
+        f"({c['pinocchio_warm_wall_us']:.2f})   {c['pinocchio_warm_over_cycle']:.0f}x the "
+        f"compiled cycle ({c['pinocchio_warm_over_cycle_warm']:.0f}x the warm one)",
+        f"  generated code: {c['lines']} lines, {c['bytes']} bytes",
+    ]
 
 
 def format_report(report: BenchmarkReport) -> str:
@@ -482,6 +524,7 @@ def format_report(report: BenchmarkReport) -> str:
                 f"  {name:<7} cold {m['dk_us']:7.2f} us  warm {m['dk_warm_us']:7.2f} us  "
                 f"batch {m['batch_solves_per_s']:>11,.0f} solves/s  iterations {its}"
             )
+    lines += compiled_lines(report.compiled)
     m = report.machine
     lines.append(
         f"machine: {m['processor']}, {m['cpus']} CPUs, Python {m['python']}, "

@@ -13,7 +13,9 @@ DESCRIPTION = (
     "Medians over many calls at seeded random feasible configurations, in "
     "microseconds, beside the paper's milliseconds; Pinocchio's closed-loop solve "
     "(warm and cold) and Jacobian as baselines in the same run; batch direct "
-    "kinematics throughput. Takes about 20 s (--quick: a few seconds); a progress bar on "
+    "kinematics throughput; the generated C kernel (dpra codegen) timed in C where a C "
+    "compiler is present, beside the Python cycle and Pinocchio's warm solve in CPU "
+    "time. Takes about 20 s (--quick: a few seconds); a progress bar on "
     "stderr shows how far it is."
 )
 
