@@ -118,16 +118,17 @@ def iterate_first(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton,
         if jacobian:  # the first step, and every step of full Newton
             g1, g2, g3 = 2.0 * e1 / r1, 2.0 * e2 / r2, 2.0 * e3 / r3
             w1, w2, w3 = g1 * dz1, g2 * dz2, g3 * dz3
+            u1, u2, u3 = 2.0 * dx1, 2.0 * dx2, 2.0 * dx3
             J = (
                 g1 * (dz1 * by1 - dy1 * bz1),
-                2.0 * dx1 * h1 - vx1 * w1,
-                2.0 * dx1 * s2 + c2 * w1,
+                u1 * h1 - vx1 * w1,
+                u1 * s2 + c2 * w1,
                 g2 * (dz2 * by2 - dy2 * bz2),
-                2.0 * dx2 * h2 - vx2 * w2,
-                2.0 * dx2 * s2 + c2 * w2,
+                u2 * h2 - vx2 * w2,
+                u2 * s2 + c2 * w2,
                 g3 * (dz3 * by3 - dy3 * bz3),
-                2.0 * dx3 * h3 - vx3 * w3,
-                2.0 * dx3 * s2 + c2 * w3,
+                u3 * h3 - vx3 * w3,
+                u3 * s2 + c2 * w3,
             )
             m11, m12, m13, m21, m22, m23, m31, m32, m33 = inverse3(xp, J)
         d1 = m11 * f1 + m12 * f2 + m13 * f3

@@ -434,6 +434,7 @@ def direct_kinematics_batch(
             exc.sample = row
             raise exc
         A = clipped
+    AT = np.ascontiguousarray(A.T)  # one row per actuator: contiguous blocks
     X = np.empty((5, N))
     its = np.empty((2, N), dtype=np.int64)
     res = np.empty((2, N))
@@ -442,7 +443,7 @@ def direct_kinematics_batch(
         for lo in range(0, N, BATCH_BLOCK):
             sl = slice(lo, min(N, lo + BATCH_BLOCK))
             for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
-                L = [A[sl, j] + k.offsets[j] for j in range(mech.legs.start, mech.legs.stop)]
+                L = [AT[j, sl] + k.offsets[j] for j in range(mech.legs.start, mech.legs.stop)]
                 stop = BatchStop(mech.size, sl.stop - lo, tol, ftol, max_iter)
                 mech.iterate(ARRAY, k, mech.initial(ARRAY, k, *L), [v * v for v in L], newton, stop)
                 X[rows, sl], its[m, sl], res[m, sl], ok[m, sl] = (
@@ -466,8 +467,8 @@ def direct_kinematics_batch(
         except ConvergenceError:
             converged[i] = False
             X[:, i] = np.nan
-    theta = np.concatenate([X, A[:, 5:6].T]).T
-    R, O = tool_pose(ARRAY, k, *X, A[:, 5])
+    theta = np.concatenate([X, AT[5:6]]).T
+    R, O = tool_pose(ARRAY, k, *X, AT[5])
     return BatchDirectKinematics(
         np.stack(O, axis=1),
         np.stack(R, axis=1).reshape(N, 3, 3),

@@ -13,8 +13,13 @@ __all__ = ["inverse2", "inverse3"]
 
 
 def _reciprocal(xp, det, entries: Sequence, power: int):
-    """``1 / det`` where the matrix is regular in practice, NaN where it is not."""
-    return xp.reciprocal(det, abs(det) > 1e-14 * xp.absmax(entries) ** power)
+    """``1 / det`` where the matrix is regular in practice, NaN where it is not.
+
+    The power of the largest entry is a product (numpy's ``x ** 3`` of an array costs a
+    ``pow`` call per element, more than a sine)."""
+    m = xp.absmax(entries)
+    scale = m * m if power == 2 else m * m * m
+    return xp.reciprocal(det, abs(det) > 1e-14 * scale)
 
 
 def inverse3(xp, J: Sequence) -> tuple:

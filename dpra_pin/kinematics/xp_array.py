@@ -28,12 +28,16 @@ __all__ = [
 
 def reciprocal(x: np.ndarray, ok: np.ndarray) -> np.ndarray:
     """``1 / x`` where ``ok``, NaN elsewhere."""
-    return np.where(ok, 1.0, np.nan) / np.where(ok, x, 1.0)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        out = np.divide(1.0, x, out=np.empty(np.shape(x)))
+    np.copyto(out, np.nan, where=~ok)
+    return out
 
 
 def absmax(values) -> np.ndarray:
     """The elementwise largest absolute value of a sequence of arrays."""
     out = np.abs(values[0])
+    tmp = np.empty_like(out)
     for v in values[1:]:
-        np.maximum(out, np.abs(v), out=out)
+        np.maximum(out, np.abs(v, out=tmp), out=out)
     return out
