@@ -3,14 +3,17 @@ nothing inverted numerically (Eq. 24-28 without the intermediate matrices)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, SingularityError
 from ..kinematics.geometry import KinematicConstants, constants, leg_length, leg_vectors
 from ..kinematics.xp import SCALAR
 from ..params import Params
-from ..validation import DEFAULT_THRESHOLD, theta_list
-from .central import central_inverse, central_inverse_terms
+from ..validation import DEFAULT_THRESHOLD, check_threshold, require_conditioned, theta_list
+from .central import central_terms, jc_columns, jc_inverse_rows
+from .common import condition_1
 
 __all__ = [
     "JACOBIAN_KINDS",
@@ -88,8 +91,12 @@ def compute_velocity_jacobian(
     Raises:
         SingularityError: ``J_c`` is singular or too ill-conditioned.
     """
-    q, _, X = central_inverse(k, t, threshold)
-    return np.fromiter(jacobian_rows(SCALAR, k, t, q, X, full), float, 36).reshape(6, 6)
+    try:
+        cols, X, J = velocity_jacobian_terms(SCALAR, k, t, full)
+    except ZeroDivisionError:  # exactly singular (see jc_inverse_rows)
+        raise SingularityError("J_c", math.inf, check_threshold(threshold)) from None
+    require_conditioned("J_c", condition_1(cols, X), threshold)
+    return np.fromiter(J, float, 36).reshape(6, 6)
 
 
 def velocity_jacobian_terms(xp, k: KinematicConstants, t: list, full: bool = True) -> tuple:
@@ -98,7 +105,8 @@ def velocity_jacobian_terms(xp, k: KinematicConstants, t: list, full: bool = Tru
     the 36 entries, row-major; see
     :func:`~dpra_pin.jacobians.central.jc_inverse_rows` for where ``J_c^-1`` does not
     exist). The C kernel (:mod:`dpra_pin.codegen`) is generated from this."""
-    q, cols, X = central_inverse_terms(xp, k, t)
+    q = central_terms(xp, k, t)
+    cols, X = jc_columns(k, q), jc_inverse_rows(k, q)
     return cols, X, jacobian_rows(xp, k, t, q, X, full)
 
 
