@@ -116,7 +116,10 @@ class GeneratedKernel:
 
 
 def _define(name: str, value: object, comment: str = "") -> str:
-    text = literal(value) if isinstance(value, float) else str(value)
+    if isinstance(value, float):
+        text = literal(value)
+    else:
+        text = f"({value})" if isinstance(value, int) and value < 0 else str(value)
     line = f"#define {name} {text}"
     return f"{line:<48} /* {comment} */" if comment else line
 

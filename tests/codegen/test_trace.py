@@ -123,7 +123,7 @@ def test_the_header_names_every_parameter_of_the_design(deviated):
     for name, value in deviated.as_dict().items():  # every parameter, in the comment
         assert f" {name} " in kernel.header and repr(value) in kernel.header
     for name, value, _ in STATUS:
-        assert int(defines[name]) == value
+        assert int(defines[name].strip("()")) == value
     assert int(defines["DPRA_N_LIMITS"]) == len(LIMIT_NAMES)
     assert "dpra_pin " in kernel.header and "DPRA_KERNEL_VERSION" in kernel.header
     for signature in (
