@@ -35,6 +35,7 @@ def test_codegen_check_compiles_and_runs_the_self_test(tmp_path, capsys):
         ["--set", "L13_min=2"],  # min above max: no design
         ["--set", "cp=0.9"],  # the offset exceeds the legs
         ["--set", "leg1_base_dz=0.5"],  # beyond any calibration deviation
+        ["--set", "leg_u_limit=0.01"],  # no workspace for the self-test's configurations
         ["--params", "/no/such.yaml"],
     ],
 )
