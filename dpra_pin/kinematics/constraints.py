@@ -81,7 +81,11 @@ def iterate_first(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton,
             (:func:`~.newton.step_ends`, or every step if ``every_step``):
             ``settle(iteration, |step|, |previous step|, F, X after the step, J)`` with
             ``F`` (m^2) and the row-major ``J = dF/dX1`` (m^2/rad, m) at the point the
-            step was taken from (for the paper's method, ``J(X^0)``).
+            step was taken from (for the paper's method, ``J(X^0)``). Its verdict:
+            ``True`` stops, ``False`` goes on, anything else is a selector: the
+            iteration goes on with ``v[verdict]`` of its state, in this order ``X``,
+            ``Lsq``, the step size, ``M`` (numpy: the rows still open; the C generator,
+            :mod:`dpra_pin.codegen.functions`: the inputs of the next traced step).
 
     Returns:
         ``stop``.

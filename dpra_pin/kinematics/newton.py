@@ -10,6 +10,8 @@ decides when to stop:
 :class:`ScalarStop` (one configuration), :class:`BatchStop` (N at once: every sample is
 recorded at the step where it stops, the iteration runs until all have stopped) or
 :class:`Probe` (one step: ``F`` and ``J`` at a point and the full Newton step from it).
+The C kernel's generator traces the same iterations with a record of its own
+(:class:`dpra_pin.codegen.functions.TracedStop`), which cuts the loop after its first step.
 
 The stopping rule (:func:`step_ends`): the constant-Jacobian iteration converges
 linearly, so with ``s_k`` the step sizes (Euclidean norms) the error left after a step is
