@@ -64,6 +64,7 @@ __all__ = [
     "check_type",
     "clip_strokes",
     "clip_strokes_array",
+    "clip_strokes_rows",
     "collect_condition_warnings",
     "legs_list",
     "raise_out_of_stroke",
@@ -486,6 +487,21 @@ def clip_strokes_array(low: np.ndarray, high: np.ndarray, A: np.ndarray) -> np.n
     were within ``[low - tol, high + tol]``: ``(clipped, within)``."""
     within = np.all((A >= low - LIMIT_TOLERANCE) & (A <= high + LIMIT_TOLERANCE), axis=-1)
     return np.clip(A, low, high), within
+
+
+def clip_strokes_rows(
+    low: Sequence[float], high: Sequence[float], AT: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`clip_strokes_array` of actuator rows ``AT`` (6, N), one row per actuator
+    (contiguous rows: a comparison per row instead of a broadcast over (N, 6)):
+    ``(clipped rows (6, N), within (N,))``."""
+    within = np.ones(AT.shape[1], dtype=bool)
+    out = np.empty_like(AT)
+    for j in range(6):
+        v = AT[j]
+        within &= (v >= low[j] - LIMIT_TOLERANCE) & (v <= high[j] + LIMIT_TOLERANCE)
+        np.clip(v, low[j], high[j], out=out[j])
+    return out, within
 
 
 def raise_out_of_stroke(low: Sequence[float], high: Sequence[float], a: Sequence[float]) -> None:

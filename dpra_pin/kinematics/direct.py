@@ -26,7 +26,7 @@ from ..validation import (
     as_vector,
     check_bool,
     clip_strokes,
-    clip_strokes_array,
+    clip_strokes_rows,
     raise_out_of_stroke,
     real_array,
     stroke_violations,
@@ -426,15 +426,14 @@ def direct_kinematics_batch(
     check_strokes = check_bool(check_strokes, "check_strokes")
     A = as_matrix(A, 6, "A")
     N = A.shape[0]
+    AT = np.ascontiguousarray(A.T)  # one row per actuator: contiguous blocks
     if check_strokes:
-        clipped, within = clip_strokes_array(params.stroke_low, params.stroke_high, A)
+        AT, within = clip_strokes_rows(k.low, k.high, AT)
         if not within.all():
             row = int(np.flatnonzero(~within)[0])
             exc = OutOfStrokeError(stroke_violations(k.low, k.high, A[row].tolist()))
             exc.sample = row
             raise exc
-        A = clipped
-    AT = np.ascontiguousarray(A.T)  # one row per actuator: contiguous blocks
     X = np.empty((5, N))
     its = np.empty((2, N), dtype=np.int64)
     res = np.empty((2, N))
@@ -455,7 +454,7 @@ def direct_kinematics_batch(
     fallback = ~(ok[0] & ok[1])
     converged = np.ones(N, dtype=bool)
     for i in np.flatnonzero(fallback).tolist():
-        av = A[i].tolist()
+        av = AT[:, i].tolist()
         try:
             for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
                 if not ok[m, i]:
