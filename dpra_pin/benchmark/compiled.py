@@ -1,12 +1,12 @@
 """Timings of the generated C kernel (``dpra bench``'s ``compiled`` section).
 
 The kernel (:mod:`dpra_pin.codegen`) is compiled with a small C harness that times its
-functions in a loop, in C: per configuration, ``reps`` consecutive calls between two
-readings of the thread's CPU clock (and of the monotonic wall clock), so that neither
-Python nor ctypes is in the timed loop. Beside them, in the same run and also in CPU time:
-the Python control cycle (:func:`~.table1.control_cycle`) and Pinocchio's warm-started
-closed-loop solve, whose ratios to the compiled cycle the section reports. Nothing here
-asserts a speed.
+functions in a loop, in C: per configuration, consecutive calls between two readings of
+the thread's CPU clock (and of the monotonic wall clock), so that neither Python nor
+ctypes is in the timed loop; the functions take turns in rounds. Beside them, in the
+same run and also in CPU time: the Python control cycle (:func:`~.table1.control_cycle`)
+and Pinocchio's warm-started closed-loop solve, whose ratios to the compiled cycle the
+section reports. Nothing here asserts a speed.
 """
 
 from __future__ import annotations
@@ -96,6 +96,7 @@ def measure_compiled(
     twist: Sequence[float],
     *,
     reps: int,
+    rounds: int = 5,
     python_cycle: Callable[[np.ndarray], object],
     pinocchio_warm: Sequence[Callable[[], object]],
     python_reps: int,
@@ -107,7 +108,11 @@ def measure_compiled(
         A: Actuator vectors, shape (n, 6), within the limits.
         thetas: The previous cycle's central joints of each, shape (n, 6) (warm starts).
         twist: The commanded tool twist.
-        reps: Calls per configuration timed in C.
+        reps: Calls per configuration timed in C, in ``rounds`` rounds in which the
+            functions take turns (so that a change of the machine's load spreads over
+            all of them); each configuration's time per call in each round is one
+            sample of the median.
+        rounds: How many rounds.
         python_cycle: The Python control cycle ``a -> da``.
         pinocchio_warm: One closure per configuration: Pinocchio's warm-started solve.
         python_reps: Calls per configuration timed in Python.
@@ -137,14 +142,24 @@ def measure_compiled(
         bench.restype = ctypes.c_int
         bench.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_int, p, p, p, p, p]
         out: dict = {"available": True}
-        for name, what in KINDS.items():
-            cpu, wall = np.empty(n), np.empty(n)
-            args = (A, thetas, v, cpu, wall)
-            bench(what, min(n, 3), reps, *(x.ctypes.data_as(p) for x in args))  # warm-up
-            failed = bench(what, n, reps, *(x.ctypes.data_as(p) for x in args))
-            out[f"{name}_us"] = float(np.median(cpu) * 1e6)
-            out[f"{name}_wall_us"] = float(np.median(wall) * 1e6)
-            out[f"{name}_failed"] = int(failed)
+        times = {name: ([], []) for name in KINDS}
+        failed = dict.fromkeys(KINDS, 0)
+        per_round = max(1, reps // rounds)
+        for r in range(rounds + 1):  # round 0 warms up; the kinds take turns
+            for name, what in KINDS.items():
+                cpu, wall = np.empty(n), np.empty(n)
+                args = (A, thetas, v, cpu, wall)
+                f = bench(
+                    what, n if r else min(n, 3), per_round, *(x.ctypes.data_as(p) for x in args)
+                )
+                if r:
+                    times[name][0].append(cpu)
+                    times[name][1].append(wall)
+                    failed[name] += int(f)
+        for name, (cpu, wall) in times.items():
+            out[f"{name}_us"] = float(np.median(np.concatenate(cpu)) * 1e6)
+            out[f"{name}_wall_us"] = float(np.median(np.concatenate(wall)) * 1e6)
+            out[f"{name}_failed"] = failed[name]
         out["lines"] = kernel.kernel.lines
         out["bytes"] = kernel.kernel.size_bytes
     out["python_cycle_us"], out["python_cycle_wall_us"] = median_cpu_us(
@@ -156,5 +171,5 @@ def measure_compiled(
     out["pinocchio_warm_over_cycle"] = out["pinocchio_warm_us"] / out["cycle_us"]
     out["pinocchio_warm_over_cycle_warm"] = out["pinocchio_warm_us"] / out["cycle_warm_us"]
     out["python_cycle_over_cycle"] = out["python_cycle_us"] / out["cycle_us"]
-    out["configurations"], out["reps"] = n, reps
+    out["configurations"], out["reps"], out["rounds"] = n, per_round * rounds, rounds
     return out

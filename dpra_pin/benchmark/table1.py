@@ -394,6 +394,7 @@ def run_benchmark(
         np.array([th for _, th in warm_cases]),
         (0.2, 0.0, 0.0, 0.0, 0.0, 0.0),
         reps=100 if quick else 1000,
+        rounds=2 if quick else 5,
         python_cycle=control_cycle(p),
         pinocchio_warm=warm_fns,
         python_reps=reps,

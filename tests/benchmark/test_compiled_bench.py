@@ -24,11 +24,13 @@ def test_compiled_section_has_every_figure(params):
         thetas,
         (0.2, 0.0, 0.0, 0.0, 0.0, 0.0),
         reps=20,
+        rounds=2,
         python_cycle=control_cycle(params),
         pinocchio_warm=[lambda a=a: calls.append(a) for a in A],
         python_reps=2,
     )
     assert out["available"] and out["configurations"] == 5 and out["reps"] == 20
+    assert out["rounds"] == 2
     for name in KINDS:
         assert out[f"{name}_us"] > 0 and out[f"{name}_wall_us"] > 0
         assert out[f"{name}_failed"] == 0
