@@ -81,7 +81,11 @@ def iterate_first(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton,
             (:func:`~.newton.step_ends`, or every step if ``every_step``):
             ``settle(iteration, |step|, |previous step|, F, X after the step, J)`` with
             ``F`` (m^2) and the row-major ``J = dF/dX1`` (m^2/rad, m) at the point the
-            step was taken from (for the paper's method, ``J(X^0)``).
+            step was taken from (for the paper's method, ``J(X^0)``). Its verdict:
+            ``True`` stops, ``False`` goes on, anything else is a selector: the
+            iteration goes on with ``v[verdict]`` of its state, in this order ``X``,
+            ``Lsq``, the step size, ``M`` (numpy: the rows still open; the C generator,
+            :mod:`dpra_pin.codegen.functions`: the inputs of the next traced step).
 
     Returns:
         ``stop``.
@@ -118,16 +122,17 @@ def iterate_first(xp, k: KinematicConstants, x: Sequence, Lsq: Sequence, newton,
         if jacobian:  # the first step, and every step of full Newton
             g1, g2, g3 = 2.0 * e1 / r1, 2.0 * e2 / r2, 2.0 * e3 / r3
             w1, w2, w3 = g1 * dz1, g2 * dz2, g3 * dz3
+            u1, u2, u3 = 2.0 * dx1, 2.0 * dx2, 2.0 * dx3
             J = (
                 g1 * (dz1 * by1 - dy1 * bz1),
-                2.0 * dx1 * h1 - vx1 * w1,
-                2.0 * dx1 * s2 + c2 * w1,
+                u1 * h1 - vx1 * w1,
+                u1 * s2 + c2 * w1,
                 g2 * (dz2 * by2 - dy2 * bz2),
-                2.0 * dx2 * h2 - vx2 * w2,
-                2.0 * dx2 * s2 + c2 * w2,
+                u2 * h2 - vx2 * w2,
+                u2 * s2 + c2 * w2,
                 g3 * (dz3 * by3 - dy3 * bz3),
-                2.0 * dx3 * h3 - vx3 * w3,
-                2.0 * dx3 * s2 + c2 * w3,
+                u3 * h3 - vx3 * w3,
+                u3 * s2 + c2 * w3,
             )
             m11, m12, m13, m21, m22, m23, m31, m32, m33 = inverse3(xp, J)
         d1 = m11 * f1 + m12 * f2 + m13 * f3

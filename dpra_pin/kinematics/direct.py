@@ -26,7 +26,7 @@ from ..validation import (
     as_vector,
     check_bool,
     clip_strokes,
-    clip_strokes_array,
+    clip_strokes_rows,
     raise_out_of_stroke,
     real_array,
     stroke_violations,
@@ -426,14 +426,14 @@ def direct_kinematics_batch(
     check_strokes = check_bool(check_strokes, "check_strokes")
     A = as_matrix(A, 6, "A")
     N = A.shape[0]
+    AT = np.ascontiguousarray(A.T)  # one row per actuator: contiguous blocks
     if check_strokes:
-        clipped, within = clip_strokes_array(params.stroke_low, params.stroke_high, A)
+        AT, within = clip_strokes_rows(k.low, k.high, AT)
         if not within.all():
             row = int(np.flatnonzero(~within)[0])
             exc = OutOfStrokeError(stroke_violations(k.low, k.high, A[row].tolist()))
             exc.sample = row
             raise exc
-        A = clipped
     X = np.empty((5, N))
     its = np.empty((2, N), dtype=np.int64)
     res = np.empty((2, N))
@@ -442,7 +442,7 @@ def direct_kinematics_batch(
         for lo in range(0, N, BATCH_BLOCK):
             sl = slice(lo, min(N, lo + BATCH_BLOCK))
             for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
-                L = [A[sl, j] + k.offsets[j] for j in range(mech.legs.start, mech.legs.stop)]
+                L = [AT[j, sl] + k.offsets[j] for j in range(mech.legs.start, mech.legs.stop)]
                 stop = BatchStop(mech.size, sl.stop - lo, tol, ftol, max_iter)
                 mech.iterate(ARRAY, k, mech.initial(ARRAY, k, *L), [v * v for v in L], newton, stop)
                 X[rows, sl], its[m, sl], res[m, sl], ok[m, sl] = (
@@ -454,7 +454,7 @@ def direct_kinematics_batch(
     fallback = ~(ok[0] & ok[1])
     converged = np.ones(N, dtype=bool)
     for i in np.flatnonzero(fallback).tolist():
-        av = A[i].tolist()
+        av = AT[:, i].tolist()
         try:
             for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
                 if not ok[m, i]:
@@ -466,8 +466,8 @@ def direct_kinematics_batch(
         except ConvergenceError:
             converged[i] = False
             X[:, i] = np.nan
-    theta = np.concatenate([X, A[:, 5:6].T]).T
-    R, O = tool_pose(ARRAY, k, *X, A[:, 5])
+    theta = np.concatenate([X, AT[5:6]]).T
+    R, O = tool_pose(ARRAY, k, *X, AT[5])
     return BatchDirectKinematics(
         np.stack(O, axis=1),
         np.stack(R, axis=1).reshape(N, 3, 3),
