@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ...files import check_output_dir
-from ..options import add_params_options, params_from_args
+from ..options import add_params_options, params_from_args, path
 from ..output import report_written
 
 DESCRIPTION = (
@@ -23,7 +23,12 @@ DESCRIPTION = (
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra codegen``."""
     parser.add_argument(
-        "-o", "--output", metavar="DIR", required=True, help="folder to write into (created)"
+        "-o",
+        "--output",
+        type=path("-o"),
+        metavar="DIR",
+        required=True,
+        help="folder to write into (created)",
     )
     parser.add_argument(
         "--check",
