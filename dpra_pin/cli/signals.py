@@ -19,7 +19,9 @@ it).
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -28,6 +30,8 @@ __all__ = [
     "EXIT_STATUS",
     "GRACE",
     "MESSAGES",
+    "RESENDS",
+    "RESEND_DELAY",
     "Terminated",
     "adopt",
     "handled",
@@ -40,6 +44,10 @@ EXIT_STATUS: dict[int, int] = {signal.SIGINT: 130, signal.SIGTERM: 143}
 MESSAGES: dict[int, str] = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
 #: Seconds after a signal raised during which the next ones are recorded only (s).
 GRACE = 5.0
+#: How many times a signal whose exception Python had to drop is sent again.
+RESENDS = 3
+#: Seconds after which such a signal is sent again (s).
+RESEND_DELAY = 0.05
 
 
 class Terminated(BaseException):
@@ -55,6 +63,7 @@ class _State:
         self.armed = False
         self.process_owned = False
         self.raised_at: float | None = None
+        self.resends = 0
 
 
 _STATE = _State()
@@ -96,6 +105,27 @@ def received() -> int | None:
     return _STATE.signals[0] if _STATE.signals else None
 
 
+def _quiet_unraisable(hook):
+    """``hook``, except for the exceptions the handlers raise: raised where Python cannot
+    propagate them (a garbage-collector callback, a ``__del__``), they would be printed as
+    "Exception ignored ..." tracebacks and the work would go on. Instead the signal is
+    sent again (at most :data:`RESENDS` times), to raise where the work runs; the command
+    ends with its one line whatever happens."""
+
+    def quiet(unraisable) -> None:
+        if unraisable.exc_type not in (KeyboardInterrupt, Terminated) or not _STATE.signals:
+            hook(unraisable)
+            return
+        if _STATE.armed and _STATE.resends < RESENDS:
+            _STATE.resends += 1
+            _STATE.raised_at = None
+            resend = threading.Timer(RESEND_DELAY, os.kill, (os.getpid(), _STATE.signals[-1]))
+            resend.daemon = True
+            resend.start()  # from another thread: sent now, it would raise in this hook
+
+    return quiet
+
+
 @contextlib.contextmanager
 def handled() -> Iterator[None]:
     """While the block runs, the first SIGINT or SIGTERM raises in the main thread.
@@ -109,11 +139,15 @@ def handled() -> Iterator[None]:
     previous = None if _STATE.process_owned else _install()
     _STATE.signals = list(early)
     _STATE.raised_at = None
+    _STATE.resends = 0
     _STATE.armed = previous is not None or _STATE.process_owned
+    unraisable = sys.unraisablehook
+    sys.unraisablehook = _quiet_unraisable(unraisable)
     try:
         yield
     finally:
         _STATE.armed = False
+        sys.unraisablehook = unraisable
         if previous is not None:
             for signum, handler in previous.items():
                 signal.signal(signum, handler)

@@ -109,8 +109,8 @@ def test_a_signal_while_the_local_cluster_starts(signum, delay, tmp_path):
     """The cluster starts on a thread of its own and is closed once up: one line, no
     Dask traceback, no worker process left, no dask-scratch-space, no hang at exit."""
     pytest.importorskip("distributed")
-    argv = ["sweep", "--vary", "cp=0.01:0.03:4", "--workers", "2", "--no-plots", "-o", "s.csv"]
-    proc = _start([*argv, "--points", "5", "--no-interference"], tmp_path)
+    argv = ["sweep", "--vary", "cp=0.01:0.03:16", "--workers", "2", "--no-plots", "-o", "s.csv"]
+    proc = _start([*argv, "--points", "20", "--no-interference"], tmp_path)
     children: list[int] = []
     deadline = time.monotonic() + delay
     while time.monotonic() < deadline:  # the worker processes, as they come
