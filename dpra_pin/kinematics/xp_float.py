@@ -4,24 +4,12 @@ number at a time."""
 
 from __future__ import annotations
 
-from math import acos, asin, atan2, cos, hypot, isfinite, nan, sin, sqrt
+from math import acos, asin, atan2, cos, hypot, isfinite, nan, sin, sqrt  # noqa: F401 (the namespace)
 
-__all__ = [
-    "absmax",
-    "acos",
-    "asin",
-    "atan2",
-    "clip",
-    "cos",
-    "hypot",
-    "isfinite",
-    "maximum",
-    "minimum",
-    "reciprocal",
-    "sin",
-    "sqrt",
-    "where",
-]
+from . import xp_array
+
+#: The names of :mod:`.xp_array`, which this namespace must match one for one.
+__all__ = list(xp_array.__all__)
 
 maximum = max
 minimum = min

@@ -18,95 +18,13 @@ The modules: :mod:`.bounds` (the bounds and tolerances), :mod:`.scalars`, :mod:`
 
 from __future__ import annotations
 
-from .arrays import (
-    as_bounded_vector,
-    as_legs,
-    as_matrix,
-    as_pose,
-    as_rotations,
-    as_theta,
-    as_vector,
-    as_wrench,
-    legs_list,
-    real_array,
-    theta_list,
-)
-from .bounds import (
-    DEFAULT_THRESHOLD,
-    LIMIT_TOLERANCE,
-    MAX_ANGLE,
-    MAX_FORCE,
-    MAX_MOMENT,
-    MAX_PAYLOAD,
-    MAX_SEED,
-    ROTATION_TOLERANCE,
-    WARN_CONDITION,
-)
-from .results import collect_condition_warnings, require_conditioned, require_finite, warn_condition
-from .scalars import (
-    check_bool,
-    check_instance,
-    check_int,
-    check_params,
-    check_payload,
-    check_real,
-    check_seed,
-    check_threshold,
-    check_type,
-    int_from_text,
-    is_real_scalar,
-    reduce_angle,
-)
-from .strokes import (
-    check_actuators,
-    clip_strokes,
-    clip_strokes_array,
-    clip_strokes_rows,
-    raise_out_of_stroke,
-    stroke_violations,
-)
+from . import arrays, bounds, results, scalars, strokes
+from .arrays import *  # noqa: F403
+from .bounds import *  # noqa: F403
+from .results import *  # noqa: F403
+from .scalars import *  # noqa: F403
+from .strokes import *  # noqa: F403
 
-__all__ = [
-    "DEFAULT_THRESHOLD",
-    "LIMIT_TOLERANCE",
-    "MAX_ANGLE",
-    "MAX_FORCE",
-    "MAX_MOMENT",
-    "MAX_PAYLOAD",
-    "MAX_SEED",
-    "ROTATION_TOLERANCE",
-    "WARN_CONDITION",
-    "as_bounded_vector",
-    "as_legs",
-    "as_matrix",
-    "as_pose",
-    "as_rotations",
-    "as_theta",
-    "as_vector",
-    "as_wrench",
-    "check_actuators",
-    "check_bool",
-    "check_instance",
-    "check_int",
-    "check_params",
-    "check_payload",
-    "check_real",
-    "check_seed",
-    "check_threshold",
-    "check_type",
-    "clip_strokes",
-    "clip_strokes_array",
-    "clip_strokes_rows",
-    "collect_condition_warnings",
-    "int_from_text",
-    "is_real_scalar",
-    "legs_list",
-    "raise_out_of_stroke",
-    "real_array",
-    "reduce_angle",
-    "require_conditioned",
-    "require_finite",
-    "stroke_violations",
-    "theta_list",
-    "warn_condition",
-]
+__all__ = sorted(
+    {*arrays.__all__, *bounds.__all__, *results.__all__, *scalars.__all__, *strokes.__all__}
+)
