@@ -158,6 +158,9 @@ class Params:
     visual_disc_thickness: float = field(metadata=_length())
     visual_cylinder_length: float = field(metadata=_length())
     spherical_housing_radius: float = field(metadata=_length())
+    ujoint_housing_radius: float = field(metadata=_length())
+    leg_cylinder_start: float = field(metadata=_length())
+    central_guide_start: float = field(metadata=_length())
     central_guide_length: float = field(metadata=_length())
     central_rod_length: float = field(metadata=_length())
     # calibration deviations (DEVIATION_NAMES; 0 for the drawing, docs/calibration.md)
@@ -241,6 +244,17 @@ class Params:
                 f"must exceed theta3_max - central_guide_length = {engaged:.6g} m (the "
                 "sliding rod must stay in its guide over the whole travel of theta3)",
             )
+        for start, length, body in (
+            ("leg_cylinder_start", "visual_cylinder_length", "leg cylinder"),
+            ("central_guide_start", "central_guide_length", "central guide"),
+        ):
+            if getattr(self, start) >= getattr(self, length):
+                raise ParameterError(
+                    start,
+                    getattr(self, start),
+                    f"must be less than {length} = {getattr(self, length)!r} m (the {body} "
+                    "would have no length)",
+                )
         rods = self.visual_leg_radius + self.visual_rod_radius
         for i, lmin in enumerate(self.stroke_low[:5].tolist()):
             name = "L13_min" if i < 3 else "L45_min"

@@ -85,7 +85,7 @@
   </joint>
   <link name="central_u1_cross">
     <xacro:sphere_inertial mass="${p.mass_central_u}" radius="${r_post}"/>
-    <xacro:sphere_shape radius="${r_post}" material="joint_grey"/>
+    <xacro:capsule_shape radius="${r_post}" z0="0" z1="${p.cp}" material="joint_grey"/>
   </link>
   <joint name="theta2" type="revolute">
     <parent link="central_u1_cross"/>
@@ -97,8 +97,8 @@
   <link name="central_guide">
     <xacro:cylinder_inertial mass="${p.mass_central_u}" radius="${r_post}"
         length="${p.central_guide_length}" z="${p.central_guide_length / 2}"/>
-    <xacro:capsule_shape radius="${r_post}" z0="0" z1="${p.central_guide_length}"
-        material="joint_grey"/>
+    <xacro:capsule_shape radius="${r_post}" z0="${p.central_guide_start}"
+        z1="${p.central_guide_length}" material="joint_grey"/>
   </link>
   <joint name="theta3" type="prismatic">
     <parent link="central_guide"/>
@@ -144,7 +144,7 @@
         length="${p.l2}" z="${p.l2 / 2}"/>
     <xacro:cylinder_shape radius="${p.rB2 + r_leg}" length="${t}" z="0"
         material="base_2_cyan"/>
-    <xacro:capsule_shape radius="${r_post}" z0="0" z1="${p.l2 - 2 * r_post}"
+    <xacro:capsule_shape radius="${r_post}" z0="0" z1="${p.l2 - 2 * r_post + p.cp / 2}"
         material="base_2_cyan"/>
     <xacro:sphere_shape radius="${r_sph}" x="${b2x4}" y="${b2y4}" z="${p.leg4_base_dz}"
         material="joint_grey"/>
@@ -168,7 +168,7 @@
   </joint>
   <link name="central_u3_cross">
     <xacro:sphere_inertial mass="${p.mass_central_u}" radius="${r_post}"/>
-    <xacro:sphere_shape radius="${r_post}" material="joint_grey"/>
+    <xacro:capsule_shape radius="${r_post}" z0="0" z1="${p.cp}" material="joint_grey"/>
   </link>
   <joint name="theta5" type="revolute">
     <parent link="central_u3_cross"/>
@@ -196,8 +196,8 @@
   <link name="tool_flange">
     <xacro:cylinder_inertial mass="${p.mass_tool}" radius="${r_rod * 2}"
         length="${p.d6 + t}" z="${p.d6 / 2}"/>
-    <xacro:cylinder_shape radius="${r_rod * 2}" length="${p.d6 - t / 2}"
-        z="${(p.d6 + t / 2) / 2}" material="tool_red"/>
+    <xacro:cylinder_shape radius="${r_rod * 2}" length="${p.d6}" z="${p.d6 / 2}"
+        material="tool_red"/>
     <visual>
       <origin xyz="${p.rP2 / 2} 0 ${t}" rpy="0 0 0"/>
       <geometry><box size="${p.rP2} ${t} ${t}"/></geometry>

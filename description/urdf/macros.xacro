@@ -87,8 +87,11 @@
        the centre of the spherical joint that the loop closure attaches to its anchor.
        The joint value is the actuator reading; the leg's true length, from the u2 axis
        to the tip, is the reading plus offset (leg{i}_offset, docs/calibration.md): the
-       joint's origin lies offset along its axis. The cylinder is a capsule from the u2
-       axis; the rod a capsule from the tip back by L_min + offset - visual_leg_radius -
+       joint's origin lies offset along its axis. The cross is the universal joint's
+       housing, a capsule from the u1 axis to the u2 axis (ujoint_housing_radius); the
+       cylinder is a capsule from leg_cylinder_start beyond the u2 axis (its yoke, inside
+       the housing's reach, is not modelled), so that it is checked against the plate
+       (docs/geometry.md, section 8); the rod a capsule from the tip back by L_min + offset - visual_leg_radius -
        visual_rod_radius, so that it never reaches the cross. effort and velocity of the
        prismatic joint: the drive limits at the motor's rated torque and speed
        (2 pi eta T / lead, w lead / (2 pi)). -->
@@ -102,7 +105,8 @@
     </joint>
     <link name="leg${i}_cross">
       <xacro:sphere_inertial mass="${p.mass_leg_cross}" radius="${p.visual_leg_radius}"/>
-      <xacro:sphere_shape radius="${p.visual_leg_radius}" material="joint_grey"/>
+      <xacro:capsule_shape radius="${p.ujoint_housing_radius}" z0="0" z1="${sign * p.cp}"
+          material="joint_grey"/>
     </link>
     <joint name="leg${i}_u2" type="revolute">
       <parent link="leg${i}_cross"/>
@@ -114,7 +118,7 @@
     <link name="leg${i}_cylinder">
       <xacro:cylinder_inertial mass="${p.mass_leg_cylinder}" radius="${p.visual_leg_radius}"
           length="${p.visual_cylinder_length}" z="${sign * p.visual_cylinder_length / 2}"/>
-      <xacro:capsule_shape radius="${p.visual_leg_radius}" z0="0"
+      <xacro:capsule_shape radius="${p.visual_leg_radius}" z0="${sign * p.leg_cylinder_start}"
           z1="${sign * p.visual_cylinder_length}" material="${material}"/>
     </link>
     <joint name="leg${i}_prismatic" type="prismatic">
