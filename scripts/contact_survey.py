@@ -34,7 +34,13 @@ def survey(n: int, seed: int) -> dict:
     theta = sample_central_joints(dm.params, n, np.random.default_rng(seed))
     q = dm.configuration(theta, leg_joints_batch(dm.params, theta))
     gm = dm.collision_model.copy()
-    gm.addAllCollisionPairs()
+    gm.removeAllCollisionPairs()
+    objs = gm.geometryObjects
+    # every pair of geometries on two links, rigidly joined ones too (base_2, platform_1)
+    for i in range(len(objs)):
+        for j in range(i + 1, len(objs)):
+            if objs[i].parentFrame != objs[j].parentFrame:
+                gm.addCollisionPair(pin.CollisionPair(i, j))
     gd = pin.GeometryData(gm)
     for request in gd.distanceRequests:
         request.gjk_tolerance = GJK_TOLERANCE
@@ -85,6 +91,10 @@ def survey(n: int, seed: int) -> dict:
     }
 
 
+def _out(line: str) -> None:
+    sys.stdout.write(line + "\n")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("-n", type=int, default=5000, help="configurations (default 5000)")
@@ -95,17 +105,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         sys.stdout.write(json.dumps(r, indent=2) + "\n")
         return 0
-    print(f"{r['samples']} configurations within the limits (seed {r['seed']})")
-    print("disabled pairs (SRDF): smallest / largest distance over the sample, mm")
+    _out(f"{r['samples']} configurations within the limits (seed {r['seed']})")
+    _out("disabled pairs (SRDF): smallest / largest distance over the sample, mm")
     for name, v in r["disabled"].items():
         flag = "" if v["min_m"] <= 0 else "   NEVER TOUCHES"
-        print(f"  {name:<36}{v['min_m'] * 1e3:9.2f}{v['max_m'] * 1e3:9.2f}  {v['reason']}{flag}")
-    print(
+        _out(f"  {name:<36}{v['min_m'] * 1e3:9.2f}{v['max_m'] * 1e3:9.2f}  {v['reason']}{flag}")
+    _out(
         f"smallest clearance of the enabled pairs: {r['smallest_clearance_m'] * 1e3:.2f} mm"
         f" ({r['smallest_clearance_pair']}); colliding samples: {r['colliding_samples']}"
     )
     for name, v in r["enabled_closest"].items():
-        print(f"  {name:<36}{v['min_m'] * 1e3:9.2f} mm")
+        _out(f"  {name:<36}{v['min_m'] * 1e3:9.2f} mm")
     return 0
 
 

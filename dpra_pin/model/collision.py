@@ -34,6 +34,7 @@ from .robot import DpraModel, check_model
 
 __all__ = [
     "GJK_TOLERANCE",
+    "TIE_TOLERANCE",
     "BatchCollision",
     "Clearance",
     "clearance",
@@ -45,6 +46,9 @@ __all__ = [
 #: coal's GJK tolerance in :func:`make_geometry_data` (m): its default, 1e-6, leaves distance
 #: errors of that order; 1e-10 gives them to ~1e-10 m.
 GJK_TOLERANCE = 1e-10
+#: Pairs within this distance of the smallest one tie with it (m): coal's distances are good
+#: to ~1e-10 m with :data:`GJK_TOLERANCE`; symmetric pairs (legs 4 and 5) agree to ~1e-12 m.
+TIE_TOLERANCE = 1e-9
 _GOLDEN_ITERATIONS = 60  # 0.618^60 ~ 3e-13 of a segment's length
 _CHUNK = 2048  # configurations at a time: the temporaries stay in cache
 
@@ -78,14 +82,17 @@ class Clearance:
         distances: ``(link1, link2)`` -> the smallest distance between their geometries
             (m; negative: penetration depth as coal reports it).
         min_distance: The smallest of them (m).
-        closest_pair: The pair that has it.
+        closest_pair: The first of :attr:`closest_pairs`.
         colliding_pairs: Pairs at a distance <= 0, closest first.
+        closest_pairs: Every pair within :data:`TIE_TOLERANCE` of ``min_distance``,
+            sorted by name (symmetric pairs tie exactly).
     """
 
     distances: dict[tuple[str, str], float]
     min_distance: float
     closest_pair: tuple[str, str]
     colliding_pairs: tuple[tuple[str, str], ...]
+    closest_pairs: tuple[tuple[str, str], ...] = ()
 
     @property
     def colliding_links(self) -> frozenset[str]:
@@ -122,9 +129,10 @@ def clearance(
         d = float(gd.distanceResults[k].min_distance)
         if d < dist.get(key, math.inf):
             dist[key] = d
-    closest = min(dist, key=dist.__getitem__)
+    smallest = min(dist.values())
+    tied = tuple(sorted(k for k, v in dist.items() if v <= smallest + TIE_TOLERANCE))
     colliding = tuple(sorted((k for k, v in dist.items() if v <= 0.0), key=dist.__getitem__))
-    return Clearance(dist, dist[closest], closest, colliding)
+    return Clearance(dist, smallest, tied[0], colliding, tied)
 
 
 # ------------------------------------------------------------------------------------
@@ -197,6 +205,18 @@ def _components(dm: DpraModel) -> dict[str, list]:
                 solids.append(_Capsule(s.parentJoint, c, c, float(s.geometry.radius)))
         out[link] = solids
     return out
+
+
+def _check_pairs(pairs: object, comps: dict) -> tuple[tuple[str, str], ...]:
+    """``pairs`` as sorted, distinct ``(link1, link2)`` of two different links with geometry."""
+    try:
+        out = {tuple(sorted((str(a), str(b)))) for a, b in pairs}  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise InputError("pairs", pairs, "must be pairs of link names") from None
+    bad = sorted(p for p in out if p[0] == p[1] or not set(p) <= set(comps))
+    if bad or not out:
+        raise InputError("pairs", bad or pairs, "must be pairs of two links with geometry")
+    return tuple(sorted(out))
 
 
 def segment_distance(p1, q1, p2, q2) -> np.ndarray:
@@ -279,13 +299,18 @@ class BatchCollision:
 
     Built once from a model; :meth:`link_distances` takes configurations (N, 21).
 
+    Args:
+        dm: The model.
+        pairs: The link pairs to compute (any pairs of links with collision geometry, the
+            SRDF's disabled ones included); ``None``: the enabled pairs (:func:`link_pairs`).
+
     Attributes:
         pairs: The link pairs, in the order of the columns of :meth:`link_distances`.
         exact: Per pair, whether its distance is exact (capsules, spheres and a capsule
             against a plate) or a lower bound (two plates: their bounding spheres).
     """
 
-    def __init__(self, dm: DpraModel) -> None:
+    def __init__(self, dm: DpraModel, pairs: object = None) -> None:
         self.dm = dm
         m = dm.model
         self._parents = np.array(m.parents)
@@ -300,7 +325,7 @@ class BatchCollision:
             S = np.array(jd.S).ravel()
             self._axes.append((S[:3], S[3:], int(jm.idx_q)))
         comps = _components(dm)
-        self.pairs = link_pairs(dm)
+        self.pairs = link_pairs(dm) if pairs is None else _check_pairs(pairs, comps)
         self._caps: list[_Capsule] = []
         self._plates: list[_Plate] = []
         cc, cp, pp = [], [], []  # (pair, i, j) by kind

@@ -44,9 +44,9 @@ def _srdf_pairs():
 
 
 def test_srdf_lists_exactly_the_designed_contacts(robot):
-    """Jointed neighbours, the two links a universal-joint cross connects, the two sides
-    of each cut spherical joint, and U3's cross with the roll drive: derived here from the
-    URDF's tree and the closures sidecar."""
+    """Jointed neighbours, the two sides of each cut spherical joint, and U3's housing
+    with the roll drive: derived here from the URDF's tree and the closures sidecar. The
+    bodies behind a universal joint are checked against the plate the joint sits on."""
     solid = {n for n, link in robot.link_map.items() if link.collisions}
     parent = {j.child: j.parent for j in robot.joint_map.values()}
 
@@ -59,8 +59,6 @@ def test_srdf_lists_exactly_the_designed_contacts(robot):
     for j in robot.joint_map.values():
         if j.type != "fixed" and j.parent in solid and j.child in solid:
             expected.add(tuple(sorted((j.parent, j.child))))
-            if j.parent.endswith("_cross"):  # a universal joint: the cross's two yokes
-                expected.add(tuple(sorted((parent[j.parent], j.child))))
     expected.add(("base_2", "platform_1"))  # one rigid body (fixed joint)
     for c in load_closures().closures:
         expected.add(tuple(sorted((body(c.frame1), body(c.frame2)))))

@@ -17,9 +17,10 @@ from ..output import emit_json
 DESCRIPTION = (
     "Close the loops for the actuators (the paper's direct kinematics), "
     "then report the smallest distance between two links that may not touch "
-    "(Pinocchio and coal; the SRDF's allowed contacts excluded) and that pair, the "
-    "colliding pairs, and the margin of every passive joint to its limit (rad, or m "
-    "for theta3), spherical-joint cones included. Negative margins are violations."
+    "(Pinocchio and coal; the SRDF's allowed contacts excluded) and every pair tied at it "
+    "(within the tie tolerance it prints, sorted), the colliding pairs, and the margin "
+    "of every passive joint to its limit (rad, or m for theta3), spherical-joint cones "
+    "included. Negative margins are violations."
 )
 
 
@@ -33,7 +34,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Print the clearance and the limit margins."""
     from ...kinematics import direct_kinematics
-    from ...model.collision import clearance
+    from ...model.collision import TIE_TOLERANCE, clearance
     from ...model.robot import load
 
     params = params_from_args(args)
@@ -46,19 +47,26 @@ def run(args: argparse.Namespace) -> int:
         "actuators": a.tolist(),
         "min_distance_m": c.min_distance,
         "closest_pair": list(c.closest_pair),
+        "closest_pairs": [list(p) for p in c.closest_pairs],
+        "tie_tolerance_m": TIE_TOLERANCE,
         "colliding_pairs": [list(p) for p in c.colliding_pairs],
         "within_limits": dk.within_limits,
         "limit_margins": margins,
-        "units": {"min_distance_m": "m", "limit_margins": "rad (theta3: m)"},
+        "units": {
+            "min_distance_m": "m",
+            "tie_tolerance_m": "m",
+            "limit_margins": "rad (theta3: m)",
+        },
     }
     if args.json:
         emit_json(out)
         return 0
-    pair = " - ".join(c.closest_pair)
+    pair = ", ".join(" - ".join(p) for p in c.closest_pairs)
+    tie = f"ties within {TIE_TOLERANCE * 1e3:g} mm"
     colliding = ", ".join(" - ".join(p) for p in c.colliding_pairs) or "none"
     held = "all held" if dk.within_limits else "VIOLATED: " + ", ".join(dk.limits.violations)
     lines = [
-        f"smallest distance between links: {c.min_distance * 1e3:.2f} mm ({pair})",
+        f"smallest distance between links: {c.min_distance * 1e3:.2f} mm ({pair}; {tie})",
         f"colliding pairs: {colliding}",
         f"joint limits: {held}",
         "margins to the limits (angles smallest first):",

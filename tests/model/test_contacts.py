@@ -1,0 +1,105 @@
+"""The SRDF lists only contacts that happen: every disabled pair touches somewhere within
+the joint limits, by coal through Pinocchio (``pin.computeDistances`` on every pair of
+links) and by the batch distances; the bodies behind the universal joints are checked."""
+
+import math
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from dpra_pin.errors import InputError
+from dpra_pin.kinematics import leg_joints_batch
+from dpra_pin.model.collision import GJK_TOLERANCE, BatchCollision, link_pairs
+from dpra_pin.model.description import srdf_string
+from dpra_pin.workspace.sampling import sample_central_joints
+
+
+def _disabled():
+    root = ET.fromstring(srdf_string())
+    return sorted(
+        tuple(sorted((e.get("link1"), e.get("link2")))) for e in root.iter("disable_collisions")
+    )
+
+
+def _coal_all_pairs(dm, q):
+    """Per link pair (every pair, the disabled ones too), the distance at each of ``q``."""
+    gm = dm.collision_model.copy()
+    gm.removeAllCollisionPairs()
+    objs = gm.geometryObjects
+    # every pair of geometries on two links, rigidly joined ones too (base_2, platform_1)
+    for i in range(len(objs)):
+        for j in range(i + 1, len(objs)):
+            if objs[i].parentFrame != objs[j].parentFrame:
+                gm.addCollisionPair(pin.CollisionPair(i, j))
+    gd = pin.GeometryData(gm)
+    for request in gd.distanceRequests:
+        request.gjk_tolerance = GJK_TOLERANCE
+    data = dm.model.createData()
+    names = [dm.model.frames[o.parentFrame].name for o in gm.geometryObjects]
+    keys = [tuple(sorted((names[cp.first], names[cp.second]))) for cp in gm.collisionPairs]
+    out = {k: np.full(len(q), math.inf) for k in keys}
+    for n in range(len(q)):
+        pin.computeDistances(dm.model, data, gm, gd, q[n])
+        for k, r in zip(keys, gd.distanceResults, strict=True):
+            out[k][n] = min(out[k][n], r.min_distance)
+    return out
+
+
+def _survey(dm, params, n, seed):
+    theta = sample_central_joints(params, n, np.random.default_rng(seed))
+    q = dm.configuration(theta, leg_joints_batch(params, theta))
+    disabled = _disabled()
+    batch = BatchCollision(dm, disabled).link_distances(q)
+    return disabled, batch, _coal_all_pairs(dm, q)
+
+
+def _check(disabled, batch, coal):
+    for k, pair in enumerate(disabled):
+        assert coal[pair].min() <= 0.0, pair  # it touches somewhere (coal)
+        assert batch[:, k].min() <= 0.0, pair  # and the batch path agrees
+    # the bodies behind the universal joints are enabled and apart from their plates
+    behind = [("base_1", "central_guide"), ("base_2", "platform_2")]
+    behind += [("base_1", f"leg{i}_cylinder") for i in (1, 2, 3)]
+    behind += [(f"leg{i}_cylinder", "platform_2") for i in (4, 5)]
+    for pair in behind:
+        assert pair not in disabled
+        assert coal[pair].min() > 0.0, pair
+
+
+def test_disabled_pairs_touch_quick(dm, params):
+    _check(*_survey(dm, params, 300, 5))
+
+
+@pytest.mark.slow
+def test_disabled_pairs_touch_5000(dm, params):
+    _check(*_survey(dm, params, 5000, 0))
+
+
+def test_batch_on_disabled_pairs_matches_coal(dm, params):
+    """The batch distances of the disabled pairs: equal to coal's where apart, same sign
+    where they overlap (plate pairs: a lower bound)."""
+    disabled, batch, coal = _survey(dm, params, 40, 7)
+    b = BatchCollision(dm, disabled)
+    for k, pair in enumerate(disabled):
+        ref = coal[pair]
+        if b.exact[k]:
+            apart = ref > 0
+            np.testing.assert_allclose(batch[apart, k], ref[apart], atol=1e-8)
+            np.testing.assert_array_equal(batch[:, k] <= 0, ref <= 0)
+        else:
+            assert np.all(batch[:, k] <= ref + 1e-9)
+
+
+def test_batch_default_pairs_are_the_enabled_ones(dm):
+    assert BatchCollision(dm).pairs == link_pairs(dm)
+    assert not set(link_pairs(dm)) & set(_disabled())
+
+
+@pytest.mark.parametrize(
+    "pairs", [[("base_1", "base_1")], [("base_1", "nowhere")], [], 3, [("base_1",)]]
+)
+def test_batch_pairs_refused(dm, pairs):
+    with pytest.raises(InputError):
+        BatchCollision(dm, pairs)
