@@ -3,6 +3,7 @@
 import pytest
 
 from dpra_pin.model.collision import (
+    TIE_TOLERANCE,
     clearance,
 )
 from dpra_pin.model.home import home_configuration
@@ -28,3 +29,25 @@ def test_cli_clearance(dm, capsys):
     assert out["limit_margins"]["theta2"] < 0
     assert main(["clearance", "0.941", "0.941", "0.941", "0.7", "0.7"]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_cli_clearance_reports_every_tied_pair(dm, capsys):
+    """At home legs 4 and 5 are mirror images, and Base-2 sits as far from leg 3's rod as
+    Platform-1 from theirs: the three pairs tie at the minimum (recomputed here from coal's
+    distances of every pair), all reported, sorted, in the JSON and the text."""
+    from dpra_pin.cli import main
+
+    home = home_configuration(dm).q
+    ref = clearance(dm, home)
+    low = min(ref.distances.values())
+    tied = sorted(p for p, d in ref.distances.items() if abs(d - low) <= TIE_TOLERANCE)
+    assert len(tied) >= 2  # the symmetric pair at least
+    argv = ["clearance", *(repr(float(x)) for x in dm.actuators(home))]
+    assert main([*argv, "--json"]) == 0
+    out = __import__("json").loads(capsys.readouterr().out)
+    assert [tuple(p) for p in out["closest_pairs"]] == tied
+    assert tuple(out["closest_pair"]) == tied[0]
+    assert out["tie_tolerance_m"] == TIE_TOLERANCE
+    assert main(argv) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert ", ".join(" - ".join(p) for p in tied) in first and "mm" in first
