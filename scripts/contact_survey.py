@@ -19,8 +19,47 @@ import math
 import sys
 import xml.etree.ElementTree as ET
 
+SEARCH_STARTS = 30  # the closest samples of a pair the local search starts from
+SEARCH_ROUNDS = 300  # perturbations of every start; the step shrinks 0.3x every 100
 
-def survey(n: int, seed: int) -> dict:
+
+def local_search(dm, theta, pair: tuple[str, str], seed: int) -> tuple[float, list[float]]:
+    """Smallest distance of ``pair`` near the samples ``theta`` (n, 6), within the limits.
+
+    A random search from the :data:`SEARCH_STARTS` closest samples: each start takes a
+    normal step in theta (0.02 rad, 0.4 mm on theta3, shrinking), kept when it stays
+    within every joint limit and brings the pair closer (batch distances, checked against
+    coal in tests/model/test_contacts.py). An upper bound of the true minimum.
+    """
+    import numpy as np
+
+    from dpra_pin.kinematics import leg_joints_batch
+    from dpra_pin.kinematics.limits import compute_within_limits
+    from dpra_pin.model.collision import BatchCollision
+
+    p = dm.params
+    b = BatchCollision(dm, [pair])
+    d = b.link_distances(dm.configuration(theta, leg_joints_batch(p, theta)))[:, 0]
+    best = np.argsort(d)[:SEARCH_STARTS]
+    cur, dcur = theta[best].copy(), d[best].copy()
+    rng = np.random.default_rng(seed)
+    step = 0.02 * np.array([1.0, 1.0, 0.02, 1.0, 1.0, 1.0])
+    for it in range(SEARCH_ROUNDS):
+        cand = cur + rng.normal(size=cur.shape) * step
+        legs = leg_joints_batch(p, cand)
+        ok = compute_within_limits(p, cand, legs)
+        dc = np.full(len(cand), np.inf)
+        if ok.any():
+            dc[ok] = b.link_distances(dm.configuration(cand[ok], legs[ok]))[:, 0]
+        better = dc < dcur
+        cur[better], dcur[better] = cand[better], dc[better]
+        if it % 100 == 99:
+            step = step * 0.3
+    k = int(np.argmin(dcur))
+    return float(dcur[k]), cur[k].tolist()
+
+
+def survey(n: int, seed: int, search: int = 0) -> dict:
     import numpy as np
     import pinocchio as pin
 
@@ -78,6 +117,10 @@ def survey(n: int, seed: int) -> dict:
     E = D[:, enabled_cols]
     best = float(E.min())
     n_best, k_best = np.unravel_index(int(np.argmin(E)), E.shape)
+    closest = sorted(out_enabled.items(), key=lambda kv: kv[1]["min_m"])[:12]
+    for name, row in closest[:search]:
+        pair = tuple(name.split(" - "))
+        row["searched_min_m"], row["searched_theta"] = local_search(dm, theta, pair, seed)
     return {
         "samples": n,
         "seed": seed,
@@ -87,7 +130,7 @@ def survey(n: int, seed: int) -> dict:
         "smallest_clearance_pair": " - ".join(pairs[enabled_cols[k_best]]),
         "smallest_clearance_theta": theta[n_best].tolist(),
         "colliding_samples": int(np.sum(E.min(axis=1) <= 0.0)),
-        "enabled_closest": dict(sorted(out_enabled.items(), key=lambda kv: kv[1]["min_m"])[:12]),
+        "enabled_closest": dict(closest),
     }
 
 
@@ -99,9 +142,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("-n", type=int, default=5000, help="configurations (default 5000)")
     ap.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    ap.add_argument(
+        "--search", type=int, default=0, help="local search on the N closest enabled pairs"
+    )
     ap.add_argument("--json", action="store_true", help="machine-readable output")
     args = ap.parse_args(argv)
-    r = survey(args.n, args.seed)
+    r = survey(args.n, args.seed, args.search)
     if args.json:
         sys.stdout.write(json.dumps(r, indent=2) + "\n")
         return 0
@@ -115,7 +161,9 @@ def main(argv: list[str] | None = None) -> int:
         f" ({r['smallest_clearance_pair']}); colliding samples: {r['colliding_samples']}"
     )
     for name, v in r["enabled_closest"].items():
-        _out(f"  {name:<36}{v['min_m'] * 1e3:9.2f} mm")
+        found = v.get("searched_min_m")
+        more = "" if found is None else f"   local search {found * 1e3:.2f} mm"
+        _out(f"  {name:<36}{v['min_m'] * 1e3:9.2f} mm{more}")
     return 0
 
 

@@ -69,7 +69,7 @@ visual_cylinder_length: 0.500   # length of each leg cylinder, from its universa
 spherical_housing_radius: 0.025 # housing of each spherical joint, at its anchor
 ujoint_housing_radius: 0.027    # housing of each leg universal joint: a capsule from its first axis to its second
 leg_cylinder_start: 0.055       # leg cylinder capsule starts this far beyond the u2 axis (its yoke spans the gap)
-central_guide_start: 0.070      # central guide capsule starts this far beyond the theta2 axis
+central_guide_start: 0.075      # central guide capsule starts this far beyond the theta2 axis
 central_guide_length: 0.650     # guide of the central prismatic joint, from U1 up
 central_rod_length: 0.600       # Platform-1's sliding rod, from O3 down into the guide
 
