@@ -63,6 +63,9 @@ def test_override_and_user_file(tmp_path):
         ({"central_rod_length": 0.3}, "central_rod_length", "stay in its guide"),
         ({"central_rod_length": 0.75}, "central_rod_length", "central universal joint"),
         ({"theta3_min": 0.1, "theta3_max": 0.2}, "central_guide_length", "below Platform-1"),
+        ({"leg_cylinder_start": 0.5}, "leg_cylinder_start", "no length"),
+        ({"central_guide_start": 0.65}, "central_guide_start", "no length"),
+        ({"ujoint_housing_radius": 0.0}, "ujoint_housing_radius", "[0.001, 10]"),
     ],
 )
 def test_bad_parameters_are_named(overrides, name, words):
