@@ -74,8 +74,11 @@
   </link>
 
   <!-- Central axis, first part: universal joint U1 (theta1 about x0, offset cp,
-       theta2 about the moving y) and the prismatic joint theta3 to O3 (Eq. 7). The
-       guide rises from U1; Platform-1's sliding rod stays in it over all of theta3. -->
+       theta2 about the moving y) and the prismatic joint theta3 to O3 (Eq. 7). U1's
+       cross is its housing, a capsule from the theta1 axis to the theta2 axis; the guide
+       rises from central_guide_start beyond the theta2 axis (so that Base-1 and the guide
+       are checked against each other, docs/geometry.md section 8); Platform-1's sliding
+       rod stays in it over all of theta3. -->
   <joint name="theta1" type="revolute">
     <parent link="base_1"/>
     <child link="central_u1_cross"/>
@@ -132,8 +135,8 @@
       xyz="${p1x3} ${p1y3} ${p.leg3_platform_dz}"/>
 
   <!-- Base-2, frame {2} at O2 = O3 + h2 z3, rigid with Platform-1: a plate with the
-       housings of the spherical joints of legs 4-5, and the central post to O4 (it ends
-       one cross radius below O4). -->
+       housings of the spherical joints of legs 4-5, and the central post towards O4 (its
+       end sphere reaches cp / 2 into U3's housing, its yoke). -->
   <joint name="base_2_joint" type="fixed">
     <parent link="platform_1"/>
     <child link="base_2"/>
@@ -158,7 +161,8 @@
 
   <!-- Central axis, second part: universal joint U3 at O4 (theta4 about y2, offset cp,
        theta5 about the moving x) to Platform-2 {5} (Eq. 14), then the roll theta6, whose
-       effort and velocity are the drive limits (T ratio eta, w / ratio). -->
+       effort and velocity are the drive limits (T ratio eta, w / ratio). U3's cross is
+       its housing, a capsule from the theta4 axis to the theta5 axis (O5). -->
   <joint name="theta4" type="revolute">
     <parent link="base_2"/>
     <child link="central_u3_cross"/>
@@ -192,7 +196,7 @@
         effort="${p.roll_motor_rated_torque * p.worm_ratio * p.worm_efficiency}"
         velocity="${p.roll_motor_rated_speed / p.worm_ratio}"/>
   </joint>
-  <!-- The roll drive and tool holder, from the top face of Platform-2 to the tool point. -->
+  <!-- The roll drive and tool holder, from O5 (seated in Platform-2) to the tool point. -->
   <link name="tool_flange">
     <xacro:cylinder_inertial mass="${p.mass_tool}" radius="${r_rod * 2}"
         length="${p.d6 + t}" z="${p.d6 / 2}"/>

@@ -89,11 +89,12 @@
        to the tip, is the reading plus offset (leg{i}_offset, docs/calibration.md): the
        joint's origin lies offset along its axis. The cross is the universal joint's
        housing, a capsule from the u1 axis to the u2 axis (ujoint_housing_radius); the
-       cylinder is a capsule from leg_cylinder_start beyond the u2 axis (its yoke, inside
-       the housing's reach, is not modelled), so that it is checked against the plate
-       (docs/geometry.md, section 8); the rod a capsule from the tip back by L_min + offset - visual_leg_radius -
-       visual_rod_radius, so that it never reaches the cross. effort and velocity of the
-       prismatic joint: the drive limits at the motor's rated torque and speed
+       cylinder a capsule from leg_cylinder_start beyond the u2 axis (its yoke, within the
+       housing's reach, is not modelled apart), so that it is checked against the plate
+       (docs/geometry.md, section 8); the rod a capsule from the tip back by L_min +
+       offset - visual_leg_radius - visual_rod_radius, so that it stops short of the
+       housing (by visual_leg_radius - ujoint_housing_radius at L_min). effort and
+       velocity of the prismatic joint: the drive limits at the motor's rated torque and speed
        (2 pi eta T / lead, w lead / (2 pi)). -->
   <xacro:macro name="leg" params="i parent xyz sign lower upper offset material">
     <joint name="leg${i}_u1" type="revolute">
