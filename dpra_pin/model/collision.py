@@ -2,12 +2,14 @@
 
 The collision geometry is the URDF's (``<collision>`` elements, sized by the parameters
 of ``dpra.yaml``): plates and discs are solid cylinders, the leg cylinders and rods, the
-central guide, Platform-1's sliding rod and the central post are capsules (a cylinder
-with a sphere at each end), the universal-joint crosses and the spherical-joint housings
-are spheres. The allowed contacts (jointed neighbours, the two sides of each cut
-spherical joint) are the SRDF's ``disable_collisions``; :func:`dpra_pin.model.robot.load`
-removes them from the collision pairs. Every other pair of links must keep a positive
-distance.
+central guide, Platform-1's sliding rod, the central post and the universal-joint
+housings (each cross, from its first axis to its second) are capsules (a cylinder with a
+sphere at each end), the spherical-joint housings are spheres. The allowed contacts
+(pairs that do touch within the limits: jointed neighbours, U3's housing with the roll
+drive, the two sides of each cut spherical joint; docs/geometry.md, section 8) are the
+SRDF's ``disable_collisions``; :func:`dpra_pin.model.robot.load` removes them from the
+collision pairs. Every other pair of links, the bodies behind the universal joints
+against the plates included, must keep a positive distance.
 
 * :func:`clearance` asks Pinocchio and coal (``pin.computeDistances``) for the distance
   of every enabled pair at one configuration: the reference.
