@@ -103,3 +103,29 @@ def test_batch_default_pairs_are_the_enabled_ones(dm):
 def test_batch_pairs_refused(dm, pairs):
     with pytest.raises(InputError):
         BatchCollision(dm, pairs)
+
+
+def test_housing_gaps_are_the_formulas(dm, params):
+    """On the open tree (no loop to close), coal's distances at the housing: a leg
+    cylinder overlaps its housing by ujoint_housing_radius + visual_leg_radius -
+    leg_cylinder_start, the central guide U1's by 2 visual_post_radius -
+    central_guide_start, and a rod at L_min stops visual_leg_radius -
+    ujoint_housing_radius short of its housing, whatever the universal-joint angles."""
+    p = params
+    rng = np.random.default_rng(11)
+    lim = 0.9 * p.leg_u_limit
+    for _ in range(5):
+        q = np.zeros(dm.model.nq)
+        q[dm.central_idx[:2]] = rng.uniform(-lim, lim, 2)
+        q[dm.central_idx[2]] = p.theta3_min
+        for i, (u1, u2, s) in enumerate(dm.leg_idx):
+            q[u1], q[u2] = rng.uniform(-lim, lim, 2)
+            q[s] = p.L13_min if i < 3 else p.L45_min
+        d = {k: v[0] for k, v in _coal_all_pairs(dm, q[None]).items()}
+        r_h, r_leg, r_post = p.ujoint_housing_radius, p.visual_leg_radius, p.visual_post_radius
+        for i in range(1, 6):
+            overlap = r_h + r_leg - p.leg_cylinder_start
+            assert d[(f"leg{i}_cross", f"leg{i}_cylinder")] == pytest.approx(-overlap, abs=1e-7)
+            assert d[(f"leg{i}_cross", f"leg{i}_rod")] == pytest.approx(r_leg - r_h, abs=1e-7)
+        overlap = 2 * r_post - p.central_guide_start
+        assert d[("central_guide", "central_u1_cross")] == pytest.approx(-overlap, abs=1e-7)
