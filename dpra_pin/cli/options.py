@@ -15,13 +15,14 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from ..errors import InputError
-from ..files import check_path_text
+from ..files import check_output_file, check_path_text
 from ..params import ACTUATOR_NAMES, Params, load_params, parse_overrides
 from ..validation import MAX_SEED, check_actuators, int_from_text
 
@@ -32,6 +33,8 @@ __all__ = [
     "add_load_options",
     "add_numbers",
     "add_params_options",
+    "add_table_options",
+    "check_table_args",
     "count",
     "get_numbers",
     "number",
@@ -195,7 +198,11 @@ def params_from_args(args: argparse.Namespace) -> Params:
 
 
 def add_numbers(
-    parser: argparse.ArgumentParser, names: Sequence[str], help: str | Sequence[str]
+    parser: argparse.ArgumentParser,
+    names: Sequence[str],
+    help: str | Sequence[str],
+    *,
+    optional: bool = False,
 ) -> None:
     """Add one float positional per name (so a missing one is named in the error).
 
@@ -203,11 +210,67 @@ def add_numbers(
         parser: The subcommand's parser.
         names: The positionals' names (their metavar is the name in capitals).
         help: One help text for each name, or one text shown once for all of them.
+        optional: The positionals may be left out (``--csv`` instead); then
+            :func:`check_table_args` names the missing ones.
     """
     helps = [help] * len(names) if isinstance(help, str) else list(help)
+    extra = {"nargs": "?", "default": None} if optional else {}
     for k, name in enumerate(names):
         text = helps[k] if not isinstance(help, str) or k == 0 else argparse.SUPPRESS
-        parser.add_argument(name, type=number, metavar=name.upper(), help=text)
+        parser.add_argument(name, type=number, metavar=name.upper(), help=text, **extra)
+
+
+def add_table_options(parser: argparse.ArgumentParser, columns: str) -> None:
+    """Add ``--csv IN`` and ``-o OUT``: the command over every row of a CSV file."""
+    group = parser.add_argument_group("batch over a CSV file")
+    group.add_argument(
+        "--csv",
+        type=path("--csv"),
+        metavar="IN",
+        help=f"solve every row of IN (columns {columns}, by a header or in this order) "
+        "instead of the positionals; needs -o",
+    )
+    group.add_argument(
+        "-o",
+        "--output",
+        type=path("-o"),
+        metavar="OUT",
+        help="the CSV file written with --csv (atomically; 'wrote OUT' on stderr)",
+    )
+
+
+def check_table_args(args: argparse.Namespace, names: Sequence[str]) -> bool:
+    """Whether the command runs over a table (``--csv``), after checking that the
+    positionals and ``--csv``/``-o`` agree (and that OUT can be written).
+
+    Raises:
+        InputError: Positionals with ``--csv``, ``--csv`` without ``-o`` or ``-o``
+            without ``--csv``, missing positionals, or an OUT that cannot be written.
+    """
+    given = [n for n in names if getattr(args, n) is not None]
+    if args.csv is None:
+        if args.output is not None:
+            raise InputError("-o", args.output, "is the output of --csv: give --csv IN too")
+        if len(given) < len(names):
+            missing = ", ".join(n.upper() for n in names if getattr(args, n) is None)
+            raise InputError(
+                "arguments",
+                None,
+                f"the following arguments are required: {missing} (or --csv IN -o OUT)",
+            )
+        return False
+    if given:
+        raise InputError("--csv", args.csv, "takes no positional values: the rows come from IN")
+    if args.output is None:
+        raise InputError("--csv", args.csv, "needs -o OUT, the CSV file to write")
+    out = check_output_file(args.output, "-o")
+    try:
+        same = os.path.samefile(args.csv, out)
+    except OSError:
+        same = False
+    if same:
+        raise InputError("-o", args.output, "is the input file: give another OUT")
+    return True
 
 
 def get_numbers(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
@@ -219,16 +282,17 @@ _ACTUATOR_HELP = "leg lengths L1..L5 (m), roll theta6 (rad)"
 _ACTUATOR_HELPS = [f"length of leg {i} (m)" for i in range(1, 6)] + ["roll theta6 (rad)"]
 
 
-def add_actuators(parser, option: str | None = None) -> None:
+def add_actuators(parser, option: str | None = None, *, optional: bool = False) -> None:
     """Add the six actuator values ``L1..L5 (m), theta6 (rad)``.
 
     Args:
         parser: A parser or an argument group.
         option: ``None``: six positionals (each named in a usage error); else an
             optional flag (e.g. ``"--actuators"``) taking the six values.
+        optional: The positionals may be left out (:func:`add_numbers`).
     """
     if option is None:
-        add_numbers(parser, ACTUATOR_NAMES, _ACTUATOR_HELPS)
+        add_numbers(parser, ACTUATOR_NAMES, _ACTUATOR_HELPS, optional=optional)
     else:
         parser.add_argument(
             option,

@@ -10,7 +10,7 @@ from collections.abc import Iterable, Sequence
 
 from ..errors import NumericalError
 
-__all__ = ["emit_json", "joint_lines", "report_written"]
+__all__ = ["emit_json", "finish_table", "joint_lines", "report_written"]
 
 #: The coordinates that are lengths (m), printed with mm beside; the others are angles.
 _LENGTHS = ("theta3", "L1", "L2", "L3", "L4", "L5")
@@ -64,3 +64,32 @@ def report_written(paths: Iterable[object]) -> None:
     """``wrote FILE`` on stderr for each file written."""
     for path in paths:
         sys.stderr.write(f"wrote {path}\n")
+
+
+def finish_table(args, table, *extra: str) -> int:
+    """Write a :class:`~dpra_pin.kinematics.tables.KinematicsTable` to ``args.output``,
+    say ``wrote OUT`` and print a summary (JSON with ``--json``): the rows, how many are
+    within the joint limits, and the largest of each ``extra`` integer column."""
+    from ..kinematics.tables import write_table
+
+    path = write_table(table, args.output)
+    ok = table.columns["within_limits"]
+    out = {
+        "input": str(args.csv),
+        "output": str(path),
+        "rows": table.rows,
+        "within_limits": int(ok.sum()),
+        "outside_limits_rows": int(table.rows - ok.sum()),
+        "columns": list(table.columns),
+    }
+    for name in extra:
+        out[f"max_{name}"] = int(table.columns[name].max())
+    report_written([path])
+    if args.json:
+        emit_json(out)
+        return 0
+    text = f"{out['rows']} rows solved; {out['within_limits']} within the joint limits"
+    for name in extra:
+        text += f"; at most {out[f'max_{name}']} {name}"
+    sys.stdout.write(text + "\n")
+    return 0

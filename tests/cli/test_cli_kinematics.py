@@ -31,6 +31,7 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
         "iterations",
         "residual",
         "method",
+        "solver",
         "within_limits",
         "limit_violations",
         "iterations_per_mechanism",
@@ -51,7 +52,7 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
     np.testing.assert_allclose(pin.rpy.rpyToMatrix(np.array(out["rpy"])), R, atol=1e-10)
     np.testing.assert_allclose(out["central_joints"], th, atol=1e-9)
     assert out["residual"] < 1e-12 and out["iterations"] > 0
-    assert out["method"].startswith(method)
+    assert out["method"] == method
 
 
 @pytest.mark.parametrize("method", ["paper", "pinocchio"])

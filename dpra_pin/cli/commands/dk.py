@@ -8,42 +8,61 @@ import sys
 import numpy as np
 import pinocchio as pin
 
+from ...errors import InputError
 from ...kinematics import CENTRAL_JOINTS, direct_kinematics, joint_values, leg_lengths
-from ..options import actuators_from_args, add_actuators, add_params_options, params_from_args
-from ..output import emit_json, joint_lines
+from ...params import ACTUATOR_NAMES
+from ..options import (
+    actuators_from_args,
+    add_actuators,
+    add_params_options,
+    add_table_options,
+    check_table_args,
+    params_from_args,
+)
+from ..output import emit_json, finish_table, joint_lines
+from ..progress import ProgressBar
 
 DESCRIPTION = (
     "Tool pose (frame {6}: position of O6 in m, rotation, roll-pitch-yaw in "
     "rad with Pinocchio's convention R = Rz(yaw) Ry(pitch) Rx(roll)) from the "
     "actuators, by the paper's method (constant-Jacobian Newton on the GC equations, "
-    "Eq. 18) or by Pinocchio's closed-loop solve, with the central joints and (in "
-    "--json) all 21 joints by name. The residual is the largest leg-length (paper) or "
-    "tip-to-anchor (Pinocchio) error, m; the iterations are those of both mechanisms. "
-    "A warning on stderr when the solution breaks a joint limit."
+    "Eq. 18), full Newton on the same equations, or Pinocchio's closed-loop solve, with "
+    "the central joints and (in --json) all 21 joints by name. The result's method is "
+    "the --method value; its solver the path taken (e.g. constant-jacobian, newton "
+    "(warm), newton-line-search). The residual is the largest leg-length (paper, newton) "
+    "or tip-to-anchor (pinocchio) error, m; the iterations are those of both mechanisms. "
+    "A warning on stderr when the solution breaks a joint limit. With --csv IN -o OUT: "
+    "one row per line of IN (columns L1..L5,theta6, m and rad), solved in a batch; OUT "
+    "holds the inputs and x,y,z,roll,pitch,yaw (m, rad), within_limits (1/0), "
+    "iterations."
 )
+
+#: The ``--method`` values; the result's ``method`` is one of them.
+METHODS = ("paper", "newton", "pinocchio")
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra dk``."""
-    add_actuators(parser)
+    add_actuators(parser, optional=True)
     parser.add_argument(
         "--method",
-        choices=("paper", "pinocchio"),
+        choices=METHODS,
         default="paper",
-        help="the paper's direct kinematics or Pinocchio's closed-loop Newton",
+        help="paper: the paper's constant-Jacobian Newton (Eq. 18); newton: full Newton "
+        "on the same equations; pinocchio: Pinocchio's closed-loop solve",
     )
+    add_table_options(parser, "L1..L5,theta6")
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
 
 
-def _paper(params, a: np.ndarray) -> tuple:
-    res = direct_kinematics(params, a)
+def _gc(params, a: np.ndarray, method: str) -> tuple:
+    res = direct_kinematics(params, a, method=method)
     central = res.central_joints
     residual = float(np.abs(leg_lengths(params, central) - res.actuators[:5]).max())
     joints = joint_values(central, res.leg_joints)
     per_mechanism = list(res.iterations)
-    label = f"paper ({res.method})"
-    return res.pose, central, res.limits, joints, per_mechanism, residual, label
+    return res.pose, central, res.limits, joints, per_mechanism, residual, res.method
 
 
 def _pinocchio(params, a: np.ndarray) -> tuple:
@@ -63,9 +82,9 @@ def _pinocchio(params, a: np.ndarray) -> tuple:
 
 
 def solve_dk(params, a: np.ndarray, method: str) -> dict:
-    """The JSON-ready direct kinematics by either method."""
-    solve = _paper if method == "paper" else _pinocchio
-    pose, central, limits, joints, iterations, residual, label = solve(params, a)
+    """The JSON-ready direct kinematics by one of :data:`METHODS`."""
+    solved = _pinocchio(params, a) if method == "pinocchio" else _gc(params, a, method)
+    pose, central, limits, joints, iterations, residual, solver = solved
     per_mechanism = iterations if isinstance(iterations, list) else None
     return {
         "position": pose.translation.tolist(),
@@ -75,7 +94,8 @@ def solve_dk(params, a: np.ndarray, method: str) -> dict:
         "actuators": np.asarray(a, dtype=float).tolist(),
         "iterations": int(sum(per_mechanism)) if per_mechanism else int(iterations),
         "residual": residual,
-        "method": label,
+        "method": method,
+        "solver": solver,
         "within_limits": limits.within_limits,
         "limit_violations": list(limits.violations),
         "iterations_per_mechanism": per_mechanism,
@@ -87,13 +107,29 @@ def solve_dk(params, a: np.ndarray, method: str) -> dict:
             "actuators": "m (theta6: rad)",
             "residual": "m",
             "joints": "rad (prismatic joints: m)",
-            "iterations": "total; iterations_per_mechanism: legs 1-3, legs 4-5 (paper only)",
+            "iterations": "total; iterations_per_mechanism: legs 1-3, legs 4-5 (paper, newton)",
         },
     }
 
 
+def _run_table(args: argparse.Namespace) -> int:
+    """``--csv IN -o OUT``: the direct kinematics of every row, written to OUT."""
+    from ...kinematics.tables import read_table, solve_dk_table
+
+    if args.method == "pinocchio":
+        raise InputError("--method", args.method, "--csv takes --method paper or newton")
+    params = params_from_args(args)
+    what = f"CSV {args.csv}"
+    A, lines = read_table(args.csv, ACTUATOR_NAMES)
+    with ProgressBar("dpra dk --csv", enabled=not args.json) as bar:
+        table = solve_dk_table(params, A, lines, method=args.method, what=what, progress=bar)
+    return finish_table(args, table, "iterations")
+
+
 def run(args: argparse.Namespace) -> int:
     """Print the tool pose for the actuators."""
+    if check_table_args(args, ACTUATOR_NAMES):
+        return _run_table(args)
     params = params_from_args(args)
     out = solve_dk(params, actuators_from_args(args, params), args.method)
     if not out["within_limits"]:
@@ -119,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
         "central joints:",
         *joint_lines(CENTRAL_JOINTS, out["central_joints"]),
         f"iterations: {out['iterations']}   residual: {out['residual']:.3g} m   "
-        f"method: {out['method']}",
+        f"method: {out['method']} ({out['solver']})",
         f"within the joint limits: {'yes' if out['within_limits'] else 'NO'}",
     ]
     sys.stdout.write("\n".join(lines) + "\n")
