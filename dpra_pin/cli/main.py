@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import math
 import os
 import signal
 import sys
@@ -40,19 +41,33 @@ __all__ = ["build_parser", "main"]
 
 
 class _HelpFormatter(argparse.HelpFormatter):
-    """Help with the default of every option that has one (unless its text gives it)."""
+    """Help with the default of every option that has one, printed once: appended as
+    ``(default: X)`` unless the text already gives it; numbers in ``%g`` form, angles
+    (metavar ``RAD``) in rad with degrees beside."""
 
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
         default = action.default
         if (
             "default" in text
-            or default in (None, False, argparse.SUPPRESS)
+            or default is None
+            or default is False
+            or default is argparse.SUPPRESS
             or default == []
             or action.option_strings == []
         ):
             return text
-        return f"{text} (default: %(default)s)"
+        return f"{text} (default: {_default_text(action).replace('%', '%%')})"
+
+
+def _default_text(action: argparse.Action) -> str:
+    """An option's default as its help shows it."""
+    default = action.default
+    if isinstance(default, float):
+        if action.metavar == "RAD":
+            return f"{default:.6g} rad = {math.degrees(default):.6g} deg"
+        return f"{default:.6g}"
+    return str(default)
 
 
 class _StoreOnce(argparse.Action):

@@ -45,22 +45,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help="N random designs within the ranges",
     )
-    parser.add_argument(
-        "--seed", type=seed, default=0, help="seed of the sample and of the points (0)"
-    )
+    parser.add_argument("--seed", type=seed, default=0, help="seed of the sample and of the points")
     parser.add_argument(
         "--step",
         type=real(MIN_STEP, 0.25, unit="m"),
         default=0.02,
         metavar="M",
-        help="voxel edge (m), default 0.02",
+        help="voxel edge (m)",
     )
     parser.add_argument(
         "--angle-step",
         type=real(math.radians(0.01), math.radians(10.0), unit="rad"),
         default=math.radians(0.5),
         metavar="RAD",
-        help="pixel edge of the orientational grid (rad), 0.5 deg",
+        help="pixel edge of the orientational grid (rad)",
     )
     parser.add_argument(
         "--no-interference",
@@ -72,7 +70,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         type=count(1, MAX_POINTS),
         default=200,
         metavar="N",
-        help="workspace points per design for cond(J) and the torques (200)",
+        help="workspace points per design for cond(J) and the torques",
     )
     parser.add_argument(
         "-o",
@@ -80,7 +78,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         type=path("-o"),
         default="sweep.csv",
         metavar="FILE",
-        help="the table (sweep.csv)",
+        help="the table (CSV)",
     )
     parser.add_argument(
         "--plots",
@@ -115,7 +113,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         type=real(0.0, 3600.0, low_open=True, unit="s"),
         default=10.0,
         metavar="S",
-        help="seconds to wait for the scheduler and its first worker (10)",
+        help="seconds to wait for the scheduler and its first worker",
     )
     parser.add_argument(
         "--bench",
@@ -128,7 +126,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         type=count(1, 1000),
         default=3,
         metavar="N",
-        help="--bench: runs per figure (3)",
+        help="--bench: runs per figure",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
