@@ -95,6 +95,9 @@ def write_trajectory_csv(
     buffer = io.StringIO(newline="")
     writer = csv.writer(buffer)
     extra = dict(columns or {})
+    clash = [n for n in extra if n in ("t", *ACTUATOR_NAMES)]
+    if clash:
+        raise InputError("columns", clash, "names the time or an actuator: each column once")
     writer.writerow(["t", *ACTUATOR_NAMES, *extra])
     columns_in = [real_array(c, f"column {k}", "N numbers") for k, c in extra.items()]
     if any(c.shape != t.shape or not np.all(np.isfinite(c)) for c in columns_in):

@@ -284,8 +284,10 @@ class SimulationResult:
         """The tool pose and every joint at each t_k, as named columns (SI).
 
         ``x, y, z`` of O6 (m), ``roll, pitch, yaw`` of R6 (rad; Pinocchio's
-        ``R = Rz(yaw) Ry(pitch) Rx(roll)``), then the 21 joints of the open tree by their
+        ``R = Rz(yaw) Ry(pitch) Rx(roll)``), then the joints of the open tree by their
         URDF names (rad, m for the prismatic joints): what drives the URDF elsewhere.
+        The roll joint ``theta6`` is the roll actuator itself: its column is the
+        actuators' ``theta6`` (one column per name), so the other 20 joints follow here.
         """
         th = self.central_joints
         legs = leg_joints_batch(self.params, th)
@@ -293,7 +295,7 @@ class SimulationResult:
         rpy = np.array([pin.rpy.matrixToRpy(R) for R in R6])
         cols = dict(zip(("x", "y", "z"), self.positions.T, strict=True))
         cols |= dict(zip(("roll", "pitch", "yaw"), rpy.T, strict=True))
-        cols |= {name: th[:, k] for k, name in enumerate(CENTRAL_JOINTS)}
+        cols |= {n: th[:, k] for k, n in enumerate(CENTRAL_JOINTS) if n not in ACTUATOR_NAMES}
         for i, names in enumerate(LEG_JOINTS):
             cols |= {name: legs[:, i, j] for j, name in enumerate(names)}
         return cols
@@ -411,7 +413,8 @@ def simulate(
 
 def write_csv(result: SimulationResult, path: str | Path) -> Path:
     """Write the trajectory as CSV: ``t,L1,L2,L3,L4,L5,theta6`` (s, m, rad), then the
-    tool pose and the 21 joints (:meth:`SimulationResult.joint_columns`).
+    tool pose and the other 20 joints (:meth:`SimulationResult.joint_columns`; each
+    column name once, the roll joint being the actuator ``theta6``).
 
     ``dpra view --animate FILE`` plays it (:mod:`dpra_pin.control.trajectory`).
     """

@@ -122,7 +122,13 @@ def test_csv_round_trip(full_1ms, tmp_path, dm, params):
     rows = list(csv.reader(f.open()))
     assert rows[0][:7] == ["t", "L1", "L2", "L3", "L4", "L5", "theta6"]
     assert rows[0][7:13] == ["x", "y", "z", "roll", "pitch", "yaw"]
-    assert set(rows[0][13:]) == set(dm.joint_names)
+    assert len(set(rows[0])) == len(rows[0])  # each name once
+    # the roll joint theta6 is the roll actuator's column: the other 20 follow
+    assert set(rows[0][13:]) == set(dm.joint_names) - {"theta6"}
+    np.testing.assert_array_equal(
+        data_theta6 := np.array(rows[1:], dtype=float)[:, 6], full_1ms.central_joints[:, 5]
+    )
+    assert data_theta6.size == len(full_1ms.times)
     data = np.array(rows[1:], dtype=float)
     np.testing.assert_array_equal(data[:, 1:7], full_1ms.actuators)
     np.testing.assert_array_equal(data[:, 0], full_1ms.times)

@@ -66,7 +66,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
         type=path("--csv"),
         metavar="FILE",
         help="write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
-        "yaw and the 21 joints by name (s, m, rad); 'dpra view --animate FILE' plays it",
+        "yaw and the other 20 joints by name (s, m, rad; the roll joint is the actuator "
+        "theta6: each name once); 'dpra view --animate FILE' plays it",
     )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
