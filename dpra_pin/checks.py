@@ -427,6 +427,28 @@ def _figure(value: object) -> str:
     return str(value)
 
 
+def _stat_unit(key: str) -> str:
+    """The unit of a statistic of :func:`run_checks`, as the table prints it."""
+    if key == "home_actuators":
+        return " m (theta6: rad)"
+    if key.endswith("_m"):
+        return " m"
+    if "iterations" in key:
+        return " iterations"
+    if key.endswith("_rate"):
+        return " (fraction)"
+    if key.startswith("cond_"):
+        return " (condition number, 2-norm)"
+    if "error" in key:
+        return " (relative)"
+    for word, unit in (("levels", "levels"), ("points", "points"), ("samples", "samples")):
+        if word in key:
+            return f" {unit}"
+    if key.endswith(("configurations", "no_assembly")):
+        return " configurations"
+    return ""
+
+
 def format_report(report: CheckReport) -> str:
     """The human-readable table of ``dpra check``."""
     width = max(len(r.name) for r in report.rows)
@@ -441,7 +463,7 @@ def format_report(report: CheckReport) -> str:
         )
     lines.append("")
     for key, value in report.stats.items():
-        lines.append(f"  {key}: {_figure(value)}")
+        lines.append(f"  {key}: {_figure(value)}{_stat_unit(key)}")
     lines.append("")
     lines.append("all checks passed" if report.passed else "SOME CHECKS FAILED")
     return "\n".join(lines)

@@ -10,7 +10,7 @@ from collections.abc import Iterable, Sequence
 
 from ..errors import NumericalError
 
-__all__ = ["emit_json", "finish_table", "joint_lines", "report_written"]
+__all__ = ["emit_json", "finish_table", "joint_lines", "margin_text", "report_written"]
 
 #: The coordinates that are lengths (m), printed with mm beside; the others are angles.
 _LENGTHS = ("theta3", "L1", "L2", "L3", "L4", "L5")
@@ -58,6 +58,14 @@ def joint_lines(names: Sequence[str], values: Sequence[float]) -> list[str]:
         else:
             out.append(f"  {name:<7} {v: .9f} rad  ({math.degrees(v): .4f} deg)")
     return out
+
+
+def margin_text(name: str, value: float) -> str:
+    """A limit margin with its unit: ``m`` (mm beside) for ``theta3`` and the strokes
+    (``leg{i}_prismatic``), ``rad`` (degrees beside) for the angles."""
+    if name == "theta3" or name.endswith("_prismatic"):
+        return f"{value:.4g} m ({value * 1e3:.4g} mm)"
+    return f"{value:.4g} rad ({math.degrees(value):.4g} deg)"
 
 
 def report_written(paths: Iterable[object]) -> None:

@@ -34,3 +34,23 @@ def test_cli_simulate_bad_input(argv, words, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and words in err
+
+
+def test_cli_simulate_prints_each_figure_with_its_unit(params, capsys):
+    import re
+
+    from dpra_pin.control.velocity_control import simulate
+
+    assert main(["simulate", "--period", "0.005"]) == 0
+    text = capsys.readouterr().out
+    s = simulate(params, period=0.005).summary()
+    name, margin = s["min_limit_margin_joint"], s["min_limit_margin"]
+    unit = "m" if name == "theta3" or name.endswith("_prismatic") else "rad"
+    assert f"smallest margin {margin:.4g} {unit} (" in text
+    # every number on a line is followed by a unit, a % or is a count of cycles/names
+    for line in text.splitlines():
+        for m in re.finditer(r"(?<![\w.])-?\d+(?:\.\d+)?(?:e-?\d+)?(?![\w.])", line):
+            after = line[m.end() : m.end() + 6]
+            if "cycles" in line[m.end() :][:8] or (re.match(r"^\d+$", m.group()) and "L1" in line):
+                continue
+            assert re.match(r"\s?(m|mm|rad|deg|ms|s|%)\b|\s?%", after), (line, m.group())

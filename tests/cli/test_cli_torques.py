@@ -88,3 +88,9 @@ def test_cli_torques_csv_with_time_going_back(tmp_path, capsys):
     assert main(["torques", "--csv", str(bad)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "increase" in err
+
+
+def test_cli_torques_prints_the_ratings_with_their_unit(params, capsys):
+    assert main(["torques", "--points", "5"]) == 0
+    rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("L1 ")]
+    assert rows and rows[0].rstrip().endswith(f"{params.leg_motor_rated_torque:.3f} N m")

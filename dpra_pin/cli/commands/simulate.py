@@ -8,7 +8,7 @@ import sys
 from ...control.velocity_control import MAX_PERIOD, MIN_PERIOD
 from ...files import check_output_dir, check_output_file
 from ..options import add_params_options, params_from_args, path, real
-from ..output import emit_json, report_written
+from ..output import emit_json, margin_text, report_written
 from ..progress import ProgressBar
 
 _period_number = real(MIN_PERIOD, MAX_PERIOD, low_open=True, unit="s")
@@ -131,7 +131,8 @@ def run(args: argparse.Namespace) -> int:
         + ", ".join(f"{u * 100:.0f} %" for u in out["speed_use"])
         + " (L1..L5, theta6)",
         f"joint limits: {'all held' if out['within_limits'] else 'VIOLATED'}, smallest "
-        f"margin {out['min_limit_margin']:.4g} ({out['min_limit_margin_joint']})",
+        f"margin {margin_text(out['min_limit_margin_joint'], out['min_limit_margin'])} "
+        f"({out['min_limit_margin_joint']})",
     ]
     if "table" in out:
         table = [

@@ -158,7 +158,7 @@ def _table(out: dict) -> str:
         f"N m (on the tool at O6, world axes), payload {load['payload_kg']:g} kg",
         "",
         f"{'actuator':<9}{'static max |F|':>16}{'dynamic max |F|':>17}"
-        f"{'static max |T|':>16}{'dynamic max |T|':>17}{'rated':>10}",
+        f"{'static max |T|':>16}{'dynamic max |T|':>17}{'rated |T|':>14}",
     ]
     s, d = out["static"], out["dynamic"]
     for k, name in enumerate(ACTUATOR_NAMES):
@@ -167,7 +167,7 @@ def _table(out: dict) -> str:
             f"{name:<9}{s['max_actuator_forces_n'][k]:12.1f} {unit:<3}"
             f"{d['max_actuator_forces_n'][k]:13.1f} {unit:<3}"
             f"{s['max_motor_torques_nm'][k]:12.4f} N m{d['max_motor_torques_nm'][k]:13.4f} N m"
-            f"{out['rated_motor_torques_nm'][k]:8.3f}"
+            f"{out['rated_motor_torques_nm'][k]:10.3f} N m"
             + (
                 " (dynamic above rating)"
                 if d["max_motor_torques_nm"][k] > out["rated_motor_torques_nm"][k]
