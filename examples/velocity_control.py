@@ -8,7 +8,8 @@ import tempfile
 from pathlib import Path
 
 import dpra_pin
-from dpra_pin.control.velocity_control import plot_simulation, simulate, write_csv
+from dpra_pin.control.plots import plot_simulation
+from dpra_pin.control.velocity_control import simulate, write_csv
 from dpra_pin.paper import PERIODS
 
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp())

@@ -33,6 +33,7 @@ __all__ = [
     "add_load_options",
     "add_numbers",
     "add_params_options",
+    "add_path_options",
     "add_table_options",
     "check_table_args",
     "count",
@@ -40,6 +41,8 @@ __all__ = [
     "number",
     "params_from_args",
     "path",
+    "path_from_args",
+    "path_options_given",
     "real",
     "seed",
 ]
@@ -170,6 +173,89 @@ def add_load_options(
         metavar="KG",
         help=f"point mass at O6 (kg, 0 to {MAX_PAYLOAD:g}; default {payload:g})",
     )
+
+
+def add_path_options(parser: argparse.ArgumentParser, speed_help: str = "") -> None:
+    """Add the straight tool path of the velocity control: ``--start X Y Z``, ``--end X
+    Y Z``, ``--speed M_S``, ``--accel-time S`` and ``--profile trapezoid|s-curve``
+    (defaults: the paper's experiment, :class:`~dpra_pin.control.velocity_control.LinePath`).
+
+    Args:
+        parser: The subcommand's parser.
+        speed_help: More words for ``--speed``.
+    """
+    from ..control.profiles import PROFILES
+    from ..control.velocity_control import (
+        MAX_ACCEL_TIME,
+        MAX_COORDINATE,
+        MAX_SPEED,
+        MIN_ACCEL_TIME,
+        MIN_SPEED,
+    )
+    from ..paper import PATH
+
+    group = parser.add_argument_group("the straight tool path (R = I)")
+    coordinate = real(-MAX_COORDINATE, MAX_COORDINATE, unit="m")
+    start, end = (" ".join(f"{v:g}" for v in p) for p in (PATH.start, PATH.end))
+    group.add_argument(
+        "--start",
+        nargs=3,
+        type=coordinate,
+        metavar=("X", "Y", "Z"),
+        help=f"start of the tool point O6 (m; default {start})",
+    )
+    group.add_argument(
+        "--end",
+        nargs=3,
+        type=coordinate,
+        metavar=("X", "Y", "Z"),
+        help=f"end of O6 (m; default {end})",
+    )
+    group.add_argument(
+        "--speed",
+        type=real(MIN_SPEED, MAX_SPEED, unit="m/s"),
+        metavar="M_S",
+        help=f"cruise speed of the tool (m/s; default {PATH.speed:g}){speed_help}",
+    )
+    group.add_argument(
+        "--accel-time",
+        type=real(MIN_ACCEL_TIME, MAX_ACCEL_TIME, unit="s"),
+        metavar="S",
+        help=f"duration of each speed ramp (s; default {PATH.accel_time:g})",
+    )
+    group.add_argument(
+        "--profile",
+        choices=PROFILES,
+        help="speed profile of the ramps: trapezoid (constant acceleration, the paper's) "
+        "or s-curve (jerk-limited: constant jerk in each half ramp, continuous "
+        "acceleration, twice the peak; same duration) (default: trapezoid)",
+    )
+
+
+def path_from_args(args: argparse.Namespace):
+    """The :class:`~dpra_pin.control.velocity_control.LinePath` of
+    :func:`add_path_options` (what is not given is the paper's).
+
+    Raises:
+        InputError: The path is refused (start = end, too fast for its length).
+    """
+    from ..control.velocity_control import LinePath
+
+    base = LinePath()
+    return LinePath(
+        start=tuple(args.start) if args.start else base.start,
+        end=tuple(args.end) if args.end else base.end,
+        speed=args.speed if args.speed is not None else base.speed,
+        accel_time=args.accel_time if args.accel_time is not None else base.accel_time,
+        rotation=base.rotation,
+        profile=args.profile or base.profile,
+    )
+
+
+def path_options_given(args: argparse.Namespace) -> list[str]:
+    """The options of :func:`add_path_options` given, ``--speed`` apart."""
+    names = ("start", "end", "accel_time", "profile")
+    return [f"--{n.replace('_', '-')}" for n in names if getattr(args, n) is not None]
 
 
 def add_params_options(parser: argparse.ArgumentParser) -> None:

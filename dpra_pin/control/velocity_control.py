@@ -22,7 +22,6 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InputError, OutOfStrokeError
-from ..files import check_output_dir, save_figure
 from ..jacobians import velocity_jacobian
 from ..kinematics import (
     central_frames_batch,
@@ -43,6 +42,13 @@ from ..validation import (
     check_real,
     real_array,
 )
+from .profiles import (
+    check_profile,
+    peak_acceleration,
+    peak_jerk,
+    profile_duration,
+    profile_state,
+)
 from .trajectory import write_trajectory_csv
 
 __all__ = [
@@ -50,7 +56,6 @@ __all__ = [
     "SimulationResult",
     "WorkspaceExitError",
     "deviation_table",
-    "plot_simulation",
     "simulate",
     "write_csv",
 ]
@@ -88,7 +93,8 @@ class WorkspaceExitError(OutOfStrokeError):
 
 @dataclass(frozen=True)
 class LinePath:
-    """A straight tool path at constant orientation with a trapezoidal speed profile.
+    """A straight tool path at constant orientation with a speed profile
+    (:mod:`.profiles`: the paper's trapezoid or a jerk-limited s-curve).
 
     Attributes:
         start: Start point of O6 (m).
@@ -96,6 +102,8 @@ class LinePath:
         speed: Cruise speed (m/s).
         accel_time: Duration of the acceleration and of the deceleration ramp (s).
         rotation: Tool orientation, held constant (3x3).
+        profile: ``"trapezoid"`` (constant acceleration in the ramps) or ``"s-curve"``
+            (constant jerk in each half ramp: continuous acceleration).
     """
 
     start: tuple[float, float, float] = PATH.start
@@ -103,6 +111,7 @@ class LinePath:
     speed: float = PATH.speed
     accel_time: float = PATH.accel_time
     rotation: tuple = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    profile: str = "trapezoid"
 
     def __post_init__(self) -> None:
         for name in ("start", "end"):
@@ -116,6 +125,7 @@ class LinePath:
         check_real(self.accel_time, "accel_time", MIN_ACCEL_TIME, MAX_ACCEL_TIME, unit="s")
         object.__setattr__(self, "speed", float(self.speed))
         object.__setattr__(self, "accel_time", float(self.accel_time))
+        object.__setattr__(self, "profile", check_profile(self.profile))
         R = real_array(self.rotation, "rotation", "a 3x3 rotation matrix")
         if (
             R.shape != (3, 3)
@@ -128,7 +138,12 @@ class LinePath:
         if not self.length > 0:
             raise InputError("end", self.end, "must differ from start")
         if self.speed * self.accel_time > self.length:
-            raise InputError("speed", self.speed, "too fast for the path: no cruise phase left")
+            raise InputError(
+                "speed",
+                self.speed,
+                f"too fast for the path: {self.speed:g} m/s x {self.accel_time:g} s of ramps "
+                f"is more than its {self.length:.6g} m (no cruise phase left)",
+            )
 
     @property
     def length(self) -> float:
@@ -143,22 +158,16 @@ class LinePath:
     @property
     def duration(self) -> float:
         """Total time (s): the ramps plus the cruise."""
-        return self.length / self.speed + self.accel_time
+        return profile_duration(self.length, self.speed, self.accel_time)
+
+    def state(self, t: np.ndarray | float) -> tuple:
+        """``(s, v, a, j)`` along the path at ``t``: m, m/s, m/s^2, m/s^3
+        (:func:`.profiles.profile_state`)."""
+        return profile_state(self.profile, t, self.length, self.speed, self.accel_time)
 
     def arc_length(self, t: np.ndarray | float) -> np.ndarray:
         """Distance travelled along the path at time ``t`` (m)."""
-        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
-        ta, v, T = self.accel_time, self.speed, self.duration
-        acc = v / ta
-        return np.where(
-            t < ta,
-            0.5 * acc * t**2,
-            np.where(
-                t <= T - ta,
-                0.5 * v * ta + v * (t - ta),
-                self.length - 0.5 * acc * (T - t) ** 2,
-            ),
-        )
+        return self.state(t)[0]
 
     def position(self, t: np.ndarray | float) -> np.ndarray:
         """Desired O6 at ``t`` (m), shape (..., 3)."""
@@ -167,13 +176,24 @@ class LinePath:
 
     def speed_at(self, t: np.ndarray | float) -> np.ndarray:
         """Desired speed along the path at ``t`` (m/s)."""
-        t = np.asarray(t, dtype=float)
-        ta, v, T = self.accel_time, self.speed, self.duration
-        return np.where(
-            (t < 0) | (t > T),
-            0.0,
-            np.where(t < ta, v * t / ta, np.where(t <= T - ta, v, v * (T - t) / ta)),
-        )
+        return self.state(t)[1]
+
+    def acceleration_at(self, t: np.ndarray | float) -> np.ndarray:
+        """Desired acceleration along the path at ``t`` (m/s^2)."""
+        return self.state(t)[2]
+
+    def summary(self) -> dict:
+        """The path's figures, JSON-ready (m, m/s, s, m/s^2, m/s^3)."""
+        return {
+            "start_m": list(self.start),
+            "end_m": list(self.end),
+            "speed_mps": self.speed,
+            "accel_time_s": self.accel_time,
+            "profile": self.profile,
+            "duration_s": self.duration,
+            "peak_acceleration_mps2": peak_acceleration(self.profile, self.speed, self.accel_time),
+            "peak_jerk_mps3": peak_jerk(self.profile, self.speed, self.accel_time),
+        }
 
     def pose(self, t: float) -> pin.SE3:
         """Desired tool pose at ``t``."""
@@ -269,6 +289,7 @@ class SimulationResult:
             "within_limits": bool(margins.min() >= -LIMIT_TOLERANCE),
             "min_limit_margin": float(margins.min()),
             "min_limit_margin_joint": LIMIT_NAMES[int(np.argmin(margins))],
+            "path": self.path.summary(),
             "units": {
                 "max_deviation_m": "m",
                 "rms_deviation_m": "m",
@@ -460,64 +481,3 @@ def deviation_table(
         if progress is not None:
             progress(w / weights[-1])
     return rows
-
-
-def plot_simulation(result: SimulationResult, directory: str | Path) -> list[Path]:
-    """Plots like the paper's Fig. 13 (velocity profiles) and Fig. 14 (paths), PNG.
-
-    The legends sit outside the axes; z is plotted in mm without an offset.
-
-    Returns:
-        The paths of the files written (atomically; the folder is created).
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    directory = check_output_dir(directory, "plots")
-    tag = f"{result.jacobian}_{result.period * 1e3:.3g}ms" + ("_delay" if result.delay else "")
-    t = result.times
-    tc = t[:-1]
-    tool_v = np.diff(result.positions, axis=0) / result.period
-
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
-    ax1.plot(t, result.path.speed_at(t) * 1e3, "k--", lw=1, label="desired |v|")
-    for i, name in enumerate("xyz"):
-        ax1.plot(tc, tool_v[:, i] * 1e3, label=f"v_{name}")
-    ax1.set_ylabel("tool velocity (mm/s)")
-    ax1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-    ax1.set_title(
-        f"Velocity profiles (Fig. 13): {result.jacobian} Jacobian, "
-        f"T = {result.period * 1e3:.3g} ms{', delayed' if result.delay else ''}"
-    )
-    for i, name in enumerate(ACTUATOR_NAMES[:5]):
-        ax2.plot(tc, result.commands[:, i] * 1e3, label=name)
-    ax2.set_ylabel("actuator velocity (mm/s)")
-    ax2.set_xlabel("time (s)")
-    ax2.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-    for ax in (ax1, ax2):
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    f1 = save_figure(fig, directory / f"velocity_{tag}.png", dpi=110)
-    plt.close(fig)
-
-    x = result.positions * 1e3
-    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
-    axes[0].plot(x[:, 0], x[:, 1])
-    span = max(0.01, 1.2 * float(np.abs(x[:, 1] - result.path.start[1] * 1e3).max()))
-    axes[0].set_ylim(result.path.start[1] * 1e3 - span, result.path.start[1] * 1e3 + span)
-    axes[0].set_ylabel("y (mm)")
-    axes[0].set_title("Position profiles (Fig. 14): x-y and x-z paths, deviation")
-    axes[1].plot(x[:, 0], x[:, 2])
-    axes[1].set_ylabel("z (mm)")
-    axes[2].plot(x[:, 0], result.deviation * 1e3)
-    axes[2].set_ylabel("path deviation (mm)")
-    axes[2].set_xlabel("x (mm)")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-        ax.ticklabel_format(axis="y", useOffset=False)
-    fig.tight_layout()
-    f2 = save_figure(fig, directory / f"path_{tag}.png", dpi=110)
-    plt.close(fig)
-    return [f1, f2]

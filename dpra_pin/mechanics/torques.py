@@ -13,8 +13,9 @@ trajectory, both:
   accelerations), same wrench.
 
 The trajectory is the simulation's straight path
-(:class:`dpra_pin.control.velocity_control.LinePath`, trapezoidal speed profile, through
-the closed-form IK: exact positions, twists and accelerations) or an actuator trajectory
+(:class:`dpra_pin.control.velocity_control.LinePath`, trapezoidal or jerk-limited
+s-curve speed profile, through the closed-form IK: exact positions, twists and
+accelerations) or an actuator trajectory
 from ``dpra simulate --csv`` (rates and accelerations by finite differences of the
 samples, time optionally rescaled to a given peak tool speed). Both are refused when they
 leave the workspace (an actuator stroke or a passive joint limit) or ask the drives for
@@ -88,6 +89,7 @@ class TorqueProfile:
         payload: Point mass at O6, kg.
         source: ``"path"`` or the CSV file read.
         params: The design parameters (the drives' ratings).
+        path: The straight path (its speed profile), or ``None`` for a CSV trajectory.
     """
 
     times: np.ndarray
@@ -105,6 +107,7 @@ class TorqueProfile:
     payload: float
     source: str
     params: Params
+    path: LinePath | None = None
 
     @property
     def rated_motor_torques(self) -> np.ndarray:
@@ -146,6 +149,7 @@ class TorqueProfile:
             },
             "paper_max_motor_torque_nm": MAX_MOTOR_TORQUE,
             "rated_motor_torques_nm": self.rated_motor_torques.tolist(),
+            "path": self.path.summary() if self.path is not None else None,
         }
 
 
@@ -196,9 +200,10 @@ def torques_along_path(
     """Static and dynamic loads at ``points`` instants of a straight tool path.
 
     The instants are evenly spaced over the whole motion (ramps included). At each,
-    the tool pose, twist and acceleration of the path's trapezoidal speed profile go
-    through the closed-form IK and :func:`dpra_pin.mechanics.dynamics.tool_state`; the
-    acceleration is the slope of the profile's speed (one-sided at both ends).
+    the tool pose, twist and acceleration of the path's speed profile (trapezoid or
+    s-curve, :mod:`dpra_pin.control.profiles`: exact values; at a breakpoint of the
+    trapezoid, the acceleration of the phase that starts there) go through the
+    closed-form IK and :func:`dpra_pin.mechanics.dynamics.tool_state`.
 
     Args:
         dm: The model.
@@ -231,15 +236,12 @@ def compute_torques_along_path(
     dyn = build_dynamics(dm, payload, True, DEFAULT_BAUMGARTE)
     ws = dyn.create_workspace()
     times = np.linspace(0.0, path.duration, points)
-    h = 1e-7 * path.duration
-    ahead = np.minimum(times + h, path.duration)
-    behind = np.maximum(times - h, 0.0)
-    slope = (path.speed_at(ahead) - path.speed_at(behind)) / (ahead - behind)
+    _, speeds, accelerations, _ = path.state(times)
     direction = path.direction
     rot = np.array(path.rotation)
     zero = np.zeros(3)
     states = []
-    for t, s, acc in zip(times, path.speed_at(times), slope, strict=True):
+    for t, s, acc in zip(times, speeds, accelerations, strict=True):
         pose = pin.SE3(rot, path.position(t))
         twist = np.concatenate((s * direction, zero))
         try:
@@ -259,7 +261,7 @@ def compute_torques_along_path(
     _check_speeds(dm, times, rates, path.speed)
     with collect_condition_warnings("along the path"):
         loads = [_loads(dyn, ws, st, wrench) for st in states]
-    return _profile(dm, times, states, loads, path.speed, wrench, payload, "path")
+    return _profile(dm, times, states, loads, path.speed, wrench, payload, "path", path)
 
 
 def torques_along_trajectory(
@@ -368,7 +370,7 @@ def compute_torques_along_trajectory(
     return _profile(dm, sample_t, states, loads, peak * scale, wrench, payload, source)
 
 
-def _profile(dm, times, states, loads, speed, wrench, mp, source) -> TorqueProfile:
+def _profile(dm, times, states, loads, speed, wrench, mp, source, path=None) -> TorqueProfile:
     s_f, s_t, d_f, d_t = (np.array(x) for x in zip(*loads, strict=True))
     return TorqueProfile(
         times=np.asarray(times, dtype=float),
@@ -386,6 +388,7 @@ def _profile(dm, times, states, loads, speed, wrench, mp, source) -> TorqueProfi
         payload=float(mp),
         source=source,
         params=dm.params,
+        path=path,
     )
 
 
@@ -439,4 +442,12 @@ def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
     buffer = io.BytesIO()
     fig.savefig(buffer, dpi=110, format="png")
     plt.close(fig)
-    return [atomic_write(directory / f"torques_{profile.speed:.3g}mps.png", buffer.getvalue())]
+    name = f"torques_{profile.speed:.3g}mps{_profile_tag(profile)}.png"
+    return [atomic_write(directory / name, buffer.getvalue())]
+
+
+def _profile_tag(profile: TorqueProfile) -> str:
+    """The file-name suffix of a speed profile other than the paper's trapezoid."""
+    if profile.path is None or profile.path.profile == "trapezoid":
+        return ""
+    return f"_{profile.path.profile}"

@@ -94,3 +94,35 @@ def test_cli_torques_prints_the_ratings_with_their_unit(params, capsys):
     assert main(["torques", "--points", "5"]) == 0
     rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("L1 ")]
     assert rows and rows[0].rstrip().endswith(f"{params.leg_motor_rated_torque:.3f} N m")
+
+
+def test_cli_torques_s_curve_is_the_library_profile(dm, tmp_path, capsys):
+    argv = ["torques", "--points", "40", "--profile", "s-curve", "--accel-time", "0.2", "--json"]
+    assert main([*argv, "--plots", str(tmp_path)]) == 0
+    cap = capsys.readouterr()
+    out = json.loads(cap.out)
+    lib = torques_along_path(dm, LinePath(accel_time=0.2, profile="s-curve"), points=40)
+    np.testing.assert_allclose(
+        out["dynamic"]["max_motor_torques_nm"],
+        np.abs(lib.dynamic_motor_torques).max(axis=0),
+        rtol=1e-12,
+    )
+    assert out["path"]["profile"] == "s-curve" and out["path"]["peak_jerk_mps3"] == 4 * 0.2 / 0.2**2
+    png = tmp_path / "torques_0.2mps_s-curve.png"
+    assert png.exists() and f"wrote {png}" in cap.err
+    assert main(["torques", "--points", "5", "--profile", "s-curve"]) == 0
+    assert (
+        "s-curve speed profile, 0.1 s ramps: peak acceleration 4 m/s^2" in capsys.readouterr().out
+    )
+
+
+def test_cli_torques_csv_takes_no_path_options(dm, tmp_path, capsys):
+    sim = simulate(dm.params, period=0.02)
+    csv = write_csv(sim, tmp_path / "traj.csv")
+    assert (
+        main(["torques", "--csv", str(csv), "--profile", "s-curve", "--plots", str(tmp_path / "p")])
+        == 2
+    )
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "takes no --profile" in err
+    assert not (tmp_path / "p").exists()

@@ -281,3 +281,31 @@ def test_library_errors_are_typed(dm):
         torques_along_trajectory(dm, np.array([0.0, 0.2, 0.1]), rows)
     with pytest.raises(InputError):
         torques_along_trajectory(dm, np.array([0.0, 0.1, 0.2]), rows, speed=-1.0)
+
+
+def test_the_s_curve_makes_the_dynamic_torques_continuous(dm):
+    """The trapezoid's torques jump at the ends of the ramps (the change between two
+    instants keeps its size as they come closer); the s-curve's change halves with the
+    spacing. Same path, same peak acceleration (s-curve ramps twice as long)."""
+    line = {"start": (-0.1, 0.0, 1.7), "end": (0.1, 0.0, 1.7)}  # 1.1 s, 1.2 s
+    trap = LinePath(**line, accel_time=0.1)
+    scurve = LinePath(**line, accel_time=0.2, profile="s-curve")
+    steps = {}
+    for name, path in (("trapezoid", trap), ("s-curve", scurve)):
+        # only the start of the motion: two spacings over the first 0.3 s
+        for dt in (4e-3, 2e-3):
+            n = round(path.duration / dt) + 1
+            prof = torques_along_path(dm, path, points=n)
+            early = prof.times <= 0.3
+            steps[name, dt] = np.abs(np.diff(prof.dynamic_motor_torques[early, :5], axis=0)).max()
+        # the acceleration the inverse dynamics saw is the profile's (finite differences
+        # of its speed)
+        h = 1e-6
+        t = prof.times[(prof.times > 0.01) & (prof.times < 0.29)]
+        half = path.accel_time / 2  # away from the breakpoints (the trapezoid's jumps)
+        t = t[np.abs(t / half - np.round(t / half)) * half > 1e-5]
+        slope = (path.speed_at(t + h) - path.speed_at(t - h)) / (2 * h)
+        np.testing.assert_allclose(path.acceleration_at(t), slope, atol=1e-6)
+    assert steps["trapezoid", 2e-3] > 0.8 * steps["trapezoid", 4e-3]  # a jump
+    assert steps["s-curve", 2e-3] < 0.6 * steps["s-curve", 4e-3]  # continuous
+    assert steps["s-curve", 2e-3] < 0.1 * steps["trapezoid", 2e-3]

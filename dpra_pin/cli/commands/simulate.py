@@ -7,7 +7,14 @@ import sys
 
 from ...control.velocity_control import MAX_PERIOD, MIN_PERIOD
 from ...files import check_output_dir, check_output_file
-from ..options import add_params_options, params_from_args, path, real
+from ..options import (
+    add_params_options,
+    add_path_options,
+    params_from_args,
+    path,
+    path_from_args,
+    real,
+)
 from ..output import emit_json, margin_text, report_written
 from ..progress import ProgressBar
 
@@ -31,8 +38,10 @@ def _period(text: str) -> float | str:
 
 DESCRIPTION = (
     "The control loop of the paper's Fig. 5 (direct kinematics, "
-    "Jacobian, actuator velocity commands, ideal velocity tracking) along the line "
-    "(-0.6, 0, 1.7) -> (0.6, 0, 1.7) m, R = I, 200 mm/s with 0.1 s ramps. Reports the "
+    "Jacobian, actuator velocity commands, ideal velocity tracking) along a straight "
+    "line at R = I, by default the paper's experiment moved into this model's workspace "
+    "(-0.6, 0, 1.7) -> (0.6, 0, 1.7) m, 200 mm/s with 0.1 s trapezoidal ramps; --start, "
+    "--end, --speed, --accel-time and --profile set it as in `dpra torques`. Reports the "
     "path deviation (distance of O6 from the line)."
 )
 
@@ -69,6 +78,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "yaw and the other 20 joints by name (s, m, rad; the roll joint is the actuator "
         "theta6: each name once); 'dpra view --animate FILE' plays it",
     )
+    add_path_options(parser)
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
 
@@ -76,17 +86,19 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Simulate, print the deviation, write plots and CSV on request."""
     from ...benchmark.table1 import measure_cycle
-    from ...control.velocity_control import deviation_table, plot_simulation, simulate, write_csv
+    from ...control.plots import plot_simulation
+    from ...control.velocity_control import deviation_table, simulate, write_csv
 
     if args.csv:
         check_output_file(args.csv, "--csv")
     if args.plots:
         check_output_dir(args.plots, "--plots")
     params = params_from_args(args)
+    line = path_from_args(args)
     period = args.period
     if period == "measured":
         period = measure_cycle(params, args.jacobian).median_s
-    result = simulate(params, jacobian=args.jacobian, period=period, delay=args.delay)
+    result = simulate(params, line, jacobian=args.jacobian, period=period, delay=args.delay)
     out = result.summary()
     written = []
     if args.csv:
@@ -100,29 +112,28 @@ def run(args: argparse.Namespace) -> int:
         with ProgressBar("dpra simulate --table", enabled=not args.json) as bar:
             own = {k: measure_cycle(params, k).median_s for k in ("full", "simplified")}
             bar(0.02)
-            out["table"] = deviation_table(params, own, progress=bar.part(0.02, 1.0))
+            out["table"] = deviation_table(params, own, line, progress=bar.part(0.02, 1.0))
     report_written(written)
-    if out["over_speed_limit"] or not out["within_limits"]:
-        sys.stderr.write(
-            "dpra simulate: warning: "
-            + (
-                "over the drive speed limit: " + ", ".join(out["over_speed_limit"]) + "; "
-                if out["over_speed_limit"]
-                else ""
-            )
-            + (
-                ""
-                if out["within_limits"]
-                else f"joint limit {out['min_limit_margin_joint']} violated"
-            )
-            + "\n"
-        )
+    problems = []
+    if out["over_speed_limit"]:
+        problems.append("over the drive speed limit: " + ", ".join(out["over_speed_limit"]))
+    if not out["within_limits"]:
+        problems.append(f"joint limit {out['min_limit_margin_joint']} violated")
+    if problems:
+        sys.stderr.write("dpra simulate: warning: " + "; ".join(problems) + "\n")
     if args.json:
         emit_json(out)
         return 0
+    p = out["path"]
     lines = [
         f"velocity control, {out['jacobian']} Jacobian, period {out['period_s'] * 1e3:.4g} ms"
         f"{', one-period delay' if out['delay'] else ''}: {out['cycles']} cycles",
+        "path ("
+        + " ".join(f"{v:.4g}" for v in p["start_m"])
+        + ") m -> ("
+        + " ".join(f"{v:.4g}" for v in p["end_m"])
+        + f") m, {p['speed_mps']:.4g} m/s, {p['profile']} profile with "
+        f"{p['accel_time_s']:.4g} s ramps, {p['duration_s']:.4g} s",
         f"path deviation: max {out['max_deviation_m'] * 1e3:.4f} mm, "
         f"RMS {out['rms_deviation_m'] * 1e3:.4f} mm",
         f"tracking error (vs the timed profile): max {out['max_tracking_error_m'] * 1e3:.4f} "

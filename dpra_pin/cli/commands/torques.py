@@ -10,14 +10,6 @@ import sys
 import numpy as np
 
 from ...control.trajectory import read_actuator_csv
-from ...control.velocity_control import (
-    MAX_ACCEL_TIME,
-    MAX_COORDINATE,
-    MAX_SPEED,
-    MIN_ACCEL_TIME,
-    MIN_SPEED,
-    LinePath,
-)
 from ...errors import InputError
 from ...files import check_output_dir
 from ...mechanics.torques import (
@@ -31,12 +23,22 @@ from ...mechanics.torques import (
 from ...model.robot import load
 from ...paper import LOAD_CASE
 from ...params import ACTUATOR_NAMES
-from ..options import add_load_options, add_params_options, count, params_from_args, path, real
+from ..options import (
+    add_load_options,
+    add_params_options,
+    add_path_options,
+    count,
+    params_from_args,
+    path,
+    path_from_args,
+    path_options_given,
+)
 from ..output import emit_json, report_written
 
 DESCRIPTION = (
-    "Along the velocity-control path (straight line, trapezoidal speed "
-    "profile, R = I; or an actuator trajectory from `dpra simulate --csv`), at a fixed "
+    "Along the velocity-control path (straight line, R = I, trapezoidal or "
+    "jerk-limited s-curve speed profile; or an actuator trajectory from `dpra simulate "
+    "--csv`), at a fixed "
     "number of instants: the static loads (statics) and the dynamic ones (closed-loop "
     "inverse dynamics with the payload's and the motors' rotor inertia), as actuator "
     "forces and motor torques. Default load case: the paper's "
@@ -47,14 +49,6 @@ DESCRIPTION = (
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra torques``."""
 
-    parser.add_argument(
-        "--speed",
-        type=real(MIN_SPEED, MAX_SPEED, unit="m/s"),
-        default=None,
-        metavar="M_S",
-        help="cruise speed of the tool (m/s; default the path's 0.2); with --csv the "
-        "trajectory's time is rescaled to this peak tool speed",
-    )
     parser.add_argument(
         "--points",
         type=count(MIN_POINTS, MAX_POINTS),
@@ -68,26 +62,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="FILE",
         help="actuator trajectory t,L1..theta6 (s, m, rad)",
     )
-    parser.add_argument(
-        "--start",
-        nargs=3,
-        type=real(-MAX_COORDINATE, MAX_COORDINATE, unit="m"),
-        metavar=("X", "Y", "Z"),
-        help="path start O6 (m)",
-    )
-    parser.add_argument(
-        "--end",
-        nargs=3,
-        type=real(-MAX_COORDINATE, MAX_COORDINATE, unit="m"),
-        metavar=("X", "Y", "Z"),
-        help="path end (m)",
-    )
-    parser.add_argument(
-        "--accel-time",
-        type=real(MIN_ACCEL_TIME, MAX_ACCEL_TIME, unit="s"),
-        default=None,
-        metavar="S",
-        help="duration of each speed ramp (s; default 0.1)",
+    add_path_options(
+        parser, "; with --csv the trajectory's time is rescaled to this peak tool speed"
     )
     add_load_options(parser, LOAD_CASE.force_vector, LOAD_CASE.moment_vector, LOAD_CASE.payload)
     parser.add_argument(
@@ -100,17 +76,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_params_options(parser)
 
 
-def _path(args: argparse.Namespace) -> LinePath:
-    base = LinePath()
-    return LinePath(
-        start=tuple(args.start) if args.start else base.start,
-        end=tuple(args.end) if args.end else base.end,
-        speed=args.speed if args.speed is not None else base.speed,
-        accel_time=args.accel_time if args.accel_time is not None else base.accel_time,
-        rotation=base.rotation,
-    )
-
-
 def run(args: argparse.Namespace) -> int:
     """Compute the profile, print the maxima, write the plot on request."""
     if args.plots:
@@ -118,8 +83,9 @@ def run(args: argparse.Namespace) -> int:
     params = params_from_args(args)
     dm = load(params)
     if args.csv:
-        if args.start or args.end or args.accel_time is not None:
-            raise InputError("--csv", args.csv, "takes no --start, --end or --accel-time")
+        given = path_options_given(args)
+        if given:
+            raise InputError("--csv", args.csv, f"takes no {', '.join(given)}: the CSV is the path")
         t, A = read_actuator_csv(args.csv, params)
         if t is None:
             raise InputError(f"CSV {args.csv}", args.csv, "needs a time column t (s)")
@@ -136,7 +102,9 @@ def run(args: argparse.Namespace) -> int:
         )
     else:  # every value checked by the parser: the trusting path
         wrench = np.array([*args.force, *args.moment])
-        profile = compute_torques_along_path(dm, _path(args), args.points, wrench, args.payload)
+        profile = compute_torques_along_path(
+            dm, path_from_args(args), args.points, wrench, args.payload
+        )
     out = profile.summary()
     written = [str(p) for p in plot_torques(profile, args.plots)] if args.plots else []
     if written:
@@ -154,6 +122,15 @@ def _table(out: dict) -> str:
     lines = [
         f"static and dynamic loads along {out['source']}: {out['speed_mps']:.4g} m/s, "
         f"{out['points']} points over {out['duration_s']:.4g} s",
+    ]
+    p = out["path"]
+    if p is not None:
+        lines.append(
+            f"{p['profile']} speed profile, {p['accel_time_s']:.4g} s ramps: peak acceleration "
+            f"{p['peak_acceleration_mps2']:.4g} m/s^2"
+            + (f", peak jerk {p['peak_jerk_mps3']:.4g} m/s^3" if p["peak_jerk_mps3"] else "")
+        )
+    lines += [
         f"load case: force {json.dumps(load['force_n'])} N, moment {json.dumps(load['moment_nm'])} "
         f"N m (on the tool at O6, world axes), payload {load['payload_kg']:g} kg",
         "",
