@@ -33,7 +33,6 @@ import pinocchio as pin
 from ..control.trajectory import check_times
 from ..control.velocity_control import MAX_SPEED, MIN_SPEED, LinePath, WorkspaceExitError
 from ..errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
-from ..files import atomic_write, check_output_dir
 from ..kinematics.limits import limit_report
 from ..model.robot import DpraModel
 from ..paper import LOAD_CASE, MAX_MOTOR_TORQUE
@@ -393,61 +392,11 @@ def _profile(dm, times, states, loads, speed, wrench, mp, source, path=None) -> 
 
 
 def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
-    """A plot like the paper's Fig. 15: each motor's torque against time, static
-    (dashed) and dynamic (solid), with the paper's 1.6 N m; PNG, written atomically.
+    """A plot like the paper's Fig. 15 (:func:`.torque_plots.plot_torque_profile`).
 
     Returns:
         The paths written.
     """
-    import io
+    from .torque_plots import plot_torque_profile
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    directory = check_output_dir(directory, "plots folder")
-    t = profile.times
-    fig, (ax1, ax2) = plt.subplots(
-        2, 1, figsize=(8, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1.4]}
-    )
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i in range(5):
-        c = colors[i % len(colors)]
-        ax1.plot(t, profile.dynamic_motor_torques[:, i], color=c, lw=1.4, label=f"motor {i + 1}")
-        ax1.plot(t, profile.static_motor_torques[:, i], color=c, lw=1.0, ls="--")
-    for y in (MAX_MOTOR_TORQUE, -MAX_MOTOR_TORQUE):
-        ax1.axhline(y, color="k", lw=0.8, ls=":")
-    ax1.plot([], [], "k:", lw=0.8, label="paper: |T| < 1.6 N m")
-    ax1.plot([], [], "k--", lw=1.0, label="static")
-    ax1.plot([], [], "k-", lw=1.4, label="dynamic")
-    ax1.set_ylabel("leg motor torque (N m)")
-    ax1.legend(loc="upper right", ncol=3, fontsize=8)
-    f, m = profile.force, profile.moment
-    ax1.set_title(
-        f"Motor torques (Fig. 15): {profile.speed:.3g} m/s, force ({f[0]:g}, {f[1]:g}, "
-        f"{f[2]:g}) N, moment ({m[0]:g}, {m[1]:g}, {m[2]:g}) N m, payload {profile.payload:g} kg",
-        fontsize=9,
-    )
-    ax2.plot(t, profile.dynamic_motor_torques[:, 5], color=colors[5 % len(colors)], lw=1.4)
-    ax2.plot(t, profile.static_motor_torques[:, 5], color=colors[5 % len(colors)], lw=1.0, ls="--")
-    roll = np.concatenate((profile.dynamic_motor_torques[:, 5], profile.static_motor_torques[:, 5]))
-    span = max(float(np.abs(roll).max()), 1e-3) * 1.15
-    ax2.set_ylim(-span, span)
-    ax2.set_ylabel("roll motor (N m)")
-    ax2.set_xlabel("time (s)")
-    for ax in (ax1, ax2):
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    buffer = io.BytesIO()
-    fig.savefig(buffer, dpi=110, format="png")
-    plt.close(fig)
-    name = f"torques_{profile.speed:.3g}mps{_profile_tag(profile)}.png"
-    return [atomic_write(directory / name, buffer.getvalue())]
-
-
-def _profile_tag(profile: TorqueProfile) -> str:
-    """The file-name suffix of a speed profile other than the paper's trapezoid."""
-    if profile.path is None or profile.path.profile == "trapezoid":
-        return ""
-    return f"_{profile.path.profile}"
+    return plot_torque_profile(profile, directory)
