@@ -2,9 +2,12 @@
 random deviations of about 1 mm on the anchors and 2 mm on the leg offsets) reaches at 60
 planned configurations, measured with 10 um and 20 urad of noise.
 
-Writes ``measurements.csv`` next to this script (or to the path given as the first
-argument), the file of ``dpra calibrate examples/measurements.csv -o calibrated.yaml``
-(docs/calibration.md), and prints the true deviations for comparison.
+Writes ``measurements.csv`` into ``out/`` (or into the folder given as the first
+argument: ``python examples/calibration_measurements.py examples`` rewrites
+``examples/measurements.csv``, the file of ``dpra calibrate examples/measurements.csv -o
+out/calibrated.yaml``, docs/calibration.md), and prints the true deviations for comparison.
+
+Usage: python examples/calibration_measurements.py [OUTPUT_DIR]
 """
 
 import csv
@@ -18,7 +21,9 @@ from dpra_pin import direct_kinematics_batch, load_params
 from dpra_pin.calibration import plan_measurements
 from dpra_pin.params import DEVIATION_NAMES
 
-out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).with_name("measurements.csv")
+folder = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("out")
+folder.mkdir(parents=True, exist_ok=True)
+out = folder / "measurements.csv"
 rng = np.random.default_rng(1998)
 truth = load_params(
     overrides={

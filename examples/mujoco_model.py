@@ -2,8 +2,12 @@
 new actuator positions, and compare where MuJoCo settles with the paper's direct
 kinematics and the statics.
 
-Usage: python examples/mujoco_model.py   (needs the mujoco extra)
+Usage: python examples/mujoco_model.py [OUTPUT_DIR]   (needs the mujoco extra; writes
+OUTPUT_DIR/dpra.xml, default out/dpra.xml)
 """
+
+import sys
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -13,7 +17,7 @@ from dpra_pin.mechanics.statics import static_forces
 from dpra_pin.mjcf import mujoco_indices, settle, write_mjcf
 
 dm = dpra_pin.load()
-path = write_mjcf("dpra.xml")
+path = write_mjcf((Path(sys.argv[1]) if len(sys.argv) > 1 else Path("out")) / "dpra.xml")
 print(f"wrote {path}")
 model = mujoco.MjModel.from_xml_path(str(path))
 data = mujoco.MjData(model)

@@ -1,10 +1,10 @@
 """The paper's velocity-control experiment (Fig. 13, 14): full vs simplified Jacobian.
 
-Usage: python examples/velocity_control.py [OUTPUT_DIR]
+Usage: python examples/velocity_control.py [OUTPUT_DIR]   (plots and trajectory.csv,
+default out/)
 """
 
 import sys
-import tempfile
 from pathlib import Path
 
 import dpra_pin
@@ -12,7 +12,7 @@ from dpra_pin.control.plots import plot_simulation
 from dpra_pin.control.velocity_control import simulate, write_csv
 from dpra_pin.paper import PERIODS
 
-out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp())
+out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("out")
 params = dpra_pin.load_params()
 for kind, period in PERIODS.items():  # each Jacobian at the paper's cycle time
     result = simulate(params, jacobian=kind, period=period)

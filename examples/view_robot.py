@@ -1,6 +1,6 @@
 """Show the DPRA in meshcat, save a self-contained HTML page and, with Chromium, a PNG.
 
-Usage: ``python examples/view_robot.py [OUTPUT_DIR]`` (default: a new temporary folder).
+Usage: ``python examples/view_robot.py [OUTPUT_DIR]`` (default: ``out/``).
 It does not block: the meshcat server is stopped before the script ends. For an
 interactive viewer, run ``dpra view`` and open the URL it prints.
 """
@@ -8,7 +8,6 @@ interactive viewer, run ``dpra view`` and open the URL it prints.
 from __future__ import annotations
 
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -37,4 +36,4 @@ def main(out_dir: Path) -> None:
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp(prefix="dpra-view-")))
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else Path("out"))

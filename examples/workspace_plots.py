@@ -1,7 +1,7 @@
 """Workspace figures of the DPRA and the comparison Stewart platform (paper, Fig. 7-12).
 
 Usage: ``python examples/workspace_plots.py [OUT_DIR] [--fine]``. Writes PNG and SVG
-files into ``OUT_DIR`` (default ``./workspace_plots``) and prints the volumes and areas.
+files into ``OUT_DIR`` (default ``out/workspace_plots``) and prints the volumes and areas.
 The default grids are coarse so that the script runs in a few seconds; ``--fine`` uses
 the library defaults (the figures of ``docs/workspace.md``).
 """
@@ -18,7 +18,7 @@ from dpra_pin.workspace.plots import plot_all
 def main() -> None:
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     fine = "--fine" in sys.argv[1:]
-    out = Path(args[0]) if args else Path("workspace_plots")
+    out = Path(args[0]) if args else Path("out") / "workspace_plots"
     params = load_params()
     layout = ws.StewartLayout()
     step = 0.01 if fine else 0.03

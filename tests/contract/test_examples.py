@@ -1,4 +1,6 @@
-"""Every example script runs to completion."""
+"""Every example script runs to completion and writes only into ``out/`` (or into the
+folder given as its argument): never into the working directory itself, nor into the
+repository's ``examples/``."""
 
 import subprocess
 import sys
@@ -6,17 +8,53 @@ from pathlib import Path
 
 import pytest
 
-EXAMPLES = sorted((Path(__file__).parents[2] / "examples").glob("*.py"))
+EXAMPLES_DIR = Path(__file__).parents[2] / "examples"
+EXAMPLES = sorted(EXAMPLES_DIR.glob("*.py"))
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("script", EXAMPLES, ids=[p.name for p in EXAMPLES])
-def test_example_runs(script, tmp_path):
+def _files(folder: Path) -> set[Path]:
+    return {p.relative_to(folder) for p in folder.rglob("*") if p.is_file()}
+
+
+def _snapshot(folder: Path) -> dict[Path, int]:
+    return {p: p.stat().st_mtime_ns for p in folder.rglob("*") if p.is_file()}
+
+
+def _run(script: Path, cwd: Path, *args: str) -> None:
     result = subprocess.run(
-        [sys.executable, str(script)],
-        cwd=tmp_path,
+        [sys.executable, str(script), *args],
+        cwd=cwd,
         capture_output=True,
         text=True,
         timeout=300,
     )
     assert result.returncode == 0, result.stderr[-2000:]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("script", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_example_runs_and_writes_into_out(script, tmp_path):
+    before = _snapshot(EXAMPLES_DIR)
+    work = tmp_path / "work"
+    work.mkdir()
+    _run(script, work)
+    written = _files(work)
+    assert all(p.parts[0] == "out" for p in written), sorted(map(str, written))
+    assert _snapshot(EXAMPLES_DIR) == before  # the repository's examples untouched
+    if not written:
+        return
+    # with a folder given, everything goes there instead (relative to out/'s layout)
+    again = tmp_path / "again"
+    again.mkdir()
+    _run(script, again, str(tmp_path / "given"))
+    assert not _files(again), sorted(map(str, _files(again)))
+    given = _files(tmp_path / "given")
+    assert {p.name for p in given} == {p.name for p in written}
+
+
+@pytest.mark.slow
+def test_the_measurements_example_makes_the_tracked_file(tmp_path):
+    """``examples/measurements.csv`` is what ``calibration_measurements.py`` writes."""
+    _run(EXAMPLES_DIR / "calibration_measurements.py", tmp_path, str(tmp_path))
+    made = (tmp_path / "measurements.csv").read_text()
+    assert made == (EXAMPLES_DIR / "measurements.csv").read_text()
