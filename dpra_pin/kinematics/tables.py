@@ -1,7 +1,9 @@
 """Direct and inverse kinematics of whole CSV files (``dpra dk --csv``, ``dpra ik --csv``).
 
 A table is a CSV file with a header naming its columns (in any order; other columns
-are ignored) or, without a header, exactly the columns needed in their order:
+are ignored) or, without a header, exactly the columns needed in their order; blank
+lines and lines starting with ``#`` (comments, as in the plan ``dpra calibrate --plan``
+writes) are skipped, and the lines named in errors count them:
 
 * direct kinematics: ``L1, L2, L3, L4, L5, theta6`` (m, rad) in; the inputs plus the
   tool pose ``x, y, z`` (m) and ``roll, pitch, yaw`` (rad, Pinocchio's
@@ -87,7 +89,7 @@ def read_table(
 
     Returns:
         ``(values (N, len(names)), lines (N,))``: finite floats and the 1-based line of
-        each row in the file (blank lines are skipped).
+        each row in the file (blank lines and ``#`` comments are skipped).
 
     Raises:
         InputError: Unreadable, not UTF-8, no rows, a header without a wanted column,
@@ -107,7 +109,7 @@ def read_table(
     lines: list[int] = []
     try:
         for row in reader:
-            if row and any(c.strip() for c in row):
+            if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#"):
                 rows.append(row)
                 lines.append(reader.line_num)
     except csv.Error as exc:

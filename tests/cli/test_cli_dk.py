@@ -147,3 +147,28 @@ def test_dk_csv_and_output_go_together(tmp_path, capsys):
     assert "is the input file" in capsys.readouterr().err
     assert src.read_text() == HEADER + GOOD
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_dk_csv_reads_the_calibration_plan_and_ik_inverts_it(tmp_path, capsys):
+    """The plan of ``dpra calibrate --plan`` (with its # comment lines) through dk, and
+    dk's output through ik: the actuators come back."""
+    plan, poses, back = tmp_path / "plan.csv", tmp_path / "poses.csv", tmp_path / "back.csv"
+    assert main(["calibrate", "--plan", "12", "-o", str(plan)]) == 0
+    assert main(["dk", "--csv", str(plan), "-o", str(poses)]) == 0
+    assert main(["ik", "--csv", str(poses), "-o", str(back)]) == 0
+    capsys.readouterr()
+    names = ["L1", "L2", "L3", "L4", "L5", "theta6"]
+    with open(plan, newline="") as fh:
+        start = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+    end = _rows(back)
+    assert len(start) == len(end) == 12
+    a = np.array([[float(r[n]) for n in names] for r in start])
+    b = np.array([[float(r[n]) for n in names] for r in end])
+    np.testing.assert_allclose(b, a, atol=1e-9)
+
+
+def test_a_bad_row_after_comments_is_named_by_its_line_in_the_file(tmp_path, capsys):
+    src = tmp_path / "in.csv"
+    src.write_text("# a comment\n" + HEADER + "# another\n" + GOOD + "0.9,x,0.9,0.7,0.7,0\n")
+    assert main(["dk", "--csv", str(src), "-o", str(tmp_path / "o.csv")]) == 2
+    assert "line 5: L2 = 'x' is not a number" in capsys.readouterr().err
