@@ -134,7 +134,7 @@ def _cmd(name: str, *parts: st.SearchStrategy[list[str]]) -> st.SearchStrategy[l
 DK = _cmd(
     "dk",
     actuator_words(),
-    option("--method", st.sampled_from(["paper", "pinocchio"] * 3 + ["exact"])),
+    option("--method", st.sampled_from(["paper", "newton", "pinocchio"] * 3 + ["exact"])),
     flag("--json"),
     set_options(),
 )
@@ -214,6 +214,15 @@ def test_fuzz_simulate(base, data):
             option("--jacobian", st.sampled_from(["full", "simplified"] * 3 + ["exact"])),
             flag("--delay"),
             option("--csv", output_path(base, "csv")),
+            option("--speed", number_word(0.05, 0.3)),  # slower: minutes of cycles
+            option(
+                "--end",
+                st.tuples(
+                    number_word(-0.6, 0.6), number_word(-0.2, 0.2), number_word(1.5, 1.9)
+                ).map(list),
+            ),
+            option("--accel-time", number_word(0.05, 1.0)),
+            option("--profile", st.sampled_from(["trapezoid", "s-curve"] * 3 + ["sine"])),
             flag("--json"),
         )
     )
@@ -258,6 +267,7 @@ def test_fuzz_torques(data):
                 ).map(list),
             ),
             option("--accel-time", number_word(0.05, 1.0)),
+            option("--profile", st.sampled_from(["trapezoid", "s-curve"] * 3 + ["sine"])),
             option("--force", vector_words(-300.0, 300.0)),
             option("--payload", number_word(0.0, 100.0)),
             flag("--json"),
@@ -499,3 +509,40 @@ def test_the_generators_reach_both_sides():
         pytest.skip("run with the whole module")
     assert STATS["refused"] > 0.15 * STATS["inputs"]
     assert STATS["ran"] > 0.25 * STATS["inputs"]
+
+
+@settings(FUZZ, max_examples=40)
+@given(data=st.data())
+def test_fuzz_kinematics_tables(base, data):
+    """``dpra dk|ik --csv IN -o OUT`` on fuzzed rows: solved and written, or refused in
+    one line with nothing written."""
+    command = data.draw(st.sampled_from(["dk", "ik"]))
+    header = data.draw(
+        st.sampled_from(
+            [
+                "L1,L2,L3,L4,L5,theta6" if command == "dk" else "x,y,z,roll,pitch,yaw",
+                "",
+                "L1,L2,L3",
+                "# comment",
+            ]
+        )
+    )
+    rows = data.draw(
+        st.lists(actuator_words() if command == "dk" else pose_words(), min_size=0, max_size=4)
+    )
+    text = "\n".join([header, *(",".join(r) for r in rows)]) + data.draw(
+        st.sampled_from(["\n", "", "\n\n", "\n,,,\n"])
+    )
+    src = base / f"table_{command}.csv"
+    src.write_text(text)
+    out = base / f"table_{command}_out.csv"
+    out.unlink(missing_ok=True)
+    argv = [command, "--csv", str(src), "-o", str(out)]
+    argv += data.draw(
+        st.sampled_from(
+            [[], ["--json"], ["--method", "newton"]] if command == "dk" else [[], ["--json"]]
+        )
+    )
+    status, stdout, err = run(argv)
+    check_outcome(argv, status, stdout, err)
+    assert out.exists() is (status == 0), (argv, err)
