@@ -11,7 +11,30 @@ from ..files import check_output_dir, save_figure
 from ..params import ACTUATOR_NAMES
 from .velocity_control import SimulationResult
 
-__all__ = ["plot_simulation", "plot_tag"]
+__all__ = ["coincident_styles", "plot_simulation", "plot_tag"]
+
+#: The pairs of legs (0-based) whose values coincide on a path in the plane of symmetry.
+LEG_PAIRS = ((0, 1), (3, 4))
+
+
+def coincident_styles(values: np.ndarray, names: list[str]) -> list[dict]:
+    """Matplotlib line styles for the columns of ``values`` (one per name), so that curves
+    that coincide stay visible: of a pair of :data:`LEG_PAIRS` equal to 1e-6 of the
+    largest value, the first is drawn wide and light, the second thin with crosses over
+    it and labelled as equal to the first."""
+    styles = [{"lw": 1.5, "label": name} for name in names]
+    scale = max(float(np.abs(values).max()), 1e-12)
+    for a, b in LEG_PAIRS:
+        if b < values.shape[1] and np.allclose(values[:, a], values[:, b], atol=1e-6 * scale):
+            styles[a] |= {"lw": 4.0, "alpha": 0.35}
+            styles[b] |= {
+                "lw": 1.0,
+                "marker": "x",
+                "markersize": 4,
+                "markevery": max(1, len(values) // 25),
+                "label": f"{names[b]} (= {names[a]})",
+            }
+    return styles
 
 
 def plot_tag(result: SimulationResult) -> str:
@@ -55,8 +78,9 @@ def plot_simulation(result: SimulationResult, directory: str | Path) -> list[Pat
         f"T = {result.period * 1e3:.3g} ms{', delayed' if result.delay else ''}, "
         f"{path.profile} speed profile"
     )
-    for i, name in enumerate(ACTUATOR_NAMES[:5]):
-        ax2.plot(tc, result.commands[:, i] * 1e3, label=name)
+    legs = result.commands[:, :5] * 1e3
+    for i, style in enumerate(coincident_styles(legs, list(ACTUATOR_NAMES[:5]))):
+        ax2.plot(tc, legs[:, i], **style)
     ax2.set_ylabel("actuator velocity (mm/s)")
     ax2.set_xlabel("time (s)")
     ax2.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)

@@ -16,34 +16,15 @@ from pathlib import Path
 
 import numpy as np
 
+from ..control.plots import coincident_styles
 from ..files import atomic_write, check_output_dir
 from ..paper import MAX_MOTOR_TORQUE
 from .torques import TorqueProfile
 
 __all__ = ["plot_torque_profile"]
 
-#: The pairs of leg motors whose torques coincide on a path in the plane of symmetry.
-_PAIRS = ((0, 1), (3, 4))
 
-
-def _styles(torques: np.ndarray, scale: float) -> dict[int, dict]:
-    """Line styles of the five leg motors: the second of an equal pair thin, dashed
-    markers over the first drawn wide and light."""
-    styles = {i: {"lw": 1.5, "alpha": 1.0, "label": f"motor {i + 1}"} for i in range(5)}
-    for a, b in _PAIRS:
-        if np.allclose(torques[:, a], torques[:, b], atol=1e-6 * scale):
-            styles[a] |= {"lw": 4.0, "alpha": 0.35}
-            styles[b] |= {
-                "lw": 1.0,
-                "marker": "x",
-                "markersize": 4,
-                "markevery": max(1, len(torques) // 25),
-                "label": f"motor {b + 1} (= motor {a + 1})",
-            }
-    return styles
-
-
-def _leg_panel(ax, profile: TorqueProfile, styles: dict, colors: list, rated: float) -> None:
+def _leg_panel(ax, profile: TorqueProfile, styles: list, colors: list, rated: float) -> None:
     t = profile.times
     for i in range(5):
         st = dict(styles[i])
@@ -81,7 +62,8 @@ def plot_torque_profile(profile: TorqueProfile, directory: str | Path) -> list[P
         (profile.dynamic_motor_torques[:, :5], profile.static_motor_torques[:, :5])
     )
     scale = max(float(np.abs(legs).max()), 1e-9)
-    styles = _styles(profile.dynamic_motor_torques[:, :5], scale)
+    names = [f"motor {i + 1}" for i in range(5)]
+    styles = coincident_styles(profile.dynamic_motor_torques[:, :5], names)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     fig = plt.figure(figsize=(11, 9.5))
     grid = fig.add_gridspec(3, 2, height_ratios=[3, 2, 1.3], hspace=0.35, wspace=0.15)

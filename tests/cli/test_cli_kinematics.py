@@ -157,7 +157,8 @@ def test_check_table_rounds_the_statistics_it_lists():
         {"home_actuators": home, "rate": 0.0123456, "pair": ["base_2", "leg3_rod"], "n": 5},
     )
     lines = checks.format_report(report).splitlines()
-    assert "  home_actuators: [0.941, 0.941, 0.9412, 0.7, 0]" in lines
+    # each statistic with its unit, where it has one
+    assert "  home_actuators: [0.941, 0.941, 0.9412, 0.7, 0] m (theta6: rad)" in lines
     assert "  rate: 0.01235" in lines
     assert "  pair: [base_2, leg3_rod]" in lines
     assert "  n: 5" in lines
