@@ -337,6 +337,7 @@ def simulate(
     jacobian: str = "full",
     period: float = 1e-3,
     delay: bool = False,
+    progress: Callable[[float], None] | None = None,
 ) -> SimulationResult:
     """Run the velocity-control loop of Fig. 5 along ``path``.
 
@@ -354,6 +355,7 @@ def simulate(
         period: Control period T (s), in (1e-6, 0.1], and at most :data:`MAX_CYCLES`
             periods along the path.
         delay: Apply each command one period late.
+        progress: Called with the fraction of the control cycles run (every 1000).
 
     Returns:
         The :class:`SimulationResult`.
@@ -399,6 +401,8 @@ def simulate(
         rot_err[k] = np.linalg.norm(pin.log3(R_d.T @ dk.pose.rotation))
         if k == n:
             break
+        if progress is not None and k % 1000 == 999:
+            progress(k / n)
         # the desired velocity for the period in which the command is applied
         j = k + 1 if delay else k
         twist[:3] = (desired[min(j + 1, n)] - desired[j]) / period if j < n else 0.0

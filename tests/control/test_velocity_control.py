@@ -141,3 +141,10 @@ def test_csv_round_trip(full_1ms, tmp_path, dm, params):
         np.testing.assert_allclose(row[[col["x"], col["y"], col["z"]]], tool[1], atol=1e-12)
         R = pin.rpy.rpyToMatrix(row[col["roll"]], row[col["pitch"]], row[col["yaw"]])
         np.testing.assert_allclose(R, tool[0], atol=1e-12)
+
+
+def test_simulate_reports_its_progress(params):
+    seen = []
+    result = simulate(params, period=1e-3, progress=seen.append)
+    assert seen == sorted(seen) and 0 < seen[0] < seen[-1] < 1
+    assert len(seen) == result.cycles // 1000

@@ -98,7 +98,10 @@ def run(args: argparse.Namespace) -> int:
     period = args.period
     if period == "measured":
         period = measure_cycle(params, args.jacobian).median_s
-    result = simulate(params, line, jacobian=args.jacobian, period=period, delay=args.delay)
+    with ProgressBar("dpra simulate", enabled=not args.json) as bar:
+        result = simulate(
+            params, line, jacobian=args.jacobian, period=period, delay=args.delay, progress=bar
+        )
     out = result.summary()
     written = []
     if args.csv:
