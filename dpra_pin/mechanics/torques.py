@@ -13,8 +13,9 @@ trajectory, both:
   accelerations), same wrench.
 
 The trajectory is the simulation's straight path
-(:class:`dpra_pin.control.velocity_control.LinePath`, trapezoidal speed profile, through
-the closed-form IK: exact positions, twists and accelerations) or an actuator trajectory
+(:class:`dpra_pin.control.velocity_control.LinePath`, trapezoidal or jerk-limited
+s-curve speed profile, through the closed-form IK: exact positions, twists and
+accelerations) or an actuator trajectory
 from ``dpra simulate --csv`` (rates and accelerations by finite differences of the
 samples, time optionally rescaled to a given peak tool speed). Both are refused when they
 leave the workspace (an actuator stroke or a passive joint limit) or ask the drives for
@@ -32,7 +33,6 @@ import pinocchio as pin
 from ..control.trajectory import check_times
 from ..control.velocity_control import MAX_SPEED, MIN_SPEED, LinePath, WorkspaceExitError
 from ..errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
-from ..files import atomic_write, check_output_dir
 from ..kinematics.limits import limit_report
 from ..model.robot import DpraModel
 from ..paper import LOAD_CASE, MAX_MOTOR_TORQUE
@@ -88,6 +88,7 @@ class TorqueProfile:
         payload: Point mass at O6, kg.
         source: ``"path"`` or the CSV file read.
         params: The design parameters (the drives' ratings).
+        path: The straight path (its speed profile), or ``None`` for a CSV trajectory.
     """
 
     times: np.ndarray
@@ -105,6 +106,7 @@ class TorqueProfile:
     payload: float
     source: str
     params: Params
+    path: LinePath | None = None
 
     @property
     def rated_motor_torques(self) -> np.ndarray:
@@ -146,6 +148,7 @@ class TorqueProfile:
             },
             "paper_max_motor_torque_nm": MAX_MOTOR_TORQUE,
             "rated_motor_torques_nm": self.rated_motor_torques.tolist(),
+            "path": self.path.summary() if self.path is not None else None,
         }
 
 
@@ -196,9 +199,10 @@ def torques_along_path(
     """Static and dynamic loads at ``points`` instants of a straight tool path.
 
     The instants are evenly spaced over the whole motion (ramps included). At each,
-    the tool pose, twist and acceleration of the path's trapezoidal speed profile go
-    through the closed-form IK and :func:`dpra_pin.mechanics.dynamics.tool_state`; the
-    acceleration is the slope of the profile's speed (one-sided at both ends).
+    the tool pose, twist and acceleration of the path's speed profile (trapezoid or
+    s-curve, :mod:`dpra_pin.control.profiles`: exact values; at a breakpoint of the
+    trapezoid, the acceleration of the phase that starts there) go through the
+    closed-form IK and :func:`dpra_pin.mechanics.dynamics.tool_state`.
 
     Args:
         dm: The model.
@@ -231,15 +235,12 @@ def compute_torques_along_path(
     dyn = build_dynamics(dm, payload, True, DEFAULT_BAUMGARTE)
     ws = dyn.create_workspace()
     times = np.linspace(0.0, path.duration, points)
-    h = 1e-7 * path.duration
-    ahead = np.minimum(times + h, path.duration)
-    behind = np.maximum(times - h, 0.0)
-    slope = (path.speed_at(ahead) - path.speed_at(behind)) / (ahead - behind)
+    _, speeds, accelerations, _ = path.state(times)
     direction = path.direction
     rot = np.array(path.rotation)
     zero = np.zeros(3)
     states = []
-    for t, s, acc in zip(times, path.speed_at(times), slope, strict=True):
+    for t, s, acc in zip(times, speeds, accelerations, strict=True):
         pose = pin.SE3(rot, path.position(t))
         twist = np.concatenate((s * direction, zero))
         try:
@@ -259,7 +260,7 @@ def compute_torques_along_path(
     _check_speeds(dm, times, rates, path.speed)
     with collect_condition_warnings("along the path"):
         loads = [_loads(dyn, ws, st, wrench) for st in states]
-    return _profile(dm, times, states, loads, path.speed, wrench, payload, "path")
+    return _profile(dm, times, states, loads, path.speed, wrench, payload, "path", path)
 
 
 def torques_along_trajectory(
@@ -368,7 +369,7 @@ def compute_torques_along_trajectory(
     return _profile(dm, sample_t, states, loads, peak * scale, wrench, payload, source)
 
 
-def _profile(dm, times, states, loads, speed, wrench, mp, source) -> TorqueProfile:
+def _profile(dm, times, states, loads, speed, wrench, mp, source, path=None) -> TorqueProfile:
     s_f, s_t, d_f, d_t = (np.array(x) for x in zip(*loads, strict=True))
     return TorqueProfile(
         times=np.asarray(times, dtype=float),
@@ -386,57 +387,16 @@ def _profile(dm, times, states, loads, speed, wrench, mp, source) -> TorqueProfi
         payload=float(mp),
         source=source,
         params=dm.params,
+        path=path,
     )
 
 
 def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
-    """A plot like the paper's Fig. 15: each motor's torque against time, static
-    (dashed) and dynamic (solid), with the paper's 1.6 N m; PNG, written atomically.
+    """A plot like the paper's Fig. 15 (:func:`.torque_plots.plot_torque_profile`).
 
     Returns:
         The paths written.
     """
-    import io
+    from .torque_plots import plot_torque_profile
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    directory = check_output_dir(directory, "plots folder")
-    t = profile.times
-    fig, (ax1, ax2) = plt.subplots(
-        2, 1, figsize=(8, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1.4]}
-    )
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i in range(5):
-        c = colors[i % len(colors)]
-        ax1.plot(t, profile.dynamic_motor_torques[:, i], color=c, lw=1.4, label=f"motor {i + 1}")
-        ax1.plot(t, profile.static_motor_torques[:, i], color=c, lw=1.0, ls="--")
-    for y in (MAX_MOTOR_TORQUE, -MAX_MOTOR_TORQUE):
-        ax1.axhline(y, color="k", lw=0.8, ls=":")
-    ax1.plot([], [], "k:", lw=0.8, label="paper: |T| < 1.6 N m")
-    ax1.plot([], [], "k--", lw=1.0, label="static")
-    ax1.plot([], [], "k-", lw=1.4, label="dynamic")
-    ax1.set_ylabel("leg motor torque (N m)")
-    ax1.legend(loc="upper right", ncol=3, fontsize=8)
-    f, m = profile.force, profile.moment
-    ax1.set_title(
-        f"Motor torques (Fig. 15): {profile.speed:.3g} m/s, force ({f[0]:g}, {f[1]:g}, "
-        f"{f[2]:g}) N, moment ({m[0]:g}, {m[1]:g}, {m[2]:g}) N m, payload {profile.payload:g} kg",
-        fontsize=9,
-    )
-    ax2.plot(t, profile.dynamic_motor_torques[:, 5], color=colors[5 % len(colors)], lw=1.4)
-    ax2.plot(t, profile.static_motor_torques[:, 5], color=colors[5 % len(colors)], lw=1.0, ls="--")
-    roll = np.concatenate((profile.dynamic_motor_torques[:, 5], profile.static_motor_torques[:, 5]))
-    span = max(float(np.abs(roll).max()), 1e-3) * 1.15
-    ax2.set_ylim(-span, span)
-    ax2.set_ylabel("roll motor (N m)")
-    ax2.set_xlabel("time (s)")
-    for ax in (ax1, ax2):
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    buffer = io.BytesIO()
-    fig.savefig(buffer, dpi=110, format="png")
-    plt.close(fig)
-    return [atomic_write(directory / f"torques_{profile.speed:.3g}mps.png", buffer.getvalue())]
+    return plot_torque_profile(profile, directory)
