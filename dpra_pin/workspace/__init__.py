@@ -32,12 +32,26 @@ Definitions (also in ``docs/workspace.md``):
 
 All lengths are in m, angles in rad, volumes in m^3, areas in m^2 or rad^2.
 
+* The tool-point workspace (:mod:`.tool`): the tool points O6 reachable with the tool
+  frame at one fixed orientation (the batch inverse kinematics, strokes, limits and
+  interference).
+* The conditioning map (:mod:`.conditioning`): the condition number of the paper's
+  Jacobian over section planes and its statistics over the workspace.
+
 The modules: :mod:`.grid` (voxel, pixel and angle grids), :mod:`.regions` (the result
-types and what both mechanisms share), :mod:`.dpra` and :mod:`.stewart`.
+types and what both mechanisms share), :mod:`.dpra`, :mod:`.stewart`, :mod:`.tool` and
+:mod:`.conditioning`.
 """
 
 from __future__ import annotations
 
+from .conditioning import (
+    ConditionSection,
+    ConditionStatistics,
+    condition_statistics,
+    conditioning_section,
+    jacobian_condition_numbers,
+)
 from .dpra import (
     central_from_platform1_batch,
     orientational_workspace,
@@ -79,6 +93,7 @@ from .stewart import (
     stewart_positional_workspace,
     yaw_pitch,
 )
+from .tool import ToolWorkspace, tool_box, tool_mask, tool_rotation, tool_section, tool_workspace
 
 __all__ = [
     "CHUNK_POINTS",
@@ -93,14 +108,20 @@ __all__ = [
     "MIN_SECTION_STEP",
     "MIN_STEP",
     "Box",
+    "ConditionSection",
+    "ConditionStatistics",
     "OrientationalWorkspace",
     "PositionalWorkspace",
     "Section",
     "StewartLayout",
     "StewartLegs",
+    "ToolWorkspace",
     "VoxelCount",
     "cell_centres",
     "central_from_platform1_batch",
+    "condition_statistics",
+    "conditioning_section",
+    "jacobian_condition_numbers",
     "orientational_workspace",
     "orientational_workspaces",
     "positional_box",
@@ -116,6 +137,11 @@ __all__ = [
     "stewart_positional_mask",
     "stewart_positional_section",
     "stewart_positional_workspace",
+    "tool_box",
+    "tool_mask",
+    "tool_rotation",
+    "tool_section",
+    "tool_workspace",
     "voxel_count",
     "voxel_volume",
     "yaw_pitch",

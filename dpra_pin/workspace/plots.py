@@ -19,11 +19,10 @@ import numpy as np
 from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
-from matplotlib.ticker import MaxNLocator
 
 from .. import workspace as ws
-from ..files import check_output_dir, save_figure
 from ..params import Params
+from .plots_maps import draw_voxel_cloud, save_plot, voxel_grid
 
 __all__ = [
     "plot_all",
@@ -38,15 +37,7 @@ _LEG_COLOURS = ["tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple", 
 _FILL = ListedColormap(["white", "#c9e4f6"])
 
 
-def _save(fig, stem: str | Path) -> list[Path]:
-    stem = Path(stem)
-    check_output_dir(stem.parent, "plots")
-    out = [
-        save_figure(fig, stem.with_suffix(f".{ext}"), dpi=130, bbox_inches="tight")
-        for ext in ("png", "svg")
-    ]
-    plt.close(fig)
-    return out
+_save = save_plot
 
 
 def _legend_outside(ax, handles) -> None:
@@ -89,14 +80,15 @@ def _draw_region(ax, x, y, mask, curves, scale, step):
     return handles
 
 
-def _section_axes(ax, sec: ws.Section, anchors: np.ndarray | None):
+def _section_axes(ax, sec: ws.Section, anchors: np.ndarray | None, what: str = ""):
     handles = _draw_region(ax, sec.x, sec.y, sec.mask, sec.curves, 1e3, sec.step)
     if anchors is not None:
         ax.plot(anchors[:, 0] * 1e3, anchors[:, 1] * 1e3, "k^", ms=5)
         handles.append(Line2D([], [], color="k", marker="^", ls="", label="base anchors"))
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"{sec.label}: section z = {sec.z * 1e3:.0f} mm, area {sec.area:.3f} m²")
+    what = f"\n({what})" if what else ""
+    ax.set_title(f"{sec.label}: section z = {sec.z * 1e3:.0f} mm, area {sec.area:.3f} m²{what}")
     lim = 1e3 * max(np.abs(sec.x).max(), np.abs(sec.y).max())
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
@@ -104,15 +96,16 @@ def _section_axes(ax, sec: ws.Section, anchors: np.ndarray | None):
 
 
 def plot_section(
-    sec: ws.Section, stem: str | Path, anchors: np.ndarray | None = None
+    sec: ws.Section, stem: str | Path, anchors: np.ndarray | None = None, what: str = ""
 ) -> list[Path]:
-    """A positional-workspace section with its S_i min / S_i max curves (Fig. 7, 9)."""
+    """A positional-workspace section with its S_i min / S_i max curves (Fig. 7, 9);
+    ``what`` (e.g. "strokes only") goes under the title."""
     fig, ax = plt.subplots(figsize=(8.4, 6.4))
-    _legend_outside(ax, _section_axes(ax, sec, anchors))
+    _legend_outside(ax, _section_axes(ax, sec, anchors, what))
     return _save(fig, stem)
 
 
-def _orient_axes(ax, o: ws.OrientationalWorkspace):
+def _orient_axes(ax, o: ws.OrientationalWorkspace, what: str = ""):
     handles = _draw_region(ax, o.a, o.b, o.mask, o.curves, 180.0 / math.pi, o.step)
     h = math.degrees(o.half_square)
     ax.add_patch(Rectangle((-h, -h), 2 * h, 2 * h, fill=False, ls=":", lw=1.5, color="k"))
@@ -120,7 +113,8 @@ def _orient_axes(ax, o: ws.OrientationalWorkspace):
     sym = {"theta4": "θ4", "theta5": "θ5", "alpha": "α (yaw)", "beta": "β (pitch)"}
     ax.set_xlabel(f"{sym.get(o.names[0], o.names[0])} (deg)")
     ax.set_ylabel(f"{sym.get(o.names[1], o.names[1])} (deg)")
-    ax.set_title(f"{o.label}: orientational workspace{_what(o)}, area {o.area:.3f} rad²")
+    what = f"\n({what})" if what else ""
+    ax.set_title(f"{o.label}: orientational workspace, area {o.area:.3f} rad²{what}")
     ax.set_xlim(-90, 90)
     ax.set_ylim(-90, 90)
     ax.set_xticks(range(-90, 91, 30))
@@ -128,53 +122,34 @@ def _orient_axes(ax, o: ws.OrientationalWorkspace):
     return handles
 
 
-def _what(o: ws.OrientationalWorkspace) -> str:
-    return "\n(joint limits, no interference)" if o.label == "Stewart" else ""
-
-
-def plot_orientational(o: ws.OrientationalWorkspace, stem: str | Path) -> list[Path]:
-    """The (theta4, theta5) or (alpha, beta) region with its curves (Fig. 8, 10)."""
+def plot_orientational(
+    o: ws.OrientationalWorkspace, stem: str | Path, what: str = ""
+) -> list[Path]:
+    """The (theta4, theta5) or (alpha, beta) region with its curves (Fig. 8, 10);
+    ``what`` (which constraints) goes under the title."""
     fig, ax = plt.subplots(figsize=(8.4, 6.4))
-    _legend_outside(ax, _orient_axes(ax, o))
+    _legend_outside(ax, _orient_axes(ax, o, what))
     return _save(fig, stem)
 
 
 def plot_positional_cloud(params: Params, stem: str | Path, step: float = 0.025) -> list[Path]:
     """The positional workspace within the joint limits as a cloud of its boundary
-    voxels, and its y = 0 section (Fig. 11).
+    voxels (colour bar: height; equal scales), and its y = 0 section (Fig. 11).
 
-    The boundary voxels are the inside ones with an outside face neighbour; the colour
-    is the height. Within the limits the workspace has no thin rim near the base.
+    The boundary voxels are the inside ones with an outside face neighbour. Within the
+    limits the workspace has no thin rim near the base.
     """
     box = ws.positional_box(params)
-    xs, ys, zs = (ws.cell_centres(a, b, step) for a, b in zip(box.lo, box.hi, strict=True))
-    X, Y, Z = np.meshgrid(xs, ys, zs, indexing="ij")
-    P = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
-    inside = ws.positional_mask(params, P, limits=True).reshape(X.shape)
-    pad = np.pad(inside, 1)
-    interior = inside.copy()
-    for ax_ in range(3):
-        for s in (1, -1):
-            interior &= np.roll(pad, s, axis=ax_)[1:-1, 1:-1, 1:-1]
-    shell = inside & ~interior
-    pts = np.stack([X[shell], Y[shell], Z[shell]], axis=1) * 1e3
-    fig = plt.figure(figsize=(14.0, 5.6))
-    grid = fig.add_gridspec(1, 2, wspace=0.3)
+    xs, ys, zs, P = voxel_grid(box, step)
+    inside = ws.positional_mask(params, P, limits=True).reshape(xs.size, ys.size, zs.size)
+    fig = plt.figure(figsize=(15.0, 5.8))
+    grid = fig.add_gridspec(1, 2, wspace=0.25, width_ratios=(1.1, 1.0))
     ax = fig.add_subplot(grid[0, 0], projection="3d")
-    ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], c=pts[:, 2], s=2, cmap="viridis", rasterized=True)
+    draw_voxel_cloud(
+        fig, ax, xs, ys, zs, inside, step, "DPRA positional workspace (O3) within the joint limits"
+    )
     B = params.base1_anchors * 1e3
     ax.scatter(B[:, 0], B[:, 1], B[:, 2], c="k", marker="^", s=30)
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_zlabel("z (mm)")
-    ax.set_box_aspect((1, 1, 0.6))
-    ax.view_init(elev=22, azim=-60)
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(MaxNLocator(5))
-    ax.set_title(
-        "DPRA positional workspace (O3) within the joint limits\n"
-        f"boundary voxels, {step * 1e3:.0f} mm"
-    )
     ax2 = fig.add_subplot(grid[0, 1])
     fine = 0.004
     xv = np.arange(box.lo[0] + fine / 2, box.hi[0], fine)
@@ -245,18 +220,35 @@ def plot_stewart_comparison(
     *,
     dpra_anchors: np.ndarray | None = None,
     sp_anchors: np.ndarray | None = None,
+    section_what: str = "",
+    orient_what: str = "",
 ) -> list[Path]:
-    """DPRA and Stewart platform side by side: sections (Fig. 7, 9), orientations (8, 10)."""
-    fig, axes = plt.subplots(2, 2, figsize=(16.0, 12.4))
+    """DPRA and Stewart platform side by side: sections (Fig. 7, 9), orientations (8, 10).
+
+    Like is compared with like: the two sections must have been computed under the same
+    constraints, and so must the two orientational workspaces; ``section_what`` and
+    ``orient_what`` name them under every title and in the figure's heading.
+    """
+    fig, axes = plt.subplots(2, 2, figsize=(16.0, 12.8))
     for ax, sec, anchors in (
         (axes[0, 0], dpra_sec, dpra_anchors),
         (axes[0, 1], sp_sec, sp_anchors),
     ):
-        _legend_outside(ax, _section_axes(ax, sec, anchors))
+        _legend_outside(ax, _section_axes(ax, sec, anchors, section_what))
     for ax, o in ((axes[1, 0], dpra_or), (axes[1, 1], sp_or)):
-        _legend_outside(ax, _orient_axes(ax, o))
+        _legend_outside(ax, _orient_axes(ax, o, orient_what))
+    heading = "DPRA against a Stewart platform with the same legs"
+    if section_what or orient_what:
+        heading += f": sections {section_what or 'as computed'}, orientations {orient_what}"
+    fig.suptitle(heading, fontsize=13)
     fig.tight_layout()
     return _save(fig, stem)
+
+
+#: What each workspace figure of :func:`plot_all` requires.
+STROKES = "strokes only"
+LIMITS = "strokes and every joint limit"
+FREE = "joint limits, no interference"
 
 
 def plot_all(
@@ -272,33 +264,41 @@ def plot_all(
 ) -> list[Path]:
     """Every workspace figure into ``out_dir``; returns the written paths.
 
+    The single-mechanism figures are the paper's (strokes only, with the S_i curves);
+    the Stewart platform's orientations with strokes alone fill the whole +-90 deg square,
+    so its figure and the comparison show both mechanisms within the joint limits and
+    interference-free, and the comparison's sections both within the joint limits.
     ``progress`` is called with the fraction of the figures written.
     """
     layout = ws.StewartLayout() if layout is None else layout
     out_dir = Path(out_dir)
     sec = ws.positional_section(params, z, section_step)
     sp_sec = ws.stewart_positional_section(params, layout, z, section_step)
+    sec_lim = ws.positional_section(params, z, section_step, limits=True)
+    sp_sec_lim = ws.stewart_positional_section(params, layout, z, section_step, limits=True)
     orient = ws.orientational_workspace(params, step=angle_step)
-    # with strokes alone the SP reaches the whole +-90 deg square: show its limits
+    orient_free = ws.orientational_workspace(params, step=angle_step, interference=True)
     sp_or = ws.stewart_orientational_workspace(params, layout, step=angle_step, interference=True)
     base_sp = ws.stewart_anchors(params, layout)[0]
     positions = [(0.0, 0.0, 0.9), (0.35, -0.2, 0.8), (-0.3, 0.4, 1.05)]
     orients = [ws.orientational_workspace(params, t, angle_step) for t in positions]
     jobs = [
-        lambda: plot_section(sec, out_dir / "dpra_section", params.base1_anchors),
-        lambda: plot_orientational(orient, out_dir / "dpra_orientational"),
+        lambda: plot_section(sec, out_dir / "dpra_section", params.base1_anchors, STROKES),
+        lambda: plot_orientational(orient, out_dir / "dpra_orientational", STROKES),
         lambda: plot_positional_cloud(params, out_dir / "dpra_positional_3d", cloud_step),
         lambda: plot_decoupling(orients, out_dir / "dpra_decoupling"),
-        lambda: plot_section(sp_sec, out_dir / "stewart_section", base_sp),
-        lambda: plot_orientational(sp_or, out_dir / "stewart_orientational"),
+        lambda: plot_section(sp_sec, out_dir / "stewart_section", base_sp, STROKES),
+        lambda: plot_orientational(sp_or, out_dir / "stewart_orientational", FREE),
         lambda: plot_stewart_comparison(
-            sec,
-            sp_sec,
-            orient,
+            sec_lim,
+            sp_sec_lim,
+            orient_free,
             sp_or,
             out_dir / "dpra_vs_stewart",
             dpra_anchors=params.base1_anchors,
             sp_anchors=base_sp,
+            section_what=LIMITS,
+            orient_what=FREE,
         ),
     ]
     paths = []

@@ -21,6 +21,7 @@ from ...workspace.grid import (
 from ..options import add_params_options, number, params_from_args, path, real
 from ..output import emit_json, report_written
 from ..progress import ProgressBar
+from .workspace_tool import conditioning_report, conditioning_text
 
 DESCRIPTION = (
     "The DPRA's positional workspace (Platform-1 centres O3 reachable with "
@@ -44,7 +45,26 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help=f"voxel edge (m, {MIN_STEP:g} to {MAX_STEP:g})",
     )
     parser.add_argument(
-        "--z", type=number, default=0.83, metavar="M", help="height of the section (m)"
+        "--point",
+        choices=("o3", "tool"),
+        default="o3",
+        help="the point whose positional workspace is swept: o3, Platform-1's centre (with "
+        "the orientational workspace and the Stewart comparison), or tool, the tool point O6 "
+        "at the fixed orientation --rpy",
+    )
+    parser.add_argument(
+        "--rpy",
+        type=number,
+        nargs=3,
+        metavar=("R", "P", "Y"),
+        help="with --point tool: the tool orientation R6 = Rz(Y) Ry(P) Rx(R) (rad; default 0 0 0)",
+    )
+    parser.add_argument(
+        "--z",
+        type=number,
+        metavar="M",
+        help="height of the section (m; default 0.83 for o3, for tool the middle of the "
+        "tool workspace's height within the limits)",
     )
     parser.add_argument(
         "--section-step",
@@ -125,7 +145,13 @@ def run(args: argparse.Namespace) -> int:
     """Compute and print (or emit as JSON) the workspace figures."""
     from ... import workspace as ws
 
-    step, z = args.step, args.z
+    if args.point == "tool":
+        from .workspace_tool import run_tool
+
+        return run_tool(args)
+    if args.rpy is not None:
+        raise InputError("--rpy", args.rpy, "applies to --point tool only")
+    step, z = args.step, 0.83 if args.z is None else args.z
     layout = ws.StewartLayout(beta_B=args.beta_b, beta_P=args.beta_p)
     if args.plots:
         check_output_dir(args.plots, "--plots")
@@ -163,9 +189,12 @@ def run(args: argparse.Namespace) -> int:
         )
         bar.part(0.85, 0.9, "Stewart section")
         sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
-        bar.part(0.9, 1.0, "Stewart orientational")
+        bar.part(0.9, 0.93, "Stewart orientational")
         sp_orient, sp_lor, sp_for = ws.stewart_orientational_workspaces(
             params, layout, step=args.angle_step
+        )
+        cond = conditioning_report(
+            params, step, z, args.section_step, "o3", None, bar.part(0.93, 1.0, "conditioning")
         )
         bar(1.0)
     sweep = full.sweep
@@ -209,12 +238,14 @@ def run(args: argparse.Namespace) -> int:
         "time_s": sweep.elapsed,
         "points_per_second": sweep.points_per_second,
         "stewart_time_s": sp_full.sweep.elapsed,
+        "conditioning": cond,
     }
     if args.limits:
         lim_sec = ws.positional_section(params, z, args.section_step, limits=True)
         out["section"]["area_limits_m2"] = lim_sec.area
     if args.plots:
         from ...workspace.plots import plot_all
+        from ...workspace.plots_maps import plot_conditioning_section
 
         with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
             written = plot_all(
@@ -225,6 +256,10 @@ def run(args: argparse.Namespace) -> int:
                 section_step=args.section_step,
                 angle_step=args.angle_step,
                 progress=bar,
+            )
+            written += plot_conditioning_section(
+                ws.conditioning_section(params, z, args.section_step),
+                args.plots + "/dpra_conditioning",
             )
         out["plots"] = [str(p) for p in written]
         report_written(written)
@@ -262,6 +297,7 @@ def run(args: argparse.Namespace) -> int:
         f"centred square +-{fo['half_square_deg']:.2f} deg",
         f"  Stewart volume {sp_lim.volume:.4f} / {sp_free.volume:.4f} m^3; beta "
         f"{_range_text(sfo['beta_range_deg'])}, centred square +-{sfo['half_square_deg']:.2f} deg",
+        conditioning_text(cond),
     ]
     if args.limits:
         lines.append(f"  DPRA section area with limits {out['section']['area_limits_m2']:.4f} m^2")
