@@ -19,13 +19,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
 from ..files import save_figure
 from ..params import Params
 from .analysis import main_effects, pareto_designs, pareto_objectives
 from .evaluation import METRICS, DesignResult
 
-__all__ = ["plot_effects", "plot_metrics", "plot_pareto", "plot_sweep"]
+__all__ = ["effect_bars", "plot_effects", "plot_metrics", "plot_pareto", "plot_sweep"]
 
 _DEG = 180.0 / math.pi
 # display scale and unit of a metric
@@ -224,27 +225,60 @@ def plot_pareto(
     return _save(fig, stem)
 
 
+def effect_bars(effects: Mapping[str, Mapping[str, float]]) -> tuple[list, list, np.ndarray]:
+    """``(metrics, parameters, heights)`` of :func:`plot_effects`: the heights (%) per
+    metric and parameter, NaN where the effect is absent (a metric the sweep did not
+    compute, or one with fewer than two groups of designs)."""
+    keys = list(effects)
+    names = list(next(iter(effects.values()))) if keys else []
+    h = np.array([[100.0 * effects[k].get(n, math.nan) for n in names] for k in keys])
+    return keys, names, h.reshape(len(keys), len(names))
+
+
 def plot_effects(effects: Mapping[str, Mapping[str, float]], stem: str | Path) -> list[Path]:
     """The main effects of :func:`~dpra_pin.sweep.analysis.main_effects` as bars: for
     each metric, the range of its mean over each parameter's values relative to its
-    overall mean."""
-    keys = list(effects)
-    names = list(next(iter(effects.values()))) if keys else []
+    overall mean. An absent effect (NaN: the metric was not computed, or too few groups)
+    is drawn as a hatched grey bar marked "n/a", never as an empty bar that reads as
+    0 %; a metric with no effect at all says so in its tick label."""
+    keys, names, h = effect_bars(effects)
     fig, ax = plt.subplots(figsize=(max(6.0, 1.1 * len(keys) + 2), 4.2), layout="constrained")
     width = 0.8 / max(len(names), 1)
     pos = np.arange(len(keys))
+    finite = h[np.isfinite(h)]
+    top = max(float(finite.max()) if finite.size else 0.0, 1.0) * 1.08
+    absent = False
     for j, n in enumerate(names):
-        h = [100.0 * effects[k][n] for k in keys]
-        ax.bar(pos + (j - (len(names) - 1) / 2) * width, h, width, label=n)
-    ax.set_xticks(
-        pos,
-        [_METRIC_DISPLAY.get(k, (1, "", k))[2] for k in keys],
-        rotation=30,
-        ha="right",
-        fontsize=8,
-    )
+        x = pos + (j - (len(names) - 1) / 2) * width
+        ok = np.isfinite(h[:, j])
+        ax.bar(x[ok], h[ok, j], width, label=n, color=f"C{j}")
+        if (~ok).any():
+            absent = True
+            ax.bar(x[~ok], top, width, fill=False, hatch="///", edgecolor="0.65", linewidth=0.0)
+            for xi in x[~ok]:
+                ax.text(
+                    xi,
+                    0.5 * top,
+                    "n/a",
+                    rotation=90,
+                    ha="center",
+                    va="center",
+                    fontsize=7,
+                    color="0.35",
+                )
+    handles = ax.get_legend_handles_labels()[0]
+    if absent:
+        handles.append(Patch(fill=False, hatch="///", edgecolor="0.65", label="n/a (not computed)"))
+    labels = []
+    for r, k in enumerate(keys):
+        text = _METRIC_DISPLAY.get(k, (1, "", k))[2]
+        labels.append(text + ("\n(not computed)" if not np.isfinite(h[r]).any() else ""))
+    ax.set_xticks(pos, labels, rotation=30, ha="right", fontsize=8)
+    ax.set_ylim(0.0, top)
     ax.set_ylabel("main effect (% of the mean)")
-    ax.legend(fontsize=8)
+    ax.legend(
+        handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False
+    )
     ax.grid(axis="y", alpha=0.3)
     ax.set_title("Which parameter moves which metric", fontsize=11)
     return _save(fig, stem)
