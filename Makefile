@@ -4,6 +4,7 @@
 # and, once set up:
 #   make quick  the tests without the slow and the browser ones (under 30 s)
 #   make dev    an editable install with the test tools, for working on the code
+#   make docs   regenerate docs/img and docs/measured.md (scripts/make_docs.py, minutes)
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
@@ -12,7 +13,7 @@ TEST_STAMP := $(VENV)/.dpra-test
 SOURCES := pyproject.toml $(shell find dpra_pin description -name '*.py' -o -name '*.yaml' -o -name '*.xacro' -o -name '*.srdf')
 PIP := $(BIN)/python -m pip install --disable-pip-version-check --progress-bar off
 
-.PHONY: run test quick lint bench dev clean
+.PHONY: run test quick lint bench docs dev clean
 
 $(BIN)/python:
 	@echo "make: creating the virtual environment $(VENV)"
@@ -44,6 +45,9 @@ quick: $(TEST_STAMP)
 
 bench: $(RUN_STAMP)
 	$(BIN)/dpra bench
+
+docs: $(RUN_STAMP)
+	$(BIN)/python scripts/make_docs.py
 
 dev: | $(BIN)/python
 	$(PIP) -e ".[test]"
