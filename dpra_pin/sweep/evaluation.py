@@ -142,8 +142,8 @@ class SweepSettings:
 
     Attributes:
         step: Voxel edge of the positional workspace (m), as ``dpra workspace --step``;
-            default 2 cm (the volume within 0.1 % of its converged value, and the
-            interference-free sweep ~2 s a design).
+            default 2 cm (the volume within 0.1 % of its converged value; the cost of
+            a design is measured in docs/measured.md).
         angle_step: Pixel edge of the orientational workspace (rad), default 0.5 deg.
         points: Seeded configurations for the conditioning and the loads.
         seed: Seed of those configurations (and of a random sample of designs).

@@ -156,7 +156,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plots:
         check_output_dir(args.plots, "--plots")
     params = params_from_args(args)
-    # each of the two sweeps (DPRA, Stewart) about 2 us a voxel: refused now, not later
+    # each of the two sweeps (DPRA, Stewart) a few us a voxel: refused now, not later
     check_voxel_budget(ws.positional_box(params), step, args.allow_long, "--step")
 
     t0 = time.perf_counter()
