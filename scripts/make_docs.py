@@ -482,11 +482,12 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     ctx = Context(args)
     ctx.docs.mkdir(parents=True, exist_ok=True)
-    stamp_machine, stamp_commit = machine(), commit()
+    stamp_commit = commit()
     sections = {}
     for g in args.groups:
         t0 = time.perf_counter()
         sys.stderr.write(f"make_docs: {g} ...\n")
+        stamp_machine = machine()  # the load average as the group starts
         text = RUNNERS[g](ctx)
         when = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
         quick = " (--quick: coarse steps, not for the docs)" if ctx.quick else ""

@@ -13,8 +13,9 @@ second mechanism stays at ``theta4 = theta5 = 0`` and the tool's orientation var
 
 The swept box (:func:`tool_box`) follows from that of O3: ``O4 - O3 = (h2 + l2) z3`` with
 ``z3`` in the upper half space (``|theta1|, |theta2| < 90 deg``), ``|O5 - O4| = cp`` and
-``O6 - O5 = d6 R6 ez``, fixed. Points are first tested against the balls that contain
-O5 (within ``L13_max + cp + rP1 + h2 + l2 + cp`` of every base anchor), then solved.
+``O6 - O5 = d6 R6 ez``, fixed. Each point's O3 is first found by the cheap first steps
+of the closed form and put to the ball test of legs 1-3 (:func:`o3_prefilter`); only
+the points that pass are solved.
 Lengths in m, angles in rad, volumes in m^3.
 """
 
@@ -46,6 +47,7 @@ from .grid import (
 from .regions import (
     PositionalWorkspace,
     Section,
+    ball_prefilter,
     positional_box,
     positional_results,
     prefilter_slack,
@@ -57,6 +59,7 @@ __all__ = [
     "check_rpy",
     "compute_tool_masks",
     "compute_tool_workspace",
+    "o3_prefilter",
     "tool_box",
     "tool_mask",
     "tool_rotation",
@@ -110,10 +113,7 @@ def compute_tool_masks(
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
     theta_all = np.full((N, 6), np.nan) if want_theta else None
-    # O5 = O6 - d6 R6 ez lies within h2 + l2 + cp of O3, and O3 in the balls about B_i
-    o5 = P - params.d6 * rotation[:, 2]
-    widen = prefilter_slack(params) + params.h2 + params.l2 + params.cp
-    idx = np.nonzero((o5[:, 2] > 0.0) & _ball_cap(params, o5, widen))[0]
+    idx = np.nonzero(o3_prefilter(params, P, rotation))[0]
     if idx.size:
         R = np.broadcast_to(rotation, (idx.size, 3, 3))
         ik = inverse_kinematics_batch(params, P[idx], R)
@@ -131,12 +131,34 @@ def compute_tool_masks(
     return (out, theta_all) if want_theta else out
 
 
-def _ball_cap(params: Params, o5: np.ndarray, widen: float) -> np.ndarray:
-    """Necessary for O5: within ``L13_max + cp + rP1 + widen`` of every base anchor."""
-    hi = (params.L13_max + params.cp + params.rP1 + widen) ** 2
-    ok = np.ones(o5.shape[0], dtype=bool)
-    for B in params.base1_anchors:
-        ok &= np.sum((o5 - B) ** 2, axis=1) <= hi
+def o3_prefilter(params: Params, points: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+    """A necessary condition for O6 points (N, 3) at ``rotation``, cheaper than the
+    inverse kinematics: Platform-1's centre O3 that the first steps of the closed form
+    give passes the ball test of legs 1-3 (:func:`~.regions.ball_prefilter`).
+
+    With ``O5 = O6 - d6 R6 ez``, ``t1 = atan2(-O5_y, O5_z)`` and ``alpha = theta2 +
+    theta4`` from ``Rx(t1)^T R6``: ``O4 = O5 - cp Rx(t1) Ry(alpha) ez`` and O3 lies on the
+    ray from ``A1 = Rx(t1) cp ez`` through O4, ``h2 + l2`` short of O4 (module docstring
+    of :mod:`dpra_pin.kinematics.inverse`).
+    """
+    R = rotation
+    o5 = points - params.d6 * R[:, 2]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        # sin, cos of t1 and of alpha = atan2(R02, c1 R22 - s1 R12) without trigonometry
+        r = np.hypot(o5[:, 1], o5[:, 2])
+        s1, c1 = -o5[:, 1] / r, o5[:, 2] / r
+        m22 = c1 * R[2, 2] - s1 * R[1, 2]
+        h = np.hypot(R[0, 2], m22)
+        sa, ca = R[0, 2] / h, m22 / h
+        cp = params.cp
+        v = o5 - cp * np.stack([sa, -s1 * (ca + 1.0), c1 * (ca + 1.0)], axis=1)  # O4 - A1
+        n = np.linalg.norm(v, axis=1)
+        theta3 = n - params.h2 - params.l2  # |O3 - A1|
+        o3 = v * (theta3 / n)[:, None]
+        o3[:, 1] -= cp * s1
+        o3[:, 2] += cp * c1
+    ok = (o5[:, 2] > 0.0) & (theta3 > 0.0)
+    ok[ok] = ball_prefilter(params, o3[ok], params.base1_anchors, prefilter_slack(params))
     return ok
 
 
