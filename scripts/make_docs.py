@@ -70,16 +70,20 @@ def machine() -> str:
 
 
 def commit() -> str:
-    try:
-        rev = subprocess.run(
-            ["git", "-C", str(ROOT), "describe", "--always", "--dirty"],
-            capture_output=True,
-            text=True,
-            check=True,
+    """The commit of the code, ``+changes`` when files outside docs/ differ from it (what
+    this script writes under docs/ does not count)."""
+
+    def git(*args: str) -> str:
+        return subprocess.run(
+            ["git", "-C", str(ROOT), *args], capture_output=True, text=True, check=True
         ).stdout.strip()
+
+    try:
+        rev = git("rev-parse", "--short", "HEAD")
+        changed = git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
-    return rev or "unknown"
+    return rev + (" +changes" if changed else "")
 
 
 def timed(fn: Callable[[], object], repeat: int) -> tuple[object, float, float]:
