@@ -13,7 +13,7 @@ Groups (default: all but ``sweep_images``):
   platform, the conditioning of J over O3's workspace; every figure of
   docs/img/workspace (``plot_all`` and the conditioning map).
 * ``tool``: the tool point O6's workspace at two orientations (volumes strokes only,
-  with limits, interference-free), its conditioning, and its figures.
+  with limits, interference-free, 2 cm voxels), its conditioning, and its figures.
 * ``simulation``: ``dpra simulate`` at the paper's periods (docs/img/simulation).
 * ``torques``: ``dpra torques`` at 0.2 and 0.5 m/s (docs/img/torques_*.png).
 * ``sweep``: the cost of one design of ``dpra sweep`` at its default settings, with and
@@ -290,8 +290,9 @@ def group_tool(ctx: Context) -> str:
     from dpra_pin.workspace.tool import compute_tool_workspace, tool_section
 
     p = ctx.params
-    step = ctx.steps((0.01,), (0.08,))[0]
-    cstep = ctx.steps((0.02,), (0.08,))[0]
+    # 2 cm: the volumes agree with 1 cm to 1e-4 m^3, and the interference check of the
+    # ~8x more inside voxels at 1 cm would make this group most of the run
+    step = cstep = ctx.steps((0.02,), (0.08,))[0]
     coll = collision_model(p)
     rows, stats = [], []
     folder = ctx.img / "workspace"
