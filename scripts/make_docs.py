@@ -318,7 +318,10 @@ def group_tool(ctx: Context) -> str:
         tag = rpy_tag(rpy)
         sec_step = ctx.steps((0.005,), (0.04,))[0]
         ctx.written += plot_section(
-            tool_section(p, z, rpy, sec_step), folder / f"tool_section_{tag}", p.base1_anchors
+            tool_section(p, z, rpy, sec_step),
+            folder / f"tool_section_{tag}",
+            p.base1_anchors,
+            "strokes only",
         )
         csec = conditioning_section(p, z, sec_step, point="tool", rpy=rpy)
         ctx.written += plot_conditioning_section(csec, folder / f"tool_conditioning_{tag}")

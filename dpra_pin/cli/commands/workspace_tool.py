@@ -133,7 +133,9 @@ def run_tool(args: argparse.Namespace) -> int:
         from ...workspace.plots_maps import plot_conditioning_section, plot_tool_cloud
 
         with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
-            written = plot_section(sec, f"{args.plots}/tool_section", params.base1_anchors)
+            written = plot_section(
+                sec, f"{args.plots}/tool_section", params.base1_anchors, "strokes only"
+            )
             bar(0.3)
             csec = ws.conditioning_section(params, z, args.section_step, point="tool", rpy=rpy)
             written += plot_conditioning_section(csec, f"{args.plots}/tool_conditioning")
