@@ -404,9 +404,14 @@ def group_sweep(ctx: Context) -> str:
 
 def group_sweep_images(ctx: Context) -> str:
     """(long, 55 designs) the grid sweep of docs/sweep.md; docs/img/sweep/grid_*."""
+    import tempfile
+
     folder = ctx.img / "sweep"
-    tmp = ctx.docs / ".sweep_grid"
-    tmp.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="make_docs_sweep_") as name:
+        return _sweep_grid(ctx, folder, Path(name))
+
+
+def _sweep_grid(ctx: Context, folder: Path, tmp: Path) -> str:
     grid = ["--vary", "rB1=0.2:0.3:11", "--vary", "cp=0.0:0.04:5"]
     if ctx.quick:
         grid = ["--vary", "rB1=0.2:0.3:2", "--step", "0.08", "--points", "10"]
