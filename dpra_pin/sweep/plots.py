@@ -240,7 +240,8 @@ def plot_effects(effects: Mapping[str, Mapping[str, float]], stem: str | Path) -
     each metric, the range of its mean over each parameter's values relative to its
     overall mean. An absent effect (NaN: the metric was not computed, or too few groups)
     is drawn as a hatched grey bar marked "n/a", never as an empty bar that reads as
-    0 %; a metric with no effect at all says so in its tick label."""
+    0 %; a metric with no effect at all says so in its tick label; a computed effect
+    too small to see (under 1 % of the axis) is written out."""
     keys, names, h = effect_bars(effects)
     fig, ax = plt.subplots(figsize=(max(6.0, 1.1 * len(keys) + 2), 4.2), layout="constrained")
     width = 0.8 / max(len(names), 1)
@@ -252,6 +253,18 @@ def plot_effects(effects: Mapping[str, Mapping[str, float]], stem: str | Path) -
         x = pos + (j - (len(names) - 1) / 2) * width
         ok = np.isfinite(h[:, j])
         ax.bar(x[ok], h[ok, j], width, label=n, color=f"C{j}")
+        for xi, v in zip(x[ok], h[ok, j], strict=True):
+            if v < 0.01 * top:  # a computed effect too small to see: its value, not a gap
+                ax.text(
+                    xi,
+                    0.01 * top,
+                    f"{v:.2g} %",
+                    rotation=90,
+                    ha="center",
+                    va="bottom",
+                    fontsize=6,
+                    color=f"C{j}",
+                )
         if (~ok).any():
             absent = True
             ax.bar(x[~ok], top, width, fill=False, hatch="///", edgecolor="0.65", linewidth=0.0)
