@@ -18,6 +18,8 @@ Groups (default: all but ``sweep_images``):
 * ``torques``: ``dpra torques`` at 0.2 and 0.5 m/s (docs/img/torques_*.png).
 * ``sweep``: the cost of one design of ``dpra sweep`` at its default settings, with and
   without interference.
+* ``bench``: ``dpra bench`` (the paper's Table 1 step by step, control cycles, Pinocchio
+  baselines, the DK methods): the tables of docs/results.md.
 * ``sweep_images`` (long, only when named): the 55-design grid of docs/sweep.md and its
   figures (docs/img/sweep/grid_*).
 
@@ -44,7 +46,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-GROUPS = ("workspace", "tool", "simulation", "torques", "sweep", "sweep_images")
+GROUPS = ("workspace", "tool", "simulation", "torques", "sweep", "bench", "sweep_images")
 DEFAULT_GROUPS = GROUPS[:-1]
 #: The tool orientations of the ``tool`` group (rad).
 TOOL_RPYS = ((0.0, 0.0, 0.0), (0.0, -0.3, 0.0))
@@ -428,12 +430,69 @@ def _sweep_grid(ctx: Context, folder: Path, tmp: Path) -> str:
     )
 
 
+METHOD_HEADER = ["method", "scalar cold (us)", "scalar warm (us)", "batch", "iterations"]
+
+
+def group_bench(ctx: Context) -> str:
+    """dpra bench: the paper's Table 1 step by step, control cycles, Pinocchio baselines."""
+    import json
+
+    from dpra_pin.cli import main as dpra
+
+    buf = io.StringIO()
+    argv = ["bench", "--json"] + (["--quick"] if ctx.quick else [])
+    with contextlib.redirect_stdout(buf):
+        dpra(argv)
+    d = json.loads(buf.getvalue())
+    rows = [
+        [r["name"], f"{r['median_us']:.1f}", f"{r['paper_ms']:g}", f"{r['speedup']:.0f}x"]
+        for r in d["rows"]
+    ]
+    cycles = [
+        [name, f"{c['median_us']:.1f}", f"{c['p99_us']:.0f}"] for name, c in d["cycles"].items()
+    ]
+    pin_ = d["pinocchio"]
+    methods = [
+        [
+            name,
+            f"{m['dk_us']:.1f}",
+            f"{m['dk_warm_us']:.1f}",
+            f"{m['batch_solves_per_s'] / 1e6:.2f} M solves/s",
+            "/".join(f"{v:g}" for v in m["iterations_median"]),
+        ]
+        for name, m in d["methods"].items()
+    ]
+    return "\n".join(
+        [
+            f"### The paper's Table 1 (`dpra {' '.join(argv)}`, medians)",
+            "",
+            table(["step", "this implementation (us)", "paper (ms)", "speed-up"], rows),
+            "",
+            "Whole control cycles (DK + Jacobian + velocity map):",
+            "",
+            table(["cycle", "median (us)", "p99 (us)"], cycles),
+            "",
+            f"Baselines in the same run: Pinocchio's closed-loop solve "
+            f"{pin_['solve_warm_us']:.0f} us warm-started, {pin_['solve_cold_us']:.0f} us "
+            f"cold; its closed-loop Jacobian {pin_['closed_loop_jacobian_us']:.0f} us; the "
+            f"paper's DK {pin_['paper_dk_us']:.1f} us ({pin_['paper_dk_warm_us']:.1f} us warm).",
+            "",
+            f"Direct kinematics by method (batch of {d['batch_n']}):",
+            "",
+            table(
+                ["method", "scalar cold (us)", "scalar warm (us)", "batch", "iterations"], methods
+            ),
+        ]
+    )
+
+
 RUNNERS = {
     "workspace": group_workspace,
     "tool": group_tool,
     "simulation": group_simulation,
     "torques": group_torques,
     "sweep": group_sweep,
+    "bench": group_bench,
     "sweep_images": group_sweep_images,
 }
 

@@ -25,8 +25,9 @@ def test_dry_run_lists_the_groups_and_writes_nothing(tmp_path, capsys):
     out = tmp_path / "docs"
     assert md.main(["--dry-run", "--out", str(out)]) == 0
     text = capsys.readouterr().out
+    lines = text.splitlines()
     for g in md.DEFAULT_GROUPS:
-        assert text.count(f"{g}:") == 1
+        assert sum(line.startswith(f"{g}: ") for line in lines) == 1
     assert "sweep_images" not in text  # long: only when named
     assert not out.exists()
 

@@ -105,7 +105,7 @@ def test_volume_with_limits_equals_the_integral_over_central_joints(params, rpy)
                 total += abs(np.linalg.det(np.column_stack(cols))) * h12 * h12 * h3
     vox = tool.tool_workspace(params, rpy, 0.02).with_limits.volume
     assert total > 0.1
-    assert abs(vox - total) < 0.04 * total, (vox, total)
+    assert abs(vox - total) < 0.02 * total, (vox, total)
 
 
 def test_every_tool_point_maps_into_the_o3_workspace(params, rng):
