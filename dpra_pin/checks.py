@@ -348,7 +348,7 @@ def _feasibility_rows(dm: DpraModel, A: np.ndarray, n_coal: int) -> tuple[list[C
 
 #: Largest 2-norm condition number of the paper's J accepted by ``dpra check``.
 DEFAULT_COND_THRESHOLD = 1e3
-#: Most samples :func:`run_checks` takes (about 2 ms each: 1e5 take a few minutes).
+#: Most samples :func:`run_checks` takes (the time per sample: ``dpra bench``, docs/measured.md).
 MAX_CHECK_SAMPLES = 100_000
 
 

@@ -62,8 +62,8 @@ __all__ = [
 
 #: Range of the control period (s).
 MIN_PERIOD, MAX_PERIOD = 1e-6, 0.1
-#: Most control cycles one simulation runs (~0.1 ms each here: 1e6 take about two
-#: minutes and 200 MB).
+#: Most control cycles one simulation runs (the time and memory grow linearly with it;
+#: the time of a cycle: ``dpra bench``, docs/measured.md).
 MAX_CYCLES = 1_000_000
 #: Ranges of a :class:`LinePath`: coordinates (m), cruise speed (m/s), ramp time (s).
 MAX_COORDINATE = 100.0

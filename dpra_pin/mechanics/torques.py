@@ -69,7 +69,8 @@ __all__ = [
 
 #: Points evaluated along a trajectory by default, whatever its duration.
 DEFAULT_POINTS = 300
-#: Range of the number of instants evaluated (about 1 ms each).
+#: Range of the number of instants evaluated (each one inverse-dynamics step; its time:
+#: docs/measured.md, group ``dynamics``).
 MIN_POINTS, MAX_POINTS = 3, 100_000
 
 

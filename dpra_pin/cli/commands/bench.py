@@ -15,15 +15,15 @@ DESCRIPTION = (
     "(warm and cold) and Jacobian as baselines in the same run; batch direct "
     "kinematics throughput; the generated C kernel (dpra codegen) timed in C where a C "
     "compiler is present, beside the Python cycle and Pinocchio's warm solve in CPU "
-    "time. Takes about 20 s (--quick: a few seconds); a progress bar on "
-    "stderr shows how far it is."
+    "time. A progress bar on stderr shows how far it is; the figures of a "
+    "reference run are in docs/measured.md (make docs)."
 )
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra bench``."""
     parser.add_argument(
-        "--quick", action="store_true", help="few repetitions: a smoke run of a few seconds"
+        "--quick", action="store_true", help="few repetitions: a smoke run"
     )
     parser.add_argument(
         "--seed", type=seed, default=0, help="random seed of the configurations, >= 0"
