@@ -35,6 +35,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     n_states, reps = (20, 5) if args.quick else (200, 20)
+    report = measure(n_states, reps)
+    med = report["median_us"]
+    base = next(iter(med.values()))
+    if args.json:
+        sys.stdout.write(json.dumps(report, indent=2) + "\n")
+    else:
+        lines = [f"{'step':<66}{'median us':>10}{'x rnea':>8}"]
+        lines += [f"{k:<66}{v:10.1f}{v / base:8.1f}" for k, v in med.items()]
+        lines.append(f"({n_states} states along the path x {reps} calls each; {report['machine']})")
+        sys.stdout.write("\n".join(lines) + "\n")
+    return 0
+
+
+def measure(n_states: int, reps: int) -> dict:
+    """Medians (us) over ``n_states`` states along the path x ``reps`` calls, the first
+    row (``rnea``) the baseline of ``ratio_to_rnea``."""
 
     dm = dpra_pin.load()
     dyn = closed_loop_dynamics(dm, payload=50.0)
@@ -155,14 +171,7 @@ def main(argv: list[str] | None = None) -> int:
         "median_us": med,
         "ratio_to_rnea": {k: v / base for k, v in med.items()},
     }
-    if args.json:
-        sys.stdout.write(json.dumps(report, indent=2) + "\n")
-    else:
-        lines = [f"{'step':<66}{'median us':>10}{'x rnea':>8}"]
-        lines += [f"{k:<66}{v:10.1f}{v / base:8.1f}" for k, v in med.items()]
-        lines.append(f"({n_states} states along the path x {reps} calls each; {report['machine']})")
-        sys.stdout.write("\n".join(lines) + "\n")
-    return 0
+    return report
 
 
 if __name__ == "__main__":

@@ -49,10 +49,28 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--robots", type=int, default=10, help="random robots (default 10)")
     ap.add_argument("--json", action="store_true", help="machine-readable output")
     args = ap.parse_args(argv)
+    table = study(args.robots)
+    if args.json:
+        sys.stdout.write(json.dumps(table, indent=2) + "\n")
+        return
+    lines = [f"medians over {args.robots} robots (60 measurements, 10 um / 20 urad noise)"]
+    for case, m in table.items():
+        lines.append(
+            f"  {case:26} rms {m['rms_before_m'] * 1e3:6.2f} mm -> {m['rms_after_m'] * 1e6:5.1f} um"
+            f"  max {m['max_before_m'] * 1e3:6.2f} mm -> {m['max_after_m'] * 1e6:5.1f} um"
+            f"  held-out max {m['held_out_max_m'] * 1e6:5.1f} um  max|z| {m['max_abs_z']:4.2f}"
+            f"  identified {m['identified']:.0f}  cond {m['condition_number']:.3g}"
+            f"  {m['cpu_s']:.2f} s CPU"
+        )
+    sys.stdout.write("\n".join(lines) + "\n")
+
+
+def study(robots: int) -> dict[str, dict[str, float]]:
+    """Per case (``"full pose, random"`` ...), the medians over ``robots`` robots."""
     drawing = load_params()
     plan = plan_measurements(drawing, 60, np.random.default_rng(0)).actuators
     rows: dict[str, list[dict]] = {}
-    for r in range(args.robots):
+    for r in range(robots):
         rng = np.random.default_rng(100 + r)
         truth = _robot(rng)
         held = sample_actuators(truth, 40, rng)
@@ -83,23 +101,10 @@ def main(argv: list[str] | None = None) -> None:
                         "cpu_s": cpu,
                     }
                 )
-    table = {
+    return {
         case: {key: statistics.median(r[key] for r in rs) for key in rs[0]}
         for case, rs in rows.items()
     }
-    if args.json:
-        sys.stdout.write(json.dumps(table, indent=2) + "\n")
-        return
-    lines = [f"medians over {args.robots} robots (60 measurements, 10 um / 20 urad noise)"]
-    for case, m in table.items():
-        lines.append(
-            f"  {case:26} rms {m['rms_before_m'] * 1e3:6.2f} mm -> {m['rms_after_m'] * 1e6:5.1f} um"
-            f"  max {m['max_before_m'] * 1e3:6.2f} mm -> {m['max_after_m'] * 1e6:5.1f} um"
-            f"  held-out max {m['held_out_max_m'] * 1e6:5.1f} um  max|z| {m['max_abs_z']:4.2f}"
-            f"  identified {m['identified']:.0f}  cond {m['condition_number']:.3g}"
-            f"  {m['cpu_s']:.2f} s CPU"
-        )
-    sys.stdout.write("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

@@ -20,6 +20,13 @@ Groups (default: all but ``sweep_images``):
   without interference.
 * ``bench``: ``dpra bench`` (the paper's Table 1 step by step, control cycles, Pinocchio
   baselines, the DK methods): the tables of docs/results.md.
+* ``realtime``: the generated C kernel timed in C (``dpra bench``'s ``compiled`` section,
+  the same run as ``bench`` when both are named): docs/realtime.md.
+* ``dynamics``: the Fig. 15 torque maxima, the s-curve against the trapezoid
+  (scripts/profile_torques.py) and the dynamics timings (scripts/bench_dynamics.py):
+  docs/dynamics.md.
+* ``calibration``: scripts/calibration_study.py (10 random robots, 1 with ``--quick``):
+  docs/calibration.md.
 * ``sweep_images`` (long, only when named): the 55-design grid of docs/sweep.md and its
   figures (docs/img/sweep/grid_*).
 
@@ -33,20 +40,37 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import io
 import math
 import os
 import platform
-import statistics
 import subprocess
 import sys
 import time
-from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-GROUPS = ("workspace", "tool", "simulation", "torques", "sweep", "bench", "sweep_images")
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from docs_common import cli, f4, ms, table, timed  # noqa: E402  (scripts/ is not a package)
+from docs_groups import (  # noqa: E402
+    bench_json,
+    group_calibration,
+    group_dynamics,
+    group_realtime,
+)
+
+GROUPS = (
+    "workspace",
+    "tool",
+    "simulation",
+    "torques",
+    "sweep",
+    "bench",
+    "realtime",
+    "dynamics",
+    "calibration",
+    "sweep_images",
+)
 DEFAULT_GROUPS = GROUPS[:-1]
 #: The tool orientations of the ``tool`` group (rad).
 TOOL_RPYS = ((0.0, 0.0, 0.0), (0.0, -0.3, 0.0))
@@ -88,39 +112,6 @@ def commit() -> str:
     return rev + (" +changes" if changed else "")
 
 
-def timed(fn: Callable[[], object], repeat: int) -> tuple[object, float, float]:
-    """``(result of the last run, median CPU s, median wall s)`` over ``repeat`` runs."""
-    cpu, wall, out = [], [], None
-    for _ in range(repeat):
-        c0, w0 = time.process_time(), time.perf_counter()
-        out = fn()
-        cpu.append(time.process_time() - c0)
-        wall.append(time.perf_counter() - w0)
-    return out, statistics.median(cpu), statistics.median(wall)
-
-
-def cli(argv: list[str]) -> int:
-    """``dpra ARGV`` in this process, its stdout discarded (``wrote`` lines pass)."""
-    from dpra_pin.cli import main
-
-    with contextlib.redirect_stdout(io.StringIO()):
-        return main(argv)
-
-
-def table(header: list[str], rows: list[list[object]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
-    lines += ["| " + " | ".join(str(v) for v in r) + " |" for r in rows]
-    return "\n".join(lines)
-
-
-def f4(v: float) -> str:
-    return f"{v:.4f}"
-
-
-def ms(v: float) -> str:
-    return f"{v:.3g}"
-
-
 class Context:
     """What every group needs: the options, the output folders and the parameters."""
 
@@ -133,6 +124,8 @@ class Context:
         self.img = self.docs / "img"
         self.params = load_params()
         self.written: list[Path] = []
+        self.bench: dict | None = None  # dpra bench --json, shared by bench and realtime
+        self.bench_argv: list[str] = []
 
     def steps(self, full: tuple, quick: tuple) -> tuple:
         return quick if self.quick else full
@@ -435,15 +428,8 @@ METHOD_HEADER = ["method", "scalar cold (us)", "scalar warm (us)", "batch", "ite
 
 def group_bench(ctx: Context) -> str:
     """dpra bench: the paper's Table 1 step by step, control cycles, Pinocchio baselines."""
-    import json
-
-    from dpra_pin.cli import main as dpra
-
-    buf = io.StringIO()
-    argv = ["bench", "--json"] + (["--quick"] if ctx.quick else [])
-    with contextlib.redirect_stdout(buf):
-        dpra(argv)
-    d = json.loads(buf.getvalue())
+    d = bench_json(ctx)
+    argv = ctx.bench_argv
     rows = [
         [r["name"], f"{r['median_us']:.1f}", f"{r['paper_ms']:g}", f"{r['speedup']:.0f}x"]
         for r in d["rows"]
@@ -493,6 +479,9 @@ RUNNERS = {
     "torques": group_torques,
     "sweep": group_sweep,
     "bench": group_bench,
+    "realtime": group_realtime,
+    "dynamics": group_dynamics,
+    "calibration": group_calibration,
     "sweep_images": group_sweep_images,
 }
 
