@@ -60,3 +60,65 @@ def test_quick_run_of_two_groups(tmp_path, params):
     assert md.main(["--quick", "--only", "sweep", "--out", str(out)]) == 0
     again = (out / "measured.md").read_text()
     assert tool_section in again and again.count("<!-- group:sweep -->") == 1
+
+
+def _cells(section: str, first: str) -> list[str]:
+    """The cells of the table row of ``section`` whose first cell is ``first``."""
+    (row,) = [line for line in section.splitlines() if line.startswith(f"| {first} |")]
+    return [c.strip().strip("*") for c in row.strip("|").split("|")][1:]
+
+
+def _section(text: str, group: str) -> str:
+    return text.split(f"<!-- group:{group} -->")[1].split("<!-- /group -->")[0]
+
+
+def test_quick_run_of_realtime_dynamics_calibration(tmp_path, params):
+    import numpy as np
+
+    import dpra_pin
+    from dpra_pin.control.velocity_control import LinePath
+    from dpra_pin.mechanics.torques import DEFAULT_POINTS, torques_along_path
+    from dpra_pin.params import ACTUATOR_NAMES, DEVIATION_NAMES
+
+    md = _script()
+    out = tmp_path / "docs"
+    groups = ("realtime", "dynamics", "calibration")
+    assert md.main(["--quick", "--only", ",".join(groups), "--out", str(out)]) == 0
+    text = (out / "measured.md").read_text()
+    stamps = re.findall(
+        r"^_Generated \d{4}-\d\d-\d\d \d\d:\d\d UTC.* on .+cores.+; commit", text, re.M
+    )
+    assert len(stamps) == 3
+
+    rt = _section(text, "realtime")
+    if "not timed" not in rt:
+        cycle = float(_cells(rt, "control cycle, cold")[0])
+        pin_warm = float(_cells(rt, "Pinocchio warm closed-loop solve (baseline)")[0])
+        ratio = float(re.search(r"the compiled cycle \*\*(\d+)x\*\* cold", rt).group(1))
+        assert ratio == pytest.approx(pin_warm / cycle, abs=1.0)
+
+    dyn = _section(text, "dynamics")
+    dm = dpra_pin.load()
+    prof = torques_along_path(dm, LinePath(speed=0.5), points=DEFAULT_POINTS)
+    for k, name in enumerate(ACTUATOR_NAMES):
+        cells = _cells(dyn, name)
+        assert float(cells[0]) == pytest.approx(
+            np.abs(prof.static_motor_torques[:, k]).max(), abs=6e-4
+        )
+        assert float(cells[2]) == pytest.approx(
+            np.abs(prof.dynamic_motor_torques[:, k]).max(), abs=6e-4
+        )
+    durations = [float(v) for v in _cells(dyn, "duration (s)")]
+    assert durations[0] == durations[1] < durations[2]  # same ramps: same time; longer ramps
+    speed = [line for line in dyn.split("### Speed")[1].splitlines() if line.startswith("| ")][2:]
+    base = float(speed[0].split("|")[2])
+    for line in speed:
+        med, ratio = (float(c) for c in line.split("|")[2:4])
+        assert ratio == pytest.approx(med / base, rel=0.03, abs=0.06)  # cells rounded
+
+    cal = _section(text, "calibration")
+    for case in ("full pose, random", "positions only, planned"):
+        rms_before, _, rms_after, *_rest = (float(v) for v in _cells(cal, case)[:4])
+        assert rms_after * 1e-6 < 1e-2 * rms_before * 1e-3  # the fit removes the error
+        # leg3_platform_dy is unidentifiable (docs/calibration.md), every other is seen
+        assert _cells(cal, case)[6] == str(len(DEVIATION_NAMES) - 1)
