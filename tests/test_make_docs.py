@@ -1,5 +1,5 @@
-"""``make docs`` (scripts/make_docs.py): its dry run, and a tiny real run (``--quick``,
-two groups) into a temporary folder: the stamped sections, the figures, the figures'
+"""``make docs`` (scripts/make_docs.py): its dry run, and tiny real runs (``--quick``:
+tool and sweep; realtime, dynamics and calibration) into a temporary folder: the stamped sections, the figures, the figures'
 values against the library, and sections of groups not run kept as they were."""
 
 import importlib.util

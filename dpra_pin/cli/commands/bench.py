@@ -22,9 +22,7 @@ DESCRIPTION = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra bench``."""
-    parser.add_argument(
-        "--quick", action="store_true", help="few repetitions: a smoke run"
-    )
+    parser.add_argument("--quick", action="store_true", help="few repetitions: a smoke run")
     parser.add_argument(
         "--seed", type=seed, default=0, help="random seed of the configurations, >= 0"
     )
