@@ -131,6 +131,7 @@ def group_realtime(ctx) -> str:
     DK, Jacobian, control cycle cold and warm, against the Python cycle and Pinocchio."""
     from dpra_pin.paper import PERIODS
 
+    shared = ctx.bench is not None
     c = bench_json(ctx).get("compiled", {})
     head = f"### The compiled C kernel (`dpra {' '.join(ctx.bench_argv)}`, section `compiled`)"
     if not c.get("available"):
@@ -157,7 +158,8 @@ def group_realtime(ctx) -> str:
             head,
             "",
             f"Thread CPU time, median over {c['configurations']} configurations x "
-            f"{c['reps']} calls in {c['rounds']} rounds.",
+            f"{c['reps']} calls in {c['rounds']} rounds"
+            + (" (the `dpra bench` run of the `bench` section)." if shared else "."),
             "",
             table(["kernel function", "CPU (us)", "wall (us)"], rows),
             "",
