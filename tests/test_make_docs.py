@@ -1,6 +1,7 @@
 """``make docs`` (scripts/make_docs.py): its dry run, and tiny real runs (``--quick``:
-tool and sweep; realtime, dynamics and calibration) into a temporary folder: the stamped sections, the figures, the figures'
-values against the library, and sections of groups not run kept as they were."""
+tool and sweep; realtime, dynamics and calibration) into a temporary folder: the stamped
+sections, the figures, the figures' values against the library and against each other,
+and sections of groups not run kept as they were."""
 
 import importlib.util
 import re
