@@ -30,7 +30,7 @@ from .cluster import DEFAULT_TIMEOUT, dask_client
 from .evaluation import DesignResult, SweepSettings, config_fingerprint
 from .lock import table_lock
 from .plots import plot_sweep
-from .run import run_sweep
+from .run import choose_workers, run_sweep
 from .table import (
     TableWriter,
     count_rows,
@@ -60,7 +60,9 @@ class SweepJob:
             settings) and evaluate the others.
         overwrite: Replace a table that holds rows (without ``resume`` or ``overwrite``
             such a table is refused, so that no result is lost unasked).
-        workers: Local Dask workers (``None``: all cores; 0: in this process).
+        workers: Local Dask workers (0: in this process; ``None``: all cores if the
+            sweep is long enough to pay for a local cluster, else in this process:
+            :func:`~dpra_pin.sweep.run.choose_workers`).
         scheduler: A Dask scheduler's address (overrides ``workers``).
         timeout: Seconds to wait for the scheduler and its first worker.
         progress: A progress bar on stderr.
@@ -172,8 +174,12 @@ def _run_locked(job, names, config, columns, output, parquet, done, t0) -> Sweep
     """:func:`run_job` once its table is locked and the resumed rows read."""
     with contextlib.ExitStack() as stack:
         client = None  # the engine first: a scheduler that does not answer writes no file
-        if job.scheduler is not None or job.workers != 0:
-            client = stack.enter_context(dask_client(job.workers, job.scheduler, job.timeout))
+        workers = None
+        if job.scheduler is None:  # by default in this process unless a cluster pays
+            todo = sum(i not in done for i in range(len(job.designs)))
+            workers = choose_workers(job.workers, job.settings, todo)
+        if job.scheduler is not None or workers != 0:
+            client = stack.enter_context(dask_client(workers, job.scheduler, job.timeout))
         writer = stack.enter_context(TableWriter(output, columns, append=job.resume))
         new = run_sweep(
             job.designs,

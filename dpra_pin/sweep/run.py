@@ -26,14 +26,65 @@ from .cluster import (
     DEFAULT_TIMEOUT,
     check_workers,
     count_workers,
+    dask_available,
     dask_client,
     quiet_dask,
     require_distributed,
 )
 from .designs import MAX_DESIGNS
-from .evaluation import DesignResult, SweepSettings, evaluate_design, nan_metrics
+from .evaluation import (
+    DEFAULT_ANGLE_STEP,
+    DEFAULT_STEP,
+    DesignResult,
+    SweepSettings,
+    evaluate_design,
+    nan_metrics,
+)
 
-__all__ = ["run_sweep"]
+__all__ = ["LOCAL_CLUSTER_MIN_SECONDS", "choose_workers", "estimated_seconds", "run_sweep"]
+
+#: A local Dask cluster is started by default only for a sweep whose estimated time in
+#: this process (:func:`estimated_seconds`) is at least this (s): starting one costs
+#: about 10 s of CPU (the scheduler, the nannies, each worker's imports and first model)
+#: and a few seconds of wall time, which a shorter sweep does not win back.
+LOCAL_CLUSTER_MIN_SECONDS = 30.0
+#: Rough seconds of one design in this process at the default steps, with and without
+#: the interference-free metrics: the positional sweep, the orientational grids and the
+#: rest (points, conditioning, loads). A guess to choose the engine, not a promise.
+_DESIGN_SECONDS = {True: (1.5, 1.0, 0.4), False: (0.1, 0.1, 0.1)}
+
+
+def estimated_seconds(settings: SweepSettings, designs: int) -> float:
+    """A rough estimate of the time (s) ``designs`` designs take in this process: the
+    per-design costs of :data:`_DESIGN_SECONDS` scaled with the voxel count (``step^-3``),
+    the pixel count (``angle_step^-2``) and the points."""
+    pos, orient, rest = _DESIGN_SECONDS[settings.interference]
+    one = (
+        pos * (DEFAULT_STEP / settings.step) ** 3
+        + orient * (DEFAULT_ANGLE_STEP / settings.angle_step) ** 2
+        + rest * settings.points / 200
+    )
+    return designs * one
+
+
+def choose_workers(
+    workers: int | None, settings: SweepSettings, designs: int, *, cores: int | None = None
+) -> int:
+    """The local workers a sweep of ``designs`` designs runs on: ``workers`` when given
+    (0: in this process); by default (``None``) all cores if Dask is installed, there
+    are several cores and the sweep's :func:`estimated_seconds` is at least
+    :data:`LOCAL_CLUSTER_MIN_SECONDS`, else 0 (in this process, where a local cluster
+    would cost more than it saves).
+
+    Raises:
+        InputError: ``workers`` not an integer in [0, 512].
+    """
+    if workers is not None:
+        return check_workers(workers)
+    cores = check_workers(None) if cores is None else cores
+    if cores < 2 or estimated_seconds(settings, designs) < LOCAL_CLUSTER_MIN_SECONDS:
+        return 0
+    return cores if dask_available() else 0
 
 
 def _progress_bar(total: int, enabled: bool):
@@ -178,8 +229,9 @@ def run_sweep(
             :func:`design_samples`), all with the same names.
         base: The parameters the designs change (default the packaged ones).
         settings: Steps, points, seed and load case (default :class:`SweepSettings`).
-        workers: Local worker processes (default all cores); ``0``: in this process,
-            one design after the other (no Dask needed).
+        workers: Local worker processes; ``0``: in this process, one design after the
+            other (no Dask needed); default (``None``): all cores for a sweep long enough
+            to pay for a local cluster, else in this process (:func:`choose_workers`).
         scheduler: Address of a Dask scheduler (e.g. ``tcp://10.0.0.5:8786``); its
             workers must have ``dpra_pin`` installed. Overrides ``workers``.
         client: An existing :class:`distributed.Client` to use instead (overrides both).
@@ -221,10 +273,11 @@ def run_sweep(
             results: Iterator[DesignResult] = stack.enter_context(
                 contextlib.closing(_dask_results(client, designs, todo, base, settings, timeout))
             )
-        elif scheduler is None and check_workers(workers) == 0:
+        elif scheduler is None and choose_workers(workers, settings, len(todo)) == 0:
             results = (evaluate_design(i, designs[i], base, settings) for i in todo)
         else:
-            c = stack.enter_context(dask_client(workers, scheduler, timeout))
+            n = None if scheduler is not None else choose_workers(workers, settings, len(todo))
+            c = stack.enter_context(dask_client(n, scheduler, timeout))
             # closed before the client: cancels what is left while the client is up
             results = stack.enter_context(
                 contextlib.closing(_dask_results(c, designs, todo, base, settings, timeout))

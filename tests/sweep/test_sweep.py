@@ -198,6 +198,45 @@ def test_run_sweep_serial_order_skip_and_callback():
         sw.run_sweep(designs, settings=FAST, workers=-1)
 
 
+def test_small_sweeps_run_in_this_process_by_default(monkeypatch, tmp_path):
+    from dpra_pin.cli import main
+    from dpra_pin.sweep import job as sweep_job
+    from dpra_pin.sweep import run as sweep_run
+
+    default = sw.SweepSettings()
+    one = sweep_run.estimated_seconds(default, 1)
+    assert sweep_run.estimated_seconds(default, 7) == pytest.approx(7 * one)
+    # the voxel count of a halved step is 8 times, the pixel count of a halved angle 4 times
+    fine = sw.SweepSettings(step=0.01)
+    coarse = sw.SweepSettings(step=0.04)
+    assert sweep_run.estimated_seconds(fine, 1) - one == pytest.approx(
+        8 * (one - sweep_run.estimated_seconds(coarse, 1))
+    )
+    limit = sweep_run.LOCAL_CLUSTER_MIN_SECONDS
+    small = math.floor(limit / one - 1e-9)  # the largest sweep below the limit
+    monkeypatch.setattr(sweep_run, "dask_available", lambda: True)
+    assert sweep_run.choose_workers(None, default, small, cores=4) == 0
+    assert sweep_run.choose_workers(None, default, small + 1, cores=4) == 4
+    assert sweep_run.choose_workers(None, default, 10**6, cores=1) == 0
+    assert sweep_run.choose_workers(3, default, 1, cores=4) == 3  # asked for: always
+    assert sweep_run.choose_workers(0, default, 10**6, cores=4) == 0
+    monkeypatch.setattr(sweep_run, "dask_available", lambda: False)
+    assert sweep_run.choose_workers(None, default, 10**6, cores=4) == 0
+    with pytest.raises(InputError):
+        sweep_run.choose_workers(-1, default, 1)
+
+    def no_cluster(*args, **kwargs):
+        raise AssertionError("a local cluster was started")
+
+    monkeypatch.setattr(sweep_run, "dask_client", no_cluster)
+    monkeypatch.setattr(sweep_job, "dask_client", no_cluster)
+    out = sw.run_sweep([{"cp": 0.02}], settings=FAST)
+    assert len(out) == 1 and out[0].ok
+    args = ["sweep", "--vary", "cp=0.01:0.03:2", "--no-plots", "-o", str(tmp_path / "s.csv")]
+    args += ["--step", "0.05", "--angle-step", str(math.radians(3.0)), "--points", "12"]
+    assert main(args) == 0  # no --workers: in this process
+
+
 # --- analysis ------------------------------------------------------------------------
 
 

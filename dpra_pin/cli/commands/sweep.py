@@ -13,6 +13,7 @@ from ...paper import LOAD_CASE
 from ...sweep import MAX_DESIGNS, MAX_POINTS, SweepSettings, VaryRange, dask_available
 from ...sweep.designs import design_grid, design_samples
 from ...sweep.job import SweepJob, run_job
+from ...sweep.run import LOCAL_CLUSTER_MIN_SECONDS, estimated_seconds
 from ...workspace.grid import MIN_STEP
 from ..options import add_params_options, count, params_from_args, path, real, seed
 from ..output import emit_json, report_written
@@ -25,8 +26,9 @@ DESCRIPTION = (
     "the median and worst leg motor torque for the paper's load case "
     f"({LOAD_CASE.force:g} N, {LOAD_CASE.moment:g} N m, {LOAD_CASE.payload:g} kg) at seeded "
     "workspace points. Writes a table (CSV, and Parquet with pyarrow) as results arrive, "
-    "and PNG plots. Runs on local worker processes (all "
-    "cores) or a Dask scheduler. SI units; 'wrote FILE' on stderr for each file."
+    "and PNG plots. Runs in this process, on local Dask worker processes (--workers N; by "
+    "default for a long sweep) or on a Dask scheduler (--scheduler). SI units; 'wrote "
+    "FILE' on stderr for each file."
 )
 
 
@@ -105,7 +107,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--workers",
         type=count(0, 1024),
         metavar="N",
-        help="local worker processes (default: all cores; 0: in this process)",
+        help="local Dask worker processes (0: in this process; default: in this process "
+        "unless the sweep is long enough to pay for a local cluster of all cores)",
     )
     parser.add_argument(
         "--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786"
@@ -172,7 +175,12 @@ def run(args: argparse.Namespace) -> int:
     if args.bench:
         return _bench(args, base, settings, designs)
     workers = args.workers
-    if args.scheduler is None and workers is None and not dask_available():
+    if (
+        args.scheduler is None
+        and workers is None
+        and estimated_seconds(settings, len(designs)) >= LOCAL_CLUSTER_MIN_SECONDS
+        and not dask_available()
+    ):
         workers = 0
         if not args.json:
             sys.stderr.write(
