@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ConvergenceError, InputError, NoAssemblyError, OutOfStrokeError
+from ..errors import InputError, NoAssemblyError, OutOfStrokeError
 from ..params import Params
 from ..validation import (
     as_matrix,
@@ -43,6 +43,7 @@ from .newton import (
     ScalarStop,
     check_solver_options,
     line_search,
+    line_search_batch,
 )
 from .xp import ARRAY, SCALAR
 
@@ -397,8 +398,9 @@ def direct_kinematics_batch(
     """Vectorised :func:`direct_kinematics`: the same algorithm on N inputs at once.
 
     The Newton iteration runs on a block of samples together (a loop over the
-    iterations, not over the samples); samples where it fails are finished one by one by
-    the line-search fallback. A sample where even that fails is reported with
+    iterations, not over the samples); samples where it fails are finished by the
+    line-search fallback, all at once (:func:`~.newton.line_search_batch`: the same steps
+    as the scalar solver's, sample by sample). A sample where even that fails is reported with
     ``converged = False`` and NaN rows instead of raising. The default ``method`` is
     full Newton, which is the faster of the two here; ``method="paper"`` gives the
     paper's iteration (and iteration counts) exactly.
@@ -453,19 +455,22 @@ def direct_kinematics_batch(
                 )
     fallback = ~(ok[0] & ok[1])
     converged = np.ones(N, dtype=bool)
-    for i in np.flatnonzero(fallback).tolist():
-        av = AT[:, i].tolist()
-        try:
-            for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
-                if not ok[m, i]:
-                    L = [v + o for v, o in zip(av[mech.legs], k.offsets[mech.legs], strict=True)]
-                    x, its[m, i], res[m, i], _ = solve_mechanism(
-                        mech, k, L, [v * v for v in L], newton, tol, ftol, max_iter
-                    )
-                    X[rows, i] = x
-        except ConvergenceError:
-            converged[i] = False
-            X[:, i] = np.nan
+    fallback_iter = max(2 * max_iter, FALLBACK_MIN_ITER)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        for m, (mech, rows) in enumerate(((FIRST, slice(0, 3)), (SECOND, slice(3, 5)))):
+            # the samples whose iteration failed: the line search of solve_mechanism, all
+            # at once (the same steps sample by sample)
+            idx = np.flatnonzero(~ok[m])
+            if not idx.size:
+                continue
+            L = [AT[j, idx] + k.offsets[j] for j in range(mech.legs.start, mech.legs.stop)]
+            x0 = mech.initial(ARRAY, k, *L)
+            Xf, its[m, idx], res[m, idx] = line_search_batch(
+                mech.iterate, k, x0, [v * v for v in L], tol, ftol, fallback_iter
+            )
+            X[rows, idx] = Xf
+            converged[idx[its[m, idx] < 0]] = False
+    X[:, ~converged] = np.nan
     theta = np.concatenate([X, AT[5:6]]).T
     R, O = tool_pose(ARRAY, k, *X, AT[5])
     return BatchDirectKinematics(

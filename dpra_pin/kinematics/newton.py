@@ -49,6 +49,7 @@ __all__ = [
     "ScalarStop",
     "check_solver_options",
     "line_search",
+    "line_search_batch",
     "step_ends",
 ]
 
@@ -247,3 +248,81 @@ def line_search(
         last = lam * math.dist(x, full)
         x = trial
     return None, max_iter, fm  # pragma: no cover
+
+
+def line_search_batch(
+    iterate: Callable,
+    k: KinematicConstants,
+    x: Sequence[np.ndarray],
+    Lsq: Sequence[np.ndarray],
+    tol: float,
+    ftol: float,
+    max_iter: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`line_search` on N starting points at once: the same steps, sample by
+    sample (each with its own backtracking factor), on arrays.
+
+    Each pass evaluates the open samples together (one :class:`Probe` of ``iterate``
+    with arrays), so the N searches cost about as many array evaluations as the
+    longest of them, not N times as many scalar ones.
+
+    Args:
+        iterate: The mechanism's iteration, as for :func:`line_search`.
+        k: The kinematic constants.
+        x: The starting points, one array of N per unknown.
+        Lsq: The squared true leg lengths, one array of N per leg (m^2).
+        tol, ftol, max_iter: As for :func:`line_search`.
+
+    Returns:
+        ``(X, iterations, residual)``: the solutions, shape (n, N), NaN where the
+        search failed; the iterations, (N,), ``-1`` where it failed; ``max |F|`` at the
+        solutions (m^2), (N,).
+    """
+    x = [np.array(v, dtype=float) for v in x]
+    Lsq = [np.asarray(v, dtype=float) for v in Lsq]
+    n, N = len(x), x[0].size
+    X = np.full((n, N), np.nan)
+    iterations = np.full(N, -1, dtype=np.int64)
+    residual = np.full(N, np.nan)
+    rows = np.arange(N)  # the sample of each open row
+    last = np.full(N, math.inf)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        for it in range(max_iter + 1):
+            if rows.size == 0:
+                break
+            probe = iterate(ARRAY, k, x, Lsq, True, Probe())
+            F, full = probe.F, probe.x
+            fm = ARRAY.absmax(F)
+            finite = np.isfinite(fm)
+            done = finite & (fm <= ftol) & (last <= tol)
+            if done.any():
+                for r, v in enumerate(x):
+                    X[r, rows[done]] = v[done]
+                iterations[rows[done]] = it
+                residual[rows[done]] = fm[done]
+            failed = ~finite | ~np.isfinite(sum(full)) if it < max_iter else ~done
+            keep = np.flatnonzero(~(done | failed))
+            if keep.size < rows.size:
+                rows, last = rows[keep], last[keep]
+                x, Lsq = [v[keep] for v in x], [v[keep] for v in Lsq]
+                F, full = [v[keep] for v in F], [v[keep] for v in full]
+            if rows.size == 0:
+                break
+            merit = sum(v * v for v in F)
+            lam = np.ones(rows.size)
+            trial = [v.copy() for v in x]
+            pending = np.arange(rows.size)
+            while pending.size:
+                lp = lam[pending]
+                for t, xi, fi in zip(trial, x, full, strict=True):
+                    t[pending] = xi[pending] + lp * (fi[pending] - xi[pending])
+                sub = [t[pending] for t in trial]
+                Ft = iterate(ARRAY, k, sub, [v[pending] for v in Lsq], True, Probe()).F
+                accept = (sum(v * v for v in Ft) <= (1.0 - 1e-4 * lp) * merit[pending]) | (
+                    lp < 1e-10
+                )
+                pending = pending[~accept]
+                lam[pending] *= 0.5
+            last = lam * np.sqrt(sum((xi - fi) ** 2 for xi, fi in zip(x, full, strict=True)))
+            x = trial
+    return X, iterations, residual

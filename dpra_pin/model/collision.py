@@ -21,6 +21,7 @@ distance.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -49,6 +50,7 @@ _GOLDEN_ITERATIONS = 60  # 0.618^60 ~ 3e-13 of a segment's length
 _CHUNK = 2048  # configurations at a time: the temporaries stay in cache
 
 
+@functools.lru_cache(maxsize=512)  # a few models' geometries (56 each): clearance asks per pair
 def _link_of(dm: DpraModel, gid: int) -> str:
     return dm.model.frames[dm.collision_model.geometryObjects[gid].parentFrame].name
 

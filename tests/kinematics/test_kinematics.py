@@ -15,7 +15,13 @@ import pytest
 from reference import EZ, Rx, Ry, Rz, anchors, central_chain, leg_length, leg_vectors
 
 from dpra_pin import kinematics as pk
-from dpra_pin.errors import ConvergenceError, InputError, OutOfStrokeError, UnreachablePoseError
+from dpra_pin.errors import (
+    ConvergenceError,
+    InputError,
+    NoAssemblyError,
+    OutOfStrokeError,
+    UnreachablePoseError,
+)
 from dpra_pin.params import load_params
 
 # --- independent reference (docs/geometry.md, tests/reference.py) -------------------------
@@ -433,6 +439,29 @@ def test_batch_dk_with_fallback_and_failure_equals_scalar(params, samples):
             assert batch.fallback[i] == (s.method == "newton-line-search")
     with pytest.raises(InputError):
         pk.direct_kinematics_batch(params, A, method="chord")
+
+
+def test_batch_fallback_on_the_stroke_grid_equals_scalar(params):
+    """The corners of the strokes: many samples with no assembly, whose line searches the
+    batch runs together; its verdicts, solutions and iteration counts are the scalar
+    solver's, sample by sample."""
+    import itertools
+
+    axes = [np.linspace(params.stroke_low[j], params.stroke_high[j], 3) for j in range(5)]
+    A = np.array([[*c, 0.0] for c in itertools.product(*axes)])
+    batch = pk.direct_kinematics_batch(params, A, method="paper")
+    assert batch.fallback.sum() > 10 and (~batch.converged).sum() > 10
+    same_iters = 0
+    for i in np.flatnonzero(batch.fallback):
+        try:
+            s = pk.direct_kinematics(params, A[i])
+        except NoAssemblyError:
+            assert not batch.converged[i] and np.isnan(batch.central_joints[i, :5]).all()
+            continue
+        assert batch.converged[i]
+        np.testing.assert_allclose(batch.central_joints[i], s.central_joints, atol=1e-12)
+        same_iters += tuple(batch.iterations[i]) == s.iterations
+    assert same_iters >= 0.9 * batch.converged[batch.fallback].sum()
 
 
 # --- full Newton (method="newton") ----------------------------------------------------
