@@ -4,7 +4,7 @@ The kernel (:mod:`dpra_pin.codegen`) is compiled with a small C harness that tim
 functions in a loop, in C: per configuration, consecutive calls between two readings of
 the thread's CPU clock (and of the monotonic wall clock), so that neither Python nor
 ctypes is in the timed loop; the functions take turns in rounds. Beside them, in the
-same run and also in CPU time: the Python control cycle (:func:`~.table1.control_cycle`)
+same run and also in CPU time: the Python control cycle (:func:`~.timing.control_cycle`)
 and Pinocchio's warm-started closed-loop solve, whose ratios to the compiled cycle the
 section reports. Nothing here asserts a speed.
 """
@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import ctypes
 import tempfile
-import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -22,6 +21,7 @@ import numpy as np
 from ..codegen.build import build_kernel, find_compiler
 from ..errors import CompilerError
 from ..params import Params
+from .timing import median_us as median_cpu_us
 
 __all__ = ["HARNESS", "KINDS", "measure_compiled", "median_cpu_us"]
 
@@ -71,22 +71,6 @@ int dpra_bench(int what, int n, int reps, const double *A, const double *thetas,
     return failed;
 }
 """
-
-
-def median_cpu_us(fns: Sequence[Callable[[], object]], reps: int) -> tuple[float, float]:
-    """Medians over the closures of the per-call time, ``(CPU us, wall us)``: ``reps``
-    consecutive calls of each between readings of the thread's CPU clock and the wall
-    clock (the first three warm up)."""
-    for fn in fns[:3]:
-        fn()
-    cpu, wall = [], []
-    for fn in fns:
-        c0, w0 = time.thread_time(), time.perf_counter()
-        for _ in range(reps):
-            fn()
-        cpu.append((time.thread_time() - c0) / reps)
-        wall.append((time.perf_counter() - w0) / reps)
-    return float(np.median(cpu) * 1e6), float(np.median(wall) * 1e6)
 
 
 def measure_compiled(

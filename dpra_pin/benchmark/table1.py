@@ -1,30 +1,41 @@
 """Timings of the velocity-control computation against the paper's Table 1.
 
 Everything here measures; nothing asserts a speed. Figures are medians over many calls
-at seeded random feasible configurations, in microseconds, with ratios against
-baselines measured in the same run (the machine is shared and noisy).
+at seeded random feasible configurations, in microseconds of thread CPU time (wall time
+beside, :mod:`.timing`), with ratios against baselines measured in the same run and
+the same clock (the machine is shared and noisy: CPU-time ratios do not move with its
+load).
 """
 
 from __future__ import annotations
 
-import platform
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..jacobians import paper_jacobian, simplified_jacobian, velocity_jacobian
-from ..kinematics import direct_kinematics, inverse_kinematics
+from ..kinematics import direct_kinematics
 from ..paper import TABLE1_MS
 from ..params import Params
 from ..validation import check_bool, check_seed
 from ..workspace.sampling import sample_actuators
+from .timing import (
+    CycleTiming,
+    control_cycle,
+    machine_info,
+    measure_cycle,
+    measure_tracking_cycle,
+    median_us,
+    time_call,
+)
 
 __all__ = [
     "BenchmarkReport",
     "CycleTiming",
     "compiled_lines",
+    "control_cycle",
     "format_report",
     "machine_info",
     "measure_cycle",
@@ -34,135 +45,23 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class CycleTiming:
-    """Times of whole control cycles (DK + Jacobian + velocity map), s.
-
-    Attributes:
-        median_s: Median cycle time.
-        p99_s: 99th percentile.
-        samples: Number of cycles timed.
-        jacobian: ``"full"`` or ``"simplified"``.
-    """
-
-    median_s: float
-    p99_s: float
-    samples: int
-    jacobian: str
-
-
-def time_call(fn: Callable[[], object], reps: int) -> float:
-    """Seconds per call of ``fn``, timed over ``reps`` consecutive calls."""
-    t0 = time.perf_counter()
-    for _ in range(reps):
-        fn()
-    return (time.perf_counter() - t0) / reps
-
-
-def control_cycle(
-    params: Params, jacobian: str = "full", *, inspectable: bool = False
-) -> Callable[[np.ndarray], np.ndarray]:
-    """One control cycle of Fig. 5 as a function ``a -> da/dt`` (200 mm/s along x).
-
-    Args:
-        params: Design parameters.
-        jacobian: ``"full"`` or ``"simplified"``.
-        inspectable: Build the Jacobian piece by piece (:func:`paper_jacobian`, every
-            matrix of Eq. 27 kept) instead of the control-loop path
-            (:func:`velocity_jacobian`, the same matrix to 1e-12).
-    """
-    twist = np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
-    if inspectable:
-        build = paper_jacobian if jacobian == "full" else simplified_jacobian
-
-        def cycle(a: np.ndarray) -> np.ndarray:
-            dk = direct_kinematics(params, a)
-            return build(params, dk.central_joints, dk.leg_joints).J @ twist
-
-    else:
-
-        def cycle(a: np.ndarray) -> np.ndarray:
-            dk = direct_kinematics(params, a)
-            return velocity_jacobian(params, dk.central_joints, jacobian) @ twist
-
-    return cycle
-
-
-def measure_cycle(
-    params: Params,
-    jacobian: str = "full",
-    n: int = 2000,
-    seed: int = 0,
-    *,
-    inspectable: bool = False,
-) -> CycleTiming:
-    """Time ``n`` single control cycles, each at a different seeded configuration."""
-    A = sample_actuators(params, n, np.random.default_rng(seed))
-    cycle = control_cycle(params, jacobian, inspectable=inspectable)
-    for a in A[:50]:  # warm-up
-        cycle(a)
-    times = np.empty(n)
-    clock = time.perf_counter
-    for i, a in enumerate(A):
-        t0 = clock()
-        cycle(a)
-        times[i] = clock() - t0
-    return CycleTiming(float(np.median(times)), float(np.percentile(times, 99)), n, jacobian)
-
-
-def measure_tracking_cycle(params: Params, n: int = 2000, period: float = 1e-3) -> CycleTiming:
-    """Time the cycles of a 1 kHz loop along the paper's path, DK warm-started.
-
-    Each cycle starts the direct kinematics from the previous cycle's central joints
-    (``initial=``), as a controller tracking the robot can; full Jacobian.
-    """
-    from ..control.velocity_control import LinePath
-
-    path = LinePath()
-    ts = np.linspace(0.0, path.duration, n)
-    A = np.array([inverse_kinematics(params, path.pose(t)).actuators for t in ts])
-    twist = np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
-    prev = direct_kinematics(params, A[0]).central_joints
-    times = np.empty(n)
-    clock = time.perf_counter
-    for i, a in enumerate(A):
-        t0 = clock()
-        dk = direct_kinematics(params, a, initial=prev)
-        velocity_jacobian(params, dk.central_joints, "full") @ twist
-        times[i] = clock() - t0
-        prev = dk.central_joints
-    return CycleTiming(float(np.median(times)), float(np.percentile(times, 99)), n, "full")
-
-
-def machine_info() -> dict:
-    """What the timings were measured on."""
-    import pinocchio as pin
-
-    return {
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "pinocchio": pin.__version__,
-        "processor": platform.processor() or platform.machine(),
-        "cpus": __import__("os").cpu_count(),
-        "platform": platform.platform(),
-        "clock_resolution_s": time.get_clock_info("perf_counter").resolution,
-        "timestamp": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-        "note": "medians over seeded random feasible configurations; shared machine",
-    }
-
-
-@dataclass(frozen=True)
 class BenchmarkReport:
     """Everything ``dpra bench`` measured, in one run.
 
+    Every time is thread CPU time (:mod:`.timing`), the wall time beside it under a
+    ``wall`` key; the ratios are of CPU times.
+
     Attributes:
-        rows: Table 1 steps: ``{"name", "median_us", "paper_ms", "speedup"}``.
+        rows: Table 1 steps: ``{"name", "median_us", "wall_us", "paper_ms", "speedup"}``.
         total_full_us: Sum of steps 1-7 with the full Jacobian.
         total_simplified_us: Sum of steps 1-4, 5s-7s.
-        cycles: Whole control cycles (median and p99, us) per Jacobian path.
+        cycles: Whole control cycles (median, p99 and wall median, us) per Jacobian path.
         pinocchio: Baselines (us): closed-loop solve warm and cold, closed-loop
-            Jacobian.
-        ratios: Ratios of the baselines to the paper's method.
-        batch_solves_per_s: Batch direct kinematics throughput (its default method).
+            Jacobian, the paper's DK; each with its ``*_wall_us``.
+        ratios: Ratios of the baselines to the paper's method (CPU time; and
+            ``wall_pinocchio_warm_over_paper_dk``, the wall-clock one, for comparison).
+        batch_solves_per_s: Batch direct kinematics throughput (its default method),
+            solves per CPU second.
         batch_n: Size of the batch.
         machine: :func:`machine_info`.
         methods: The two direct-kinematics methods side by side: per method
@@ -170,6 +69,7 @@ class BenchmarkReport:
             iterations per mechanism (median, p99, max) and the batch throughput.
         compiled: The generated C kernel timed in C (:mod:`.compiled`), with the Python
             cycle and Pinocchio's warm solve in CPU time and their ratios.
+        batch_solves_per_s_wall: :attr:`batch_solves_per_s` by the wall clock.
     """
 
     rows: list[dict]
@@ -183,6 +83,7 @@ class BenchmarkReport:
     machine: dict
     methods: dict = field(default_factory=dict)
     compiled: dict = field(default_factory=dict)
+    batch_solves_per_s_wall: float = float("nan")
 
     def as_dict(self) -> dict:
         """JSON-ready form (the keys of ``dpra bench --json``)."""
@@ -196,6 +97,7 @@ class BenchmarkReport:
             "ratio_paper_vs_pinocchio": self.ratios["pinocchio_warm_over_paper_dk"],
             "ratios": self.ratios,
             "batch_solves_per_s": self.batch_solves_per_s,
+            "batch_solves_per_s_wall": self.batch_solves_per_s_wall,
             "batch_n": self.batch_n,
             "machine": self.machine,
             "methods": self.methods,
@@ -203,11 +105,22 @@ class BenchmarkReport:
         }
 
 
-def _median_us(fns: list[Callable[[], object]], reps: int) -> float:
-    """Median over configurations of the per-call time (us); one closure each."""
-    for fn in fns[:3]:
-        fn()
-    return float(np.median([time_call(fn, reps) for fn in fns]) * 1e6)
+def _median_us(
+    fns: list[Callable[[], object]], reps: int, walls: dict | None = None, key: str = ""
+) -> float:
+    """Median over configurations of the per-call CPU time (us); one closure each. The
+    wall-clock median goes to ``walls[key]``."""
+    cpu, wall = median_us(fns, reps)
+    if walls is not None:
+        walls[key] = wall
+    return cpu
+
+
+def _batch_rates(run: Callable[[], object], n: int) -> tuple[float, float]:
+    """``(solves/s in CPU time, solves/s by the wall clock)`` of one ``run`` of ``n``."""
+    c0, w0 = time.thread_time(), time.perf_counter()
+    run()
+    return n / (time.thread_time() - c0), n / (time.perf_counter() - w0)
 
 
 def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
@@ -266,32 +179,27 @@ def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
     for name, fns in steps.items():
         if not fns:
             continue
-        us = _median_us(fns, reps)
+        walls: dict = {}
+        us = _median_us(fns, reps, walls, "step")
         if name.startswith("2 "):
             # the Newton function evaluates J_p^0 (and F(X^0), the first step) first:
             # that is step 1's, take it out, so that steps 1 + 2 are what the DK spends
-            us -= _median_us(j0_fns, reps)
-        rows.append({"name": name, "median_us": us, "paper_ms": TABLE1_MS[name]})
-    times = {r["name"]: r["median_us"] for r in rows}
-    common = sum(
-        times[n]
-        for n in (
-            "1 initial value X_p^0, J_p^0",
-            "2 Newton's iterations",
-            "3 Kin_center",
-            "4 J_c^-1",
+            us -= _median_us(j0_fns, reps, walls, "j0")
+            walls["step"] -= walls["j0"]
+        rows.append(
+            {"name": name, "median_us": us, "wall_us": walls["step"], "paper_ms": TABLE1_MS[name]}
         )
-    )
-    full = common + times["5 A"] + times["6 B"] + times["7 A B J_c^-1"]
-    simp = common + times["5s A_s"] + times["6s B_s"] + times["7s A_s B_s J_c^-1"]
-    rows.append({"name": "total full", "median_us": full, "paper_ms": TABLE1_MS["total full"]})
-    rows.append(
-        {
-            "name": "total simplified",
-            "median_us": simp,
-            "paper_ms": TABLE1_MS["total simplified"],
-        }
-    )
+    common = ("1 initial value X_p^0, J_p^0", "2 Newton's iterations", "3 Kin_center", "4 J_c^-1")
+    totals = {
+        "total full": (*common, "5 A", "6 B", "7 A B J_c^-1"),
+        "total simplified": (*common, "5s A_s", "6s B_s", "7s A_s B_s J_c^-1"),
+    }
+    for total, names in totals.items():
+        row = {"name": total, "paper_ms": TABLE1_MS[total]}
+        for key in ("median_us", "wall_us"):
+            times = {r["name"]: r[key] for r in rows}
+            row[key] = sum(times[n] for n in names)
+        rows.append(row)
     for r in rows:
         r["speedup"] = r["paper_ms"] * 1e3 / r["median_us"]
     return rows
@@ -335,12 +243,17 @@ def run_benchmark(
         for inspectable in (True, False):
             c = measure_cycle(p, kind, n_cycle, seed, inspectable=inspectable)
             name = f"{kind}, {'paper_jacobian pieces' if inspectable else 'velocity_jacobian'}"
-            cycles[name] = {"median_us": c.median_s * 1e6, "p99_us": c.p99_s * 1e6}
+            cycles[name] = {
+                "median_us": c.median_s * 1e6,
+                "p99_us": c.p99_s * 1e6,
+                "wall_median_us": c.wall_median_s * 1e6,
+            }
     c = measure_tracking_cycle(p, n_cycle)
     done(0.55)
     cycles["full, velocity_jacobian, warm DK (1 kHz path)"] = {
         "median_us": c.median_s * 1e6,
         "p99_us": c.p99_s * 1e6,
+        "wall_median_us": c.wall_median_s * 1e6,
     }
 
     # Pinocchio baselines: warm start from the previous control cycle's solution
@@ -364,14 +277,16 @@ def run_benchmark(
             lambda a2=a2: solve_closed_loop(dm, a2, tol=1e-12, data=data, cdatas=cdatas)
         )
         jac_fns.append(lambda q2=q2: closed_loop_jacobians(dm, q2, data, cdatas))
-    dk_us = _median_us(dk_fns, reps)
+    walls: dict = {}
+    dk_us = _median_us(dk_fns, reps, walls, "paper_dk_wall_us")
     pin_base = {
-        "solve_warm_us": _median_us(warm_fns, reps),
-        "solve_cold_us": _median_us(cold_fns, reps),
-        "closed_loop_jacobian_us": _median_us(jac_fns, reps),
+        "solve_warm_us": _median_us(warm_fns, reps, walls, "solve_warm_wall_us"),
+        "solve_cold_us": _median_us(cold_fns, reps, walls, "solve_cold_wall_us"),
+        "closed_loop_jacobian_us": _median_us(jac_fns, reps, walls, "closed_loop_jacobian_wall_us"),
         "paper_dk_us": dk_us,
-        "paper_dk_warm_us": _median_us(dk_warm_fns, reps),
+        "paper_dk_warm_us": _median_us(dk_warm_fns, reps, walls, "paper_dk_warm_wall_us"),
     }
+    pin_base.update(walls)
     ratios = {
         "pinocchio_warm_over_paper_dk": pin_base["solve_warm_us"] / dk_us,
         "pinocchio_cold_over_paper_dk": pin_base["solve_cold_us"] / dk_us,
@@ -384,6 +299,9 @@ def run_benchmark(
             + by_name["6 B"]["median_us"]
             + by_name["7 A B J_c^-1"]["median_us"]
         ),
+        # the same by the wall clock, which moves with the machine's load
+        "wall_pinocchio_warm_over_paper_dk": walls["solve_warm_wall_us"]
+        / walls["paper_dk_wall_us"],
     }
 
     from .compiled import measure_compiled
@@ -406,10 +324,12 @@ def run_benchmark(
     methods = {}
     for method in ("paper", "newton"):
         direct_kinematics_batch(p, Ab[:1000], method=method)
-        t0 = time.perf_counter()
-        out = direct_kinematics_batch(p, Ab, method=method)
-        batch_rate = n_batch / (time.perf_counter() - t0)
-        its = out.iterations
+        solved = []
+        batch_rate, batch_wall = _batch_rates(
+            lambda m=method, s=solved: s.append(direct_kinematics_batch(p, Ab, method=m)), n_batch
+        )
+        its = solved[0].iterations
+        mw: dict = {}
         methods[method] = {
             "dk_us": _median_us(
                 [
@@ -417,6 +337,8 @@ def run_benchmark(
                     for a2, _ in warm_cases
                 ],
                 reps,
+                mw,
+                "dk_wall_us",
             ),
             "dk_warm_us": _median_us(
                 [
@@ -424,15 +346,17 @@ def run_benchmark(
                     for a2, th in warm_cases
                 ],
                 reps,
+                mw,
+                "dk_warm_wall_us",
             ),
+            **mw,
             "batch_solves_per_s": batch_rate,
+            "batch_solves_per_s_wall": batch_wall,
             "iterations_median": np.median(its, axis=0).tolist(),
             "iterations_p99": np.percentile(its, 99, axis=0).tolist(),
             "iterations_max": its.max(axis=0).tolist(),
         }
-    t0 = time.perf_counter()
-    direct_kinematics_batch(p, Ab)
-    batch = n_batch / (time.perf_counter() - t0)
+    batch, batch_wall = _batch_rates(lambda: direct_kinematics_batch(p, Ab), n_batch)
     done(1.0)
     return BenchmarkReport(
         rows=rows,
@@ -445,6 +369,7 @@ def run_benchmark(
         batch_n=n_batch,
         machine=machine_info(),
         methods=methods,
+        batch_solves_per_s_wall=batch_wall,
         compiled=compiled,
     )
 
@@ -475,41 +400,56 @@ def compiled_lines(c: dict) -> list[str]:
 def format_report(report: BenchmarkReport) -> str:
     """The human-readable table of ``dpra bench``."""
     lines = [
-        "Table 1 (paper: 1998 controller, ms) vs this implementation (us, median)",
-        f"{'step':<26}{'ours (us)':>11}{'paper (ms)':>12}{'speed-up':>10}",
+        "Table 1 (paper: 1998 controller, ms) vs this implementation "
+        "(us, median thread CPU time; wall beside)",
+        f"{'step':<26}{'ours (us)':>11}{'wall (us)':>11}{'paper (ms)':>12}{'speed-up':>10}",
     ]
     for r in report.rows:
         lines.append(
-            f"{r['name']:<26}{r['median_us']:>11.2f}{r['paper_ms']:>12.2f}{r['speedup']:>9.0f}x"
+            f"{r['name']:<26}{r['median_us']:>11.2f}{r.get('wall_us', math.nan):>11.2f}"
+            f"{r['paper_ms']:>12.2f}{r['speedup']:>9.0f}x"
         )
     lines.append("")
-    lines.append("whole control cycles (DK + Jacobian + velocity map), us:")
+    lines.append("whole control cycles (DK + Jacobian + velocity map), us CPU (wall median):")
     for name, c in report.cycles.items():
-        lines.append(f"  {name:<48} median {c['median_us']:8.2f}   p99 {c['p99_us']:8.2f}")
+        lines.append(
+            f"  {name:<48} median {c['median_us']:8.2f}   p99 {c['p99_us']:8.2f}"
+            f"   ({c.get('wall_median_us', math.nan):.2f})"
+        )
     pb = report.pinocchio
+    ra = report.ratios
+
+    def wall(key: str) -> str:
+        return f"({pb.get(key.replace('_us', '_wall_us'), math.nan):.2f})"
+
     lines.append("")
-    lines.append("Pinocchio baselines, same run, us (median):")
-    lines.append(f"  paper direct kinematics (cold)   {pb['paper_dk_us']:9.2f}")
+    lines.append("Pinocchio baselines, same run, us (median CPU time, wall beside):")
     lines.append(
-        f"  paper direct kinematics (warm)   {pb['paper_dk_warm_us']:9.2f}"
-        "   (initial = previous cycle's joints)"
+        f"  paper direct kinematics (cold)   {pb['paper_dk_us']:9.2f} {wall('paper_dk_us')}"
     )
     lines.append(
-        f"  closed-loop solve, warm start    {pb['solve_warm_us']:9.2f}"
-        f"   ({report.ratios['pinocchio_warm_over_paper_dk']:.1f}x the cold paper DK, "
-        f"{report.ratios['pinocchio_warm_over_paper_dk_warm']:.1f}x the warm one)"
+        f"  paper direct kinematics (warm)   {pb['paper_dk_warm_us']:9.2f} "
+        f"{wall('paper_dk_warm_us')}   (initial = previous cycle's joints)"
     )
     lines.append(
-        f"  closed-loop solve, cold start    {pb['solve_cold_us']:9.2f}"
-        f"   ({report.ratios['pinocchio_cold_over_paper_dk']:.1f}x)"
+        f"  closed-loop solve, warm start    {pb['solve_warm_us']:9.2f} {wall('solve_warm_us')}"
+        f"   ({ra['pinocchio_warm_over_paper_dk']:.1f}x the cold paper DK, "
+        f"{ra['pinocchio_warm_over_paper_dk_warm']:.1f}x the warm one; by the wall clock "
+        f"{ra.get('wall_pinocchio_warm_over_paper_dk', math.nan):.1f}x)"
     )
     lines.append(
-        f"  closed-loop Jacobian             {pb['closed_loop_jacobian_us']:9.2f}"
-        f"   ({report.ratios['pinocchio_jacobian_over_paper_full_J']:.1f}x the paper J)"
+        f"  closed-loop solve, cold start    {pb['solve_cold_us']:9.2f} {wall('solve_cold_us')}"
+        f"   ({ra['pinocchio_cold_over_paper_dk']:.1f}x)"
+    )
+    lines.append(
+        f"  closed-loop Jacobian             {pb['closed_loop_jacobian_us']:9.2f} "
+        f"{wall('closed_loop_jacobian_us')}"
+        f"   ({ra['pinocchio_jacobian_over_paper_full_J']:.1f}x the paper J)"
     )
     lines.append("")
     lines.append(
-        f"batch direct kinematics: {report.batch_solves_per_s:,.0f} solves/s (N = {report.batch_n})"
+        f"batch direct kinematics: {report.batch_solves_per_s:,.0f} solves per CPU second "
+        f"({report.batch_solves_per_s_wall:,.0f} by the wall clock; N = {report.batch_n})"
     )
     if report.methods:
         lines.append("")

@@ -37,3 +37,12 @@ def test_bench_quick_json(capsys):
     for c in out["cycles"].values():
         assert c["p99_us"] >= c["median_us"] > 0
     assert out["ratio_paper_vs_pinocchio"] > 0
+    # CPU time with the wall clock beside it; the ratios are of the CPU times
+    pb = out["pinocchio"]
+    assert out["ratio_paper_vs_pinocchio"] == pytest.approx(pb["solve_warm_us"] / pb["paper_dk_us"])
+    wall_ratio = out["ratios"]["wall_pinocchio_warm_over_paper_dk"]
+    assert wall_ratio == pytest.approx(pb["solve_warm_wall_us"] / pb["paper_dk_wall_us"])
+    assert all(r["wall_us"] > 0 for r in out["rows"])
+    assert all(c["wall_median_us"] > 0 for c in out["cycles"].values())
+    assert out["batch_solves_per_s_wall"] > 0
+    assert out["machine"]["clock"].startswith("thread CPU time")
