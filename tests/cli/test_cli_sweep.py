@@ -22,6 +22,9 @@ from dpra_pin.sweep import run as sweep_run
 
 FAST_ARGS = ["--step", "0.05", "--angle-step", str(math.radians(3.0)), "--points", "12"]
 FAST_ARGS += ["--seed", "3", "--workers", "0"]
+# the table, plots, JSON and resume do not depend on the interference-free metrics (the
+# library's tests check those against coal): each design here costs a few 0.1 s
+FAST_ARGS += ["--no-interference"]
 
 
 def _rows(path):
@@ -56,7 +59,7 @@ def test_cli_writes_table_parquet_plots_and_json(tmp_path, capsys):
     assert (tmp_path / "s_plots" / "pareto.png").read_bytes()[:4] == b"\x89PNG"
     assert not [p for p in tmp_path.rglob(".*tmp*")]  # no temporary file left
 
-    more = ["--vary", "L13_min=0.754:1.1:2", "--json", "--no-plots", "--no-interference"]
+    more = ["--vary", "L13_min=0.754:1.1:2", "--json", "--no-plots"]
     assert main([*args, *FAST_ARGS, *more]) == 2  # the table's 4 rows are not replaced unasked
     assert "--overwrite" in capsys.readouterr().err and len(_rows(out)) == 4
     assert main([*args, *FAST_ARGS, *more, "--overwrite"]) == 0

@@ -108,22 +108,18 @@ def _pools() -> tuple[np.ndarray, np.ndarray]:
 
     import pinocchio as pin
 
-    from dpra_pin.errors import DpraError
-    from dpra_pin.kinematics import direct_kinematics
+    from dpra_pin.kinematics import direct_kinematics, direct_kinematics_batch
     from dpra_pin.workspace.sampling import sample_actuators
 
     rng = np.random.default_rng(14)
     actuators = list(sample_actuators(P, 60, rng))
     levels = [(lo, 0.5 * (lo + hi), hi) for lo, hi in zip(LOW, HIGH, strict=True)]
     grid = list(itertools.product(*levels))
-    for k in rng.choice(len(grid), size=120, replace=False):
-        a = np.array(grid[k])
-        try:
-            direct_kinematics(P, a)
-        except DpraError:
-            continue
-        actuators.append(a)
-    A = np.array(actuators)
+    picked = np.array([grid[k] for k in rng.choice(len(grid), size=120, replace=False)])
+    # the batch's verdicts are the scalar solver's (tests/kinematics), its line searches
+    # of the grid points that do not assemble run together
+    assembles = direct_kinematics_batch(P, picked, method="paper").converged
+    A = np.array([*actuators, *picked[assembles]])
     poses = []
     for a in A:
         pose = direct_kinematics(P, a).pose
