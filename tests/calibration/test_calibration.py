@@ -176,6 +176,7 @@ def test_too_few_measurements_and_no_convergence(data):
 # --- measurement planning -------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_plan_is_feasible_and_better_conditioned_than_random():
     drawing = load_params()
     plan = plan_measurements(drawing, 30, np.random.default_rng(4), pool=400)

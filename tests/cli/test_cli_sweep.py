@@ -32,6 +32,7 @@ def _rows(path):
         return [{k: v for k, v in row.items() if k != "time_s"} for row in csv.DictReader(f)]
 
 
+@pytest.mark.slow  # the four plots: 5 s of matplotlib
 def test_cli_writes_table_parquet_plots_and_json(tmp_path, capsys):
     out = tmp_path / "s.csv"
     args = ["sweep", "--vary", "rB1=0.22:0.28:2", "--vary", "cp=0.0:0.04:2", "-o", str(out)]

@@ -41,6 +41,9 @@ from hypothesis import strategies as st
 
 from dpra_pin.cli import main
 
+#: The CLI fuzz suite takes 10-20 s of CPU: in ``make test``, not in ``make quick``.
+pytestmark = pytest.mark.slow
+
 FUZZ = settings(
     derandomize=True,
     database=None,

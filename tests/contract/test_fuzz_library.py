@@ -31,6 +31,9 @@ import dpra_pin
 from dpra_pin.errors import DpraError
 from dpra_pin.kinematics import leg_joints
 
+#: The library fuzz suite takes 10-20 s of CPU: in ``make test``, not in ``make quick``.
+pytestmark = pytest.mark.slow
+
 FUZZ = settings(
     derandomize=True,
     database=None,

@@ -74,6 +74,7 @@ def test_negative_exponents_are_numbers_not_options(capsys):
     assert a == b
 
 
+@pytest.mark.slow
 def test_dk_json_output_feeds_back_into_ik_and_view(capsys, tmp_path):
     dk, _ = json_out(capsys, ["dk", *HOME, "--json"])
     words = [repr(v) for v in (*dk["position"], *dk["rpy"])]
@@ -260,6 +261,7 @@ def test_non_finite_json_is_an_error_not_output(capsys):
 # --- 4. the round trip on the stroke limits ------------------------------------------------
 
 
+@pytest.mark.slow
 def test_dk_ik_round_trip_on_the_stroke_limits(params):
     """Every min/mid/max grid point that assembles within the joint limits comes back
     from ik(dk(a).pose) (issue 14: 531 of 648 failed by 1.55e-15 below the stroke)."""
@@ -470,6 +472,7 @@ def test_cli_warns_once_near_a_singularity(command, capsys):
 # --- 6. interrupts and files ---------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("old", [None, "t,L1,L2,L3,L4,L5,theta6\n"])
 def test_an_interrupted_simulation_leaves_no_partial_csv(tmp_path, old):
     csv = tmp_path / "traj.csv"

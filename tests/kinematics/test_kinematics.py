@@ -419,6 +419,7 @@ def test_batch_dk_equals_scalar(params, samples):
     np.testing.assert_allclose(batch.central_joints, th, atol=1e-10)
 
 
+@pytest.mark.slow  # 800 scalar solves, many through the line search
 def test_batch_dk_with_fallback_and_failure_equals_scalar(params, samples):
     """Several blocks, samples sent to the fallback (few iterations allowed) and one with
     no assembly: each method's batch equals its scalar solve."""
@@ -441,6 +442,7 @@ def test_batch_dk_with_fallback_and_failure_equals_scalar(params, samples):
         pk.direct_kinematics_batch(params, A, method="chord")
 
 
+@pytest.mark.slow  # the scalar line searches of the grid points that do not assemble
 def test_batch_fallback_on_the_stroke_grid_equals_scalar(params):
     """The corners of the strokes: many samples with no assembly, whose line searches the
     batch runs together; its verdicts, solutions and iteration counts are the scalar
