@@ -58,3 +58,17 @@ def cluster():
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
+
+
+def pytest_ignore_collect(collection_path, config):
+    """A module marked slow as a whole (``pytestmark = pytest.mark.slow``) is not even
+    imported by a run that deselects the slow tests (``make quick``): importing the fuzz
+    suites builds their strategies and input pools, about 1.5 s of CPU."""
+    if "not slow" not in (config.getoption("markexpr") or ""):
+        return None
+    path = Path(collection_path)
+    if path.suffix != ".py" or not path.name.startswith("test_"):
+        return None
+    if "\npytestmark = pytest.mark.slow\n" in path.read_text(encoding="utf-8"):
+        return True
+    return None

@@ -8,6 +8,7 @@ output) may produce: ``repr``, ``%e``, ``%.3g``, negative exponents.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 
@@ -127,7 +128,17 @@ def _pools() -> tuple[np.ndarray, np.ndarray]:
     return A, np.array(poses)
 
 
-ACTUATOR_POOL, POSE_POOL = _pools()
+pools = functools.cache(_pools)  # built when a fuzz suite first asks for them
+
+
+def __getattr__(name: str):
+    """``ACTUATOR_POOL`` and ``POSE_POOL``, built on first use (a module that imports
+    only a helper from here does not pay for them)."""
+    if name == "ACTUATOR_POOL":
+        return pools()[0]
+    if name == "POSE_POOL":
+        return pools()[1]
+    raise AttributeError(name)
 
 
 @st.composite
@@ -148,7 +159,7 @@ def perturbed_words(
 
 def actuator_words() -> st.SearchStrategy[list[str]]:
     """Six actuator values that assemble (some on stroke ends), sometimes perturbed."""
-    return perturbed_words(ACTUATOR_POOL, LOW, HIGH)
+    return perturbed_words(pools()[0], LOW, HIGH)
 
 
 def pose_words() -> st.SearchStrategy[list[str]]:
@@ -157,12 +168,12 @@ def pose_words() -> st.SearchStrategy[list[str]]:
     low = [-0.8, -0.8, 1.2, -4 * math.pi, -4 * math.pi, -4 * math.pi]
     high = [0.8, 0.8, 2.2, 4 * math.pi, 4 * math.pi, 4 * math.pi]
     return st.one_of(
-        perturbed_words(POSE_POOL, low, high, True),
-        perturbed_words(POSE_POOL, low, high, True),
-        perturbed_words(POSE_POOL, low, high, True),
-        perturbed_words(POSE_POOL, low, high, True),
-        perturbed_words(POSE_POOL, low, high, True).map(lambda w: [*w[:5], "1e20"]),
-        perturbed_words(POSE_POOL, low, high, True).map(lambda w: [*w[:5], "12.566370614359172"]),
+        perturbed_words(pools()[1], low, high, True),
+        perturbed_words(pools()[1], low, high, True),
+        perturbed_words(pools()[1], low, high, True),
+        perturbed_words(pools()[1], low, high, True),
+        perturbed_words(pools()[1], low, high, True).map(lambda w: [*w[:5], "1e20"]),
+        perturbed_words(pools()[1], low, high, True).map(lambda w: [*w[:5], "12.566370614359172"]),
     )
 
 

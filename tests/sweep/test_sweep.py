@@ -230,11 +230,12 @@ def test_small_sweeps_run_in_this_process_by_default(monkeypatch, tmp_path):
 
     monkeypatch.setattr(sweep_run, "dask_client", no_cluster)
     monkeypatch.setattr(sweep_job, "dask_client", no_cluster)
-    out = sw.run_sweep([{"cp": 0.02}], settings=FAST)
+    cheap = sw.SweepSettings(step=0.1, angle_step=math.radians(5.0), points=4, interference=False)
+    out = sw.run_sweep([{"cp": 0.02}], settings=cheap)
     assert len(out) == 1 and out[0].ok
     args = ["sweep", "--vary", "cp=0.01:0.03:2", "--no-plots", "-o", str(tmp_path / "s.csv")]
-    args += ["--step", "0.05", "--angle-step", str(math.radians(3.0)), "--points", "12"]
-    assert main(args) == 0  # no --workers: in this process
+    args += ["--step", "0.1", "--angle-step", str(math.radians(5.0)), "--points", "4"]
+    assert main([*args, "--no-interference"]) == 0  # no --workers: in this process
 
 
 # --- analysis ------------------------------------------------------------------------
