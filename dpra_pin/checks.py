@@ -253,7 +253,9 @@ def _jacobian_rows(
     for k, a in enumerate(A):
         dk = direct_kinematics(p, a)
         q = dm.assemble(dk.central_joints, dk.leg_joints)
-        c = condition_numbers(dm, dk.central_joints, dk.leg_joints, threshold=np.inf)
+        c = condition_numbers(
+            dm, dk.central_joints, dk.leg_joints, threshold=np.inf, data=data, cdatas=cdatas
+        )
         for name in conds:
             conds[name].append(getattr(c, name))
         flagged += cond_threshold < c.J
