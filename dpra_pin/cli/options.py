@@ -15,13 +15,14 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from ..errors import InputError
-from ..files import check_path_text
+from ..files import check_output_file, check_path_text
 from ..params import ACTUATOR_NAMES, Params, load_params, parse_overrides
 from ..validation import MAX_SEED, check_actuators, int_from_text
 
@@ -32,11 +33,16 @@ __all__ = [
     "add_load_options",
     "add_numbers",
     "add_params_options",
+    "add_path_options",
+    "add_table_options",
+    "check_table_args",
     "count",
     "get_numbers",
     "number",
     "params_from_args",
     "path",
+    "path_from_args",
+    "path_options_given",
     "real",
     "seed",
 ]
@@ -169,6 +175,89 @@ def add_load_options(
     )
 
 
+def add_path_options(parser: argparse.ArgumentParser, speed_help: str = "") -> None:
+    """Add the straight tool path of the velocity control: ``--start X Y Z``, ``--end X
+    Y Z``, ``--speed M_S``, ``--accel-time S`` and ``--profile trapezoid|s-curve``
+    (defaults: the paper's experiment, :class:`~dpra_pin.control.velocity_control.LinePath`).
+
+    Args:
+        parser: The subcommand's parser.
+        speed_help: More words for ``--speed``.
+    """
+    from ..control.profiles import PROFILES
+    from ..control.velocity_control import (
+        MAX_ACCEL_TIME,
+        MAX_COORDINATE,
+        MAX_SPEED,
+        MIN_ACCEL_TIME,
+        MIN_SPEED,
+    )
+    from ..paper import PATH
+
+    group = parser.add_argument_group("the straight tool path (R = I)")
+    coordinate = real(-MAX_COORDINATE, MAX_COORDINATE, unit="m")
+    start, end = (" ".join(f"{v:g}" for v in p) for p in (PATH.start, PATH.end))
+    group.add_argument(
+        "--start",
+        nargs=3,
+        type=coordinate,
+        metavar=("X", "Y", "Z"),
+        help=f"start of the tool point O6 (m; default {start})",
+    )
+    group.add_argument(
+        "--end",
+        nargs=3,
+        type=coordinate,
+        metavar=("X", "Y", "Z"),
+        help=f"end of O6 (m; default {end})",
+    )
+    group.add_argument(
+        "--speed",
+        type=real(MIN_SPEED, MAX_SPEED, unit="m/s"),
+        metavar="M_S",
+        help=f"cruise speed of the tool (m/s; default {PATH.speed:g}){speed_help}",
+    )
+    group.add_argument(
+        "--accel-time",
+        type=real(MIN_ACCEL_TIME, MAX_ACCEL_TIME, unit="s"),
+        metavar="S",
+        help=f"duration of each speed ramp (s; default {PATH.accel_time:g})",
+    )
+    group.add_argument(
+        "--profile",
+        choices=PROFILES,
+        help="speed profile of the ramps: trapezoid (constant acceleration, the paper's) "
+        "or s-curve (jerk-limited: constant jerk in each half ramp, continuous "
+        "acceleration, twice the peak; same duration) (default: trapezoid)",
+    )
+
+
+def path_from_args(args: argparse.Namespace):
+    """The :class:`~dpra_pin.control.velocity_control.LinePath` of
+    :func:`add_path_options` (what is not given is the paper's).
+
+    Raises:
+        InputError: The path is refused (start = end, too fast for its length).
+    """
+    from ..control.velocity_control import LinePath
+
+    base = LinePath()
+    return LinePath(
+        start=tuple(args.start) if args.start else base.start,
+        end=tuple(args.end) if args.end else base.end,
+        speed=args.speed if args.speed is not None else base.speed,
+        accel_time=args.accel_time if args.accel_time is not None else base.accel_time,
+        rotation=base.rotation,
+        profile=args.profile or base.profile,
+    )
+
+
+def path_options_given(args: argparse.Namespace) -> list[str]:
+    """The options of :func:`add_path_options` given, ``--speed`` apart."""
+    names = ("start", "end", "accel_time", "profile")
+    return [f"--{n.replace('_', '-')}" for n in names if getattr(args, n) is not None]
+
+
 def add_params_options(parser: argparse.ArgumentParser) -> None:
     """Add ``--params YAML`` and ``--set NAME=VALUE`` to a subcommand."""
     group = parser.add_argument_group("design parameters")
@@ -195,7 +284,11 @@ def params_from_args(args: argparse.Namespace) -> Params:
 
 
 def add_numbers(
-    parser: argparse.ArgumentParser, names: Sequence[str], help: str | Sequence[str]
+    parser: argparse.ArgumentParser,
+    names: Sequence[str],
+    help: str | Sequence[str],
+    *,
+    optional: bool = False,
 ) -> None:
     """Add one float positional per name (so a missing one is named in the error).
 
@@ -203,11 +296,67 @@ def add_numbers(
         parser: The subcommand's parser.
         names: The positionals' names (their metavar is the name in capitals).
         help: One help text for each name, or one text shown once for all of them.
+        optional: The positionals may be left out (``--csv`` instead); then
+            :func:`check_table_args` names the missing ones.
     """
     helps = [help] * len(names) if isinstance(help, str) else list(help)
+    extra = {"nargs": "?", "default": None} if optional else {}
     for k, name in enumerate(names):
         text = helps[k] if not isinstance(help, str) or k == 0 else argparse.SUPPRESS
-        parser.add_argument(name, type=number, metavar=name.upper(), help=text)
+        parser.add_argument(name, type=number, metavar=name.upper(), help=text, **extra)
+
+
+def add_table_options(parser: argparse.ArgumentParser, columns: str) -> None:
+    """Add ``--csv IN`` and ``-o OUT``: the command over every row of a CSV file."""
+    group = parser.add_argument_group("batch over a CSV file")
+    group.add_argument(
+        "--csv",
+        type=path("--csv"),
+        metavar="IN",
+        help=f"solve every row of IN (columns {columns}, by a header or in this order) "
+        "instead of the positionals; needs -o",
+    )
+    group.add_argument(
+        "-o",
+        "--output",
+        type=path("-o"),
+        metavar="OUT",
+        help="the CSV file written with --csv (atomically; 'wrote OUT' on stderr)",
+    )
+
+
+def check_table_args(args: argparse.Namespace, names: Sequence[str]) -> bool:
+    """Whether the command runs over a table (``--csv``), after checking that the
+    positionals and ``--csv``/``-o`` agree (and that OUT can be written).
+
+    Raises:
+        InputError: Positionals with ``--csv``, ``--csv`` without ``-o`` or ``-o``
+            without ``--csv``, missing positionals, or an OUT that cannot be written.
+    """
+    given = [n for n in names if getattr(args, n) is not None]
+    if args.csv is None:
+        if args.output is not None:
+            raise InputError("-o", args.output, "is the output of --csv: give --csv IN too")
+        if len(given) < len(names):
+            missing = ", ".join(n.upper() for n in names if getattr(args, n) is None)
+            raise InputError(
+                "arguments",
+                None,
+                f"the following arguments are required: {missing} (or --csv IN -o OUT)",
+            )
+        return False
+    if given:
+        raise InputError("--csv", args.csv, "takes no positional values: the rows come from IN")
+    if args.output is None:
+        raise InputError("--csv", args.csv, "needs -o OUT, the CSV file to write")
+    out = check_output_file(args.output, "-o")
+    try:
+        same = os.path.samefile(args.csv, out)
+    except OSError:
+        same = False
+    if same:
+        raise InputError("-o", args.output, "is the input file: give another OUT")
+    return True
 
 
 def get_numbers(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
@@ -219,16 +368,17 @@ _ACTUATOR_HELP = "leg lengths L1..L5 (m), roll theta6 (rad)"
 _ACTUATOR_HELPS = [f"length of leg {i} (m)" for i in range(1, 6)] + ["roll theta6 (rad)"]
 
 
-def add_actuators(parser, option: str | None = None) -> None:
+def add_actuators(parser, option: str | None = None, *, optional: bool = False) -> None:
     """Add the six actuator values ``L1..L5 (m), theta6 (rad)``.
 
     Args:
         parser: A parser or an argument group.
         option: ``None``: six positionals (each named in a usage error); else an
             optional flag (e.g. ``"--actuators"``) taking the six values.
+        optional: The positionals may be left out (:func:`add_numbers`).
     """
     if option is None:
-        add_numbers(parser, ACTUATOR_NAMES, _ACTUATOR_HELPS)
+        add_numbers(parser, ACTUATOR_NAMES, _ACTUATOR_HELPS, optional=optional)
     else:
         parser.add_argument(
             option,

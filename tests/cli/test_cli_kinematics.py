@@ -31,6 +31,7 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
         "iterations",
         "residual",
         "method",
+        "solver",
         "within_limits",
         "limit_violations",
         "iterations_per_mechanism",
@@ -51,7 +52,7 @@ def test_dk_json_matches_the_reference_chain(method, params, rng, capsys):
     np.testing.assert_allclose(pin.rpy.rpyToMatrix(np.array(out["rpy"])), R, atol=1e-10)
     np.testing.assert_allclose(out["central_joints"], th, atol=1e-9)
     assert out["residual"] < 1e-12 and out["iterations"] > 0
-    assert out["method"].startswith(method)
+    assert out["method"] == method
 
 
 @pytest.mark.parametrize("method", ["paper", "pinocchio"])
@@ -156,7 +157,8 @@ def test_check_table_rounds_the_statistics_it_lists():
         {"home_actuators": home, "rate": 0.0123456, "pair": ["base_2", "leg3_rod"], "n": 5},
     )
     lines = checks.format_report(report).splitlines()
-    assert "  home_actuators: [0.941, 0.941, 0.9412, 0.7, 0]" in lines
+    # each statistic with its unit, where it has one
+    assert "  home_actuators: [0.941, 0.941, 0.9412, 0.7, 0] m (theta6: rad)" in lines
     assert "  rate: 0.01235" in lines
     assert "  pair: [base_2, leg3_rod]" in lines
     assert "  n: 5" in lines
