@@ -38,6 +38,7 @@ def test_bad_group_is_a_usage_error(tmp_path):
     assert exc.value.code == 2
 
 
+@pytest.mark.slow  # 3.5 s of CPU
 def test_quick_run_of_two_groups(tmp_path, params):
     md = _script()
     out = tmp_path / "docs"

@@ -74,6 +74,7 @@ def test_cli_tool_point_json(capsys):
     assert 0 < out["section"]["area_limits_m2"] <= out["section"]["area_m2"]
 
 
+@pytest.mark.slow  # the tool-point plots: 4 s of CPU
 def test_cli_tool_point_plots(tmp_path, capsys):
     d = tmp_path / "plots"
     argv = ["workspace", "--point", "tool", "--step", "0.05", "--section-step", "0.02"]

@@ -17,7 +17,6 @@ from dpra_pin.cli import main
 ROOT = Path(__file__).resolve().parents[2]
 SLOW = (
     "dpra check",
-    "dpra calibrate --plan",
     "dpra bench",
     "dpra workspace",
     "dpra sweep",
