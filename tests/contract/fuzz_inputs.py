@@ -8,6 +8,7 @@ output) may produce: ``repr``, ``%e``, ``%.3g``, negative exponents.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 
@@ -108,22 +109,18 @@ def _pools() -> tuple[np.ndarray, np.ndarray]:
 
     import pinocchio as pin
 
-    from dpra_pin.errors import DpraError
-    from dpra_pin.kinematics import direct_kinematics
+    from dpra_pin.kinematics import direct_kinematics, direct_kinematics_batch
     from dpra_pin.workspace.sampling import sample_actuators
 
     rng = np.random.default_rng(14)
     actuators = list(sample_actuators(P, 60, rng))
     levels = [(lo, 0.5 * (lo + hi), hi) for lo, hi in zip(LOW, HIGH, strict=True)]
     grid = list(itertools.product(*levels))
-    for k in rng.choice(len(grid), size=120, replace=False):
-        a = np.array(grid[k])
-        try:
-            direct_kinematics(P, a)
-        except DpraError:
-            continue
-        actuators.append(a)
-    A = np.array(actuators)
+    picked = np.array([grid[k] for k in rng.choice(len(grid), size=120, replace=False)])
+    # the batch's verdicts are the scalar solver's (tests/kinematics), its line searches
+    # of the grid points that do not assemble run together
+    assembles = direct_kinematics_batch(P, picked, method="paper").converged
+    A = np.array([*actuators, *picked[assembles]])
     poses = []
     for a in A:
         pose = direct_kinematics(P, a).pose
@@ -131,7 +128,17 @@ def _pools() -> tuple[np.ndarray, np.ndarray]:
     return A, np.array(poses)
 
 
-ACTUATOR_POOL, POSE_POOL = _pools()
+pools = functools.cache(_pools)  # built when a fuzz suite first asks for them
+
+
+def __getattr__(name: str):
+    """``ACTUATOR_POOL`` and ``POSE_POOL``, built on first use (a module that imports
+    only a helper from here does not pay for them)."""
+    if name == "ACTUATOR_POOL":
+        return pools()[0]
+    if name == "POSE_POOL":
+        return pools()[1]
+    raise AttributeError(name)
 
 
 @st.composite
@@ -152,7 +159,7 @@ def perturbed_words(
 
 def actuator_words() -> st.SearchStrategy[list[str]]:
     """Six actuator values that assemble (some on stroke ends), sometimes perturbed."""
-    return perturbed_words(ACTUATOR_POOL, LOW, HIGH)
+    return perturbed_words(pools()[0], LOW, HIGH)
 
 
 def pose_words() -> st.SearchStrategy[list[str]]:
@@ -161,12 +168,12 @@ def pose_words() -> st.SearchStrategy[list[str]]:
     low = [-0.8, -0.8, 1.2, -4 * math.pi, -4 * math.pi, -4 * math.pi]
     high = [0.8, 0.8, 2.2, 4 * math.pi, 4 * math.pi, 4 * math.pi]
     return st.one_of(
-        perturbed_words(POSE_POOL, low, high, True),
-        perturbed_words(POSE_POOL, low, high, True),
-        perturbed_words(POSE_POOL, low, high, True),
-        perturbed_words(POSE_POOL, low, high, True),
-        perturbed_words(POSE_POOL, low, high, True).map(lambda w: [*w[:5], "1e20"]),
-        perturbed_words(POSE_POOL, low, high, True).map(lambda w: [*w[:5], "12.566370614359172"]),
+        perturbed_words(pools()[1], low, high, True),
+        perturbed_words(pools()[1], low, high, True),
+        perturbed_words(pools()[1], low, high, True),
+        perturbed_words(pools()[1], low, high, True),
+        perturbed_words(pools()[1], low, high, True).map(lambda w: [*w[:5], "1e20"]),
+        perturbed_words(pools()[1], low, high, True).map(lambda w: [*w[:5], "12.566370614359172"]),
     )
 
 

@@ -1,12 +1,24 @@
 """Every example script runs to completion and writes only into ``out/`` (or into the
 folder given as its argument): never into the working directory itself, nor into the
-repository's ``examples/``."""
+repository's ``examples/``.
 
-import subprocess
+Each runs as ``python examples/NAME.py [ARG]`` would (``__name__ == "__main__"``, its own
+``sys.argv`` and working directory, its folder first on ``sys.path``), in this process: a
+fresh interpreter per run spent more on importing numpy, Pinocchio and matplotlib (about
+1.5 s of CPU each) than most scripts spend on their work. Each run gets a fresh
+namespace; the figures it leaves open are closed.
+"""
+
+import os
+import runpy
 import sys
 from pathlib import Path
 
+import matplotlib
 import pytest
+
+matplotlib.use("Agg")  # as a script run without a display
+import matplotlib.pyplot as plt
 
 EXAMPLES_DIR = Path(__file__).parents[2] / "examples"
 EXAMPLES = sorted(EXAMPLES_DIR.glob("*.py"))
@@ -21,14 +33,19 @@ def _snapshot(folder: Path) -> dict[Path, int]:
 
 
 def _run(script: Path, cwd: Path, *args: str) -> None:
-    result = subprocess.run(
-        [sys.executable, str(script), *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert result.returncode == 0, result.stderr[-2000:]
+    old_cwd, old_argv, old_path = os.getcwd(), sys.argv, list(sys.path)
+    os.chdir(cwd)
+    sys.argv = [str(script), *args]
+    sys.path.insert(0, str(script.parent))  # as python puts the script's folder
+    try:
+        runpy.run_path(str(script), run_name="__main__")
+    except SystemExit as exc:  # a script may end with sys.exit(0)
+        assert exc.code in (None, 0), exc
+    finally:
+        os.chdir(old_cwd)
+        sys.argv = old_argv
+        sys.path[:] = old_path
+        plt.close("all")
 
 
 @pytest.mark.slow
