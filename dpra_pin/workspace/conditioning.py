@@ -207,6 +207,11 @@ class ConditionStatistics:
         return self.percentiles[50]
 
     def as_dict(self) -> dict:
+        """The statistics for JSON; those of an empty region (``count`` 0) are ``null``."""
+
+        def value(x: float) -> float | None:
+            return float(x) if math.isfinite(x) else None
+
         return {
             "jacobian": "J (paper Eq. 28: tool twist (v_O6, w) -> da/dt, SI units)",
             "norm": "2-norm condition number sigma_max / sigma_min",
@@ -215,11 +220,11 @@ class ConditionStatistics:
             "rpy_rad": None if self.rpy is None else list(self.rpy),
             "step_m": self.step,
             "count": self.count,
-            "min": self.minimum,
-            "median": self.median,
-            "mean": self.mean,
-            "max": self.maximum,
-            "percentiles": {f"p{p:02d}": v for p, v in self.percentiles.items()},
+            "min": value(self.minimum),
+            "median": value(self.median),
+            "mean": value(self.mean),
+            "max": value(self.maximum),
+            "percentiles": {f"p{p:02d}": value(v) for p, v in self.percentiles.items()},
             "argmin_m": None if self.argmin is None else list(self.argmin),
             "argmax_m": None if self.argmax is None else list(self.argmax),
         }

@@ -246,6 +246,7 @@ def test_an_empty_region_is_null_in_json(capsys):
     out, _ = json_out(capsys, [*argv, "--set", "sph45_cone_limit=0.001", "--json"])
     assert out["orientational_limits"]["area_rad2"] == 0
     assert out["orientational_limits"]["theta4_range"] is None
+    assert out["conditioning"]["count"] == 0 and out["conditioning"]["median"] is None
     status, text, _ = run(capsys, [*argv, "--set", "sph45_cone_limit=0.001"])
     assert status == 0 and "nan" not in text.lower()
 
