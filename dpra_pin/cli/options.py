@@ -30,11 +30,18 @@ __all__ = [
     "NEGATIVE_NUMBER",
     "actuators_from_args",
     "add_actuators",
+    "add_count_option",
+    "add_file_option",
+    "add_json_option",
     "add_load_options",
     "add_numbers",
+    "add_output_option",
     "add_params_options",
     "add_path_options",
+    "add_plots_option",
+    "add_real_option",
     "add_table_options",
+    "add_xyz_option",
     "check_table_args",
     "count",
     "get_numbers",
@@ -138,6 +145,94 @@ def path(what: str) -> Callable[[str], str]:
 seed = count(0, MAX_SEED, ">= 0 (at most 2^63 - 1)")
 
 
+def add_real_option(
+    parser,
+    option: str,
+    low: float | None,
+    high: float | None,
+    *,
+    unit: str,
+    metavar: str,
+    help: str,
+    default: float | None = None,
+    low_open: bool = False,
+    high_open: bool = False,
+) -> None:
+    """Add ``option`` taking one number within ``[low, high]`` (:func:`real`) in ``unit``.
+
+    Args:
+        parser: A parser or an argument group.
+        option: The option (e.g. ``"--step"``).
+        low, high, unit, low_open, high_open: The bounds, as for :func:`real`.
+        metavar, help, default: As for ``add_argument`` (``None``: not given).
+    """
+    kind = real(low, high, low_open=low_open, high_open=high_open, unit=unit)
+    parser.add_argument(option, type=kind, default=default, metavar=metavar, help=help)
+
+
+def add_count_option(
+    parser,
+    option: str,
+    low: int,
+    high: int,
+    *,
+    metavar: str,
+    help: str,
+    default: int | None = None,
+) -> None:
+    """Add ``option`` taking one integer in ``[low, high]`` (:func:`count`)."""
+    parser.add_argument(option, type=count(low, high), default=default, metavar=metavar, help=help)
+
+
+def add_xyz_option(
+    parser,
+    option: str,
+    kind: Callable[[str], float],
+    help: str,
+    *,
+    metavar: tuple[str, str, str] = ("X", "Y", "Z"),
+    default: list[float] | None = None,
+) -> None:
+    """Add ``option`` taking three numbers (a point or a vector, world axes) of type ``kind``
+    (e.g. ``real(-1, 1, unit="m")``), named ``metavar`` in the usage."""
+    parser.add_argument(option, nargs=3, type=kind, metavar=metavar, default=default, help=help)
+
+
+def add_file_option(parser, option: str, metavar: str, help: str) -> None:
+    """Add ``option`` taking a file or folder path (:func:`path`, named by ``option``)."""
+    parser.add_argument(option, type=path(option), metavar=metavar, help=help)
+
+
+def add_plots_option(parser, help: str) -> None:
+    """Add ``--plots DIR``: the folder the plots are written into."""
+    add_file_option(parser, "--plots", "DIR", help)
+
+
+def add_output_option(
+    parser,
+    help: str,
+    *,
+    metavar: str = "FILE",
+    required: bool = False,
+    default: str | None = None,
+) -> None:
+    """Add ``-o``/``--output`` taking a path (:func:`path`, named ``-o``)."""
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=path("-o"),
+        default=default,
+        metavar=metavar,
+        required=required,
+        help=help,
+    )
+
+
+def add_json_option(parser) -> None:
+    """Add ``--json``: machine-readable output (one JSON document on stdout)."""
+    parser.add_argument("--json", action="store_true", help="machine-readable output")
+
+
 def add_load_options(
     parser: argparse.ArgumentParser,
     force: Sequence[float],
@@ -148,27 +243,30 @@ def add_load_options(
     tool at O6, world axes) and ``--payload KG`` with their bounds and these defaults."""
     from ..validation import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
 
-    parser.add_argument(
+    add_xyz_option(
+        parser,
         "--force",
-        nargs=3,
-        type=real(-MAX_FORCE, MAX_FORCE, unit="N"),
+        real(-MAX_FORCE, MAX_FORCE, unit="N"),
+        "force on the tool at O6 by the environment, world axes "
+        f"(N; default {' '.join(f'{v:g}' for v in force)})",
         metavar=("FX", "FY", "FZ"),
         default=[float(v) for v in force],
-        help="force on the tool at O6 by the environment, world axes "
-        f"(N; default {' '.join(f'{v:g}' for v in force)})",
     )
-    parser.add_argument(
+    add_xyz_option(
+        parser,
         "--moment",
-        nargs=3,
-        type=real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
+        real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
+        "moment on the tool by the environment, world axes "
+        f"(N m; default {' '.join(f'{v:g}' for v in moment)})",
         metavar=("MX", "MY", "MZ"),
         default=[float(v) for v in moment],
-        help="moment on the tool by the environment, world axes "
-        f"(N m; default {' '.join(f'{v:g}' for v in moment)})",
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--payload",
-        type=real(0.0, MAX_PAYLOAD, unit="kg"),
+        0.0,
+        MAX_PAYLOAD,
+        unit="kg",
         default=float(payload),
         metavar="KG",
         help=f"point mass at O6 (kg, 0 to {MAX_PAYLOAD:g}; default {payload:g})",
@@ -197,29 +295,23 @@ def add_path_options(parser: argparse.ArgumentParser, speed_help: str = "") -> N
     group = parser.add_argument_group("the straight tool path (R = I)")
     coordinate = real(-MAX_COORDINATE, MAX_COORDINATE, unit="m")
     start, end = (" ".join(f"{v:g}" for v in p) for p in (PATH.start, PATH.end))
-    group.add_argument(
-        "--start",
-        nargs=3,
-        type=coordinate,
-        metavar=("X", "Y", "Z"),
-        help=f"start of the tool point O6 (m; default {start})",
-    )
-    group.add_argument(
-        "--end",
-        nargs=3,
-        type=coordinate,
-        metavar=("X", "Y", "Z"),
-        help=f"end of O6 (m; default {end})",
-    )
-    group.add_argument(
+    add_xyz_option(group, "--start", coordinate, f"start of the tool point O6 (m; default {start})")
+    add_xyz_option(group, "--end", coordinate, f"end of O6 (m; default {end})")
+    add_real_option(
+        group,
         "--speed",
-        type=real(MIN_SPEED, MAX_SPEED, unit="m/s"),
+        MIN_SPEED,
+        MAX_SPEED,
+        unit="m/s",
         metavar="M_S",
         help=f"cruise speed of the tool (m/s; default {PATH.speed:g}){speed_help}",
     )
-    group.add_argument(
+    add_real_option(
+        group,
         "--accel-time",
-        type=real(MIN_ACCEL_TIME, MAX_ACCEL_TIME, unit="s"),
+        MIN_ACCEL_TIME,
+        MAX_ACCEL_TIME,
+        unit="s",
         metavar="S",
         help=f"duration of each speed ramp (s; default {PATH.accel_time:g})",
     )
@@ -261,11 +353,8 @@ def path_options_given(args: argparse.Namespace) -> list[str]:
 def add_params_options(parser: argparse.ArgumentParser) -> None:
     """Add ``--params YAML`` and ``--set NAME=VALUE`` to a subcommand."""
     group = parser.add_argument_group("design parameters")
-    group.add_argument(
-        "--params",
-        type=path("--params"),
-        metavar="YAML",
-        help="a YAML file of parameters (SI) overriding the defaults (once)",
+    add_file_option(
+        group, "--params", "YAML", "a YAML file of parameters (SI) overriding the defaults (once)"
     )
     group.add_argument(
         "--set",
@@ -309,19 +398,17 @@ def add_numbers(
 def add_table_options(parser: argparse.ArgumentParser, columns: str) -> None:
     """Add ``--csv IN`` and ``-o OUT``: the command over every row of a CSV file."""
     group = parser.add_argument_group("batch over a CSV file")
-    group.add_argument(
+    add_file_option(
+        group,
         "--csv",
-        type=path("--csv"),
-        metavar="IN",
-        help=f"solve every row of IN (columns {columns}, by a header or in this order) "
+        "IN",
+        f"solve every row of IN (columns {columns}, by a header or in this order) "
         "instead of the positionals; needs -o",
     )
-    group.add_argument(
-        "-o",
-        "--output",
-        type=path("-o"),
+    add_output_option(
+        group,
+        "the CSV file written with --csv (atomically; 'wrote OUT' on stderr)",
         metavar="OUT",
-        help="the CSV file written with --csv (atomically; 'wrote OUT' on stderr)",
     )
 
 

@@ -15,7 +15,16 @@ from ...calibration.identify import (
     MIN_SIGMA,
 )
 from ...calibration.plan import DEFAULT_POOL, MAX_PLAN, MAX_POOL
-from ..options import add_params_options, count, params_from_args, path, real, seed
+from ..options import (
+    add_count_option,
+    add_json_option,
+    add_output_option,
+    add_params_options,
+    add_real_option,
+    params_from_args,
+    path,
+    seed,
+)
 from ..output import emit_json, report_written
 
 DESCRIPTION = (
@@ -40,17 +49,16 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="MEASUREMENTS.csv",
         help="the measured poses",
     )
-    parser.add_argument(
-        "-o",
-        "--output",
-        type=path("-o"),
-        metavar="FILE",
+    add_output_option(
+        parser,
+        "the calibrated parameter file (YAML), or with --plan the CSV of configurations",
         required=True,
-        help="the calibrated parameter file (YAML), or with --plan the CSV of configurations",
     )
-    parser.add_argument(
+    add_count_option(
+        parser,
         "--plan",
-        type=count(1, MAX_PLAN),
+        1,
+        MAX_PLAN,
         metavar="N",
         help="plan N configurations to measure instead of calibrating (at least 6, or 12 "
         f"with --position-only; at most {MAX_PLAN})",
@@ -60,37 +68,47 @@ def configure(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="with --plan: plan for measured positions only (no orientation)",
     )
-    parser.add_argument(
+    add_count_option(
+        parser,
         "--pool",
-        type=count(1, MAX_POOL),
+        1,
+        MAX_POOL,
         default=DEFAULT_POOL,
         metavar="M",
         help=f"with --plan: candidate configurations drawn (default {DEFAULT_POOL})",
     )
     parser.add_argument("--seed", type=seed, default=0, help="with --plan: random seed, >= 0")
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--sigma-position",
-        type=real(MIN_SIGMA, MAX_SIGMA, unit="m"),
+        MIN_SIGMA,
+        MAX_SIGMA,
+        unit="m",
         default=DEFAULT_SIGMA_POSITION,
         metavar="M",
         help=f"standard deviation of a measured coordinate (m, default {DEFAULT_SIGMA_POSITION:g})",
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--sigma-orientation",
-        type=real(MIN_SIGMA, MAX_SIGMA, unit="rad"),
+        MIN_SIGMA,
+        MAX_SIGMA,
+        unit="rad",
         default=DEFAULT_SIGMA_ORIENTATION,
         metavar="RAD",
         help=f"standard deviation of a measured angle (rad, default {DEFAULT_SIGMA_ORIENTATION:g})",
     )
-    parser.add_argument(
+    add_count_option(
+        parser,
         "--max-evaluations",
-        type=count(1, MAX_EVALUATIONS),
+        1,
+        MAX_EVALUATIONS,
         default=DEFAULT_MAX_EVALUATIONS,
         metavar="K",
         help=f"most residual evaluations of the fit (default {DEFAULT_MAX_EVALUATIONS}); a "
         "fit that needs more has not converged",
     )
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 

@@ -9,6 +9,7 @@ import sys
 from ..options import (
     actuators_from_args,
     add_actuators,
+    add_json_option,
     add_params_options,
     params_from_args,
 )
@@ -27,7 +28,7 @@ DESCRIPTION = (
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra clearance``."""
     add_actuators(parser)
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 

@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ...files import check_output_dir
-from ..options import add_params_options, params_from_args, path
+from ..options import add_output_option, add_params_options, params_from_args
 from ..output import report_written
 
 DESCRIPTION = (
@@ -22,14 +22,7 @@ DESCRIPTION = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra codegen``."""
-    parser.add_argument(
-        "-o",
-        "--output",
-        type=path("-o"),
-        metavar="DIR",
-        required=True,
-        help="folder to write into (created)",
-    )
+    add_output_option(parser, "folder to write into (created)", metavar="DIR", required=True)
     parser.add_argument(
         "--check",
         action="store_true",

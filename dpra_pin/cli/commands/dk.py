@@ -14,6 +14,7 @@ from ...params import ACTUATOR_NAMES
 from ..options import (
     actuators_from_args,
     add_actuators,
+    add_json_option,
     add_params_options,
     add_table_options,
     check_table_args,
@@ -52,7 +53,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "on the same equations; pinocchio: Pinocchio's closed-loop solve",
     )
     add_table_options(parser, "L1..L5,theta6")
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 

@@ -16,6 +16,7 @@ from ...kinematics import (
 from ...kinematics.limits import check_limits
 from ...params import ACTUATOR_NAMES
 from ..options import (
+    add_json_option,
     add_numbers,
     add_params_options,
     add_table_options,
@@ -50,7 +51,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         optional=True,
     )
     add_table_options(parser, "x,y,z,roll,pitch,yaw")
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 

@@ -16,7 +16,13 @@ from ...jacobians import (
 )
 from ...model.robot import load
 from ...validation import warn_condition
-from ..options import actuators_from_args, add_actuators, add_params_options, params_from_args
+from ..options import (
+    actuators_from_args,
+    add_actuators,
+    add_json_option,
+    add_params_options,
+    params_from_args,
+)
 from ..output import emit_json
 
 _ROWS = ("dL1", "dL2", "dL3", "dL4", "dL5", "dtheta6")
@@ -42,7 +48,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="full: paper Eq. 28; simplified: paper Eq. 28' (offsets neglected); "
         "pinocchio: inv(J_tool G) from the constraint Jacobian",
     )
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 

@@ -8,7 +8,7 @@ import sys
 from ...files import check_output_file
 from ...mjcf import MAX_TIMESTEP, MIN_TIMESTEP
 from ...validation import MAX_PAYLOAD
-from ..options import add_params_options, params_from_args, path, real
+from ..options import add_output_option, add_params_options, add_real_option, params_from_args
 from ..output import report_written
 
 DESCRIPTION = (
@@ -23,25 +23,29 @@ DESCRIPTION = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra mjcf``."""
-    parser.add_argument(
-        "-o", "--output", type=path("-o"), metavar="FILE", help="output file (default: stdout)"
-    )
+    add_output_option(parser, "output file (default: stdout)")
     parser.add_argument(
         "--actuators",
         choices=("position", "motor"),
         default="position",
         help="position servos (default) or force/torque motors limited to the drives' ratings",
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--payload",
-        type=real(0.0, MAX_PAYLOAD, unit="kg"),
+        0.0,
+        MAX_PAYLOAD,
+        unit="kg",
         default=0.0,
         metavar="KG",
         help=f"point mass on the tool (kg, 0 to {MAX_PAYLOAD:g})",
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--timestep",
-        type=real(MIN_TIMESTEP, MAX_TIMESTEP, unit="s"),
+        MIN_TIMESTEP,
+        MAX_TIMESTEP,
+        unit="s",
         default=1e-3,
         metavar="S",
         help=f"time step (s, {MIN_TIMESTEP:g} to {MAX_TIMESTEP:g}, default 0.001)",

@@ -8,10 +8,12 @@ import sys
 from ...control.velocity_control import MAX_PERIOD, MIN_PERIOD
 from ...files import check_output_dir, check_output_file
 from ..options import (
+    add_file_option,
+    add_json_option,
     add_params_options,
     add_path_options,
+    add_plots_option,
     params_from_args,
-    path,
     path_from_args,
     real,
 )
@@ -67,19 +69,17 @@ def configure(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
     )
-    parser.add_argument(
-        "--plots", type=path("--plots"), metavar="DIR", help="write Fig. 13/14-like PNGs to DIR"
-    )
-    parser.add_argument(
+    add_plots_option(parser, "write Fig. 13/14-like PNGs to DIR")
+    add_file_option(
+        parser,
         "--csv",
-        type=path("--csv"),
-        metavar="FILE",
-        help="write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
+        "FILE",
+        "write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
         "yaw and the other 20 joints by name (s, m, rad; the roll joint is the actuator "
         "theta6: each name once); 'dpra view --animate FILE' plays it",
     )
     add_path_options(parser)
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 

@@ -14,6 +14,7 @@ from ...params import ACTUATOR_NAMES
 from ..options import (
     actuators_from_args,
     add_actuators,
+    add_json_option,
     add_load_options,
     add_params_options,
     params_from_args,
@@ -40,7 +41,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="no gravity: map the tool wrench alone (no link weights, no --payload)",
     )
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 

@@ -24,12 +24,14 @@ from ...model.robot import load
 from ...paper import LOAD_CASE
 from ...params import ACTUATOR_NAMES
 from ..options import (
+    add_count_option,
+    add_file_option,
+    add_json_option,
     add_load_options,
     add_params_options,
     add_path_options,
-    count,
+    add_plots_option,
     params_from_args,
-    path,
     path_from_args,
     path_options_given,
 )
@@ -49,30 +51,22 @@ DESCRIPTION = (
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra torques``."""
 
-    parser.add_argument(
+    add_count_option(
+        parser,
         "--points",
-        type=count(MIN_POINTS, MAX_POINTS),
+        MIN_POINTS,
+        MAX_POINTS,
         default=DEFAULT_POINTS,
         metavar="N",
         help=f"instants evaluated along the motion (default {DEFAULT_POINTS})",
     )
-    parser.add_argument(
-        "--csv",
-        type=path("--csv"),
-        metavar="FILE",
-        help="actuator trajectory t,L1..theta6 (s, m, rad)",
-    )
+    add_file_option(parser, "--csv", "FILE", "actuator trajectory t,L1..theta6 (s, m, rad)")
     add_path_options(
         parser, "; with --csv the trajectory's time is rescaled to this peak tool speed"
     )
     add_load_options(parser, LOAD_CASE.force_vector, LOAD_CASE.moment_vector, LOAD_CASE.payload)
-    parser.add_argument(
-        "--plots",
-        type=path("--plots"),
-        metavar="DIR",
-        help="write a Fig. 15-like PNG to DIR (atomically; 'wrote FILE' on stderr)",
-    )
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_plots_option(parser, "write a Fig. 15-like PNG to DIR (atomically; 'wrote FILE' on stderr)")
+    add_json_option(parser)
     add_params_options(parser)
 
 

@@ -7,7 +7,7 @@ import sys
 
 from ...files import check_output_file
 from ...model.description import urdf_string, write_urdf
-from ..options import add_params_options, params_from_args, path
+from ..options import add_output_option, add_params_options, params_from_args
 from ..output import report_written
 
 DESCRIPTION = (
@@ -18,9 +18,7 @@ DESCRIPTION = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra urdf``."""
-    parser.add_argument(
-        "-o", "--output", type=path("-o"), metavar="FILE", help="output file (default: stdout)"
-    )
+    add_output_option(parser, "output file (default: stdout)")
     add_params_options(parser)
 
 

@@ -14,12 +14,13 @@ from ...viewer.webapp import MAX_PORT
 from ..options import (
     actuators_from_args,
     add_actuators,
+    add_count_option,
+    add_file_option,
     add_params_options,
+    add_real_option,
     count,
     number,
     params_from_args,
-    path,
-    real,
 )
 from ..output import report_written
 from ..progress import ProgressBar
@@ -72,25 +73,26 @@ def configure(parser: argparse.ArgumentParser) -> None:
         default=True,
         help="draw the loop-closure anchors (default: yes)",
     )
-    parser.add_argument(
-        "--html", type=path("--html"), metavar="FILE", help="write a self-contained HTML file"
-    )
-    parser.add_argument(
+    add_file_option(parser, "--html", "FILE", "write a self-contained HTML file")
+    add_file_option(
+        parser,
         "--screenshot",
-        type=path("--screenshot"),
-        metavar="FILE.png",
-        help="render a PNG with headless Chromium (DPRA_CHROMIUM=/path selects the browser)",
+        "FILE.png",
+        "render a PNG with headless Chromium (DPRA_CHROMIUM=/path selects the browser)",
     )
-    parser.add_argument(
+    add_file_option(
+        parser,
         "--animate",
-        type=path("--animate"),
-        metavar="FILE.csv|demo",
-        help="play an actuator trajectory: a CSV with columns [t,]L1,L2,L3,L4,L5,theta6 "
+        "FILE.csv|demo",
+        "play an actuator trajectory: a CSV with columns [t,]L1,L2,L3,L4,L5,theta6 "
         "(header optional), or 'demo' for a built-in one",
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--dt",
-        type=real(MIN_DT, MAX_DT, unit="s"),
+        MIN_DT,
+        MAX_DT,
+        unit="s",
         metavar="S",
         help=f"animation time step, s, {MIN_DT:g} to {MAX_DT:g} (default: from the t column, "
         f"else {DEFAULT_DT})",
@@ -116,9 +118,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "clearance, conditioning and drive use, and a JSON API (GET /state, POST "
         "/actuators, POST /pose); prints the URL and serves until Ctrl-C",
     )
-    parser.add_argument(
+    add_count_option(
+        parser,
         "--port",
-        type=count(0, MAX_PORT),
+        0,
+        MAX_PORT,
         metavar="N",
         help=f"port of --interactive on 127.0.0.1, 0 to {MAX_PORT} (default 0: a free one)",
     )
