@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import InputError, InputTypeError, OutOfStrokeError
 from ..files import atomic_write, read_input_file
 from ..params import ACTUATOR_NAMES, Params
-from ..validation import check_actuators, check_params, real_array
+from ..validation import check_actuators, check_params, is_float_text, real_array
 
 __all__ = [
     "MAX_CSV_BYTES",
@@ -156,7 +156,7 @@ def read_actuator_csv(
         raise InputError(what, path, "no rows")
     header = [c.strip() for c in rows[0]]
     first_line = 1
-    if not all(_is_number(c) for c in header):
+    if not all(is_float_text(c) for c in header):
         missing = [n for n in ACTUATOR_NAMES if n not in header]
         if missing:
             raise InputError(
@@ -200,11 +200,3 @@ def read_actuator_csv(
                     [(f"{n} (line {first_line + k})", *rest) for n, *rest in exc.violations]
                 ) from None
     return t, A
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True

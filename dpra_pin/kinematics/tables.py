@@ -35,7 +35,7 @@ import pinocchio as pin
 from ..errors import InputError, InputTypeError, OutOfStrokeError, UnreachablePoseError
 from ..files import atomic_write, read_input_file
 from ..params import ACTUATOR_NAMES, Params
-from ..validation import MAX_ANGLE, stroke_violations
+from ..validation import MAX_ANGLE, is_float_text, stroke_violations
 from .direct import direct_kinematics_batch
 from .geometry import leg_joints_batch
 from .inverse import inverse_kinematics_batch
@@ -117,7 +117,7 @@ def read_table(
     if not rows:
         raise InputError(what, str(path), "no rows")
     header = [c.strip() for c in rows[0]]
-    if all(_is_number(c) for c in header):
+    if all(is_float_text(c) for c in header):
         cols, width = list(range(len(names))), len(names)
         if len(header) != width:
             raise InputError(
@@ -156,14 +156,6 @@ def read_table(
                 raise InputError(what, row[c], f"line {line}: {names[j]} is not finite")
             values[k, j] = v
     return values, np.array(lines, dtype=np.int64)
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _blocks(n: int, progress: Callable[[float], None] | None):

@@ -24,6 +24,7 @@ __all__ = [
     "check_threshold",
     "check_type",
     "int_from_text",
+    "is_float_text",
     "is_real_scalar",
     "reduce_angle",
 ]
@@ -101,6 +102,16 @@ def int_from_text(text: str, what: str, low: int, high: int | None = None) -> in
         span = f"in [{low}, {high}]" if high is not None else f">= {low}"
         raise InputError(what, text, f"must be an integer {span}")
     return check_int(value, what, low, high)
+
+
+def is_float_text(text: str) -> bool:
+    """Whether a word reads as a float (``float(text)`` takes it, ``nan`` and ``inf``
+    included): how a CSV reader tells a header line from a row of numbers."""
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def check_real(
