@@ -32,12 +32,14 @@ __all__ = [
     "add_actuators",
     "add_count_option",
     "add_file_option",
+    "add_flag",
     "add_json_option",
     "add_load_options",
     "add_numbers",
     "add_output_option",
     "add_params_options",
     "add_path_options",
+    "add_payload_option",
     "add_plots_option",
     "add_real_option",
     "add_table_options",
@@ -45,6 +47,7 @@ __all__ = [
     "check_table_args",
     "count",
     "get_numbers",
+    "model_from_args",
     "number",
     "params_from_args",
     "path",
@@ -198,9 +201,13 @@ def add_xyz_option(
     parser.add_argument(option, nargs=3, type=kind, metavar=metavar, default=default, help=help)
 
 
-def add_file_option(parser, option: str, metavar: str, help: str) -> None:
-    """Add ``option`` taking a file or folder path (:func:`path`, named by ``option``)."""
-    parser.add_argument(option, type=path(option), metavar=metavar, help=help)
+def add_file_option(
+    parser, option: str, metavar: str, help: str, *, what: str | None = None, **extra
+) -> None:
+    """Add ``option`` taking a file or folder path (:func:`path`, named ``what``, by
+    default ``option``); ``extra`` goes to ``add_argument`` (e.g. ``nargs="?"`` for an
+    optional positional)."""
+    parser.add_argument(option, type=path(what or option), metavar=metavar, help=help, **extra)
 
 
 def add_plots_option(parser, help: str) -> None:
@@ -228,9 +235,24 @@ def add_output_option(
     )
 
 
+def add_flag(parser, option: str, help: str) -> None:
+    """Add ``option``, a switch that takes no value (``False`` unless given)."""
+    parser.add_argument(option, action="store_true", help=help)
+
+
 def add_json_option(parser) -> None:
     """Add ``--json``: machine-readable output (one JSON document on stdout)."""
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_flag(parser, "--json", "machine-readable output")
+
+
+def add_payload_option(parser, default: float, help: str) -> None:
+    """Add ``--payload KG``: a point mass at the tool point O6, kg, within
+    ``[0, MAX_PAYLOAD]`` (:data:`dpra_pin.validation.MAX_PAYLOAD`)."""
+    from ..validation import MAX_PAYLOAD
+
+    add_real_option(
+        parser, "--payload", 0.0, MAX_PAYLOAD, unit="kg", default=default, metavar="KG", help=help
+    )
 
 
 def add_load_options(
@@ -243,33 +265,22 @@ def add_load_options(
     tool at O6, world axes) and ``--payload KG`` with their bounds and these defaults."""
     from ..validation import MAX_FORCE, MAX_MOMENT, MAX_PAYLOAD
 
-    add_xyz_option(
-        parser,
-        "--force",
-        real(-MAX_FORCE, MAX_FORCE, unit="N"),
-        "force on the tool at O6 by the environment, world axes "
-        f"(N; default {' '.join(f'{v:g}' for v in force)})",
-        metavar=("FX", "FY", "FZ"),
-        default=[float(v) for v in force],
+    wrench = (
+        ("--force", "F", MAX_FORCE, "N", force, "force on the tool at O6"),
+        ("--moment", "M", MAX_MOMENT, "N m", moment, "moment on the tool"),
     )
-    add_xyz_option(
-        parser,
-        "--moment",
-        real(-MAX_MOMENT, MAX_MOMENT, unit="N m"),
-        "moment on the tool by the environment, world axes "
-        f"(N m; default {' '.join(f'{v:g}' for v in moment)})",
-        metavar=("MX", "MY", "MZ"),
-        default=[float(v) for v in moment],
-    )
-    add_real_option(
-        parser,
-        "--payload",
-        0.0,
-        MAX_PAYLOAD,
-        unit="kg",
-        default=float(payload),
-        metavar="KG",
-        help=f"point mass at O6 (kg, 0 to {MAX_PAYLOAD:g}; default {payload:g})",
+    for option, letter, bound, unit, values, what in wrench:
+        add_xyz_option(
+            parser,
+            option,
+            real(-bound, bound, unit=unit),
+            f"{what} by the environment, world axes "
+            f"({unit}; default {' '.join(f'{v:g}' for v in values)})",
+            metavar=tuple(letter + axis for axis in "XYZ"),
+            default=[float(v) for v in values],
+        )
+    add_payload_option(
+        parser, float(payload), f"point mass at O6 (kg, 0 to {MAX_PAYLOAD:g}; default {payload:g})"
     )
 
 
@@ -475,6 +486,16 @@ def add_actuators(parser, option: str | None = None, *, optional: bool = False) 
             metavar=tuple(n.upper() for n in ACTUATOR_NAMES),
             help=_ACTUATOR_HELP,
         )
+
+
+def model_from_args(args: argparse.Namespace):
+    """The parameters of ``--params``/``--set``, the actuator values of
+    :func:`add_actuators` checked against their strokes, and the loaded model:
+    ``(params, actuators, model)``."""
+    from ..model.robot import load
+
+    params = params_from_args(args)
+    return params, actuators_from_args(args, params), load(params)
 
 
 def actuators_from_args(args: argparse.Namespace, params: Params) -> np.ndarray | None:

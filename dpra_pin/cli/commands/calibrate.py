@@ -17,12 +17,13 @@ from ...calibration.identify import (
 from ...calibration.plan import DEFAULT_POOL, MAX_PLAN, MAX_POOL
 from ..options import (
     add_count_option,
+    add_file_option,
+    add_flag,
     add_json_option,
     add_output_option,
     add_params_options,
     add_real_option,
     params_from_args,
-    path,
     seed,
 )
 from ..output import emit_json, report_written
@@ -42,12 +43,13 @@ DESCRIPTION = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra calibrate``."""
-    parser.add_argument(
+    add_file_option(
+        parser,
         "measurements",
+        "MEASUREMENTS.csv",
+        "the measured poses",
+        what="MEASUREMENTS.csv",
         nargs="?",
-        type=path("MEASUREMENTS.csv"),
-        metavar="MEASUREMENTS.csv",
-        help="the measured poses",
     )
     add_output_option(
         parser,
@@ -63,10 +65,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="plan N configurations to measure instead of calibrating (at least 6, or 12 "
         f"with --position-only; at most {MAX_PLAN})",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--position-only",
-        action="store_true",
-        help="with --plan: plan for measured positions only (no orientation)",
+        "with --plan: plan for measured positions only (no orientation)",
     )
     add_count_option(
         parser,

@@ -6,13 +6,7 @@ import argparse
 import math
 import sys
 
-from ..options import (
-    actuators_from_args,
-    add_actuators,
-    add_json_option,
-    add_params_options,
-    params_from_args,
-)
+from ..options import add_actuators, add_json_option, add_params_options, model_from_args
 from ..output import emit_json
 
 DESCRIPTION = (
@@ -36,11 +30,8 @@ def run(args: argparse.Namespace) -> int:
     """Print the clearance and the limit margins."""
     from ...kinematics import direct_kinematics
     from ...model.collision import TIE_TOLERANCE, clearance
-    from ...model.robot import load
 
-    params = params_from_args(args)
-    a = actuators_from_args(args, params)
-    dm = load(params)
+    params, a, dm = model_from_args(args)
     dk = direct_kinematics(params, a)
     c = clearance(dm, dm.configuration(dk.central_joints, dk.leg_joints))
     margins = dk.limits.passive_margins()

@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ...files import check_output_dir
-from ..options import add_output_option, add_params_options, params_from_args
+from ..options import add_flag, add_output_option, add_params_options, params_from_args
 from ..output import report_written
 
 DESCRIPTION = (
@@ -23,10 +23,10 @@ DESCRIPTION = (
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra codegen``."""
     add_output_option(parser, "folder to write into (created)", metavar="DIR", required=True)
-    parser.add_argument(
+    add_flag(
+        parser,
         "--check",
-        action="store_true",
-        help="compile the kernel and its self-test with the system's compiler, run it",
+        "compile the kernel and its self-test with the system's compiler, run it",
     )
     add_params_options(parser)
 

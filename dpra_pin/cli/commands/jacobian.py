@@ -14,15 +14,8 @@ from ...jacobians import (
     paper_jacobian,
     simplified_jacobian,
 )
-from ...model.robot import load
 from ...validation import warn_condition
-from ..options import (
-    actuators_from_args,
-    add_actuators,
-    add_json_option,
-    add_params_options,
-    params_from_args,
-)
+from ..options import add_actuators, add_json_option, add_params_options, model_from_args
 from ..output import emit_json
 
 _ROWS = ("dL1", "dL2", "dL3", "dL4", "dL5", "dtheta6")
@@ -54,9 +47,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the Jacobian."""
-    params = params_from_args(args)
-    a = actuators_from_args(args, params)
-    dm = load(params)
+    _, a, dm = model_from_args(args)
     theta, legs = configuration_from_actuators(dm, a)
     if args.kind == "full":
         J = paper_jacobian(dm.params, theta, legs).J

@@ -8,7 +8,13 @@ import sys
 from ...files import check_output_file
 from ...mjcf import MAX_TIMESTEP, MIN_TIMESTEP
 from ...validation import MAX_PAYLOAD
-from ..options import add_output_option, add_params_options, add_real_option, params_from_args
+from ..options import (
+    add_output_option,
+    add_params_options,
+    add_payload_option,
+    add_real_option,
+    params_from_args,
+)
 from ..output import report_written
 
 DESCRIPTION = (
@@ -30,16 +36,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         default="position",
         help="position servos (default) or force/torque motors limited to the drives' ratings",
     )
-    add_real_option(
-        parser,
-        "--payload",
-        0.0,
-        MAX_PAYLOAD,
-        unit="kg",
-        default=0.0,
-        metavar="KG",
-        help=f"point mass on the tool (kg, 0 to {MAX_PAYLOAD:g})",
-    )
+    add_payload_option(parser, 0.0, f"point mass on the tool (kg, 0 to {MAX_PAYLOAD:g})")
     add_real_option(
         parser,
         "--timestep",

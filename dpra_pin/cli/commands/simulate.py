@@ -9,6 +9,7 @@ from ...control.velocity_control import MAX_PERIOD, MIN_PERIOD
 from ...files import check_output_dir, check_output_file
 from ..options import (
     add_file_option,
+    add_flag,
     add_json_option,
     add_params_options,
     add_path_options,
@@ -63,11 +64,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="control period (s), or 'measured': this machine's median cycle time",
     )
-    parser.add_argument("--delay", action="store_true", help="apply each command one period late")
-    parser.add_argument(
+    add_flag(parser, "--delay", "apply each command one period late")
+    add_flag(
+        parser,
         "--table",
-        action="store_true",
-        help="also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
+        "also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
     )
     add_plots_option(parser, "write Fig. 13/14-like PNGs to DIR")
     add_file_option(

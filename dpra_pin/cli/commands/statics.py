@@ -9,15 +9,14 @@ import sys
 from ...errors import InputError
 from ...jacobians import configuration_from_actuators
 from ...mechanics.statics import static_forces
-from ...model.robot import load
 from ...params import ACTUATOR_NAMES
 from ..options import (
-    actuators_from_args,
     add_actuators,
+    add_flag,
     add_json_option,
     add_load_options,
     add_params_options,
-    params_from_args,
+    model_from_args,
 )
 from ..output import emit_json
 
@@ -36,10 +35,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra statics``."""
     add_actuators(parser)
     add_load_options(parser, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0)
-    parser.add_argument(
+    add_flag(
+        parser,
         "--no-gravity",
-        action="store_true",
-        help="no gravity: map the tool wrench alone (no link weights, no --payload)",
+        "no gravity: map the tool wrench alone (no link weights, no --payload)",
     )
     add_json_option(parser)
     add_params_options(parser)
@@ -54,9 +53,7 @@ def run(args: argparse.Namespace) -> int:
             "--no-gravity maps the tool wrench alone: a payload weighs nothing without "
             "gravity (give the payload's weight as --force instead)",
         )
-    params = params_from_args(args)
-    a = actuators_from_args(args, params)
-    dm = load(params)
+    _, a, dm = model_from_args(args)
     theta, legs = configuration_from_actuators(dm, a)
     res = static_forces(
         dm,

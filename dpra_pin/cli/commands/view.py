@@ -16,6 +16,7 @@ from ..options import (
     add_actuators,
     add_count_option,
     add_file_option,
+    add_flag,
     add_params_options,
     add_real_option,
     count,
@@ -104,16 +105,16 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar=("W", "H"),
         help=f"screenshot size in pixels, {MIN_SIZE} to {MAX_SIZE} each (default: 1024 768)",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--collisions",
-        action="store_true",
-        help="list the colliding link pairs of the displayed configuration (they are "
+        "list the colliding link pairs of the displayed configuration (they are "
         "drawn red in any case) and the smallest distance between links",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--interactive",
-        action="store_true",
-        help="serve a page on 127.0.0.1 to move the robot: actuator sliders (direct "
+        "serve a page on 127.0.0.1 to move the robot: actuator sliders (direct "
         "kinematics), tool-pose fields (inverse kinematics), a readout of limits, "
         "clearance, conditioning and drive use, and a JSON API (GET /state, POST "
         "/actuators, POST /pose); prints the URL and serves until Ctrl-C",
@@ -126,10 +127,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help=f"port of --interactive on 127.0.0.1, 0 to {MAX_PORT} (default 0: a free one)",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--no-wait",
-        action="store_true",
-        help="build the scene, write the files asked for and exit (no server is kept)",
+        "build the scene, write the files asked for and exit (no server is kept)",
     )
     add_params_options(parser)
 
