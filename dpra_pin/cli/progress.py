@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable
+from contextlib import AbstractContextManager
 
 from tqdm import tqdm
 
@@ -20,7 +21,7 @@ __all__ = ["ProgressBar"]
 _STEPS = 1000  # resolution of the bar
 
 
-class ProgressBar:
+class ProgressBar(AbstractContextManager["ProgressBar"]):
     """A bar for one job, fed with fractions done.
 
     Args:
@@ -65,9 +66,6 @@ class ProgressBar:
     def close(self) -> None:
         """End the bar (its line is cleared)."""
         self._bar.close()
-
-    def __enter__(self) -> ProgressBar:
-        return self
 
     def __exit__(self, *exc: object) -> None:
         self.close()

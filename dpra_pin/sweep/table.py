@@ -25,6 +25,7 @@ import csv
 import io
 import math
 from collections.abc import Mapping, Sequence
+from contextlib import AbstractContextManager
 from pathlib import Path
 
 from ..errors import InputError
@@ -256,7 +257,7 @@ def resumed_results(
     return done
 
 
-class TableWriter:
+class TableWriter(AbstractContextManager["TableWriter"]):
     """Appends rows to a sweep table as results arrive, one flushed line each.
 
     Args:
@@ -289,9 +290,6 @@ class TableWriter:
 
     def close(self) -> None:
         self._file.close()
-
-    def __enter__(self) -> TableWriter:
-        return self
 
     def __exit__(self, *exc: object) -> None:
         self.close()
