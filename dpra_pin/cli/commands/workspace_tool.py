@@ -76,6 +76,27 @@ def _region(w, name: str) -> dict:
     }
 
 
+def _plots(args: argparse.Namespace, params, sec, z: float, rpy) -> list:
+    """Write the tool section, its conditioning map and the 3-D cloud into ``--plots``
+    ("wrote FILE" on stderr for each); return the paths."""
+    from ... import workspace as ws
+    from ...workspace.plots import plot_section
+    from ...workspace.plots_maps import plot_conditioning_section, plot_tool_cloud
+
+    with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
+        written = plot_section(
+            sec, f"{args.plots}/tool_section", params.base1_anchors, "strokes only"
+        )
+        bar(0.3)
+        csec = ws.conditioning_section(params, z, args.section_step, point="tool", rpy=rpy)
+        written += plot_conditioning_section(csec, f"{args.plots}/tool_conditioning")
+        bar(0.6)
+        written += plot_tool_cloud(params, rpy, f"{args.plots}/tool_workspace_3d")
+        bar(1.0)
+    report_written(written)
+    return written
+
+
 def run_tool(args: argparse.Namespace) -> int:
     """The tool point's workspace, section, conditioning and plots (``--point tool``)."""
     from ... import workspace as ws
@@ -129,21 +150,7 @@ def run_tool(args: argparse.Namespace) -> int:
             params, z, rpy, args.section_step, limits=True
         ).area
     if args.plots:
-        from ...workspace.plots import plot_section
-        from ...workspace.plots_maps import plot_conditioning_section, plot_tool_cloud
-
-        with ProgressBar("dpra workspace: plots", enabled=not args.json) as bar:
-            written = plot_section(
-                sec, f"{args.plots}/tool_section", params.base1_anchors, "strokes only"
-            )
-            bar(0.3)
-            csec = ws.conditioning_section(params, z, args.section_step, point="tool", rpy=rpy)
-            written += plot_conditioning_section(csec, f"{args.plots}/tool_conditioning")
-            bar(0.6)
-            written += plot_tool_cloud(params, rpy, f"{args.plots}/tool_workspace_3d")
-            bar(1.0)
-        out["plots"] = [str(p) for p in written]
-        report_written(written)
+        out["plots"] = [str(p) for p in _plots(args, params, sec, z, rpy)]
     out["total_time_s"] = time.perf_counter() - t0
     if args.json:
         emit_json(out)
