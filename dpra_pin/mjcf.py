@@ -315,55 +315,31 @@ def _full_precision(xml: str, model, note: str = "") -> str:
                 geom,
                 {"size": model.geom_size[g], "pos": model.geom_pos[g], "quat": model.geom_quat[g]},
             )
-    # named elements: (tag, object type, {attribute: the compiled array, by index})
+
+    def arrays(prefix: str, *attributes: str) -> dict[str, np.ndarray]:
+        """MuJoCo's compiled arrays ``model.<prefix>_<attribute>``, by attribute."""
+        return {a: getattr(model, f"{prefix}_{a}") for a in attributes}
+
+    # named elements: (path, object type, {attribute: the compiled array, by element id})
+    joint_arrays = arrays("jnt", "range", "axis", "pos")
+    joint_arrays["armature"] = model.dof_armature[model.jnt_dofadr]
+    joint_arrays["actuatorfrcrange"] = model.jnt_actfrcrange
     named = (
-        (
-            "joint",
-            mujoco.mjtObj.mjOBJ_JOINT,
-            lambda j: {
-                "range": model.jnt_range[j],
-                "axis": model.jnt_axis[j],
-                "pos": model.jnt_pos[j],
-                "armature": model.dof_armature[model.jnt_dofadr[j]],
-                "actuatorfrcrange": model.jnt_actfrcrange[j],
-            },
-        ),
-        (
-            "site",
-            mujoco.mjtObj.mjOBJ_SITE,
-            lambda s: {
-                "pos": model.site_pos[s],
-                "quat": model.site_quat[s],
-                "size": model.site_size[s],
-            },
-        ),
+        ("joint", mujoco.mjtObj.mjOBJ_JOINT, joint_arrays),
+        ("site", mujoco.mjtObj.mjOBJ_SITE, arrays("site", "pos", "quat", "size")),
         (
             "actuator/*",
             mujoco.mjtObj.mjOBJ_ACTUATOR,
-            lambda a: {
-                "gainprm": model.actuator_gainprm[a],
-                "biasprm": model.actuator_biasprm[a],
-                "ctrlrange": model.actuator_ctrlrange[a],
-                "forcerange": model.actuator_forcerange[a],
-                "gear": model.actuator_gear[a],
-            },
+            arrays("actuator", "gainprm", "biasprm", "ctrlrange", "forcerange", "gear"),
         ),
-        (
-            "equality/*",
-            mujoco.mjtObj.mjOBJ_EQUALITY,
-            lambda e: {"solref": model.eq_solref[e], "solimp": model.eq_solimp[e]},
-        ),
-        (
-            "key",
-            mujoco.mjtObj.mjOBJ_KEY,
-            lambda k: {"qpos": model.key_qpos[k], "ctrl": model.key_ctrl[k]},
-        ),
+        ("equality/*", mujoco.mjtObj.mjOBJ_EQUALITY, arrays("eq", "solref", "solimp")),
+        ("key", mujoco.mjtObj.mjOBJ_KEY, arrays("key", "qpos", "ctrl")),
     )
     for path, kind, table in named:
         for elem in root.iterfind(f".//{path}"):
             index = obj_id(kind, elem)
             if index >= 0:
-                fill(elem, table(index))
+                fill(elem, {attr: values[index] for attr, values in table.items()})
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="unicode") + "\n"
 
