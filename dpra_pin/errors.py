@@ -44,7 +44,25 @@ class DpraWarning(UserWarning):
     as one ``dpra COMMAND: warning: ...`` line on stderr."""
 
 
-class IllConditionedWarning(DpraWarning):
+class _Conditioning:
+    """What :class:`IllConditionedWarning` and :class:`SingularityError` carry: a matrix's
+    name, its condition number and the threshold; the message is the class's
+    ``_template`` filled with them."""
+
+    _template = ""
+
+    def __init__(self, matrix: str, condition_number: float, threshold: float) -> None:
+        self.matrix = matrix
+        self.condition_number = condition_number
+        self.threshold = threshold
+        super().__init__(
+            self._template.format(
+                matrix=matrix, condition_number=condition_number, threshold=threshold
+            )
+        )
+
+
+class IllConditionedWarning(_Conditioning, DpraWarning):
     """A result computed through a matrix whose condition number exceeds the warning
     threshold (:data:`dpra_pin.validation.WARN_CONDITION`): it is near a singularity,
     small input changes move it a lot, and loads through it grow large.
@@ -55,14 +73,10 @@ class IllConditionedWarning(DpraWarning):
         threshold: The warning threshold.
     """
 
-    def __init__(self, matrix: str, condition_number: float, threshold: float) -> None:
-        self.matrix = matrix
-        self.condition_number = condition_number
-        self.threshold = threshold
-        super().__init__(
-            f"near-singular configuration: condition number of {matrix} is "
-            f"{condition_number:.3g} (above {threshold:.3g}); the result is ill-conditioned"
-        )
+    _template = (
+        "near-singular configuration: condition number of {matrix} is "
+        "{condition_number:.3g} (above {threshold:.3g}); the result is ill-conditioned"
+    )
 
 
 def _short(value: object, limit: int = 80) -> str:
@@ -139,8 +153,13 @@ class InputError(DpraError, ValueError):
         self.what = what
         self.value = value
         self.reason = reason
-        echo = "" if isinstance(value, str) and value in what else _echo(value)
-        super().__init__(f"{what}{echo}: {reason}")
+        super().__init__(self._message())
+
+    def _message(self) -> str:
+        """``"what = value: reason"`` (the value echoed when it is worth it)."""
+        value = self.value
+        echo = "" if isinstance(value, str) and value in self.what else _echo(value)
+        return f"{self.what}{echo}: {self.reason}"
 
 
 class InputTypeError(InputError, TypeError):
@@ -162,11 +181,9 @@ class MeasurementError(InputError):
         reason: What is wrong, with the row and column and the allowed range.
     """
 
-    def __init__(self, what: str, value: object, reason: str) -> None:
-        self.what = what
-        self.value = value
-        self.reason = reason
-        DpraError.__init__(self, f"{what}: {reason}")
+    def _message(self) -> str:
+        """``"what: reason"`` (the reason names the row and column)."""
+        return f"{self.what}: {self.reason}"
 
 
 class NumericalError(DpraError, ArithmeticError):
@@ -322,7 +339,7 @@ class SchedulerError(DpraError, ConnectionError):
         super().__init__(f"scheduler {address!r}: {self.reason} (waited {timeout:g} s)")
 
 
-class SingularityError(DpraError, ArithmeticError):
+class SingularityError(_Conditioning, DpraError, ArithmeticError):
     """A matrix that must be inverted is singular (or numerically so).
 
     Attributes:
@@ -331,14 +348,10 @@ class SingularityError(DpraError, ArithmeticError):
         threshold: The largest condition number accepted.
     """
 
-    def __init__(self, matrix: str, condition_number: float, threshold: float) -> None:
-        self.matrix = matrix
-        self.condition_number = condition_number
-        self.threshold = threshold
-        super().__init__(
-            f"singular configuration: condition number of {matrix} is "
-            f"{condition_number:.3g} (limit {threshold:.3g})"
-        )
+    _template = (
+        "singular configuration: condition number of {matrix} is "
+        "{condition_number:.3g} (limit {threshold:.3g})"
+    )
 
 
 class BrowserNotFoundError(DpraError, FileNotFoundError):
