@@ -174,14 +174,7 @@ def add_real_option(
 
 
 def add_count_option(
-    parser,
-    option: str,
-    low: int,
-    high: int,
-    *,
-    metavar: str,
-    help: str,
-    default: int | None = None,
+    parser, option: str, low: int, high: int, *, metavar: str, help: str, default: int | None = None
 ) -> None:
     """Add ``option`` taking one integer in ``[low, high]`` (:func:`count`)."""
     parser.add_argument(option, type=count(low, high), default=default, metavar=metavar, help=help)
@@ -216,22 +209,12 @@ def add_plots_option(parser, help: str) -> None:
 
 
 def add_output_option(
-    parser,
-    help: str,
-    *,
-    metavar: str = "FILE",
-    required: bool = False,
-    default: str | None = None,
+    parser, help: str, *, metavar: str = "FILE", required: bool = False, default: str | None = None
 ) -> None:
     """Add ``-o``/``--output`` taking a path (:func:`path`, named ``-o``)."""
+    kind = path("-o")
     parser.add_argument(
-        "-o",
-        "--output",
-        type=path("-o"),
-        default=default,
-        metavar=metavar,
-        required=required,
-        help=help,
+        "-o", "--output", type=kind, default=default, metavar=metavar, required=required, help=help
     )
 
 
