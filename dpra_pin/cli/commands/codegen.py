@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ...files import check_output_dir
-from ..options import add_params_options, params_from_args, path
+from ..options import add_flag, add_output_option, add_params_options, params_from_args
 from ..output import report_written
 
 DESCRIPTION = (
@@ -22,18 +22,11 @@ DESCRIPTION = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra codegen``."""
-    parser.add_argument(
-        "-o",
-        "--output",
-        type=path("-o"),
-        metavar="DIR",
-        required=True,
-        help="folder to write into (created)",
-    )
-    parser.add_argument(
+    add_output_option(parser, "folder to write into (created)", metavar="DIR", required=True)
+    add_flag(
+        parser,
         "--check",
-        action="store_true",
-        help="compile the kernel and its self-test with the system's compiler, run it",
+        "compile the kernel and its self-test with the system's compiler, run it",
     )
     add_params_options(parser)
 

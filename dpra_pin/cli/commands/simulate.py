@@ -8,10 +8,13 @@ import sys
 from ...control.velocity_control import MAX_PERIOD, MIN_PERIOD
 from ...files import check_output_dir, check_output_file
 from ..options import (
+    add_file_option,
+    add_flag,
+    add_json_option,
     add_params_options,
     add_path_options,
+    add_plots_option,
     params_from_args,
-    path,
     path_from_args,
     real,
 )
@@ -61,25 +64,23 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="control period (s), or 'measured': this machine's median cycle time",
     )
-    parser.add_argument("--delay", action="store_true", help="apply each command one period late")
-    parser.add_argument(
+    add_flag(parser, "--delay", "apply each command one period late")
+    add_flag(
+        parser,
         "--table",
-        action="store_true",
-        help="also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
+        "also run every Jacobian x period (paper's 7.64 and 4.3 ms, measured) x delay",
     )
-    parser.add_argument(
-        "--plots", type=path("--plots"), metavar="DIR", help="write Fig. 13/14-like PNGs to DIR"
-    )
-    parser.add_argument(
+    add_plots_option(parser, "write Fig. 13/14-like PNGs to DIR")
+    add_file_option(
+        parser,
         "--csv",
-        type=path("--csv"),
-        metavar="FILE",
-        help="write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
+        "FILE",
+        "write the trajectory (CSV): t, L1..L5, theta6, the tool pose x y z roll pitch "
         "yaw and the other 20 joints by name (s, m, rad; the roll joint is the actuator "
         "theta6: each name once); 'dpra view --animate FILE' plays it",
     )
     add_path_options(parser)
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 
