@@ -15,7 +15,17 @@ from ...sweep.designs import design_grid, design_samples
 from ...sweep.job import SweepJob, run_job
 from ...sweep.run import LOCAL_CLUSTER_MIN_SECONDS, estimated_seconds
 from ...workspace.grid import MIN_STEP
-from ..options import add_params_options, count, params_from_args, path, real, seed
+from ..options import (
+    add_count_option,
+    add_flag,
+    add_json_option,
+    add_output_option,
+    add_params_options,
+    add_plots_option,
+    add_real_option,
+    params_from_args,
+    seed,
+)
 from ..output import emit_json, report_written
 
 DESCRIPTION = (
@@ -41,69 +51,57 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="NAME=START:STOP:COUNT",
         help="a parameter and its grid (repeatable); with --samples COUNT may be left out",
     )
-    parser.add_argument(
-        "--samples",
-        type=count(1, MAX_DESIGNS),
-        metavar="N",
-        help="N random designs within the ranges",
+    add_count_option(
+        parser, "--samples", 1, MAX_DESIGNS, metavar="N", help="N random designs within the ranges"
     )
     parser.add_argument("--seed", type=seed, default=0, help="seed of the sample and of the points")
-    parser.add_argument(
-        "--step",
-        type=real(MIN_STEP, 0.25, unit="m"),
-        default=0.02,
-        metavar="M",
-        help="voxel edge (m)",
+    add_real_option(
+        parser, "--step", MIN_STEP, 0.25, unit="m", default=0.02, metavar="M", help="voxel edge (m)"
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--angle-step",
-        type=real(math.radians(0.01), math.radians(10.0), unit="rad"),
+        math.radians(0.01),
+        math.radians(10.0),
+        unit="rad",
         default=math.radians(0.5),
         metavar="RAD",
         help="pixel edge of the orientational grid (rad)",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--no-interference",
-        action="store_true",
-        help="skip the interference-free metrics (about 20x faster a design)",
+        "skip the interference-free metrics (the costliest part of a design)",
     )
-    parser.add_argument(
+    add_count_option(
+        parser,
         "--points",
-        type=count(1, MAX_POINTS),
+        1,
+        MAX_POINTS,
         default=200,
         metavar="N",
         help="workspace points per design for cond(J) and the torques",
     )
-    parser.add_argument(
-        "-o",
-        "--output",
-        type=path("-o"),
-        default="sweep.csv",
-        metavar="FILE",
-        help="the table (CSV)",
-    )
-    parser.add_argument(
-        "--plots",
-        type=path("--plots"),
-        metavar="DIR",
-        help="folder of the plots (default: the table's name with _plots)",
-    )
-    parser.add_argument("--no-plots", action="store_true", help="write no plots (not with --plots)")
-    parser.add_argument(
+    add_output_option(parser, "the table (CSV)", default="sweep.csv")
+    add_plots_option(parser, "folder of the plots (default: the table's name with _plots)")
+    add_flag(parser, "--no-plots", "write no plots (not with --plots)")
+    add_flag(
+        parser,
         "--resume",
-        action="store_true",
-        help="keep the designs already in the table (computed with the same settings) and "
+        "keep the designs already in the table (computed with the same settings) and "
         "evaluate the rest",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--overwrite",
-        action="store_true",
-        help="replace a table that holds rows (without --resume or --overwrite such a table "
+        "replace a table that holds rows (without --resume or --overwrite such a table "
         "is refused: no result is lost unasked)",
     )
-    parser.add_argument(
+    add_count_option(
+        parser,
         "--workers",
-        type=count(0, 1024),
+        0,
+        1024,
         metavar="N",
         help="local Dask worker processes (0: in this process; default: in this process "
         "unless the sweep is long enough to pay for a local cluster of all cores)",
@@ -111,27 +109,27 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786"
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--timeout",
-        type=real(0.0, 3600.0, low_open=True, unit="s"),
+        0.0,
+        3600.0,
+        low_open=True,
+        unit="s",
         default=10.0,
         metavar="S",
         help="seconds to wait for the scheduler and its first worker",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--bench",
-        action="store_true",
-        help="measure designs/s in this process, on 1 and 2 local workers (and on "
+        "measure designs/s in this process, on 1 and 2 local workers (and on "
         "--scheduler) and the per-task overhead; writes no table",
     )
-    parser.add_argument(
-        "--repeats",
-        type=count(1, 1000),
-        default=3,
-        metavar="N",
-        help="--bench: runs per figure",
+    add_count_option(
+        parser, "--repeats", 1, 1000, default=3, metavar="N", help="--bench: runs per figure"
     )
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 
