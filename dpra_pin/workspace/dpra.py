@@ -43,6 +43,8 @@ from .regions import (
 
 __all__ = [
     "DEFAULT_THETA123",
+    "GROUP_VOXELS",
+    "cell_groups",
     "central_from_platform1",
     "central_from_platform1_batch",
     "collision_model",
@@ -57,6 +59,9 @@ __all__ = [
 ]
 
 _HALF_PI = 0.5 * math.pi
+#: Edge of the cells (in voxels) whose configurations share a representative in the
+#: interference check (:meth:`BatchCollision.compute_collision_free`).
+GROUP_VOXELS = 4
 #: Platform-1's central joints ``(theta1, theta2, theta3)`` (rad, rad, m) at which the
 #: orientational workspace is computed by default: upright, 0.9 m up.
 DEFAULT_THETA123 = (0.0, 0.0, 0.9)
@@ -128,11 +133,24 @@ def positional_mask(
     return out[:, 1] if limits else out[:, 0]
 
 
+def cell_groups(points: np.ndarray, cell: float) -> np.ndarray:
+    """Integer labels of the cubic cells of edge ``cell`` (m) that hold ``points`` (N, 3)."""
+    k = np.floor(points / cell).astype(np.int64) + (1 << 20)
+    return (k[:, 0] << 42) | (k[:, 1] << 21) | k[:, 2]
+
+
 def compute_positional_masks(
-    params: Params, points: np.ndarray, collision: BatchCollision | None = None
+    params: Params,
+    points: np.ndarray,
+    collision: BatchCollision | None = None,
+    cell: float | None = None,
 ) -> np.ndarray:
     """:func:`positional_mask` with ``both`` for checked points (N, 3): strokes only,
-    with the limits and, with ``collision``, interference-free, shape (N, 2|3)."""
+    with the limits and, with ``collision``, interference-free, shape (N, 2|3).
+
+    With ``cell`` (m), the collision verdicts are those of the fast path of
+    :meth:`~dpra_pin.model.collision.BatchCollision.compute_collision_free` over the
+    cells of that edge (the same verdicts, less work)."""
     P = points
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
@@ -152,7 +170,8 @@ def compute_positional_masks(
     out[idx, 1] = lim
     if collision is not None:
         q = collision.dm.assemble(theta[lim], legs[lim])
-        out[idx[lim], 2] = collision.compute_collision_free(q) if q.shape[0] else False
+        groups = None if cell is None else cell_groups(P[idx[lim]], cell)
+        out[idx[lim], 2] = collision.compute_collision_free(q, 0.0, groups)
     return out
 
 
@@ -200,8 +219,9 @@ def compute_positional_workspace(
 ) -> tuple[PositionalWorkspace, ...]:
     """:func:`positional_workspace` for a checked step; with ``collision`` (of a model of
     ``params``) the interference-free workspace third."""
+    cell = GROUP_VOXELS * step
     sweep = voxel_count(
-        lambda p: compute_positional_masks(params, p, collision),
+        lambda p: compute_positional_masks(params, p, collision, cell),
         positional_box(params),
         step,
         progress=progress,

@@ -152,8 +152,8 @@ def voxel_count(
     """Count the voxels of a box whose centres satisfy ``predicate``.
 
     The grid has cells of edge ``step`` covering ``box`` (rounded up, centred on it). The
-    points are generated and evaluated ``chunk_points`` at a time (one z layer, or a
-    block of its rows), so memory stays bounded whatever the step.
+    points are generated and evaluated ``chunk_points`` at a time (whole z layers, or a
+    block of a layer's rows), so memory stays bounded whatever the step.
 
     Args:
         predicate: Maps points (M, 3) to a boolean mask (M,) or several masks (M, k).
@@ -177,19 +177,21 @@ def voxel_count(
     if n_total > MAX_POINTS:
         raise InputError("step", step, f"gives {n_total:.3g} voxels (limit {MAX_POINTS:.3g})")
     rows = max(1, min(ny, chunk_points // nx))
+    layers = max(1, chunk_points // (nx * ny)) if rows == ny else 1
     counts = None
     lo = hi = None
     done = 0
     t0 = time.perf_counter()
-    pts = np.empty((rows * nx, 3))
-    for z in zs:
+    pts = np.empty((rows * nx * layers, 3))
+    for k0 in range(0, nz, layers):
+        zk = zs[k0 : k0 + layers]
         for j0 in range(0, ny, rows):
             j1 = min(ny, j0 + rows)
-            m = (j1 - j0) * nx
+            m = (j1 - j0) * nx * zk.size
             p = pts[:m]
-            p[:, 0] = np.tile(xs, j1 - j0)
-            p[:, 1] = np.repeat(ys[j0:j1], nx)
-            p[:, 2] = z
+            p[:, 0] = np.tile(xs, (j1 - j0) * zk.size)
+            p[:, 1] = np.tile(np.repeat(ys[j0:j1], nx), zk.size)
+            p[:, 2] = np.repeat(zk, (j1 - j0) * nx)
             mask = np.asarray(predicate(p), dtype=bool)
             if mask.ndim == 1:
                 mask = mask[:, None]

@@ -1,0 +1,471 @@
+"""Distances between the links of the DPRA for many configurations at once (numpy).
+
+:class:`BatchCollision` is built once from a model. Its exact path
+(:meth:`~BatchCollision.link_distances`) is a batch forward kinematics of the open tree,
+a bounding ball per link, closed-form segment-segment distances for capsules and
+spheres and a golden-section search (the distance to a convex solid is convex along a
+segment) for a capsule against a plate; two plates are bounded from below by their
+bounding spheres. It agrees with coal to its tolerance where the links are apart and in
+the sign where they touch.
+
+Its fast verdict (:meth:`~BatchCollision.compute_collision_free` with ``groups``) gives
+the same answers with far less work, by bounds that are proven, not estimated. Let
+``f(q)`` be the value the exact path computes for a pair (the smallest distance between
+their solids; for two plates, their bounding spheres). Every point of a link's solids
+lies in the link's ball (centre ``c``, radius ``r``, fixed in the link), so between two
+configurations ``q0`` and ``q`` every such point moves by at most
+``|c - c0| + ||R - R0||_2 r`` with ``||R - R0||_2 = 2 sin(angle / 2) =
+sqrt(3 - trace(R0^T R))``, and ``f`` changes by at most the sum of the two links'
+moves. Seen from one link of the pair (the distance does not change under a common
+rigid motion), only the other one moves: its move relative to the first is often far
+smaller (two bodies joined by a spherical joint). So with ``f`` (or a lower bound of it)
+computed exactly at a representative ``q0`` of each group of nearby configurations,
+``f(q0) - move > margin`` proves a pair clear at ``q`` wholesale; only the pairs that
+this does not prove get the exact path, and its golden-section searches stop as soon as
+their minimum is proven above the margin.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import InputError
+from ..validation import MAX_ANGLE, real_array
+from .primitives import (
+    Capsule,
+    components,
+    extreme_points,
+    golden_minimum,
+    link_pairs,
+    plate_distance,
+    reach,
+    segment_distance,
+)
+from .robot import DpraModel
+
+__all__ = ["REPRESENTATIVE_CUTOFF", "BatchCollision"]
+
+_CHUNK = 2048  # configurations at a time in the exact path: the temporaries stay in cache
+_FAST_CHUNK = 8192  # configurations at a time in the bounds of the fast verdict
+#: Distances at a group's representative are computed exactly up to ``margin +`` this
+#: (m); above it a lower bound, which the moves within a group (cm) never reach.
+REPRESENTATIVE_CUTOFF = 0.25
+_SLACK = 1e-6  # m: a bound must beat the margin by this (rounding of traces, norms)
+
+
+def _unit_axis(v: np.ndarray) -> tuple[int, float] | None:
+    """``(k, sign)`` when ``v`` is ``sign * e_k``, else ``None``."""
+    k = int(np.argmax(np.abs(v)))
+    if abs(abs(v[k]) - 1.0) < 1e-15 and np.count_nonzero(v) == 1:
+        return k, float(np.sign(v[k]))
+    return None
+
+
+class BatchCollision:
+    """Distances of every enabled link pair for many configurations at once.
+
+    Attributes:
+        pairs: The link pairs, in the order of the columns of :meth:`link_distances`.
+        exact: Per pair, whether its distance is exact (capsules, spheres and a capsule
+            against a plate) or a lower bound (two plates: their bounding spheres).
+        stats: Counters of the work done (configurations, representatives, exact
+            capsule-capsule and capsule-plate evaluations, golden-section evaluations),
+            for benchmarks; never read by the computation.
+    """
+
+    def __init__(self, dm: DpraModel) -> None:
+        self.dm = dm
+        m = dm.model
+        self._parents = np.array(m.parents)
+        self._placements = [
+            (np.array(M.rotation), np.array(M.translation)) for M in m.jointPlacements
+        ]
+        self._axes = []
+        for j in range(1, m.njoints):
+            jm = m.joints[j]
+            jd = jm.createData()
+            jm.calc(jd, np.zeros(1))
+            S = np.array(jd.S).ravel()
+            self._axes.append((S[:3], S[3:], int(jm.idx_q)))
+        comps = components(dm)
+        self.pairs = link_pairs(dm)
+        self._caps, self._plates = [], []
+        cc, cp, pp = [], [], []  # (pair, i, j) by kind
+        index: dict[int, tuple[str, int]] = {}
+        for link in sorted(comps):
+            for s in comps[link]:
+                if isinstance(s, Capsule):
+                    index[id(s)] = ("c", len(self._caps))
+                    self._caps.append(s)
+                else:
+                    index[id(s)] = ("p", len(self._plates))
+                    self._plates.append(s)
+        exact = []
+        for k, (la, lb) in enumerate(self.pairs):
+            ok = True
+            for sa in comps[la]:
+                for sb in comps[lb]:
+                    (ka, ia), (kb, ib) = index[id(sa)], index[id(sb)]
+                    if ka == "c" and kb == "c":
+                        cc.append((k, ia, ib))
+                    elif ka == "c":
+                        cp.append((k, ia, ib))
+                    elif kb == "c":
+                        cp.append((k, ib, ia))
+                    else:
+                        pp.append((k, ia, ib))
+                        ok = False
+            exact.append(ok)
+        self.exact = np.array(exact)
+        self._cc = np.array(cc, dtype=int).reshape(-1, 3)
+        self._cp = np.array(cp, dtype=int).reshape(-1, 3)
+        self._pp = np.array(pp, dtype=int).reshape(-1, 3)
+        self._cap_joint = np.array([s.joint for s in self._caps])
+        self._cap_a = np.array([s.a for s in self._caps]).reshape(-1, 3)
+        self._cap_b = np.array([s.b for s in self._caps]).reshape(-1, 3)
+        self._cap_r = np.array([s.radius for s in self._caps])
+        self._plate_joint = np.array([s.joint for s in self._plates], dtype=int)
+        self._plate_R = np.array([s.rotation for s in self._plates]).reshape(-1, 3, 3)
+        self._plate_c = np.array([s.centre for s in self._plates]).reshape(-1, 3)
+        self._plate_r = np.array([s.radius for s in self._plates])
+        self._plate_h = np.array([s.half_length for s in self._plates])
+        # one bounding ball per link, in its joint's frame (all of a link's solids hang
+        # from the same joint); it holds every point of the link's solids
+        links = sorted(comps)
+        self._link_joint = np.array([comps[n][0].joint for n in links])
+        centres, radii = [], []
+        for n in links:
+            pts = [x for sld in comps[n] for x in extreme_points(sld)]
+            c = 0.5 * (np.min(pts, axis=0) + np.max(pts, axis=0))
+            centres.append(c)
+            radii.append(max(reach(sld, c) for sld in comps[n]))
+        self._link_c = np.array(centres)
+        self._link_r = np.array(radii)
+        pos = {n: k for k, n in enumerate(links)}
+        self._pair_links = np.array([(pos[a], pos[b]) for a, b in self.pairs]).reshape(-1, 2)
+        # which coordinates move one link of a pair relative to the other: the joints on
+        # the tree path between the two links' joints
+        supports = [set(m.supports[j]) for j in range(m.njoints)]
+        self._path = np.zeros((len(self.pairs), m.nq), dtype=bool)
+        for k, (ia, ib) in enumerate(self._pair_links):
+            ja, jb = self._link_joint[ia], self._link_joint[ib]
+            for j in supports[ja] ^ supports[jb]:
+                self._path[k, m.idx_qs[j]] = True
+        self.stats: dict[str, int] = {}
+
+    # -- forward kinematics ----------------------------------------------------------
+
+    def _frames(self, q: np.ndarray) -> tuple[list, list]:
+        """Per joint, world rotations (N, 3, 3) and translations (N, 3), contiguous."""
+        N = q.shape[0]
+        Rs = [np.broadcast_to(np.eye(3), (N, 3, 3))]
+        ps = [np.zeros((N, 3))]
+        for j in range(1, len(self._parents)):
+            lin, ang, iq = self._axes[j - 1]
+            Rp, pp = Rs[self._parents[j]], ps[self._parents[j]]
+            Rj, pj = self._placements[j]
+            if np.array_equal(Rj, np.eye(3)):
+                Rb = Rp
+            else:
+                Rb = (np.ascontiguousarray(Rp).reshape(-1, 3) @ Rj).reshape(N, 3, 3)
+            pb = pp + (np.ascontiguousarray(Rp).reshape(-1, 3) @ pj).reshape(N, 3)
+            x = q[:, iq]
+            if np.any(ang):
+                unit = _unit_axis(ang)
+                s, c = np.sin(x), np.cos(x)
+                if unit is None:
+                    K = np.array(
+                        [[0.0, -ang[2], ang[1]], [ang[2], 0.0, -ang[0]], [-ang[1], ang[0], 0.0]]
+                    )
+                    Rot = np.eye(3) + s[:, None, None] * K + (1.0 - c)[:, None, None] * (K @ K)
+                    R = Rb @ Rot
+                else:
+                    k, sign = unit
+                    s = s * sign
+                    i, jj = (k + 1) % 3, (k + 2) % 3
+                    R = np.array(Rb)
+                    bi, bj = Rb[:, :, i], Rb[:, :, jj]
+                    R[:, :, i] = c[:, None] * bi + s[:, None] * bj
+                    R[:, :, jj] = c[:, None] * bj - s[:, None] * bi
+                Rs.append(R)
+                ps.append(pb)
+            else:
+                Rs.append(Rb)
+                ps.append(
+                    pb + (np.ascontiguousarray(Rb).reshape(-1, 3) @ lin).reshape(N, 3) * x[:, None]
+                )
+        return Rs, ps
+
+    def joint_placements(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World placements of every joint for configurations ``q`` (N, nq).
+
+        Returns:
+            Rotations (N, njoints, 3, 3) and translations (N, njoints, 3); joint 0 is the
+            world. ``oMi = oM(parent) jointPlacement exp(S q_i)``, as Pinocchio does.
+        """
+        Rs, ps = self._frames(q)
+        return np.stack(Rs, axis=1), np.stack(ps, axis=1)
+
+    def _link_frames(self, Rs: list, ps: list) -> tuple[np.ndarray, np.ndarray]:
+        """Centres (N, links, 3) and rotations (N, links, 3, 3) of the links' balls."""
+        N = ps[0].shape[0]
+        J = self._link_joint
+        C = np.empty((N, J.size, 3))
+        R = np.empty((N, J.size, 3, 3))
+        for k, j in enumerate(J):
+            Rj = np.ascontiguousarray(Rs[j])
+            C[:, k] = (Rj.reshape(-1, 3) @ self._link_c[k]).reshape(N, 3) + ps[j]
+            R[:, k] = Rj
+        return C, R
+
+    # -- the exact path ----------------------------------------------------------------
+
+    def link_distances(self, q: object, cutoff: float = math.inf) -> np.ndarray:
+        """Distances (N, len(pairs)) of the link pairs at configurations ``q`` (N, 21), m.
+
+        Args:
+            q: Configurations, shape (N, 21).
+            cutoff: Distances below it are computed exactly; above it a pair may get a
+                lower bound that is itself at least ``cutoff`` (bounding spheres of the
+                links, then of the solids, or a golden-section search stopped early),
+                which is all a collision test (``cutoff = 0``) needs. ``inf``: all exact.
+
+        Returns:
+            Exact (to rounding) where :attr:`exact` and below ``cutoff``; negative values
+            are a penetration measure whose sign, not size, matches coal's.
+        """
+        return self.compute_link_distances(self._checked(q), cutoff)
+
+    def _checked(self, q: object) -> np.ndarray:
+        qv = real_array(q, "q", f"an (N, {self.dm.model.nq}) array")
+        if qv.ndim != 2 or qv.shape[1] != self.dm.model.nq or not np.all(np.abs(qv) <= MAX_ANGLE):
+            raise InputError("q", q, f"must be finite, of shape (N, {self.dm.model.nq})")
+        return qv
+
+    def _moving(self, qv: np.ndarray) -> np.ndarray:
+        """Per pair, whether a coordinate that varies over the batch moves it."""
+        return self._path[:, np.ptp(qv, axis=0) > 0].any(axis=1)
+
+    def compute_link_distances(self, qv: np.ndarray, cutoff: float = math.inf) -> np.ndarray:
+        """:meth:`link_distances` of checked configurations, a finite float array (N, nq)."""
+        # a pair whose relative placement no varying coordinate changes is computed once
+        moving = self._moving(qv)
+        out = np.empty((qv.shape[0], len(self.pairs)))
+        fixed = np.flatnonzero(~moving)
+        if fixed.size:
+            R, p = self.joint_placements(qv[:1])
+            out[:, fixed] = self._distances(R, p, fixed, cutoff)
+        cols = np.flatnonzero(moving)
+        if cols.size:
+            for lo in range(0, qv.shape[0], _CHUNK):
+                sl = slice(lo, lo + _CHUNK)
+                R, p = self.joint_placements(qv[sl])
+                out[sl, cols] = self._distances(R, p, cols, cutoff)
+        return out
+
+    def _count(self, key: str, n: int) -> None:
+        self.stats[key] = self.stats.get(key, 0) + int(n)
+
+    def _distances(self, R, p, cols: np.ndarray, cutoff: float, mask=None) -> np.ndarray:
+        """Distances (N, len(cols)) of the pairs ``cols`` from joint placements; with
+        ``mask`` (N, len(cols)), only the marked entries (the others are ``inf``)."""
+        J = self._link_joint
+        centres = (R[:, J] @ self._link_c[:, :, None])[..., 0] + p[:, J]
+        xyz = np.moveaxis(centres, 2, 0)  # (3, N, links): contiguous per coordinate
+        la, lb = self._pair_links[cols].T
+        bound = np.zeros((R.shape[0], cols.size))
+        for x in xyz:
+            dx = x[:, la] - x[:, lb]
+            bound += dx * dx
+        bound = np.sqrt(bound, out=bound) - (self._link_r[la] + self._link_r[lb])
+        need = bound < cutoff
+        out = np.where(need, np.inf, bound)
+        if mask is not None:
+            need &= mask
+            out[~mask] = np.inf
+        column = np.full(len(self.pairs), -1)
+        column[cols] = np.arange(cols.size)
+        Rc, pc = R[:, self._cap_joint], p[:, self._cap_joint]
+        A = (Rc @ self._cap_a[:, :, None])[..., 0] + pc
+        B = (Rc @ self._cap_b[:, :, None])[..., 0] + pc
+
+        def capsules(n, i, j):
+            self._count("capsule_capsule", n.size)
+            d = segment_distance(A[n, i], B[n, i], A[n, j], B[n, j])
+            return d - self._cap_r[i] - self._cap_r[j]
+
+        def capsule_plate(n, i, j):
+            self._count("capsule_plate", n.size)
+            Jp = self._plate_joint[j]
+            Rp = R[n, Jp] @ self._plate_R[j]
+            c = np.einsum("mij,mj->mi", R[n, Jp], self._plate_c[j]) + p[n, Jp]
+            # the capsule's axis in the plate's frame
+            a = np.einsum("mji,mj->mi", Rp, A[n, i] - c)
+            b = np.einsum("mji,mj->mi", Rp, B[n, i] - c)
+            rj, hj, ri = self._plate_r[j], self._plate_h[j], self._cap_r[i]
+            zero = np.zeros_like(a)
+            d = segment_distance(a, b, zero, zero) - np.hypot(rj, hj) - ri
+            close = d < cutoff
+            if close.any():
+                ac, bc = a[close], b[close]
+                finite = math.isfinite(cutoff)
+                d[close] = golden_minimum(
+                    lambda t, a0, ab, r, h: plate_distance(a0 + ab * t[:, None], r, h),
+                    (ac, bc - ac, rj[close], hj[close]),
+                    np.linalg.norm(bc - ac, axis=1) if finite else None,
+                    cutoff + ri[close] if finite else None,
+                    self.stats,
+                )
+                d[close] -= ri[close]
+            return d
+
+        def plates(n, i, j):
+            Ji, Jj = self._plate_joint[i], self._plate_joint[j]
+            ci = np.einsum("mij,mj->mi", R[n, Ji], self._plate_c[i]) + p[n, Ji]
+            cj = np.einsum("mij,mj->mi", R[n, Jj], self._plate_c[j]) + p[n, Jj]
+            d = np.linalg.norm(ci - cj, axis=-1)
+            return (
+                d
+                - np.hypot(self._plate_r[i], self._plate_h[i])
+                - np.hypot(self._plate_r[j], self._plate_h[j])
+            )
+
+        for rows, fn in ((self._cc, capsules), (self._cp, capsule_plate), (self._pp, plates)):
+            rows = rows[column[rows[:, 0]] >= 0]  # grouped by pair, as built
+            if not len(rows):
+                continue
+            k, i, j = rows.T
+            n, r = np.nonzero(need[:, column[k]])
+            dense = np.full((R.shape[0], len(rows)), np.inf)
+            if n.size:
+                dense[n, r] = fn(n, i[r], j[r])
+            first = np.flatnonzero(np.r_[True, k[1:] != k[:-1]])
+            c = column[k[first]]
+            out[:, c] = np.minimum(out[:, c], np.minimum.reduceat(dense, first, axis=1))
+        return out
+
+    def min_distance(self, q: object) -> np.ndarray:
+        """The smallest link-pair distance per configuration (N,), m (exact)."""
+        return self.link_distances(q).min(axis=1)
+
+    def collision_free(self, q: object, margin: float = 0.0, groups: object = None) -> np.ndarray:
+        """Whether every link pair is farther apart than ``margin`` (m), per configuration.
+
+        Args:
+            q: Configurations (N, 21).
+            margin: Clearance required (m).
+            groups: Optional integer labels (N,) of groups of nearby configurations (a
+                cell of a grid): the fast verdict of :meth:`compute_collision_free`.
+        """
+        qv = self._checked(q)
+        g = None
+        if groups is not None:
+            g = np.asarray(groups)
+            if g.shape != (qv.shape[0],) or g.dtype.kind not in "iu":
+                raise InputError("groups", groups, f"must be {qv.shape[0]} integer labels")
+        return self.compute_collision_free(qv, margin, g)
+
+    # -- the fast verdict ----------------------------------------------------------------
+
+    def compute_collision_free(
+        self, qv: np.ndarray, margin: float = 0.0, groups: np.ndarray | None = None
+    ) -> np.ndarray:
+        """:meth:`collision_free` of checked configurations (N, nq).
+
+        Without ``groups``: the exact path with ``cutoff = margin`` (only the pairs that
+        come close are computed exactly). With ``groups``: each group's representative
+        (the member nearest the group's mean ``q``) gets the exact path; every member's
+        pairs are proven clear by the moves of the links from the representative (module
+        docstring), first of both links, then of one link seen from the other; the
+        pairs left get the exact path. The verdicts are the exact path's.
+        """
+        N = qv.shape[0]
+        self._count("configurations", N)
+        if N == 0:
+            return np.zeros(0, dtype=bool)
+        if groups is None:
+            return self.compute_link_distances(qv, cutoff=margin).min(axis=1) > margin
+        labels, inverse = np.unique(groups, return_inverse=True)
+        inverse = inverse.ravel()
+        G = labels.size
+        count = np.bincount(inverse, minlength=G)
+        mean = np.stack([np.bincount(inverse, qv[:, i], G) for i in range(qv.shape[1])], 1)
+        gap = np.linalg.norm(qv - (mean / count[:, None])[inverse], axis=1)
+        order = np.lexsort((gap, inverse))
+        rep = order[np.r_[True, inverse[order][1:] != inverse[order][:-1]]]
+        self._count("representatives", G)
+        moving = self._moving(qv)
+        D0 = self.compute_link_distances(qv[rep], cutoff=margin + REPRESENTATIVE_CUTOFF)
+        free = np.empty(N, dtype=bool)
+        free[rep] = D0.min(axis=1) > margin
+        Rs0, ps0 = self._frames(qv[rep])
+        C0, R0 = self._link_frames(Rs0, ps0)
+        is_rep = np.zeros(N, dtype=bool)
+        is_rep[rep] = True
+        others = order[~is_rep[order]]  # sorted by group
+        cols = np.flatnonzero(moving)
+        fixed_ok = np.all(D0[:, ~moving] > margin, axis=1)  # the same at every member
+        D0c = np.ascontiguousarray(D0[:, cols])
+        for lo in range(0, others.size, _FAST_CHUNK):
+            idx = others[lo : lo + _FAST_CHUNK]
+            g = inverse[idx]
+            free[idx] = fixed_ok[g] & self._members_free(qv[idx], g, C0, R0, D0c, cols, margin)
+        return free
+
+    def _members_free(self, q, g, C0, R0, D0c, cols, margin) -> np.ndarray:
+        """Verdicts of configurations ``q`` of the groups ``g`` (sorted) on the pairs
+        ``cols`` (``D0c``: the representatives' distances of those pairs)."""
+        n = q.shape[0]
+        if not cols.size:
+            return np.ones(n, dtype=bool)
+        Rs, ps = self._frames(q)
+        C, R = self._link_frames(Rs, ps)
+        la, lb = self._pair_links[cols].T
+        nl = self._link_r.size
+        # how far each link moves from its representative's placement (any point)
+        tr = np.einsum("nkj,nkj->nk", R.reshape(n, nl, 9), R0.reshape(-1, nl, 9)[g])
+        move = np.linalg.norm(C - C0[g], axis=2)
+        move += np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r
+        # first for each run of one group's members at once: their largest moves
+        start = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
+        size = np.diff(np.r_[start, n])
+        worst = np.maximum.reduceat(move, start, axis=0)
+        bound = D0c[g[start]] - worst[:, la] - worst[:, lb]
+        run, k = np.nonzero(bound <= margin + _SLACK)
+        # then member by member for the pairs a run does not prove
+        m = np.repeat(start[run], size[run]) + _ranges(size[run])
+        k = np.repeat(k, size[run])
+        gm = g[m]
+        keep = D0c[gm, k] - move[m, la[k]] - move[m, lb[k]] <= margin + _SLACK
+        m, k, gm = m[keep], k[keep], gm[keep]
+        if m.size:
+            self._count("relative_bounds", m.size)
+            a, b = la[k], lb[k]
+            Qa = R[m, a] @ R0[gm, a].transpose(0, 2, 1)  # the links' turns since gm
+            Qb = R[m, b] @ R0[gm, b].transpose(0, 2, 1)
+            turn = np.sqrt(np.maximum(3.0 - np.einsum("nij,nij->n", Qa, Qb), 0.0))
+            d, d0 = C[m, b] - C[m, a], C0[gm, b] - C0[gm, a]
+            rel = np.minimum(
+                np.linalg.norm(d - (Qa @ d0[:, :, None])[..., 0], axis=1) + turn * self._link_r[b],
+                np.linalg.norm(d - (Qb @ d0[:, :, None])[..., 0], axis=1) + turn * self._link_r[a],
+            )
+            keep = D0c[gm, k] - rel <= margin + _SLACK
+            m, k = m[keep], k[keep]
+        free = np.ones(n, dtype=bool)
+        self._count("exact_pairs", m.size)
+        if m.size:
+            rows, inv = np.unique(m, return_inverse=True)
+            cand = np.zeros((rows.size, cols.size), dtype=bool)
+            cand[inv.ravel(), k] = True
+            R_ = np.stack([r[rows] for r in Rs], axis=1)
+            p_ = np.stack([p[rows] for p in ps], axis=1)
+            free[rows] = self._distances(R_, p_, cols, margin, cand).min(axis=1) > margin
+        return free
+
+
+def _ranges(sizes: np.ndarray) -> np.ndarray:
+    """``0 .. s - 1`` for each ``s`` of ``sizes``, concatenated."""
+    total = int(sizes.sum())
+    return np.arange(total) - np.repeat(np.cumsum(sizes) - sizes, sizes)
