@@ -209,15 +209,13 @@ class BatchCollision:
         return np.stack(Rs, axis=1), np.stack(ps, axis=1)
 
     def _link_frames(self, Rs: list, ps: list) -> tuple[np.ndarray, np.ndarray]:
-        """Centres (N, links, 3) and rotations (N, links, 3, 3) of the links' balls."""
+        """Centres (links, N, 3) and rotations (links, N, 9) of the links' balls."""
         N = ps[0].shape[0]
         J = self._link_joint
-        C = np.empty((N, J.size, 3))
-        R = np.empty((N, J.size, 3, 3))
-        for k, j in enumerate(J):
-            Rj = np.ascontiguousarray(Rs[j])
-            C[:, k] = (Rj.reshape(-1, 3) @ self._link_c[k]).reshape(N, 3) + ps[j]
-            R[:, k] = Rj
+        R = np.stack([np.broadcast_to(Rs[j], (N, 3, 3)).reshape(N, 9) for j in J])
+        C = np.stack([ps[j] for j in J])
+        for k in range(J.size):
+            C[k] += (R[k].reshape(-1, 3) @ self._link_c[k]).reshape(N, 3)
         return C, R
 
     # -- the exact path ----------------------------------------------------------------
@@ -400,8 +398,7 @@ class BatchCollision:
         D0 = self.compute_link_distances(qv[rep], cutoff=margin + REPRESENTATIVE_CUTOFF)
         free = np.empty(N, dtype=bool)
         free[rep] = D0.min(axis=1) > margin
-        Rs0, ps0 = self._frames(qv[rep])
-        C0, R0 = self._link_frames(Rs0, ps0)
+        C0, R0 = self._link_frames(*self._frames(qv[rep]))
         is_rep = np.zeros(N, dtype=bool)
         is_rep[rep] = True
         others = order[~is_rep[order]]  # sorted by group
@@ -423,33 +420,32 @@ class BatchCollision:
         Rs, ps = self._frames(q)
         C, R = self._link_frames(Rs, ps)
         la, lb = self._pair_links[cols].T
-        nl = self._link_r.size
-        # how far each link moves from its representative's placement (any point)
-        tr = np.einsum("nkj,nkj->nk", R.reshape(n, nl, 9), R0.reshape(-1, nl, 9)[g])
-        move = np.linalg.norm(C - C0[g], axis=2)
-        move += np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r
+        # how far any point of each link moves from its place at the representative
+        dc = C - C0[:, g]
+        tr = np.einsum("lnj,lnj->ln", R, R0[:, g])
+        move = np.sqrt(np.einsum("lnj,lnj->ln", dc, dc))
+        move += np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r[:, None]
         # first for each run of one group's members at once: their largest moves
         start = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
         size = np.diff(np.r_[start, n])
-        worst = np.maximum.reduceat(move, start, axis=0)
+        worst = np.maximum.reduceat(move, start, axis=1).T
         bound = D0c[g[start]] - worst[:, la] - worst[:, lb]
         run, k = np.nonzero(bound <= margin + _SLACK)
         # then member by member for the pairs a run does not prove
         m = np.repeat(start[run], size[run]) + _ranges(size[run])
         k = np.repeat(k, size[run])
         gm = g[m]
-        keep = D0c[gm, k] - move[m, la[k]] - move[m, lb[k]] <= margin + _SLACK
-        m, k, gm = m[keep], k[keep], gm[keep]
+        a, b = la[k], lb[k]
+        keep = D0c[gm, k] - move[a, m] - move[b, m] <= margin + _SLACK
+        m, k, gm, a, b = m[keep], k[keep], gm[keep], a[keep], b[keep]
         if m.size:
+            # one link seen from the other
             self._count("relative_bounds", m.size)
-            a, b = la[k], lb[k]
-            Qa = R[m, a] @ R0[gm, a].transpose(0, 2, 1)  # the links' turns since gm
-            Qb = R[m, b] @ R0[gm, b].transpose(0, 2, 1)
-            turn = np.sqrt(np.maximum(3.0 - np.einsum("nij,nij->n", Qa, Qb), 0.0))
-            d, d0 = C[m, b] - C[m, a], C0[gm, b] - C0[gm, a]
-            rel = np.minimum(
-                np.linalg.norm(d - (Qa @ d0[:, :, None])[..., 0], axis=1) + turn * self._link_r[b],
-                np.linalg.norm(d - (Qb @ d0[:, :, None])[..., 0], axis=1) + turn * self._link_r[a],
+            rel = _relative_move(
+                (C[a, m].T, R[a, m].T, C[b, m].T, R[b, m].T),
+                (C0[a, gm].T, R0[a, gm].T, C0[b, gm].T, R0[b, gm].T),
+                self._link_r[a],
+                self._link_r[b],
             )
             keep = D0c[gm, k] - rel <= margin + _SLACK
             m, k = m[keep], k[keep]
@@ -459,10 +455,40 @@ class BatchCollision:
             rows, inv = np.unique(m, return_inverse=True)
             cand = np.zeros((rows.size, cols.size), dtype=bool)
             cand[inv.ravel(), k] = True
-            R_ = np.stack([r[rows] for r in Rs], axis=1)
+            R_ = np.stack([np.broadcast_to(r, (n, 3, 3))[rows] for r in Rs], axis=1)
             p_ = np.stack([p[rows] for p in ps], axis=1)
             free[rows] = self._distances(R_, p_, cols, margin, cand).min(axis=1) > margin
         return free
+
+
+def _relative(ca, Ra, cb, Rb):
+    """Link b seen from link a: its centre ``Ra^T (cb - ca)`` (3 rows) and rotation
+    ``Ra^T Rb`` (9 rows), from centres (3, m) and row-major rotations (9, m)."""
+    d = cb - ca
+    c = [Ra[i] * d[0] + Ra[3 + i] * d[1] + Ra[6 + i] * d[2] for i in range(3)]
+    rot = [
+        Ra[i] * Rb[j] + Ra[3 + i] * Rb[3 + j] + Ra[6 + i] * Rb[6 + j]
+        for i in range(3)
+        for j in range(3)
+    ]
+    return c, rot
+
+
+def _relative_move(now, then, ra, rb) -> np.ndarray:
+    """Bound on how far any point of one link of each pair moves relative to the other
+    between two placements (each ``(ca, Ra, cb, Rb)``, columns per pair, m): the smaller
+    of link b's move seen from a (ball radius ``rb``) and link a's seen from b."""
+    out = []
+    for (ca, Ra, cb, Rb), (ca0, Ra0, cb0, Rb0), r in (
+        (now, then, rb),
+        ((now[2], now[3], now[0], now[1]), (then[2], then[3], then[0], then[1]), ra),
+    ):
+        c, rot = _relative(ca, Ra, cb, Rb)
+        c0, rot0 = _relative(ca0, Ra0, cb0, Rb0)
+        tr = sum(x * y for x, y in zip(rot, rot0, strict=True))
+        shift = np.sqrt(sum((x - y) ** 2 for x, y in zip(c, c0, strict=True)))
+        out.append(shift + np.sqrt(np.maximum(3.0 - tr, 0.0)) * r)
+    return np.minimum(out[0], out[1])
 
 
 def _ranges(sizes: np.ndarray) -> np.ndarray:

@@ -263,15 +263,21 @@ def positional_section(
     shape = (ys.size, xs.size)
     mask = np.zeros(P.shape[0], dtype=bool)
     lengths = np.full((3, P.shape[0]), np.nan)
-    for lo in range(0, P.shape[0], CHUNK_POINTS):
-        sl = slice(lo, min(P.shape[0], lo + CHUNK_POINTS))
-        mask[sl] = compute_positional_masks(params, P[sl])[:, 1 if limits else 0]
+    n = CHUNK_POINTS // 4
+    tol = 1e-9  # m: the lengths of the masks and of the curves agree far better
+    for lo in range(0, P.shape[0], n):
+        sl = slice(lo, min(P.shape[0], lo + n))
         theta3, valid = central_from_platform1(params, P[sl])
         theta = np.zeros((theta3.shape[0], 6))
         theta[:, :3] = theta3
         L = leg_lengths_batch(params, theta)[:, :3].T
         L[:, ~valid] = np.nan
         lengths[:, sl] = L
+        # only pixels with every length in its stroke can be inside
+        near = valid & np.all((params.L13_min - tol <= L) & (L <= params.L13_max + tol), axis=0)
+        cand = np.flatnonzero(near) + lo
+        if cand.size:
+            mask[cand] = compute_positional_masks(params, P[cand])[:, 1 if limits else 0]
     lengths = lengths.reshape(3, *shape)
     curves = level_curves(xs, ys, lengths, params.L13_min, params.L13_max)
     mask = mask.reshape(shape)
@@ -289,27 +295,39 @@ def _check_theta123(theta123: object) -> list[float]:
 
 def _orientational_masks(params: Params, t123, step: float, collision):
     """The grid, leg lengths and masks (strokes, limits, interference-free or ``None``)
-    of the orientational workspace at ``t123`` (checked inputs)."""
+    of the orientational workspace at ``t123`` (checked inputs), a block of rows of the
+    grid at a time; the collision verdicts by cells of ``GROUP_VOXELS`` pixels."""
     step, c = angle_grid(step)
-    A, Bm = np.meshgrid(c, c)
-    theta = np.zeros((A.size, 6))
-    theta[:, :3] = t123
-    theta[:, 3] = A.ravel()
-    theta[:, 4] = Bm.ravel()
-    legs = leg_joints_batch(params, theta)
-    L = legs[:, 3:, 2].T.copy()
-    positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
-    L[~positive] = np.nan
-    strokes = np.all(positive & (params.L45_min <= L) & (params.L45_max >= L), axis=0)
-    limits = strokes.copy()
-    limits[strokes] = compute_within_limits(params, theta[strokes], legs[strokes])
-    free = None
-    if collision is not None:
-        free = limits.copy()
-        if free.any():
-            q = collision.dm.assemble(theta[free], legs[free])
-            free[free] = collision.compute_collision_free(q)
-    return t123, step, c, A.shape, L, (strokes, limits, free)
+    shape = (c.size, c.size)
+    n = c.size * c.size
+    L = np.empty((2, n))
+    masks = np.zeros((3, n), dtype=bool)
+    rows = max(1, CHUNK_POINTS // (4 * c.size))
+    for r0 in range(0, c.size, rows):
+        r1 = min(c.size, r0 + rows)
+        sl = slice(r0 * c.size, r1 * c.size)
+        ib, ia = np.divmod(np.arange(sl.start, sl.stop), c.size)  # theta5 row, theta4 column
+        theta = np.zeros((ia.size, 6))
+        theta[:, :3] = t123
+        theta[:, 3] = c[ia]
+        theta[:, 4] = c[ib]
+        legs = leg_joints_batch(params, theta)
+        Lc = legs[:, 3:, 2].T.copy()
+        positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
+        Lc[~positive] = np.nan
+        L[:, sl] = Lc
+        strokes = np.all(positive & (params.L45_min <= Lc) & (params.L45_max >= Lc), axis=0)
+        limits = strokes.copy()
+        limits[strokes] = compute_within_limits(params, theta[strokes], legs[strokes])
+        masks[0, sl], masks[1, sl] = strokes, limits
+        if collision is not None and limits.any():
+            q = collision.dm.assemble(theta[limits], legs[limits])
+            cells = (ib[limits] // GROUP_VOXELS) * c.size + ia[limits] // GROUP_VOXELS
+            free = limits.copy()
+            free[limits] = collision.compute_collision_free(q, 0.0, cells)
+            masks[2, sl] = free
+    free = masks[2] if collision is not None else None
+    return t123, step, c, shape, L, (masks[0], masks[1], free)
 
 
 def _orientational(params, t123, step, c, shape, L, mask) -> OrientationalWorkspace:
@@ -366,13 +384,17 @@ def orientational_workspaces(
     params: Params,
     theta123: Sequence[float] = DEFAULT_THETA123,
     step: float = DEFAULT_ANGLE_STEP,
-) -> tuple[OrientationalWorkspace, OrientationalWorkspace, OrientationalWorkspace]:
-    """The three orientational workspaces of :func:`orientational_workspace` (strokes
-    only, with limits, interference-free) from one computation of the grid."""
+    *,
+    interference: bool = True,
+) -> tuple[OrientationalWorkspace, ...]:
+    """The orientational workspaces of :func:`orientational_workspace` (strokes only,
+    with limits and, with ``interference``, interference-free) from one computation of
+    the grid."""
     check_params(params)
     t123 = _check_theta123(theta123)
     step = check_real(step, "angle step", MIN_ANGLE_STEP, MAX_ANGLE_STEP)
-    return compute_orientational_workspaces(params, t123, step, collision_model(params))
+    collision = collision_model(params) if check_bool(interference, "interference") else None
+    return compute_orientational_workspaces(params, t123, step, collision)
 
 
 def compute_orientational_workspaces(

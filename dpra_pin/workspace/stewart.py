@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics.geometry import leg_terms
+from ..kinematics.geometry import leg_length, leg_terms
 from ..kinematics.xp import ARRAY
 from ..model.collision import segment_distance
 from ..params import Params
@@ -185,6 +185,43 @@ class StewartLegs:
                 best = np.minimum(best, d.min(axis=1))
         return best
 
+    def subset(self, sel) -> StewartLegs:
+        """The legs at the poses ``sel`` (an index or a mask of the first axis)."""
+        return StewartLegs(*(getattr(self, f.name)[sel] for f in fields(self)))
+
+    def clear(self, params: Params, margin: float = 0.0) -> np.ndarray:
+        """``clearance(params) > margin`` (N,), with less work: the two capsules of a leg
+        lie on its axis, within the segment from ``cross + s_lo axis`` to
+        ``cross + s_hi axis`` that spans both, so the distance between two legs' spans,
+        less the larger radius twice, bounds all four capsule distances from below;
+        only the pairs of legs that bound does not prove apart get them."""
+        rl, rr = params.visual_leg_radius, params.visual_rod_radius
+        L = self.lengths[..., None]
+        rod = params.L13_min - rl - rr
+        s_lo = np.minimum(0.0, L - rod)
+        s_hi = np.maximum(params.visual_cylinder_length, L)
+        lo, hi = self.cross + self.axis * s_lo, self.cross + self.axis * s_hi
+        k, m = np.triu_indices(6, 1)
+        span = segment_distance(lo[:, k], hi[:, k], lo[:, m], hi[:, m]) - 2.0 * max(rl, rr)
+        n, p = np.nonzero(span <= margin)
+        free = np.ones(self.lengths.shape[0], dtype=bool)
+        if n.size:
+            ka, kb = k[p], m[p]
+            tip = self.cross[n] + self.axis[n] * L[n]
+            cross, axis = self.cross[n], self.axis[n]
+            segs = (
+                (cross, cross + axis * params.visual_cylinder_length, rl),
+                (tip - axis * rod, tip, rr),
+            )
+            rows = np.arange(n.size)
+            best = np.full(n.size, np.inf)
+            for a0, a1, ra in segs:
+                for b0, b1, rb in segs:
+                    d = segment_distance(a0[rows, ka], a1[rows, ka], b0[rows, kb], b1[rows, kb])
+                    best = np.minimum(best, d - ra - rb)
+            free[n[best <= margin]] = False
+        return free
+
 
 def stewart_legs(
     params: Params,
@@ -269,8 +306,14 @@ def stewart_positional_mask(
     check_params(params)
     P = as_matrix(points, 3, "points")
     out = np.zeros((P.shape[0], 3 if interference else 2), dtype=bool)
-    base = stewart_anchors(params, layout)[0]
+    base, plat = stewart_anchors(params, layout)
     idx = np.nonzero((P[:, 2] > 0.0) & ball_prefilter(params, P, base))[0]
+    # leg by leg, the same lengths as stewart_legs: only points with every leg valid
+    # and in stroke get all the legs' terms
+    for k in range(6):
+        d = P[idx] + plat[k] - base[k]
+        L, e = leg_length(np, params.cp, (d[:, 0], d[:, 1], d[:, 2]))
+        idx = idx[(e > 0.0) & (params.L13_min <= L) & (params.L13_max >= L)]
     legs = stewart_legs(params, layout, P[idx])
     inside = legs.valid & (params.L13_min <= legs.lengths) & (params.L13_max >= legs.lengths)
     ok = np.all(inside, axis=1)
@@ -280,7 +323,7 @@ def stewart_positional_mask(
     if interference:
         sel = np.flatnonzero(lim)
         if sel.size:
-            out[idx[sel], 2] = stewart_legs(params, layout, P[idx[sel]]).clearance(params) > 0.0
+            out[idx[sel], 2] = legs.subset(sel).clear(params)
     if both:
         return out
     return out[:, 2] if interference else out[:, 1] if limits else out[:, 0]
@@ -341,9 +384,13 @@ def stewart_positional_section(
     for lo in range(0, P.shape[0], CHUNK_POINTS // 4):
         sl = slice(lo, min(P.shape[0], lo + CHUNK_POINTS // 4))
         L, valid = stewart_leg_lengths(params, layout, P[sl])
+        # only pixels with every leg valid and in stroke can be inside (the same lengths)
+        cand = np.flatnonzero(np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), 1))
         L[~valid] = np.nan
         lengths[:, sl] = L.T
-        mask[sl] = stewart_positional_mask(params, layout, P[sl], limits=limits)
+        if cand.size:
+            cand += lo
+            mask[cand] = stewart_positional_mask(params, layout, P[cand], limits=limits)
     mask = mask.reshape(shape)
     lengths = lengths.reshape(6, *shape)
     curves = level_curves(xs, ys, lengths, params.L13_min, params.L13_max)
@@ -392,7 +439,7 @@ def _stewart_orientational_masks(params, layout, centre, step, interference: boo
         limits = strokes & legs.within_limits(params)
         free = limits.copy()
         if interference and free.any():
-            free[free] = stewart_legs(params, layout, P[free], R[free]).clearance(params) > 0
+            free[free] = legs.subset(free).clear(params)
         masks[:, sl] = strokes, limits, free
         L[~valid] = np.nan
         lengths[:, sl] = L.T
@@ -450,10 +497,15 @@ def stewart_orientational_workspaces(
     layout: StewartLayout | None = None,
     centre: Sequence[float] | None = None,
     step: float = DEFAULT_ANGLE_STEP,
-) -> tuple[OrientationalWorkspace, OrientationalWorkspace, OrientationalWorkspace]:
-    """The three yaw-pitch workspaces (strokes only, with limits, interference-free) of
-    :func:`stewart_orientational_workspace` from one computation of the grid."""
+    *,
+    interference: bool = True,
+) -> tuple[OrientationalWorkspace, ...]:
+    """The yaw-pitch workspaces (strokes only, with limits and, with ``interference``,
+    interference-free) of :func:`stewart_orientational_workspace` from one computation
+    of the grid."""
+    interference = check_bool(interference, "interference")
     c0, step, c, shape, lengths, masks = _stewart_orientational_masks(
-        params, layout, centre, step, True
+        params, layout, centre, step, interference
     )
+    masks = masks if interference else masks[:2]
     return tuple(_stewart_orientational(params, c0, step, c, shape, lengths, m) for m in masks)

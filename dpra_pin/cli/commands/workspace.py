@@ -49,16 +49,18 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--section-step",
         type=real(MIN_SECTION_STEP, MAX_SECTION_STEP, unit="m"),
-        default=0.002,
+        default=None,
         metavar="M",
-        help=f"pixel edge of the sections (m, {MIN_SECTION_STEP:g} to {MAX_SECTION_STEP:g})",
+        help=f"pixel edge of the sections (m, {MIN_SECTION_STEP:g} to {MAX_SECTION_STEP:g}; "
+        f"default --step / {SECTION_PER_STEP:g}: 0.002 at 1 cm)",
     )
     parser.add_argument(
         "--angle-step",
         type=real(MIN_ANGLE_STEP, MAX_ANGLE_STEP, unit="rad"),
-        default=math.radians(0.25),
+        default=None,
         metavar="RAD",
-        help="pixel edge of the orientational grids (rad; default 0.004363 = 0.25 deg)",
+        help="pixel edge of the orientational grids (rad; default 0.25 deg per cm of "
+        "--step: 0.004363 at 1 cm)",
     )
     parser.add_argument(
         "--beta-b",
@@ -89,8 +91,30 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help=f"sweep more than {MAX_QUICK_VOXELS:.0e} voxels (a step below about 6 mm): "
         "the run may take many minutes or hours",
     )
+    parser.add_argument(
+        "--no-interference",
+        action="store_true",
+        help="skip the collision checks: the interference-free figures are null",
+    )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     add_params_options(parser)
+
+
+#: The default pixel edge of the sections is ``--step`` divided by this.
+SECTION_PER_STEP = 5.0
+#: The default pixel edge of the orientational grids per metre of ``--step`` (rad/m):
+#: 0.25 deg at 1 cm.
+ANGLE_PER_STEP = math.radians(0.25) / 0.01
+
+
+def grid_steps(step: float, section_step: float | None, angle_step: float | None):
+    """The section and angle steps: those given, or the defaults that scale with the
+    voxel ``step`` (clipped to their ranges)."""
+    if section_step is None:
+        section_step = min(max(step / SECTION_PER_STEP, MIN_SECTION_STEP), MAX_SECTION_STEP)
+    if angle_step is None:
+        angle_step = min(max(step * ANGLE_PER_STEP, MIN_ANGLE_STEP), MAX_ANGLE_STEP)
+    return section_step, angle_step
 
 
 def _pair(pair) -> list[float] | None:
@@ -133,13 +157,15 @@ def run(args: argparse.Namespace) -> int:
     # each of the two sweeps (DPRA, Stewart) about 2 us a voxel: refused now, not later
     check_voxel_budget(ws.positional_box(params), step, args.allow_long, "--step")
 
+    interference = not args.no_interference
+    section_step, angle_step = grid_steps(step, args.section_step, args.angle_step)
     t0 = time.perf_counter()
     with ProgressBar("dpra workspace", enabled=not args.json) as bar:
-        full, lim, free = ws.positional_workspace(
+        full, lim, *free = ws.positional_workspace(
             params,
             step,
             progress=bar.part(0.0, 0.55, "DPRA positional"),
-            interference=True,
+            interference=interference,
             allow_long=args.allow_long,
         )
         if full.sweep.counts[0] == 0:
@@ -150,68 +176,78 @@ def run(args: argparse.Namespace) -> int:
                 "within their strokes",
             )
         bar.part(0.55, 0.6, "DPRA section")
-        sec = ws.positional_section(params, z, args.section_step)
+        sec = ws.positional_section(params, z, section_step)
         bar.part(0.6, 0.7, "DPRA orientational")
-        orient, lim_or, free_or = ws.orientational_workspaces(params, step=args.angle_step)
-        sp_full, sp_lim, sp_free = ws.stewart_positional_workspace(
+        orient, lim_or, *free_or = ws.orientational_workspaces(
+            params, step=angle_step, interference=interference
+        )
+        sp_full, sp_lim, *sp_free = ws.stewart_positional_workspace(
             params,
             layout,
             step,
             progress=bar.part(0.7, 0.85, "Stewart positional"),
             allow_long=args.allow_long,
-            interference=True,
+            interference=interference,
         )
         bar.part(0.85, 0.9, "Stewart section")
-        sp_sec = ws.stewart_positional_section(params, layout, z, args.section_step)
+        sp_sec = ws.stewart_positional_section(params, layout, z, section_step)
         bar.part(0.9, 1.0, "Stewart orientational")
-        sp_orient, sp_lor, sp_for = ws.stewart_orientational_workspaces(
-            params, layout, step=args.angle_step
+        sp_orient, sp_lor, *sp_for = ws.stewart_orientational_workspaces(
+            params, layout, step=angle_step, interference=interference
         )
         bar(1.0)
+    # without the collision checks the interference-free figures are null
+    free, free_or, sp_free, sp_for = (x[0] if x else None for x in (free, free_or, sp_free, sp_for))
     sweep = full.sweep
 
     def ratio(a, b):
-        return a.volume / b.volume if b.volume else None
+        return a.volume / b.volume if a is not None and b.volume else None
+
+    def attr(x, name):
+        return None if x is None else getattr(x, name)
 
     out = {
         "positional_volume_m3": full.volume,
         "positional_volume_limits_m3": lim.volume,
-        "positional_volume_interference_free_m3": free.volume,
+        "positional_volume_interference_free_m3": attr(free, "volume"),
         "section": {"z": z, "area_m2": sec.area, "step_m": sec.step},
         "height_m": full.height,
         "width_m": full.width,
         "height_limits_m": lim.height,
         "width_limits_m": lim.width,
-        "height_interference_free_m": free.height,
-        "width_interference_free_m": free.width,
+        "height_interference_free_m": attr(free, "height"),
+        "width_interference_free_m": attr(free, "width"),
         "extent_lo_m": _pair(full.lo.tolist()),
         "extent_hi_m": _pair(full.hi.tolist()),
         "orientational": _orient(orient),
         "orientational_limits": _orient(lim_or),
-        "orientational_interference_free": _orient(free_or),
+        "orientational_interference_free": None if free_or is None else _orient(free_or),
         "stewart": {
             "positional_volume_m3": sp_full.volume,
             "positional_volume_limits_m3": sp_lim.volume,
-            "positional_volume_interference_free_m3": sp_free.volume,
+            "positional_volume_interference_free_m3": attr(sp_free, "volume"),
             "section": {"z": z, "area_m2": sp_sec.area},
             "height_m": sp_full.height,
             "width_m": sp_full.width,
             "orientational": _orient(sp_orient),
             "orientational_limits": _orient(sp_lor),
-            "orientational_interference_free": _orient(sp_for),
+            "orientational_interference_free": None if sp_for is None else _orient(sp_for),
             "layout": layout.as_dict(),
             "volume_ratio_dpra_over_stewart": ratio(full, sp_full),
             "volume_ratio_limits_dpra_over_stewart": ratio(lim, sp_lim),
             "volume_ratio_interference_free_dpra_over_stewart": ratio(free, sp_free),
         },
         "step_m": step,
+        "section_step_m": section_step,
+        "angle_step_rad": angle_step,
+        "interference": interference,
         "voxels": sweep.n_points,
         "time_s": sweep.elapsed,
         "points_per_second": sweep.points_per_second,
         "stewart_time_s": sp_full.sweep.elapsed,
     }
     if args.limits:
-        lim_sec = ws.positional_section(params, z, args.section_step, limits=True)
+        lim_sec = ws.positional_section(params, z, section_step, limits=True)
         out["section"]["area_limits_m2"] = lim_sec.area
     if args.plots:
         from ...workspace.plots import plot_all
@@ -222,8 +258,8 @@ def run(args: argparse.Namespace) -> int:
                 args.plots,
                 layout=layout,
                 z=z,
-                section_step=args.section_step,
-                angle_step=args.angle_step,
+                section_step=section_step,
+                angle_step=angle_step,
                 progress=bar,
             )
         out["plots"] = [str(p) for p in written]
@@ -255,14 +291,22 @@ def run(args: argparse.Namespace) -> int:
         out["orientational_interference_free"],
         out["stewart"]["orientational_interference_free"],
     )
-    lines += [
-        "with every joint limit / interference-free (limits and no collision):",
-        f"  DPRA volume {lim.volume:.4f} / {free.volume:.4f} m^3 (height {free.height:.3f} m, "
-        f"width {free.width:.3f} m); theta4 {_range_text(fo['theta4_range_deg'])}, "
-        f"centred square +-{fo['half_square_deg']:.2f} deg",
-        f"  Stewart volume {sp_lim.volume:.4f} / {sp_free.volume:.4f} m^3; beta "
-        f"{_range_text(sfo['beta_range_deg'])}, centred square +-{sfo['half_square_deg']:.2f} deg",
-    ]
+    if interference:
+        lines += [
+            "with every joint limit / interference-free (limits and no collision):",
+            f"  DPRA volume {lim.volume:.4f} / {free.volume:.4f} m^3 (height "
+            f"{free.height:.3f} m, width {free.width:.3f} m); theta4 "
+            f"{_range_text(fo['theta4_range_deg'])}, centred square +-"
+            f"{fo['half_square_deg']:.2f} deg",
+            f"  Stewart volume {sp_lim.volume:.4f} / {sp_free.volume:.4f} m^3; beta "
+            f"{_range_text(sfo['beta_range_deg'])}, centred square +-"
+            f"{sfo['half_square_deg']:.2f} deg",
+        ]
+    else:
+        lines += [
+            "with every joint limit (collision checks skipped: --no-interference):",
+            f"  DPRA volume {lim.volume:.4f} m^3, Stewart volume {sp_lim.volume:.4f} m^3",
+        ]
     if args.limits:
         lines.append(f"  DPRA section area with limits {out['section']['area_limits_m2']:.4f} m^2")
     if args.plots:
