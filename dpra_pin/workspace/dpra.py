@@ -26,6 +26,7 @@ from .grid import (
     MIN_ANGLE_STEP,
     MIN_STEP,
     angle_grid,
+    cell_centres,
     level_curves,
     voxel_count,
 )
@@ -220,10 +221,17 @@ def compute_positional_workspace(
     """:func:`positional_workspace` for a checked step; with ``collision`` (of a model of
     ``params``) the interference-free workspace third."""
     cell = GROUP_VOXELS * step
+    box = positional_box(params)
+    # whole cells of GROUP_VOXELS layers per chunk (the cells start at z = 0, as the box)
+    layer = math.prod(
+        cell_centres(a, b, step).size for a, b in zip(box.lo[:2], box.hi[:2], strict=True)
+    )
+    chunk = max(1, CHUNK_POINTS // (2 * GROUP_VOXELS * layer)) * GROUP_VOXELS * layer
     sweep = voxel_count(
         lambda p: compute_positional_masks(params, p, collision, cell),
-        positional_box(params),
+        box,
         step,
+        chunk_points=chunk if collision is not None else CHUNK_POINTS // 4,
         progress=progress,
     )
     flags = (False, True, True) if collision is not None else (False, True)

@@ -279,6 +279,12 @@ def stewart_leg_lengths(
         ``(L (N, 6), valid (N, 6))``.
     """
     check_params(params)
+    if u_limit is None and rotations is None:  # the lengths alone, as stewart_legs has them
+        P = as_matrix(positions, 3, "points")
+        base, plat = stewart_anchors(params, layout)
+        d = P[:, None, :] + plat[None, :, :] - base[None, :, :]
+        L, e = leg_length(np, params.cp, (d[..., 0], d[..., 1], d[..., 2]))
+        return L, e > 0.0
     legs = stewart_legs(params, layout, positions, rotations)
     valid = legs.valid.copy()
     if u_limit is not None:
@@ -356,6 +362,7 @@ def stewart_positional_workspace(
         lambda p: stewart_positional_mask(params, layout, p, both=True, interference=interference),
         positional_box(params),
         step,
+        chunk_points=CHUNK_POINTS // 4,  # smaller temporaries, faster
         progress=progress,
     )
     return tuple(positional_results(sweep, (False, True, True)[: 3 if interference else 2]))
