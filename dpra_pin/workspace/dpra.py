@@ -21,12 +21,14 @@ from .grid import (
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    GROUP_VOXELS,
     MAX_ANGLE_STEP,
     MAX_STEP,
     MIN_ANGLE_STEP,
     MIN_STEP,
     angle_grid,
-    cell_centres,
+    cell_chunk,
+    cell_groups,
     level_curves,
     voxel_count,
 )
@@ -45,7 +47,6 @@ from .regions import (
 __all__ = [
     "DEFAULT_THETA123",
     "GROUP_VOXELS",
-    "cell_groups",
     "central_from_platform1",
     "central_from_platform1_batch",
     "collision_model",
@@ -60,9 +61,6 @@ __all__ = [
 ]
 
 _HALF_PI = 0.5 * math.pi
-#: Edge of the cells (in voxels) whose configurations share a representative in the
-#: interference check (:meth:`BatchCollision.compute_collision_free`).
-GROUP_VOXELS = 4
 #: Platform-1's central joints ``(theta1, theta2, theta3)`` (rad, rad, m) at which the
 #: orientational workspace is computed by default: upright, 0.9 m up.
 DEFAULT_THETA123 = (0.0, 0.0, 0.9)
@@ -132,12 +130,6 @@ def positional_mask(
     if collision is not None:
         return out[:, 2]
     return out[:, 1] if limits else out[:, 0]
-
-
-def cell_groups(points: np.ndarray, cell: float) -> np.ndarray:
-    """Integer labels of the cubic cells of edge ``cell`` (m) that hold ``points`` (N, 3)."""
-    k = np.floor(points / cell).astype(np.int64) + (1 << 20)
-    return (k[:, 0] << 42) | (k[:, 1] << 21) | k[:, 2]
 
 
 def compute_positional_masks(
@@ -222,16 +214,11 @@ def compute_positional_workspace(
     ``params``) the interference-free workspace third."""
     cell = GROUP_VOXELS * step
     box = positional_box(params)
-    # whole cells of GROUP_VOXELS layers per chunk (the cells start at z = 0, as the box)
-    layer = math.prod(
-        cell_centres(a, b, step).size for a, b in zip(box.lo[:2], box.hi[:2], strict=True)
-    )
-    chunk = max(1, CHUNK_POINTS // (2 * GROUP_VOXELS * layer)) * GROUP_VOXELS * layer
     sweep = voxel_count(
         lambda p: compute_positional_masks(params, p, collision, cell),
         box,
         step,
-        chunk_points=chunk if collision is not None else CHUNK_POINTS // 4,
+        chunk_points=cell_chunk(box, step),
         progress=progress,
     )
     flags = (False, True, True) if collision is not None else (False, True)

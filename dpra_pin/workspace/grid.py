@@ -19,6 +19,7 @@ __all__ = [
     "DEFAULT_ANGLE_STEP",
     "DEFAULT_SECTION_STEP",
     "DEFAULT_STEP",
+    "GROUP_VOXELS",
     "MAX_ANGLE_STEP",
     "MAX_POINTS",
     "MAX_SECTION_PIXELS",
@@ -31,6 +32,8 @@ __all__ = [
     "VoxelCount",
     "angle_grid",
     "cell_centres",
+    "cell_chunk",
+    "cell_groups",
     "contours",
     "half_square",
     "level_curves",
@@ -75,6 +78,26 @@ MAX_POINTS = 6_000_000_000
 
 #: Points evaluated at once: bounds the temporaries to a few hundred MB.
 CHUNK_POINTS = 1 << 19
+
+
+#: Edge of the cells (in voxels or pixels) whose configurations share a representative
+#: in the interference checks (:meth:`~dpra_pin.model.collision.BatchCollision.
+#: compute_collision_free`, :meth:`~dpra_pin.workspace.StewartLegs.clear`).
+GROUP_VOXELS = 4
+
+
+def cell_chunk(box: Box, step: float, cells: int = GROUP_VOXELS) -> int:
+    """Points per chunk of :func:`voxel_count` that hold ``cells`` whole z layers of the
+    grid of ``box`` at ``step``: the cells of :func:`cell_groups` (edge ``cells`` steps,
+    from ``z = 0`` as the box) are never split."""
+    nx, ny = (cell_centres(a, b, step).size for a, b in zip(box.lo[:2], box.hi[:2], strict=True))
+    return cells * nx * ny
+
+
+def cell_groups(points: np.ndarray, cell: float) -> np.ndarray:
+    """Integer labels of the cubic cells of edge ``cell`` (m) that hold ``points`` (N, 3)."""
+    k = np.floor(points / cell).astype(np.int64) + (1 << 20)
+    return (k[:, 0] << 42) | (k[:, 1] << 21) | k[:, 2]
 
 
 @dataclass(frozen=True)
