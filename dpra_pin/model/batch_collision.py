@@ -51,7 +51,7 @@ _CHUNK = 2048  # configurations at a time in the exact path: the temporaries sta
 _FAST_CHUNK = 8192  # configurations at a time in the bounds of the fast verdict
 #: Distances at a group's representative are computed exactly up to ``margin +`` this
 #: (m); above it a lower bound, which the moves within a group (cm) never reach.
-REPRESENTATIVE_CUTOFF = 0.25
+REPRESENTATIVE_CUTOFF = 0.06
 _SLACK = 1e-6  # m: a bound must beat the margin by this (rounding of traces, norms)
 
 
@@ -439,12 +439,13 @@ class BatchCollision:
         keep = D0c[gm, k] - move[a, m] - move[b, m] <= margin + _SLACK
         m, k, gm, a, b = m[keep], k[keep], gm[keep], a[keep], b[keep]
         if m.size:
-            # one link seen from the other
+            # the link with the smaller ball seen from the other (the moves of its points)
             self._count("relative_bounds", m.size)
+            swap = self._link_r[a] < self._link_r[b]
+            a, b = np.where(swap, b, a), np.where(swap, a, b)
             rel = _relative_move(
                 (C[a, m].T, R[a, m].T, C[b, m].T, R[b, m].T),
                 (C0[a, gm].T, R0[a, gm].T, C0[b, gm].T, R0[b, gm].T),
-                self._link_r[a],
                 self._link_r[b],
             )
             keep = D0c[gm, k] - rel <= margin + _SLACK
@@ -474,21 +475,15 @@ def _relative(ca, Ra, cb, Rb):
     return c, rot
 
 
-def _relative_move(now, then, ra, rb) -> np.ndarray:
-    """Bound on how far any point of one link of each pair moves relative to the other
-    between two placements (each ``(ca, Ra, cb, Rb)``, columns per pair, m): the smaller
-    of link b's move seen from a (ball radius ``rb``) and link a's seen from b."""
-    out = []
-    for (ca, Ra, cb, Rb), (ca0, Ra0, cb0, Rb0), r in (
-        (now, then, rb),
-        ((now[2], now[3], now[0], now[1]), (then[2], then[3], then[0], then[1]), ra),
-    ):
-        c, rot = _relative(ca, Ra, cb, Rb)
-        c0, rot0 = _relative(ca0, Ra0, cb0, Rb0)
-        tr = sum(x * y for x, y in zip(rot, rot0, strict=True))
-        shift = np.sqrt(sum((x - y) ** 2 for x, y in zip(c, c0, strict=True)))
-        out.append(shift + np.sqrt(np.maximum(3.0 - tr, 0.0)) * r)
-    return np.minimum(out[0], out[1])
+def _relative_move(now, then, rb) -> np.ndarray:
+    """Bound on how far any point of link b of each pair (ball radius ``rb``) moves as
+    seen from link a between two placements (each ``(ca, Ra, cb, Rb)``, columns per
+    pair, m): ``|c - c0| + ||rot - rot0||_2 rb`` of b's ball in a's frame."""
+    c, rot = _relative(*now)
+    c0, rot0 = _relative(*then)
+    tr = sum(x * y for x, y in zip(rot, rot0, strict=True))
+    shift = np.sqrt(sum((x - y) ** 2 for x, y in zip(c, c0, strict=True)))
+    return shift + np.sqrt(np.maximum(3.0 - tr, 0.0)) * rb
 
 
 def _ranges(sizes: np.ndarray) -> np.ndarray:
