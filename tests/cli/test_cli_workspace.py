@@ -1,6 +1,7 @@
 """The command line of the tests of ``test_workspace.py``: ``main([...])`` and its output."""
 
 import json
+import math
 
 import pytest
 
@@ -35,3 +36,25 @@ def test_cli_bad_input_is_one_line_exit_2(capsys, bad):
     assert main(["workspace", *bad, "--json"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("dpra workspace: error:")
+
+
+def test_cli_no_interference_and_steps_that_scale(capsys):
+    """--no-interference: the same volumes, null interference-free figures; the section
+    and angle steps follow --step unless given."""
+    argv = ["workspace", "--step", "0.05", "--json"]
+    assert main([*argv, "--no-interference"]) == 0
+    skip = json.loads(capsys.readouterr().out)
+    assert main(argv) == 0
+    full = json.loads(capsys.readouterr().out)
+    for key in ("positional_volume_m3", "positional_volume_limits_m3", "section", "orientational"):
+        assert skip[key] == full[key]
+    assert skip["positional_volume_interference_free_m3"] is None
+    assert skip["orientational_interference_free"] is None
+    assert skip["stewart"]["positional_volume_interference_free_m3"] is None
+    assert full["positional_volume_interference_free_m3"] <= full["positional_volume_limits_m3"]
+    assert skip["interference"] is False and full["interference"] is True
+    assert full["section_step_m"] == pytest.approx(0.05 / 5)
+    assert full["angle_step_rad"] == pytest.approx(math.radians(0.25) * 5)
+    assert main([*argv, "--section-step", "0.004", "--angle-step", "0.05"]) == 0
+    given = json.loads(capsys.readouterr().out)
+    assert given["section_step_m"] == 0.004 and given["angle_step_rad"] == 0.05

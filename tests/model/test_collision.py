@@ -204,3 +204,107 @@ def test_pinocchio_total_mass_is_the_parameter_sum(dm, params):
     data = dm.model.createData()
     pin.computeTotalMass(dm.model, data)  # the moving links: base_1 is fixed to the world
     assert data.mass[0] == pytest.approx(total - p.mass_base_1, rel=1e-12)
+
+
+# --- the fast verdicts: proven bounds, the same answers ---------------------------------
+
+
+def _wide(params):
+    """The joint limits opened to 89 deg: the leg cylinders hit the central guide."""
+    a = math.radians(89.0)
+    return params.replace(
+        theta12_limit=a,
+        theta45_limit=a,
+        leg_u_limit=a,
+        sph13_cone_limit=a,
+        sph45_cone_limit=a,
+        theta3_min=0.66,
+        central_guide_length=0.6,
+    )
+
+
+def _clusters(params, rng, centres: int, members: int, spread: float):
+    """``centres`` random central-joint vectors beyond the limits (collisions included),
+    each with ``members`` small perturbations: configurations (n, 21) and group labels."""
+    lo = np.array([-1.2, -1.2, 0.7, -1.3, -1.3, -3.0])
+    c = rng.uniform(lo, -lo * [1, 1, -1.15 / 0.7, 1, 1, 1], (centres, 6))
+    th = np.repeat(c, members, axis=0) + rng.normal(0, spread, (centres * members, 6)) * [
+        1,
+        1,
+        0.3,
+        1,
+        1,
+        1,
+    ]
+    return th, np.repeat(np.arange(centres), members)
+
+
+def test_joint_placements_match_pinocchio(dm, batch, params, rng):
+    th = sample_central_joints(params, 20, rng)
+    q = dm.configuration(th, leg_joints_batch(params, th))
+    R, p = batch.joint_placements(q)
+    data = dm.model.createData()
+    for n in range(len(q)):
+        pin.forwardKinematics(dm.model, data, q[n])
+        for j in range(dm.model.njoints):
+            np.testing.assert_allclose(R[n, j], data.oMi[j].rotation, atol=1e-13)
+            np.testing.assert_allclose(p[n, j], data.oMi[j].translation, atol=1e-13)
+
+
+def test_golden_minimum_stops_only_when_proven_above(rng):
+    """Distances from segments to a point (convex in t, Lipschitz |b - a|): the early
+    exit returns a bound above its threshold that is below the true minimum (a fine
+    sampling), and the others the same value as the full search."""
+    from dpra_pin.model.primitives import golden_minimum
+
+    a, b = rng.normal(size=(500, 3)), rng.normal(size=(500, 3))
+
+    def f(t, a0, ab):
+        return np.linalg.norm(a0 + ab * t[:, None], axis=1)
+
+    full = golden_minimum(f, (a, b - a))
+    thr = rng.uniform(0.0, 1.0, 500)
+    counter: dict = {}
+    early = golden_minimum(f, (a, b - a), np.linalg.norm(b - a, axis=1), thr, counter)
+    t = np.linspace(0, 1, 4001)
+    brute = np.linalg.norm(a[:, None] + (b - a)[:, None] * t[None, :, None], axis=2).min(1)
+    stopped = early != full
+    assert stopped.any() and (~stopped).any()
+    assert np.all(early[stopped] > thr[stopped]) and np.all(early[stopped] <= brute[stopped])
+    assert np.all((full > thr)[stopped])  # a stop never hides a minimum below its threshold
+    assert counter["golden"] < 62 * 500
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.005])
+def test_fast_verdicts_agree_with_coal(dm, params, batch, rng, margin):
+    """Clusters of nearby configurations beyond the limits, many of them colliding: the
+    grouped verdicts equal coal's, pair by pair through the smallest distance."""
+    th, groups = _clusters(params, rng, 30, 6, 0.02)
+    q = dm.configuration(th, leg_joints_batch(params, th))
+    fast = batch.collision_free(q, margin, groups)
+    data, gd = dm.model.createData(), make_geometry_data(dm)
+    ref = np.array([clearance(dm, x, data=data, geometry_data=gd).min_distance for x in q])
+    plates = np.array([not e for e in batch.exact])
+    # plate pairs are bounds in the batch: where one is the closest, only check the sign
+    # of coal's verdict that they imply (never free where coal collides)
+    D = batch.link_distances(q)
+    by_plates = D[:, plates].min(axis=1) < D[:, ~plates].min(axis=1)
+    np.testing.assert_array_equal(fast[~by_plates], ref[~by_plates] > margin)
+    assert not np.any(fast & (ref <= margin))
+    assert 0 < fast.sum() < len(q)
+
+
+def test_fast_verdicts_equal_the_exact_path_on_colliding_designs(params, rng):
+    """h2 = 0 (every configuration collides) and the limits opened to 89 deg (the rim
+    collides): grouped verdicts equal the exact path's (cutoff inf) one by one."""
+    for design in (params.replace(h2=0.0), _wide(params)):
+        dm0 = load(design)
+        bc = BatchCollision(dm0)
+        th, groups = _clusters(design, rng, 40, 8, 0.03)
+        q = dm0.configuration(th, leg_joints_batch(design, th))
+        exact = bc.compute_link_distances(q).min(axis=1)
+        for margin in (0.0, 0.01):
+            fast = bc.compute_collision_free(q, margin, groups)
+            np.testing.assert_array_equal(fast, exact > margin)
+        assert not np.all(exact > 0.0)
+    assert bc.stats["relative_bounds"] > 0 and bc.stats["representatives"] == 2 * 40
