@@ -405,10 +405,11 @@ class BatchCollision:
         cols = np.flatnonzero(moving)
         fixed_ok = np.all(D0[:, ~moving] > margin, axis=1)  # the same at every member
         D0c = np.ascontiguousarray(D0[:, cols])
+        others = others[fixed_ok[inverse[others]]]  # the others collide as their group does
+        free[~is_rep] = False
         for lo in range(0, others.size, _FAST_CHUNK):
             idx = others[lo : lo + _FAST_CHUNK]
-            g = inverse[idx]
-            free[idx] = fixed_ok[g] & self._members_free(qv[idx], g, C0, R0, D0c, cols, margin)
+            free[idx] = self._members_free(qv[idx], inverse[idx], C0, R0, D0c, cols, margin)
         return free
 
     def _members_free(self, q, g, C0, R0, D0c, cols, margin) -> np.ndarray:
@@ -449,8 +450,16 @@ class BatchCollision:
                 self._link_r[b],
             )
             keep = D0c[gm, k] - rel <= margin + _SLACK
-            m, k = m[keep], k[keep]
+            m, k, gm, rel = m[keep], k[keep], gm[keep], rel[keep]
         free = np.ones(n, dtype=bool)
+        if m.size:
+            # the move bounds the distance from above as well, where the representative's
+            # is the exact one (below its cutoff): proven in collision, no search needed
+            d0 = D0c[gm, k]
+            hit = (d0 < margin + REPRESENTATIVE_CUTOFF) & (d0 + rel < margin - _SLACK)
+            free[m[hit]] = False
+            keep = free[m]
+            m, k = m[keep], k[keep]
         self._count("exact_pairs", m.size)
         if m.size:
             rows, inv = np.unique(m, return_inverse=True)

@@ -258,7 +258,7 @@ def positional_section(
     shape = (ys.size, xs.size)
     mask = np.zeros(P.shape[0], dtype=bool)
     lengths = np.full((3, P.shape[0]), np.nan)
-    n = CHUNK_POINTS // 4
+    n = CHUNK_POINTS // 16
     tol = 1e-9  # m: the lengths of the masks and of the curves agree far better
     for lo in range(0, P.shape[0], n):
         sl = slice(lo, min(P.shape[0], lo + n))
@@ -297,7 +297,7 @@ def _orientational_masks(params: Params, t123, step: float, collision):
     n = c.size * c.size
     L = np.empty((2, n))
     masks = np.zeros((3, n), dtype=bool)
-    rows = max(1, CHUNK_POINTS // (4 * c.size))
+    rows = max(1, CHUNK_POINTS // (16 * c.size))
     for r0 in range(0, c.size, rows):
         r1 = min(c.size, r0 + rows)
         sl = slice(r0 * c.size, r1 * c.size)

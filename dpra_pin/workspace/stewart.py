@@ -170,8 +170,8 @@ def stewart_positional_section(
     shape = (ys.size, xs.size)
     lengths = np.empty((6, P.shape[0]))
     mask = np.zeros(P.shape[0], dtype=bool)
-    for lo in range(0, P.shape[0], CHUNK_POINTS // 4):
-        sl = slice(lo, min(P.shape[0], lo + CHUNK_POINTS // 4))
+    for lo in range(0, P.shape[0], CHUNK_POINTS // 16):
+        sl = slice(lo, min(P.shape[0], lo + CHUNK_POINTS // 16))
         L, valid = stewart_leg_lengths(params, layout, P[sl])
         # only pixels with every leg valid and in stroke can be inside (the same lengths)
         cand = np.flatnonzero(np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), 1))
@@ -217,7 +217,7 @@ def _stewart_orientational_masks(params, layout, centre, step, interference: boo
     al, be = A.ravel(), Bm.ravel()
     lengths = np.empty((6, al.size))
     masks = np.zeros((3, al.size), dtype=bool)
-    n = CHUNK_POINTS // 8
+    n = CHUNK_POINTS // 32
     for lo in range(0, al.size, n):
         sl = slice(lo, min(al.size, lo + n))
         P = np.broadcast_to(c0, (al[sl].size, 3))
