@@ -422,33 +422,42 @@ class BatchCollision:
         C, R = self._link_frames(Rs, ps)
         la, lb = self._pair_links[cols].T
         # how far any point of each link moves from its place at the representative
-        dc = C - C0[:, g]
-        tr = np.einsum("lnj,lnj->ln", R, R0[:, g])
-        move = np.sqrt(np.einsum("lnj,lnj->ln", dc, dc))
-        move += np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r[:, None]
-        # first for each run of one group's members at once: their largest moves
+        # (the members come sorted by group: runs of one group, its representative's
+        # placements repeated along them)
         start = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
         size = np.diff(np.r_[start, n])
+        gs = g[start]
+        dc = C - np.repeat(C0[:, gs], size, axis=1)
+        tr = np.einsum("lnj,lnj->ln", R, np.repeat(R0[:, gs], size, axis=1))
+        move = np.sqrt(np.einsum("lnj,lnj->ln", dc, dc))
+        move += np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r[:, None]
+        # first for each run at once: its members' largest moves
         worst = np.maximum.reduceat(move, start, axis=1).T
-        bound = D0c[g[start]] - worst[:, la] - worst[:, lb]
-        run, k = np.nonzero(bound <= margin + _SLACK)
+        bound = D0c[gs] - worst[:, la] - worst[:, lb]
+        run, kr = np.nonzero(bound <= margin + _SLACK)
         # then member by member for the pairs a run does not prove
-        m = np.repeat(start[run], size[run]) + _ranges(size[run])
-        k = np.repeat(k, size[run])
-        gm = g[m]
-        a, b = la[k], lb[k]
-        keep = D0c[gm, k] - move[a, m] - move[b, m] <= margin + _SLACK
-        m, k, gm, a, b = m[keep], k[keep], gm[keep], a[keep], b[keep]
+        sz = size[run]
+        e = np.repeat(np.arange(run.size), sz)  # the run and pair of each entry
+        m = start[run][e] + _ranges(sz)
+        k = kr[e]
+        gm = gs[run][e]
+        keep = D0c[gm, k] - move[la[k], m] - move[lb[k], m] <= margin + _SLACK
+        m, k, gm, e = m[keep], k[keep], gm[keep], e[keep]
+        rel = None
         if m.size:
-            # the link with the smaller ball seen from the other (the moves of its points)
+            # the link with the smaller ball seen from the other (the moves of its points);
+            # the representative's side once per run and pair
             self._count("relative_bounds", m.size)
-            swap = self._link_r[a] < self._link_r[b]
-            a, b = np.where(swap, b, a), np.where(swap, a, b)
-            rel = _relative_move(
-                (C[a, m].T, R[a, m].T, C[b, m].T, R[b, m].T),
-                (C0[a, gm].T, R0[a, gm].T, C0[b, gm].T, R0[b, gm].T),
-                self._link_r[b],
-            )
+            ar, br = la[kr], lb[kr]
+            swap = self._link_r[ar] < self._link_r[br]
+            ar, br = np.where(swap, br, ar), np.where(swap, ar, br)
+            g0 = gs[run]
+            c0, rot0 = _relative(C0[ar, g0].T, R0[ar, g0].T, C0[br, g0].T, R0[br, g0].T)
+            a, b = ar[e], br[e]
+            c, rot = _relative(C[a, m].T, R[a, m].T, C[b, m].T, R[b, m].T)
+            tr = sum(x * y[e] for x, y in zip(rot, rot0, strict=True))
+            shift = np.sqrt(sum((x - y[e]) ** 2 for x, y in zip(c, c0, strict=True)))
+            rel = shift + np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r[b]
             keep = D0c[gm, k] - rel <= margin + _SLACK
             m, k, gm, rel = m[keep], k[keep], gm[keep], rel[keep]
         free = np.ones(n, dtype=bool)
@@ -482,17 +491,6 @@ def _relative(ca, Ra, cb, Rb):
         for j in range(3)
     ]
     return c, rot
-
-
-def _relative_move(now, then, rb) -> np.ndarray:
-    """Bound on how far any point of link b of each pair (ball radius ``rb``) moves as
-    seen from link a between two placements (each ``(ca, Ra, cb, Rb)``, columns per
-    pair, m): ``|c - c0| + ||rot - rot0||_2 rb`` of b's ball in a's frame."""
-    c, rot = _relative(*now)
-    c0, rot0 = _relative(*then)
-    tr = sum(x * y for x, y in zip(rot, rot0, strict=True))
-    shift = np.sqrt(sum((x - y) ** 2 for x, y in zip(c, c0, strict=True)))
-    return shift + np.sqrt(np.maximum(3.0 - tr, 0.0)) * rb
 
 
 def _ranges(sizes: np.ndarray) -> np.ndarray:
