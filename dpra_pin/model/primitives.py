@@ -204,7 +204,8 @@ def golden_minimum(f, data: tuple, lipschitz=None, threshold=None, counter=None)
         f: ``f(t, *data)`` -> values (m,) for parameters ``t`` (m,) and rows of ``data``.
         data: Arrays with the elements along their first axis (n of them).
         lipschitz, threshold: Arrays (n,), or ``None`` for no early exit.
-        counter: A dict whose ``"golden"`` entry counts the evaluations (benchmarks).
+        counter: A dict whose ``"golden"`` and ``"golden_searches"`` entries count the
+            evaluations and the searches (benchmarks).
     """
     n = data[0].shape[0]
     out = np.empty(n)
@@ -249,4 +250,5 @@ def golden_minimum(f, data: tuple, lipschitz=None, threshold=None, counter=None)
         evaluations += 2 * idx.size
     if counter is not None:
         counter["golden"] = counter.get("golden", 0) + evaluations
+        counter["golden_searches"] = counter.get("golden_searches", 0) + n
     return out
