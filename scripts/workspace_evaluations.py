@@ -57,7 +57,7 @@ def main() -> None:
             bc.stats.clear()
             t = time.process_time()
             sweep = voxel_count(
-                lambda p, c=cell: compute_positional_masks(d, p, bc, c),
+                lambda p, d=d, bc=bc, c=cell: compute_positional_masks(d, p, bc, c),
                 box,
                 step,
                 chunk_points=cell_chunk(box, step),
