@@ -9,7 +9,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics.geometry import leg_length
+from ..kinematics.geometry import leg_length, leg_terms
 from ..params import Params
 from ..validation import (
     as_matrix,
@@ -98,17 +98,20 @@ def stewart_positional_mask(
         d = P[idx] + plat[k] - base[k]
         L, e = leg_length(np, params.cp, (d[:, 0], d[:, 1], d[:, 2]))
         idx = idx[(e > 0.0) & (params.L13_min <= L) & (params.L13_max >= L)]
-    legs = stewart_legs(params, layout, P[idx])
-    inside = legs.valid & (params.L13_min <= legs.lengths) & (params.L13_max >= legs.lengths)
-    ok = np.all(inside, axis=1)
-    out[idx, 0] = ok
-    lim = ok & legs.within_limits(params)
-    out[idx, 1] = lim
-    if interference:
-        sel = np.flatnonzero(lim)
-        if sel.size:
-            groups = None if cell is None else cell_groups(P[idx[sel]], cell)
-            out[idx[sel], 2] = legs.subset(sel).clear(params, 0.0, groups)
+    out[idx, 0] = True
+    # the limits leg by leg too, as StewartLegs.within_limits has them (the platform
+    # level: the cone is the angle of the leg's axis to ez, whose cosine is c1 c2)
+    for k in range(6):
+        d = P[idx] + plat[k] - base[k]
+        u1, u2, _, e = leg_terms(np, params.cp, (d[:, 0], d[:, 1], d[:, 2]), True)
+        cone = np.arccos(np.clip(np.cos(u1) * np.cos(u2), -1.0, 1.0))
+        ok = (np.abs(u1) <= params.leg_u_limit) & (np.abs(u2) <= params.leg_u_limit)
+        idx = idx[ok & (cone <= params.sph13_cone_limit) & (e > 0.0)]
+    out[idx, 1] = True
+    if interference and idx.size:
+        legs = stewart_legs(params, layout, P[idx])
+        groups = None if cell is None else cell_groups(P[idx], cell)
+        out[idx, 2] = legs.clear(params, 0.0, groups)
     if both:
         return out
     return out[:, 2] if interference else out[:, 1] if limits else out[:, 0]
