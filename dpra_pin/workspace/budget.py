@@ -3,7 +3,8 @@
 Both positional sweeps (:func:`~dpra_pin.workspace.positional_workspace`,
 :func:`~dpra_pin.workspace.stewart_positional_workspace`) count the voxels of
 :func:`~dpra_pin.workspace.positional_box`; with the interference check a voxel costs
-about 2 us, so :data:`MAX_QUICK_VOXELS` is about a minute. A finer step (below about
+about 0.6 us of CPU (both sweeps; about 2 us before the grouped verdicts of issue 20), so
+:data:`MAX_QUICK_VOXELS` is well under a minute. A finer step (below about
 6 mm for the paper's design; 1 mm would be 3.5e9 voxels, hours) must be asked for with
 ``allow_long=True`` (``dpra workspace --allow-long``).
 """

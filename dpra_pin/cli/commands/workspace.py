@@ -154,7 +154,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plots:
         check_output_dir(args.plots, "--plots")
     params = params_from_args(args)
-    # each of the two sweeps (DPRA, Stewart) about 2 us a voxel: refused now, not later
+    # the two sweeps (DPRA, Stewart) about 0.6 us a voxel: refused now, not later
     check_voxel_budget(ws.positional_box(params), step, args.allow_long, "--step")
 
     interference = not args.no_interference
