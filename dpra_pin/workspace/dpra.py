@@ -26,10 +26,10 @@ from .grid import (
     MAX_STEP,
     MIN_ANGLE_STEP,
     MIN_STEP,
+    LevelCurves,
     angle_grid,
     cell_chunk,
     cell_groups,
-    level_curves,
     voxel_count,
 )
 from .regions import (
@@ -274,7 +274,7 @@ def positional_section(
         if cand.size:
             mask[cand] = compute_positional_masks(params, P[cand])[:, 1 if limits else 0]
     lengths = lengths.reshape(3, *shape)
-    curves = level_curves(xs, ys, lengths, params.L13_min, params.L13_max)
+    curves = LevelCurves(xs, ys, lengths, params.L13_min, params.L13_max)
     mask = mask.reshape(shape)
     return Section(z, step, xs, ys, mask, float(mask.sum()) * step * step, lengths, curves)
 

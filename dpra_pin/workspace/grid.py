@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,6 +29,7 @@ __all__ = [
     "MIN_SECTION_STEP",
     "MIN_STEP",
     "Box",
+    "LevelCurves",
     "VoxelCount",
     "angle_grid",
     "cell_centres",
@@ -270,6 +271,29 @@ def contours(x: np.ndarray, y: np.ndarray, values: np.ndarray, level: float) -> 
     z = np.ma.masked_invalid(values)
     gen = contourpy.contour_generator(x, y, z, line_type=contourpy.LineType.Separate)
     return [np.asarray(c) for c in gen.lines(level) if len(c) > 1]
+
+
+class LevelCurves(Mapping):
+    """The mapping of :func:`level_curves`, computed on first use (the figures that do
+    not draw them never pay for the contours)."""
+
+    def __init__(self, x, y, lengths, low, high, first: int = 1) -> None:
+        self._args = (x, y, lengths, low, high, first)
+        self._value: dict | None = None
+
+    def _curves(self) -> dict:
+        if self._value is None:
+            self._value = level_curves(*self._args)
+        return self._value
+
+    def __getitem__(self, key):
+        return self._curves()[key]
+
+    def __iter__(self):
+        return iter(self._curves())
+
+    def __len__(self) -> int:
+        return len(self._curves())
 
 
 def level_curves(x, y, lengths, low, high, first: int = 1) -> dict:

@@ -5,7 +5,7 @@ workspaces, the ball test of legs from Base-1, and the pixel grid of a section."
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,9 +18,9 @@ from .grid import (
     MAX_SECTION_STEP,
     MIN_SECTION_STEP,
     Box,
+    LevelCurves,
     VoxelCount,
     half_square,
-    level_curves,
     pixel_grid,
 )
 
@@ -159,7 +159,7 @@ class Section:
     mask: np.ndarray
     area: float
     lengths: np.ndarray = field(repr=False)
-    curves: dict = field(repr=False)
+    curves: Mapping = field(repr=False)
     label: str = "DPRA"
 
 
@@ -214,7 +214,7 @@ class OrientationalWorkspace:
     b_range: tuple[float, float]
     half_square: float
     lengths: np.ndarray = field(repr=False)
-    curves: dict = field(repr=False)
+    curves: Mapping = field(repr=False)
     at: tuple[float, ...] = ()
     label: str = "DPRA"
 
@@ -226,7 +226,7 @@ def orientational_result(names, step, a, b, mask, lengths, low, high, at, label,
         b_range = (float(Bm[mask].min()), float(Bm[mask].max()))
     else:
         a_range = b_range = (math.nan, math.nan)
-    curves = level_curves(a, b, lengths, low, high, first)
+    curves = LevelCurves(a, b, lengths, low, high, first)
     return OrientationalWorkspace(
         names,
         step,

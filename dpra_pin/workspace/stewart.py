@@ -28,10 +28,10 @@ from .grid import (
     GROUP_VOXELS,
     MAX_STEP,
     MIN_STEP,
+    LevelCurves,
     angle_grid,
     cell_chunk,
     cell_groups,
-    level_curves,
     voxel_count,
 )
 from .regions import (
@@ -185,7 +185,7 @@ def stewart_positional_section(
             mask[cand] = stewart_positional_mask(params, layout, P[cand], limits=limits)
     mask = mask.reshape(shape)
     lengths = lengths.reshape(6, *shape)
-    curves = level_curves(xs, ys, lengths, params.L13_min, params.L13_max)
+    curves = LevelCurves(xs, ys, lengths, params.L13_min, params.L13_max)
     return Section(
         z, step, xs, ys, mask, float(mask.sum()) * step * step, lengths, curves, "Stewart"
     )
