@@ -427,8 +427,9 @@ class BatchCollision:
         start = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
         size = np.diff(np.r_[start, n])
         gs = g[start]
-        dc = C - np.repeat(C0[:, gs], size, axis=1)
-        tr = np.einsum("lnj,lnj->ln", R, np.repeat(R0[:, gs], size, axis=1))
+        along = np.repeat(gs, size)
+        dc = C - np.take(C0, along, axis=1)
+        tr = np.einsum("lnj,lnj->ln", R, np.take(R0, along, axis=1))
         move = np.sqrt(np.einsum("lnj,lnj->ln", dc, dc))
         move += np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r[:, None]
         # first for each run at once: its members' largest moves
@@ -454,7 +455,14 @@ class BatchCollision:
             g0 = gs[run]
             c0, rot0 = _relative(C0[ar, g0].T, R0[ar, g0].T, C0[br, g0].T, R0[br, g0].T)
             a, b = ar[e], br[e]
-            c, rot = _relative(C[a, m].T, R[a, m].T, C[b, m].T, R[b, m].T)
+            ia, ib = a * n + m, b * n + m  # rows of the flattened (links x n) arrays
+            Cf, Rf = C.reshape(-1, 3), R.reshape(-1, 9)
+            c, rot = _relative(
+                np.take(Cf, ia, axis=0).T,
+                np.take(Rf, ia, axis=0).T,
+                np.take(Cf, ib, axis=0).T,
+                np.take(Rf, ib, axis=0).T,
+            )
             tr = sum(x * y[e] for x, y in zip(rot, rot0, strict=True))
             shift = np.sqrt(sum((x - y[e]) ** 2 for x, y in zip(c, c0, strict=True)))
             rel = shift + np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r[b]
