@@ -40,7 +40,9 @@ from .primitives import (
     golden_minimum,
     link_pairs,
     plate_distance,
+    ranges,
     reach,
+    relative_pose,
     segment_distance,
 )
 from .robot import DpraModel
@@ -439,7 +441,7 @@ class BatchCollision:
         # then member by member for the pairs a run does not prove
         sz = size[run]
         e = np.repeat(np.arange(run.size), sz)  # the run and pair of each entry
-        m = start[run][e] + _ranges(sz)
+        m = start[run][e] + ranges(sz)
         k = kr[e]
         gm = gs[run][e]
         keep = D0c[gm, k] - move[la[k], m] - move[lb[k], m] <= margin + _SLACK
@@ -453,11 +455,11 @@ class BatchCollision:
             swap = self._link_r[ar] < self._link_r[br]
             ar, br = np.where(swap, br, ar), np.where(swap, ar, br)
             g0 = gs[run]
-            c0, rot0 = _relative(C0[ar, g0].T, R0[ar, g0].T, C0[br, g0].T, R0[br, g0].T)
+            c0, rot0 = relative_pose(C0[ar, g0].T, R0[ar, g0].T, C0[br, g0].T, R0[br, g0].T)
             a, b = ar[e], br[e]
             ia, ib = a * n + m, b * n + m  # rows of the flattened (links x n) arrays
             Cf, Rf = C.reshape(-1, 3), R.reshape(-1, 9)
-            c, rot = _relative(
+            c, rot = relative_pose(
                 np.take(Cf, ia, axis=0).T,
                 np.take(Rf, ia, axis=0).T,
                 np.take(Cf, ib, axis=0).T,
@@ -486,22 +488,3 @@ class BatchCollision:
             p_ = np.stack([p[rows] for p in ps], axis=1)
             free[rows] = self._distances(R_, p_, cols, margin, cand).min(axis=1) > margin
         return free
-
-
-def _relative(ca, Ra, cb, Rb):
-    """Link b seen from link a: its centre ``Ra^T (cb - ca)`` (3 rows) and rotation
-    ``Ra^T Rb`` (9 rows), from centres (3, m) and row-major rotations (9, m)."""
-    d = cb - ca
-    c = [Ra[i] * d[0] + Ra[3 + i] * d[1] + Ra[6 + i] * d[2] for i in range(3)]
-    rot = [
-        Ra[i] * Rb[j] + Ra[3 + i] * Rb[3 + j] + Ra[6 + i] * Rb[6 + j]
-        for i in range(3)
-        for j in range(3)
-    ]
-    return c, rot
-
-
-def _ranges(sizes: np.ndarray) -> np.ndarray:
-    """``0 .. s - 1`` for each ``s`` of ``sizes``, concatenated."""
-    total = int(sizes.sum())
-    return np.arange(total) - np.repeat(np.cumsum(sizes) - sizes, sizes)

@@ -10,7 +10,9 @@ cylinders). Everything here is generic in those two primitives: a new part of th
 * :func:`plate_distance`: signed distance from points to a solid cylinder;
 * :func:`golden_minimum`: the minimum of a convex function on [0, 1] by golden-section
   search, which stops early for the elements whose minimum is proven above a threshold
-  (a Lipschitz lower bound over the bracket that still holds the minimiser).
+  (a Lipschitz lower bound over the bracket that still holds the minimiser);
+* :func:`relative_pose` (one link's ball seen from another's, for the bounds of
+  :mod:`.batch_collision`) and :func:`ranges` (index runs).
 """
 
 from __future__ import annotations
@@ -35,7 +37,9 @@ __all__ = [
     "link_of",
     "link_pairs",
     "plate_distance",
+    "ranges",
     "reach",
+    "relative_pose",
     "segment_distance",
 ]
 
@@ -252,3 +256,22 @@ def golden_minimum(f, data: tuple, lipschitz=None, threshold=None, counter=None)
         counter["golden"] = counter.get("golden", 0) + evaluations
         counter["golden_searches"] = counter.get("golden_searches", 0) + n
     return out
+
+
+def relative_pose(ca, Ra, cb, Rb):
+    """Link b seen from link a: its centre ``Ra^T (cb - ca)`` (3 rows) and rotation
+    ``Ra^T Rb`` (9 rows), from centres (3, m) and row-major rotations (9, m)."""
+    d = cb - ca
+    c = [Ra[i] * d[0] + Ra[3 + i] * d[1] + Ra[6 + i] * d[2] for i in range(3)]
+    rot = [
+        Ra[i] * Rb[j] + Ra[3 + i] * Rb[3 + j] + Ra[6 + i] * Rb[6 + j]
+        for i in range(3)
+        for j in range(3)
+    ]
+    return c, rot
+
+
+def ranges(sizes: np.ndarray) -> np.ndarray:
+    """``0 .. s - 1`` for each ``s`` of ``sizes``, concatenated."""
+    total = int(sizes.sum())
+    return np.arange(total) - np.repeat(np.cumsum(sizes) - sizes, sizes)
