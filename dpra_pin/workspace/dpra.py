@@ -132,6 +132,28 @@ def positional_mask(
     return out[:, 1] if limits else out[:, 0]
 
 
+def _anchor_shells(params: Params, O3: np.ndarray, theta3: np.ndarray) -> np.ndarray:
+    """A necessary condition for legs 1-3 in stroke, cheaper than their joint terms: the
+    platform anchor ``P_i = O3 + Rx(t1) Ry(t2) p_i`` within ``L - cp .. L + cp`` of
+    ``B_i`` (the offset joint: ``|d|^2 = L^2 + cp^2 + 2 cp L cos(u2)``) for a true length
+    ``L`` (reading plus offset) in the stroke, 1 um of slack for the rounding."""
+    s1, c1 = np.sin(theta3[:, 0]), np.cos(theta3[:, 0])
+    s2, c2 = np.sin(theta3[:, 1]), np.cos(theta3[:, 1])
+    ok = np.ones(O3.shape[0], dtype=bool)
+    for (px, py, pz), B, off in zip(
+        params.platform1_anchors, params.base1_anchors, params.leg_offsets[:3], strict=True
+    ):
+        vx, vz = c2 * px + s2 * pz, c2 * pz - s2 * px
+        dx = O3[:, 0] + vx - B[0]
+        dy = O3[:, 1] + c1 * py - s1 * vz - B[1]
+        dz = O3[:, 2] + s1 * py + c1 * vz - B[2]
+        r2 = dx * dx + dy * dy + dz * dz
+        lo = max(params.L13_min + off - params.cp - 1e-6, 0.0)
+        hi = params.L13_max + off + params.cp + 1e-6
+        ok &= (r2 >= lo * lo) & (r2 <= hi * hi)
+    return ok
+
+
 def compute_positional_masks(
     params: Params,
     points: np.ndarray,
@@ -151,6 +173,8 @@ def compute_positional_masks(
     idx = np.nonzero(ball_prefilter(params, P, params.base1_anchors, slack))[0]
     theta3, valid = central_from_platform1(params, P[idx])
     idx, theta3 = idx[valid], theta3[valid]
+    near = _anchor_shells(params, P[idx], theta3)
+    idx, theta3 = idx[near], theta3[near]
     theta = np.zeros((idx.size, 6))
     theta[:, :3] = theta3
     legs = leg_joints_batch(params, theta)

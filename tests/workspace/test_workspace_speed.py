@@ -112,3 +112,26 @@ def test_sections_equal_the_masks_everywhere(params):
         ref = ws.stewart_positional_mask(params, layout, P)
         np.testing.assert_array_equal(sp.mask.ravel(), ref)
         assert sec.mask.any() and sp.mask.any()
+
+
+def test_anchor_shells_only_skip_points_outside(params, rng, monkeypatch):
+    """The necessary condition on the platform anchors' distances drops no point that the
+    joint terms keep: the masks with and without it agree, with calibration deviations
+    and leg offsets as well."""
+    import dpra_pin.workspace.dpra as dpra_module
+
+    changes = {}
+    for i in (1, 2, 3):
+        for ax in "xyz":
+            changes[f"leg{i}_base_d{ax}"] = float(rng.uniform(-0.005, 0.005))
+            changes[f"leg{i}_platform_d{ax}"] = float(rng.uniform(-0.005, 0.005))
+        changes[f"leg{i}_offset"] = float(rng.uniform(-0.005, 0.005))
+    for d in (params, params.replace(**changes)):
+        box = ws.positional_box(d)
+        P = rng.uniform(box.lo, box.hi, (100_000, 3))
+        fast = compute_positional_masks(d, P)
+        with monkeypatch.context() as m:
+            m.setattr(dpra_module, "_anchor_shells", lambda p, O, t: np.ones(O.shape[0], bool))
+            slow = compute_positional_masks(d, P)
+        np.testing.assert_array_equal(fast, slow)
+        assert fast[:, 1].sum() > 1000
