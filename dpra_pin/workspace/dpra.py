@@ -21,12 +21,15 @@ from .grid import (
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    GROUP_VOXELS,
     MAX_ANGLE_STEP,
     MAX_STEP,
     MIN_ANGLE_STEP,
     MIN_STEP,
+    LevelCurves,
     angle_grid,
-    level_curves,
+    cell_chunk,
+    cell_groups,
     voxel_count,
 )
 from .regions import (
@@ -43,6 +46,7 @@ from .regions import (
 
 __all__ = [
     "DEFAULT_THETA123",
+    "GROUP_VOXELS",
     "central_from_platform1",
     "central_from_platform1_batch",
     "collision_model",
@@ -128,11 +132,40 @@ def positional_mask(
     return out[:, 1] if limits else out[:, 0]
 
 
+def _anchor_shells(params: Params, O3: np.ndarray, theta3: np.ndarray) -> np.ndarray:
+    """A necessary condition for legs 1-3 in stroke, cheaper than their joint terms: the
+    platform anchor ``P_i = O3 + Rx(t1) Ry(t2) p_i`` within ``L - cp .. L + cp`` of
+    ``B_i`` (the offset joint: ``|d|^2 = L^2 + cp^2 + 2 cp L cos(u2)``) for a true length
+    ``L`` (reading plus offset) in the stroke, 1 um of slack for the rounding."""
+    s1, c1 = np.sin(theta3[:, 0]), np.cos(theta3[:, 0])
+    s2, c2 = np.sin(theta3[:, 1]), np.cos(theta3[:, 1])
+    ok = np.ones(O3.shape[0], dtype=bool)
+    for (px, py, pz), B, off in zip(
+        params.platform1_anchors, params.base1_anchors, params.leg_offsets[:3], strict=True
+    ):
+        vx, vz = c2 * px + s2 * pz, c2 * pz - s2 * px
+        dx = O3[:, 0] + vx - B[0]
+        dy = O3[:, 1] + c1 * py - s1 * vz - B[1]
+        dz = O3[:, 2] + s1 * py + c1 * vz - B[2]
+        r2 = dx * dx + dy * dy + dz * dz
+        lo = max(params.L13_min + off - params.cp - 1e-6, 0.0)
+        hi = params.L13_max + off + params.cp + 1e-6
+        ok &= (r2 >= lo * lo) & (r2 <= hi * hi)
+    return ok
+
+
 def compute_positional_masks(
-    params: Params, points: np.ndarray, collision: BatchCollision | None = None
+    params: Params,
+    points: np.ndarray,
+    collision: BatchCollision | None = None,
+    cell: float | None = None,
 ) -> np.ndarray:
     """:func:`positional_mask` with ``both`` for checked points (N, 3): strokes only,
-    with the limits and, with ``collision``, interference-free, shape (N, 2|3)."""
+    with the limits and, with ``collision``, interference-free, shape (N, 2|3).
+
+    With ``cell`` (m), the collision verdicts are those of the fast path of
+    :meth:`~dpra_pin.model.collision.BatchCollision.compute_collision_free` over the
+    cells of that edge (the same verdicts, less work)."""
     P = points
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
@@ -140,6 +173,8 @@ def compute_positional_masks(
     idx = np.nonzero(ball_prefilter(params, P, params.base1_anchors, slack))[0]
     theta3, valid = central_from_platform1(params, P[idx])
     idx, theta3 = idx[valid], theta3[valid]
+    near = _anchor_shells(params, P[idx], theta3)
+    idx, theta3 = idx[near], theta3[near]
     theta = np.zeros((idx.size, 6))
     theta[:, :3] = theta3
     legs = leg_joints_batch(params, theta)
@@ -152,7 +187,8 @@ def compute_positional_masks(
     out[idx, 1] = lim
     if collision is not None:
         q = collision.dm.assemble(theta[lim], legs[lim])
-        out[idx[lim], 2] = collision.compute_collision_free(q) if q.shape[0] else False
+        groups = None if cell is None else cell_groups(P[idx[lim]], cell)
+        out[idx[lim], 2] = collision.compute_collision_free(q, 0.0, groups)
     return out
 
 
@@ -200,10 +236,13 @@ def compute_positional_workspace(
 ) -> tuple[PositionalWorkspace, ...]:
     """:func:`positional_workspace` for a checked step; with ``collision`` (of a model of
     ``params``) the interference-free workspace third."""
+    cell = GROUP_VOXELS * step
+    box = positional_box(params)
     sweep = voxel_count(
-        lambda p: compute_positional_masks(params, p, collision),
-        positional_box(params),
+        lambda p: compute_positional_masks(params, p, collision, cell),
+        box,
         step,
+        chunk_points=cell_chunk(box, step),
         progress=progress,
     )
     flags = (False, True, True) if collision is not None else (False, True)
@@ -243,17 +282,23 @@ def positional_section(
     shape = (ys.size, xs.size)
     mask = np.zeros(P.shape[0], dtype=bool)
     lengths = np.full((3, P.shape[0]), np.nan)
-    for lo in range(0, P.shape[0], CHUNK_POINTS):
-        sl = slice(lo, min(P.shape[0], lo + CHUNK_POINTS))
-        mask[sl] = compute_positional_masks(params, P[sl])[:, 1 if limits else 0]
+    n = CHUNK_POINTS // 16
+    tol = 1e-9  # m: the lengths of the masks and of the curves agree far better
+    for lo in range(0, P.shape[0], n):
+        sl = slice(lo, min(P.shape[0], lo + n))
         theta3, valid = central_from_platform1(params, P[sl])
         theta = np.zeros((theta3.shape[0], 6))
         theta[:, :3] = theta3
         L = leg_lengths_batch(params, theta)[:, :3].T
         L[:, ~valid] = np.nan
         lengths[:, sl] = L
+        # only pixels with every length in its stroke can be inside
+        near = valid & np.all((params.L13_min - tol <= L) & (L <= params.L13_max + tol), axis=0)
+        cand = np.flatnonzero(near) + lo
+        if cand.size:
+            mask[cand] = compute_positional_masks(params, P[cand])[:, 1 if limits else 0]
     lengths = lengths.reshape(3, *shape)
-    curves = level_curves(xs, ys, lengths, params.L13_min, params.L13_max)
+    curves = LevelCurves(xs, ys, lengths, params.L13_min, params.L13_max)
     mask = mask.reshape(shape)
     return Section(z, step, xs, ys, mask, float(mask.sum()) * step * step, lengths, curves)
 
@@ -269,27 +314,39 @@ def _check_theta123(theta123: object) -> list[float]:
 
 def _orientational_masks(params: Params, t123, step: float, collision):
     """The grid, leg lengths and masks (strokes, limits, interference-free or ``None``)
-    of the orientational workspace at ``t123`` (checked inputs)."""
+    of the orientational workspace at ``t123`` (checked inputs), a block of rows of the
+    grid at a time; the collision verdicts by cells of ``GROUP_VOXELS`` pixels."""
     step, c = angle_grid(step)
-    A, Bm = np.meshgrid(c, c)
-    theta = np.zeros((A.size, 6))
-    theta[:, :3] = t123
-    theta[:, 3] = A.ravel()
-    theta[:, 4] = Bm.ravel()
-    legs = leg_joints_batch(params, theta)
-    L = legs[:, 3:, 2].T.copy()
-    positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
-    L[~positive] = np.nan
-    strokes = np.all(positive & (params.L45_min <= L) & (params.L45_max >= L), axis=0)
-    limits = strokes.copy()
-    limits[strokes] = compute_within_limits(params, theta[strokes], legs[strokes])
-    free = None
-    if collision is not None:
-        free = limits.copy()
-        if free.any():
-            q = collision.dm.assemble(theta[free], legs[free])
-            free[free] = collision.compute_collision_free(q)
-    return t123, step, c, A.shape, L, (strokes, limits, free)
+    shape = (c.size, c.size)
+    n = c.size * c.size
+    L = np.empty((2, n))
+    masks = np.zeros((3, n), dtype=bool)
+    rows = max(1, CHUNK_POINTS // (16 * c.size))
+    for r0 in range(0, c.size, rows):
+        r1 = min(c.size, r0 + rows)
+        sl = slice(r0 * c.size, r1 * c.size)
+        ib, ia = np.divmod(np.arange(sl.start, sl.stop), c.size)  # theta5 row, theta4 column
+        theta = np.zeros((ia.size, 6))
+        theta[:, :3] = t123
+        theta[:, 3] = c[ia]
+        theta[:, 4] = c[ib]
+        legs = leg_joints_batch(params, theta)
+        Lc = legs[:, 3:, 2].T.copy()
+        positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
+        Lc[~positive] = np.nan
+        L[:, sl] = Lc
+        strokes = np.all(positive & (params.L45_min <= Lc) & (params.L45_max >= Lc), axis=0)
+        limits = strokes.copy()
+        limits[strokes] = compute_within_limits(params, theta[strokes], legs[strokes])
+        masks[0, sl], masks[1, sl] = strokes, limits
+        if collision is not None and limits.any():
+            q = collision.dm.assemble(theta[limits], legs[limits])
+            cells = (ib[limits] // GROUP_VOXELS) * c.size + ia[limits] // GROUP_VOXELS
+            free = limits.copy()
+            free[limits] = collision.compute_collision_free(q, 0.0, cells)
+            masks[2, sl] = free
+    free = masks[2] if collision is not None else None
+    return t123, step, c, shape, L, (masks[0], masks[1], free)
 
 
 def _orientational(params, t123, step, c, shape, L, mask) -> OrientationalWorkspace:
@@ -346,13 +403,17 @@ def orientational_workspaces(
     params: Params,
     theta123: Sequence[float] = DEFAULT_THETA123,
     step: float = DEFAULT_ANGLE_STEP,
-) -> tuple[OrientationalWorkspace, OrientationalWorkspace, OrientationalWorkspace]:
-    """The three orientational workspaces of :func:`orientational_workspace` (strokes
-    only, with limits, interference-free) from one computation of the grid."""
+    *,
+    interference: bool = True,
+) -> tuple[OrientationalWorkspace, ...]:
+    """The orientational workspaces of :func:`orientational_workspace` (strokes only,
+    with limits and, with ``interference``, interference-free) from one computation of
+    the grid."""
     check_params(params)
     t123 = _check_theta123(theta123)
     step = check_real(step, "angle step", MIN_ANGLE_STEP, MAX_ANGLE_STEP)
-    return compute_orientational_workspaces(params, t123, step, collision_model(params))
+    collision = collision_model(params) if check_bool(interference, "interference") else None
+    return compute_orientational_workspaces(params, t123, step, collision)
 
 
 def compute_orientational_workspaces(

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +19,7 @@ __all__ = [
     "DEFAULT_ANGLE_STEP",
     "DEFAULT_SECTION_STEP",
     "DEFAULT_STEP",
+    "GROUP_VOXELS",
     "MAX_ANGLE_STEP",
     "MAX_POINTS",
     "MAX_SECTION_PIXELS",
@@ -28,9 +29,12 @@ __all__ = [
     "MIN_SECTION_STEP",
     "MIN_STEP",
     "Box",
+    "LevelCurves",
     "VoxelCount",
     "angle_grid",
     "cell_centres",
+    "cell_chunk",
+    "cell_groups",
     "contours",
     "half_square",
     "level_curves",
@@ -75,6 +79,26 @@ MAX_POINTS = 6_000_000_000
 
 #: Points evaluated at once: bounds the temporaries to a few hundred MB.
 CHUNK_POINTS = 1 << 19
+
+
+#: Edge of the cells (in voxels or pixels) whose configurations share a representative
+#: in the interference checks (:meth:`~dpra_pin.model.collision.BatchCollision.
+#: compute_collision_free`, :meth:`~dpra_pin.workspace.StewartLegs.clear`).
+GROUP_VOXELS = 4
+
+
+def cell_chunk(box: Box, step: float, cells: int = GROUP_VOXELS) -> int:
+    """Points per chunk of :func:`voxel_count` that hold ``cells`` whole z layers of the
+    grid of ``box`` at ``step``: the cells of :func:`cell_groups` (edge ``cells`` steps,
+    from ``z = 0`` as the box) are never split."""
+    nx, ny = (cell_centres(a, b, step).size for a, b in zip(box.lo[:2], box.hi[:2], strict=True))
+    return cells * nx * ny
+
+
+def cell_groups(points: np.ndarray, cell: float) -> np.ndarray:
+    """Integer labels of the cubic cells of edge ``cell`` (m) that hold ``points`` (N, 3)."""
+    k = np.floor(points / cell).astype(np.int64) + (1 << 20)
+    return (k[:, 0] << 42) | (k[:, 1] << 21) | k[:, 2]
 
 
 @dataclass(frozen=True)
@@ -152,8 +176,8 @@ def voxel_count(
     """Count the voxels of a box whose centres satisfy ``predicate``.
 
     The grid has cells of edge ``step`` covering ``box`` (rounded up, centred on it). The
-    points are generated and evaluated ``chunk_points`` at a time (one z layer, or a
-    block of its rows), so memory stays bounded whatever the step.
+    points are generated and evaluated ``chunk_points`` at a time (whole z layers, or a
+    block of a layer's rows), so memory stays bounded whatever the step.
 
     Args:
         predicate: Maps points (M, 3) to a boolean mask (M,) or several masks (M, k).
@@ -177,19 +201,21 @@ def voxel_count(
     if n_total > MAX_POINTS:
         raise InputError("step", step, f"gives {n_total:.3g} voxels (limit {MAX_POINTS:.3g})")
     rows = max(1, min(ny, chunk_points // nx))
+    layers = max(1, chunk_points // (nx * ny)) if rows == ny else 1
     counts = None
     lo = hi = None
     done = 0
     t0 = time.perf_counter()
-    pts = np.empty((rows * nx, 3))
-    for z in zs:
+    pts = np.empty((rows * nx * layers, 3))
+    for k0 in range(0, nz, layers):
+        zk = zs[k0 : k0 + layers]
         for j0 in range(0, ny, rows):
             j1 = min(ny, j0 + rows)
-            m = (j1 - j0) * nx
+            m = (j1 - j0) * nx * zk.size
             p = pts[:m]
-            p[:, 0] = np.tile(xs, j1 - j0)
-            p[:, 1] = np.repeat(ys[j0:j1], nx)
-            p[:, 2] = z
+            p[:, 0] = np.tile(xs, (j1 - j0) * zk.size)
+            p[:, 1] = np.tile(np.repeat(ys[j0:j1], nx), zk.size)
+            p[:, 2] = np.repeat(zk, (j1 - j0) * nx)
             mask = np.asarray(predicate(p), dtype=bool)
             if mask.ndim == 1:
                 mask = mask[:, None]
@@ -245,6 +271,29 @@ def contours(x: np.ndarray, y: np.ndarray, values: np.ndarray, level: float) -> 
     z = np.ma.masked_invalid(values)
     gen = contourpy.contour_generator(x, y, z, line_type=contourpy.LineType.Separate)
     return [np.asarray(c) for c in gen.lines(level) if len(c) > 1]
+
+
+class LevelCurves(Mapping):
+    """The mapping of :func:`level_curves`, computed on first use (the figures that do
+    not draw them never pay for the contours)."""
+
+    def __init__(self, x, y, lengths, low, high, first: int = 1) -> None:
+        self._args = (x, y, lengths, low, high, first)
+        self._value: dict | None = None
+
+    def _curves(self) -> dict:
+        if self._value is None:
+            self._value = level_curves(*self._args)
+        return self._value
+
+    def __getitem__(self, key):
+        return self._curves()[key]
+
+    def __iter__(self):
+        return iter(self._curves())
+
+    def __len__(self) -> int:
+        return len(self._curves())
 
 
 def level_curves(x, y, lengths, low, high, first: int = 1) -> dict:

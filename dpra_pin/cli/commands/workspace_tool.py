@@ -63,10 +63,13 @@ def conditioning_text(c: dict) -> str:
 
 
 def _region(w, name: str) -> dict:
-    if w is None:
-        return {}
-    empty = w.sweep.counts[0] == 0 if name == "" else False
+    """The region's figures (m, m^3) under keys ending in ``_name``; null when it was not
+    computed (``--no-interference``)."""
     suffix = f"_{name}" if name else ""
+    if w is None:
+        keys = ("volume", "height", "width", "extent_lo", "extent_hi")
+        return {f"{k}{suffix}_{'m3' if k == 'volume' else 'm'}": None for k in keys}
+    empty = w.sweep.counts[0] == 0 if name == "" else False
     return {
         f"volume{suffix}_m3": w.volume,
         f"height{suffix}_m": w.height,
@@ -112,8 +115,9 @@ def run_tool(args: argparse.Namespace) -> int:
     check_voxel_budget(tool_box(params, R), step, args.allow_long, "--step")
     t0 = time.perf_counter()
     with ProgressBar("dpra workspace", enabled=not args.json) as bar:
+        collision = None if args.no_interference else collision_model(params)
         w = compute_tool_workspace(
-            params, rpy, step, collision_model(params), bar.part(0.0, 0.6, "tool positional")
+            params, rpy, step, collision, bar.part(0.0, 0.6, "tool positional")
         )
         lim = w.with_limits
         if w.strokes_only.sweep.counts[0] == 0:
@@ -161,7 +165,12 @@ def run_tool(args: argparse.Namespace) -> int:
         f"DPRA tool-point workspace (O6 at roll, pitch, yaw = {deg} deg), voxel step "
         f"{step * 1e3:g} mm:",
         f"  volume   {w.strokes_only.volume:.4f} m^3 strokes only, {lim.volume:.4f} m^3 with "
-        f"every joint limit, {free.volume:.4f} m^3 interference-free",
+        "every joint limit, "
+        + (
+            "interference not checked (--no-interference)"
+            if free is None
+            else f"{free.volume:.4f} m^3 interference-free"
+        ),
         f"  height {lim.height:.3f} m, width {lim.width:.3f} m (within the limits)",
         f"  section z = {z:g} m: area {sec.area:.4f} m^2 (pixel {sec.step * 1e3:g} mm)",
         f"  sweep    {sweep.n_points} voxels in {sweep.elapsed:.2f} s",
