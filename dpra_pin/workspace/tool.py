@@ -38,9 +38,12 @@ from .grid import (
     CHUNK_POINTS,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    GROUP_VOXELS,
     MAX_STEP,
     MIN_STEP,
     Box,
+    cell_chunk,
+    cell_groups,
     level_curves,
     voxel_count,
 )
@@ -104,10 +107,15 @@ def compute_tool_masks(
     collision: BatchCollision | None = None,
     *,
     want_theta: bool = False,
+    cell: float | None = None,
 ):
     """The masks of O6 points (N, 3) at a checked ``rotation``: strokes only, with every
     limit and, with ``collision``, interference-free, shape (N, 2|3); with
     ``want_theta`` also the central joints (N, 6), NaN outside the strokes-only mask.
+    With ``cell`` (m), the collision verdicts are those of the fast path of
+    :meth:`~dpra_pin.model.collision.BatchCollision.compute_collision_free` over the
+    cubic cells of that edge around the O6 points (the same verdicts, less work: the
+    bounds use the configurations' own moves, whatever the grouping).
     """
     P = points
     N = P.shape[0]
@@ -127,7 +135,8 @@ def compute_tool_masks(
         out[idx, 1] = lim
         if collision is not None and lim.any():
             q = collision.dm.assemble(theta[lim], legs[lim])
-            out[idx[lim], 2] = collision.compute_collision_free(q)
+            groups = None if cell is None else cell_groups(P[idx[lim]], cell)
+            out[idx[lim], 2] = collision.compute_collision_free(q, 0.0, groups)
     return (out, theta_all) if want_theta else out
 
 
@@ -253,10 +262,12 @@ def compute_tool_workspace(
 ) -> ToolWorkspace:
     """:func:`tool_workspace` for checked arguments."""
     R = tool_rotation(rpy)
+    box = tool_box(params, R)
     sweep = voxel_count(
-        lambda p: compute_tool_masks(params, p, R, collision),
-        tool_box(params, R),
+        lambda p: compute_tool_masks(params, p, R, collision, cell=GROUP_VOXELS * step),
+        box,
         step,
+        chunk_points=cell_chunk(box, step),
         progress=progress,
     )
     flags = (False, True, True) if collision is not None else (False, True)

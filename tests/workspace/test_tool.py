@@ -159,3 +159,25 @@ def test_tool_box_contains_the_workspace(params):
 def test_bad_arguments_raise_input_error(params, kwargs):
     with pytest.raises(InputError):
         tool.tool_workspace(params, **{"rpy": (0.0, 0.0, 0.0), "step": 0.05, **kwargs})
+
+
+@pytest.mark.parametrize("h2", [0.0, None])
+def test_grouped_tool_verdicts_equal_the_exact_path(params, h2):
+    """The tool sweep's grouped collision verdicts (cells of O6 points) equal the exact
+    path (every pair's distance, no grouping) point by point, on a design whose housings
+    collide everywhere (h2 = 0) and on the default design."""
+    from dpra_pin.model.robot import load
+    from dpra_pin.workspace.grid import GROUP_VOXELS, cell_centres
+
+    d = params if h2 is None else params.replace(h2=h2)
+    bc = BatchCollision(load(d))
+    R = tool.tool_rotation((0.0, -0.3, 0.0))
+    box = tool.tool_box(d, R)
+    axes = [cell_centres(a, b, 0.05) for a, b in zip(box.lo, box.hi, strict=True)]
+    P = np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
+    step = 0.05
+    fast = tool.compute_tool_masks(d, P, R, bc, cell=GROUP_VOXELS * step)
+    slow = tool.compute_tool_masks(d, P, R, bc)
+    np.testing.assert_array_equal(fast, slow)
+    assert fast[:, 1].any()
+    assert fast[:, 2].any() == (h2 is None)
