@@ -45,6 +45,7 @@ types and what both mechanisms share), :mod:`.dpra`, :mod:`.stewart`, :mod:`.too
 
 from __future__ import annotations
 
+from . import stewart
 from .conditioning import (
     ConditionSection,
     ConditionStatistics,
@@ -79,20 +80,7 @@ from .grid import (
     voxel_volume,
 )
 from .regions import OrientationalWorkspace, PositionalWorkspace, Section, positional_box
-from .stewart import (
-    StewartLayout,
-    StewartLegs,
-    stewart_anchors,
-    stewart_centre,
-    stewart_leg_lengths,
-    stewart_legs,
-    stewart_orientational_workspace,
-    stewart_orientational_workspaces,
-    stewart_positional_mask,
-    stewart_positional_section,
-    stewart_positional_workspace,
-    yaw_pitch,
-)
+from .stewart import *  # noqa: F403 (the Stewart platform: every name of its module)
 from .tool import ToolWorkspace, tool_box, tool_mask, tool_rotation, tool_section, tool_workspace
 
 __all__ = [
@@ -113,8 +101,6 @@ __all__ = [
     "OrientationalWorkspace",
     "PositionalWorkspace",
     "Section",
-    "StewartLayout",
-    "StewartLegs",
     "ToolWorkspace",
     "VoxelCount",
     "cell_centres",
@@ -128,15 +114,6 @@ __all__ = [
     "positional_mask",
     "positional_section",
     "positional_workspace",
-    "stewart_anchors",
-    "stewart_centre",
-    "stewart_leg_lengths",
-    "stewart_legs",
-    "stewart_orientational_workspace",
-    "stewart_orientational_workspaces",
-    "stewart_positional_mask",
-    "stewart_positional_section",
-    "stewart_positional_workspace",
     "tool_box",
     "tool_mask",
     "tool_rotation",
@@ -144,5 +121,5 @@ __all__ = [
     "tool_workspace",
     "voxel_count",
     "voxel_volume",
-    "yaw_pitch",
 ]
+__all__ = sorted([*__all__, *stewart.__all__])

@@ -18,7 +18,15 @@ from ...workspace.grid import (
     MIN_SECTION_STEP,
     MIN_STEP,
 )
-from ..options import add_params_options, number, params_from_args, path, real
+from ..options import (
+    add_flag,
+    add_json_option,
+    add_params_options,
+    add_plots_option,
+    add_real_option,
+    number,
+    params_from_args,
+)
 from ..output import emit_json, report_written
 from ..progress import ProgressBar
 from .workspace_tool import conditioning_report, conditioning_text
@@ -37,9 +45,12 @@ DESCRIPTION = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The options of ``dpra workspace``."""
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--step",
-        type=real(MIN_STEP, MAX_STEP, unit="m"),
+        MIN_STEP,
+        MAX_STEP,
+        unit="m",
         default=0.01,
         metavar="M",
         help=f"voxel edge (m, {MIN_STEP:g} to {MAX_STEP:g})",
@@ -66,57 +77,57 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="height of the section (m; default 0.83 for o3, for tool the middle of the "
         "tool workspace's height within the limits)",
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--section-step",
-        type=real(MIN_SECTION_STEP, MAX_SECTION_STEP, unit="m"),
-        default=None,
+        MIN_SECTION_STEP,
+        MAX_SECTION_STEP,
+        unit="m",
         metavar="M",
         help=f"pixel edge of the sections (m, {MIN_SECTION_STEP:g} to {MAX_SECTION_STEP:g}; "
         f"default --step / {SECTION_PER_STEP:g}: 0.002 at 1 cm)",
     )
-    parser.add_argument(
+    add_real_option(
+        parser,
         "--angle-step",
-        type=real(MIN_ANGLE_STEP, MAX_ANGLE_STEP, unit="rad"),
-        default=None,
+        MIN_ANGLE_STEP,
+        MAX_ANGLE_STEP,
+        unit="rad",
         metavar="RAD",
         help="pixel edge of the orientational grids (rad; default 0.25 deg per cm of "
         "--step: 0.004363 at 1 cm)",
     )
-    parser.add_argument(
-        "--beta-b",
-        type=real(0.0, math.radians(60.0), unit="rad"),
-        default=math.radians(15.0),
-        metavar="RAD",
-        help="Stewart layout: half angle of a base anchor pair (rad; default 0.2618 = 15 deg)",
-    )
-    parser.add_argument(
-        "--beta-p",
-        type=real(0.0, math.radians(60.0), unit="rad"),
-        default=math.radians(15.0),
-        metavar="RAD",
-        help="Stewart layout: half angle of a platform anchor pair (rad; default 0.2618 = 15 deg)",
-    )
-    parser.add_argument(
-        "--plots", type=path("--plots"), metavar="DIR", help="write PNG and SVG plots to DIR"
-    )
-    parser.add_argument(
+    for side, where in (("b", "base"), ("p", "platform")):
+        add_real_option(
+            parser,
+            f"--beta-{side}",
+            0.0,
+            math.radians(60.0),
+            unit="rad",
+            default=math.radians(15.0),
+            metavar="RAD",
+            help=f"Stewart layout: half angle of a {where} anchor pair "
+            "(rad; default 0.2618 = 15 deg)",
+        )
+    add_plots_option(parser, "write PNG and SVG plots to DIR")
+    add_flag(
+        parser,
         "--limits",
-        action="store_true",
-        help="also the sections with the joint limits (the volumes and orientational "
+        "also the sections with the joint limits (the volumes and orientational "
         "workspaces with limits and interference-free are always reported)",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--allow-long",
-        action="store_true",
-        help=f"sweep more than {MAX_QUICK_VOXELS:.0e} voxels (a step below about 6 mm): "
+        f"sweep more than {MAX_QUICK_VOXELS:.0e} voxels (a step below about 6 mm): "
         "the run may take many minutes or hours",
     )
-    parser.add_argument(
+    add_flag(
+        parser,
         "--no-interference",
-        action="store_true",
-        help="skip the collision checks: the interference-free figures are null",
+        "skip the collision checks: the interference-free figures are null",
     )
-    parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_json_option(parser)
     add_params_options(parser)
 
 
