@@ -27,6 +27,7 @@ import psutil
 
 OUT = ["--no-plots", "--overwrite", "-o", "{tmp}/s.csv"]
 JOBS = {
+    "workspace": ["workspace", "--json"],
     "sweep": ["sweep", "--vary", "rB1=0.25:0.25:1", *OUT],
     "sweep-noint": ["sweep", "--vary", "rB1=0.25:0.25:1", "--no-interference", *OUT],
     "check": ["check"],
