@@ -13,7 +13,8 @@ from pathlib import Path
 
 import dpra_pin
 from dpra_pin.control.velocity_control import LinePath
-from dpra_pin.mechanics.torques import plot_torques, torques_along_path
+from dpra_pin.mechanics.torque_plots import plot_torques
+from dpra_pin.mechanics.torques import torques_along_path
 from dpra_pin.paper import MAX_MOTOR_TORQUE
 from dpra_pin.params import ACTUATOR_NAMES
 

@@ -1,5 +1,5 @@
-"""The plot of :func:`dpra_pin.mechanics.torques.plot_torques`: motor torques against
-time like the paper's Fig. 15, PNG, written atomically.
+"""The plot of a :class:`~dpra_pin.mechanics.torques.TorqueProfile` (:func:`plot_torques`):
+motor torques against time like the paper's Fig. 15, PNG, written atomically.
 
 Each leg motor's dynamic torque (solid) and static torque (dashed); the paper's bound
 (1.6 N m, dotted) and the assumed drives' rating (dash-dot); the ramps at the start and
@@ -21,7 +21,7 @@ from ..files import atomic_write, check_output_dir
 from ..paper import MAX_MOTOR_TORQUE
 from .torques import TorqueProfile
 
-__all__ = ["plot_torque_profile"]
+__all__ = ["plot_torques"]
 
 
 def _leg_panel(ax, profile: TorqueProfile, styles: list, colors: list, rated: float) -> None:
@@ -42,7 +42,7 @@ def _leg_panel(ax, profile: TorqueProfile, styles: list, colors: list, rated: fl
     ax.grid(alpha=0.3)
 
 
-def plot_torque_profile(profile: TorqueProfile, directory: str | Path) -> list[Path]:
+def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
     """Write the Fig. 15-like PNG of ``profile`` into ``directory``.
 
     Returns:

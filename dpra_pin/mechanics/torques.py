@@ -25,7 +25,6 @@ more than their rated speed.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -62,7 +61,6 @@ __all__ = [
     "TorqueProfile",
     "compute_torques_along_path",
     "compute_torques_along_trajectory",
-    "plot_torques",
     "torques_along_path",
     "torques_along_trajectory",
 ]
@@ -390,14 +388,3 @@ def _profile(dm, times, states, loads, speed, wrench, mp, source, path=None) -> 
         params=dm.params,
         path=path,
     )
-
-
-def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
-    """A plot like the paper's Fig. 15 (:func:`.torque_plots.plot_torque_profile`).
-
-    Returns:
-        The paths written.
-    """
-    from .torque_plots import plot_torque_profile
-
-    return plot_torque_profile(profile, directory)

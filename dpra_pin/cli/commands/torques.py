@@ -17,7 +17,6 @@ from ...mechanics.torques import (
     MAX_POINTS,
     MIN_POINTS,
     compute_torques_along_path,
-    plot_torques,
     torques_along_trajectory,
 )
 from ...model.robot import load
@@ -100,7 +99,11 @@ def run(args: argparse.Namespace) -> int:
             dm, path_from_args(args), args.points, wrench, args.payload
         )
     out = profile.summary()
-    written = [str(p) for p in plot_torques(profile, args.plots)] if args.plots else []
+    written = []
+    if args.plots:
+        from ...mechanics.torque_plots import plot_torques  # matplotlib: only when asked
+
+        written = [str(p) for p in plot_torques(profile, args.plots)]
     if written:
         out["plots"] = written
     if args.json:
