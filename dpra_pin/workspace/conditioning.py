@@ -31,7 +31,7 @@ from ..params import Params
 from ..validation import as_matrix, check_bool, check_params, check_real
 from .budget import check_voxel_budget
 from .dpra import central_from_platform1, compute_positional_masks
-from .grid import CHUNK_POINTS, DEFAULT_SECTION_STEP, DEFAULT_STEP, MAX_STEP, MIN_STEP, cell_centres
+from .grid import DEFAULT_SECTION_STEP, DEFAULT_STEP, MAX_STEP, MIN_STEP, cell_centres
 from .regions import positional_box, section_points
 from .tool import check_rpy, compute_tool_masks, tool_box, tool_rotation
 
@@ -49,6 +49,9 @@ __all__ = [
 
 #: The points a map is drawn for: Platform-1's centre or the tool point.
 POINTS = ("o3", "tool")
+#: Points evaluated at a time: the Jacobians' temporaries (36 arrays and a batched SVD)
+#: of a chunk stay in tens of MiB.
+_CHUNK = 1 << 16
 #: The percentiles reported by :class:`ConditionStatistics` (%).
 PERCENTILES = (5, 25, 50, 75, 95)
 
@@ -169,8 +172,8 @@ def conditioning_section(
     z, step, xs, ys, P = section_points(params, z, step, half_width)
     inside = np.zeros(P.shape[0], dtype=bool)
     cond = np.full(P.shape[0], np.nan)
-    for lo in range(0, P.shape[0], CHUNK_POINTS):
-        sl = slice(lo, min(P.shape[0], lo + CHUNK_POINTS))
+    for lo in range(0, P.shape[0], _CHUNK):
+        sl = slice(lo, min(P.shape[0], lo + _CHUNK))
         inside[sl], cond[sl] = compute_points_conditioning(params, P[sl], point, R)
     shape = (ys.size, xs.size)
     return ConditionSection(z, step, xs, ys, inside.reshape(shape), cond.reshape(shape), point, rpy)
@@ -277,8 +280,8 @@ def compute_condition_statistics(
     values, where = [], []
     for k, z in enumerate(zs):
         layer[:, 2] = z
-        for lo in range(0, layer.shape[0], CHUNK_POINTS):
-            P = layer[lo : lo + CHUNK_POINTS]
+        for lo in range(0, layer.shape[0], _CHUNK):
+            P = layer[lo : lo + _CHUNK]
             inside, cond = compute_points_conditioning(params, P, point, R)
             values.append(cond[inside])
             where.append(P[inside])

@@ -126,3 +126,17 @@ def test_cli_no_interference_and_steps_that_scale(capsys):
     assert main([*argv, "--section-step", "0.004", "--angle-step", "0.05"]) == 0
     given = json.loads(capsys.readouterr().out)
     assert given["section_step_m"] == 0.004 and given["angle_step_rad"] == 0.05
+
+
+def test_cli_conditioning_step(capsys):
+    """The statistics' voxel edge is --conditioning-step (default the larger of --step and
+    2 cm), the section map's pixel a quarter of it; a bad value is one line, exit 2."""
+    argv = ["workspace", "--step", "0.05", "--no-interference", "--json"]
+    assert main([*argv, "--conditioning-step", "0.08"]) == 0
+    c = json.loads(capsys.readouterr().out)["conditioning"]
+    assert c["step_m"] == 0.08 and c["section"]["step_m"] == pytest.approx(0.02)
+    assert main(argv) == 0
+    assert json.loads(capsys.readouterr().out)["conditioning"]["step_m"] == 0.05
+    assert main([*argv, "--conditioning-step", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--conditioning-step" in err

@@ -29,7 +29,12 @@ from ..options import (
 )
 from ..output import emit_json, report_written
 from ..progress import ProgressBar
-from .workspace_tool import conditioning_report, conditioning_text
+from .workspace_tool import (
+    MIN_DEFAULT_CONDITIONING_STEP,
+    conditioning_report,
+    conditioning_steps,
+    conditioning_text,
+)
 
 DESCRIPTION = (
     "The DPRA's positional workspace (Platform-1 centres O3 reachable with "
@@ -109,6 +114,17 @@ def configure(parser: argparse.ArgumentParser) -> None:
             help=f"Stewart layout: half angle of a {where} anchor pair "
             "(rad; default 0.2618 = 15 deg)",
         )
+    add_real_option(
+        parser,
+        "--conditioning-step",
+        MIN_STEP,
+        MAX_STEP,
+        unit="m",
+        metavar="M",
+        help="voxel edge of the condition number's statistics (m; default the larger of "
+        f"--step and {MIN_DEFAULT_CONDITIONING_STEP:g}); its section map has pixels of a "
+        "quarter of it",
+    )
     add_plots_option(parser, "write PNG and SVG plots to DIR")
     add_flag(
         parser,
@@ -233,8 +249,9 @@ def run(args: argparse.Namespace) -> int:
         sp_orient, sp_lor, *sp_for = ws.stewart_orientational_workspaces(
             params, layout, step=angle_step, interference=interference
         )
+        cond_step, map_step = conditioning_steps(step, args.conditioning_step)
         cond = conditioning_report(
-            params, step, z, section_step, "o3", None, bar.part(0.93, 1.0, "conditioning")
+            params, cond_step, z, map_step, "o3", None, bar.part(0.93, 1.0, "conditioning")
         )
         bar(1.0)
     # without the collision checks the interference-free figures are null
@@ -306,7 +323,7 @@ def run(args: argparse.Namespace) -> int:
                 progress=bar,
             )
             written += plot_conditioning_section(
-                ws.conditioning_section(params, z, section_step),
+                ws.conditioning_section(params, z, map_step),
                 args.plots + "/dpra_conditioning",
             )
         out["plots"] = [str(p) for p in written]

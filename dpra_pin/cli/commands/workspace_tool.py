@@ -19,25 +19,49 @@ from ..options import params_from_args
 from ..output import emit_json, report_written
 from ..progress import ProgressBar
 
-__all__ = ["conditioning_report", "conditioning_text", "run_tool"]
+__all__ = [
+    "MAP_PIXELS_PER_STEP",
+    "MIN_DEFAULT_CONDITIONING_STEP",
+    "conditioning_report",
+    "conditioning_steps",
+    "conditioning_text",
+    "run_tool",
+]
+
+
+#: The section map of the conditioning has pixels of ``--conditioning-step`` / this.
+MAP_PIXELS_PER_STEP = 4.0
+#: The default ``--conditioning-step`` is the larger of ``--step`` and this (m): the
+#: condition number is a smooth field, whose statistics a 2 cm grid gives (see
+#: docs/workspace.md), at an eighth of the CPU of the 1 cm one.
+MIN_DEFAULT_CONDITIONING_STEP = 0.02
+
+
+def conditioning_steps(step: float, conditioning_step: float | None) -> tuple[float, float]:
+    """The voxel edge of the conditioning statistics and the pixel of its section map (m):
+    ``--conditioning-step`` (default: the larger of ``step`` and
+    :data:`MIN_DEFAULT_CONDITIONING_STEP`) and a quarter of it."""
+    c = max(step, MIN_DEFAULT_CONDITIONING_STEP) if conditioning_step is None else conditioning_step
+    return c, c / MAP_PIXELS_PER_STEP
 
 
 def conditioning_report(
     params,
     step: float,
     z: float,
-    section_step: float,
+    map_step: float,
     point: str,
     rpy,
     progress: Callable[[float], None] | None = None,
 ) -> dict:
     """The JSON block ``conditioning``: statistics over the workspace within the limits
-    at ``step`` and those of the section at ``z`` (checked arguments)."""
+    at ``step`` and those of the section at ``z`` on pixels of ``map_step`` (checked
+    arguments)."""
     from ...workspace.conditioning import compute_condition_statistics, conditioning_section
 
     stats = compute_condition_statistics(params, step, point, rpy, progress)
     out = stats.as_dict()
-    sec = conditioning_section(params, z, section_step, point=point, rpy=rpy)
+    sec = conditioning_section(params, z, map_step, point=point, rpy=rpy)
     v = sec.condition[sec.mask]
     out["section"] = {
         "z_m": z,
@@ -91,7 +115,8 @@ def _plots(args: argparse.Namespace, params, sec, z: float, rpy) -> list:
             sec, f"{args.plots}/tool_section", params.base1_anchors, "strokes only"
         )
         bar(0.3)
-        csec = ws.conditioning_section(params, z, args.section_step, point="tool", rpy=rpy)
+        map_step = conditioning_steps(args.step, args.conditioning_step)[1]
+        csec = ws.conditioning_section(params, z, map_step, point="tool", rpy=rpy)
         written += plot_conditioning_section(csec, f"{args.plots}/tool_conditioning")
         bar(0.6)
         written += plot_tool_cloud(params, rpy, f"{args.plots}/tool_workspace_3d")
@@ -129,8 +154,9 @@ def run_tool(args: argparse.Namespace) -> int:
             z = args.z
         bar.part(0.6, 0.7, "tool section")
         sec = tool_section(params, z, rpy, args.section_step)
+        cond_step, map_step = conditioning_steps(step, args.conditioning_step)
         cond = conditioning_report(
-            params, step, z, args.section_step, "tool", rpy, bar.part(0.7, 1.0, "conditioning")
+            params, cond_step, z, map_step, "tool", rpy, bar.part(0.7, 1.0, "conditioning")
         )
         bar(1.0)
     sweep = w.strokes_only.sweep
