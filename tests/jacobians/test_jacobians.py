@@ -9,7 +9,6 @@ import pytest
 from reference import EZ, Rx, Ry, central_chain, leg_joint_angles, random_feasible_theta
 
 from dpra_pin import kinematics as pk
-from dpra_pin.checks import check_jacobians
 from dpra_pin.errors import InputError, SingularityError
 from dpra_pin.jacobians import (
     central_jacobian,
@@ -26,6 +25,7 @@ from dpra_pin.jacobians import (
     velocity_jacobian,
 )
 from dpra_pin.model.closed_loop import closure_residual, constraint_jacobian
+from dpra_pin.verification import check_jacobians
 
 
 def _rel(X, Y):
