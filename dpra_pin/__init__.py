@@ -12,7 +12,8 @@ matplotlib until they are needed. The modules, in the order the data flows:
 * :mod:`.mechanics` (statics, dynamics, forward integration, motor torques);
 * :mod:`.control` (velocity-control simulation, trajectories), :mod:`.workspace`,
   :mod:`.sweep` (design sweeps, Dask), :mod:`.viewer` (meshcat), :mod:`.mjcf` (MuJoCo),
-  :mod:`.checks` and :mod:`.benchmark`;
+  :mod:`.checks` (with :mod:`.verification`, the Jacobians against finite differences) and
+  :mod:`.benchmark`;
 * :mod:`.cli` (the ``dpra`` command).
 """
 
