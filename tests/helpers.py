@@ -55,3 +55,8 @@ def start_worker(address: str, name: str) -> subprocess.Popen:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
+
+
+def reject_constant(name: str):
+    """``json.loads(..., parse_constant=reject_constant)``: NaN and Infinity are errors."""
+    raise ValueError(f"non-finite JSON constant {name}")

@@ -74,6 +74,7 @@ def _section(text: str, group: str) -> str:
     return text.split(f"<!-- group:{group} -->")[1].split("<!-- /group -->")[0]
 
 
+@pytest.mark.slow
 def test_quick_run_of_realtime_dynamics_calibration(tmp_path, params):
     import numpy as np
 

@@ -175,6 +175,7 @@ def holdable(dm, params):
     pytest.fail("fewer than 20 holdable samples")
 
 
+@pytest.mark.slow
 def test_servos_settle_where_the_direct_kinematics_says_and_hold_the_static_loads(
     dm, model, names, params, holdable, rng
 ):

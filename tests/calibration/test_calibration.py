@@ -153,6 +153,7 @@ def test_position_only_calibration(position_only, full, truth, data):
     )
 
 
+@pytest.mark.slow
 def test_starting_values_are_the_first_guess(truth, data, full):
     A, _, P, R = data
     res = calibrate(full.params, Measurements(A[:60], P[:60], R[:60]))

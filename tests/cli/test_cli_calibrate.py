@@ -1,7 +1,5 @@
 """``dpra calibrate``: calibration and planning through ``main([...])``, bad input."""
 
-import contextlib
-import io
 import json
 
 import numpy as np
@@ -15,8 +13,6 @@ from calibration_data import (
     synthetic_truth,
     write_csv,
 )
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from dpra_pin.cli.main import main
 from dpra_pin.params import load_params
@@ -40,13 +36,7 @@ BAD = {
 }
 
 
-CELLS = ["nan", "inf", "-inf", "x", "", "1e308", "0.754", "1.128", "0.7539999", "-0"]
-
-
-def _reject(name):
-    raise AssertionError(f"{name} in JSON")
-
-
+@pytest.mark.slow
 def test_cli_calibrates_and_dk_reproduces_the_measured_poses(tmp_path, data, capsys):
     A, _, P, R = data
     src = write_csv(tmp_path / "m.csv", COLUMNS, measurement_rows(data))
@@ -72,6 +62,7 @@ def test_cli_calibrates_and_dk_reproduces_the_measured_poses(tmp_path, data, cap
     assert f"{d['rms_before_m'] * 1e3:.4g} mm" in table
 
 
+@pytest.mark.slow
 def test_cli_position_only_and_plan(tmp_path, data, capsys):
     src = write_csv(tmp_path / "p.csv", COLUMNS[:9], measurement_rows(data, orientation=False))
     out = tmp_path / "p.yaml"
@@ -96,12 +87,12 @@ def test_cli_position_only_and_plan(tmp_path, data, capsys):
         "nan",
         "text",
         "out of stroke",
-        "no assembly",
+        pytest.param("no assembly", marks=pytest.mark.slow),
         "few",
         "empty",
         "none",
         "short row",
-        "no convergence",
+        pytest.param("no convergence", marks=pytest.mark.slow),
         "both",
         "neither",
         "position-only",
@@ -165,73 +156,3 @@ def test_cli_bad_input_is_one_line_and_writes_nothing(case, tmp_path, data, caps
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("dpra calibrate: error: ") and words in err
     assert not out.exists()
-
-
-@settings(
-    derandomize=True,
-    database=None,
-    deadline=None,
-    max_examples=40,
-    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
-)
-@given(draw=st.data())
-def test_fuzz_calibrate(draw, data, tmp_path_factory):
-    """Whatever the file and the options: exit 0 with the file written, or exit 2 with one
-    line and nothing written; never a traceback, strict JSON."""
-    root = tmp_path_factory.mktemp("fuzz")
-    header = draw.draw(
-        st.one_of(
-            st.sampled_from([COLUMNS, COLUMNS, COLUMNS[:9]]),
-            st.lists(st.sampled_from([*COLUMNS, "w"]), min_size=0, max_size=13),
-        )
-    )
-    rows = [r[: len(header)] + ["0"] * (len(header) - len(r)) for r in measurement_rows(data, 14)]
-    rows = rows[: draw.draw(st.integers(0, 14))]
-    for _ in range(draw.draw(st.sampled_from([0, 0, 0, 1, 2]))):
-        if rows and header:
-            r, c = (
-                draw.draw(st.integers(0, len(rows) - 1)),
-                draw.draw(st.integers(0, len(header) - 1)),
-            )
-            rows[r][c] = draw.draw(st.sampled_from(CELLS))
-    src = write_csv(root / "m.csv", header, rows) if header else root / "m.csv"
-    if not header:
-        src.write_text("")
-    out = root / "out.yaml"
-    options = draw.draw(
-        st.lists(
-            st.sampled_from(
-                [
-                    ["--json"],
-                    ["--json"],
-                    ["--sigma-position", "1e-4"],
-                    ["--sigma-orientation", "1e-4"],
-                    ["--sigma-position", "0"],
-                    ["--sigma-orientation", "-1"],
-                    ["--max-evaluations", "0"],
-                    ["--max-evaluations", "3"],
-                    ["--plan", "7", "--pool", "30"],
-                    ["--plan", "3"],
-                    ["--pool", "5", "--plan", "6"],
-                    ["--set", "leg2_offset=0.001"],
-                    ["--set", "leg2_offset=0.5"],
-                ]
-            ),
-            max_size=3,
-        )
-    )
-    argv = ["calibrate", str(src), "-o", str(out), *[w for o in options for w in o]]
-    if any(o[0] == "--plan" for o in options) and draw.draw(st.booleans()):
-        argv.remove(str(src))
-    captured = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(captured[0]), contextlib.redirect_stderr(captured[1]):
-        status = main(argv)
-    err = captured[1].getvalue()
-    assert "Traceback" not in err and status in (0, 2), (argv, err)
-    if status == 2:
-        assert err.count("\n") == 1 and err.startswith("dpra calibrate: error: "), (argv, err)
-        assert not out.exists(), argv
-    else:
-        assert out.exists() and f"wrote {out}" in err, (argv, err)
-        if "--json" in argv:
-            json.loads(captured[0].getvalue(), parse_constant=_reject)

@@ -149,6 +149,7 @@ def test_dk_csv_and_output_go_together(tmp_path, capsys):
     assert not (tmp_path / "x.csv").exists()
 
 
+@pytest.mark.slow
 def test_dk_csv_reads_the_calibration_plan_and_ik_inverts_it(tmp_path, capsys):
     """The plan of ``dpra calibrate --plan`` (with its # comment lines) through dk, and
     dk's output through ik: the actuators come back."""

@@ -7,6 +7,7 @@ import pytest
 from dpra_pin.cli import main
 
 
+@pytest.mark.slow
 def test_cli_simulate_json(tmp_path, capsys):
     csv_path = tmp_path / "t.csv"
     argv = ["simulate", "--period", "0.005", "--json", "--csv", str(csv_path)]

@@ -74,6 +74,7 @@ def test_cli_writes_table_parquet_plots_and_json(tmp_path, capsys):
     assert all("SamplingError" in d["error"] for d in failed)
 
 
+@pytest.mark.slow
 def test_cli_interrupted_and_resumed(tmp_path, monkeypatch, capsys):
     out = tmp_path / "s.csv"
     args = ["sweep", "--vary", "cp=0.0:0.04:5", "-o", str(out), "--no-plots", *FAST_ARGS]

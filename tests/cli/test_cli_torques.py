@@ -34,6 +34,7 @@ def test_trajectory_from_the_simulation_csv(dm, tmp_path):
     np.testing.assert_allclose(fast.times, prof.times / 2, rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_cli_torques_json_and_plots(tmp_path, capsys):
     assert main(["torques", "--points", "30", "--json", "--plots", str(tmp_path)]) == 0
     captured = capsys.readouterr()
@@ -96,6 +97,7 @@ def test_cli_torques_prints_the_ratings_with_their_unit(params, capsys):
     assert rows and rows[0].rstrip().endswith(f"{params.leg_motor_rated_torque:.3f} N m")
 
 
+@pytest.mark.slow
 def test_cli_torques_s_curve_is_the_library_profile(dm, tmp_path, capsys):
     argv = ["torques", "--points", "40", "--profile", "s-curve", "--accel-time", "0.2", "--json"]
     assert main([*argv, "--plots", str(tmp_path)]) == 0

@@ -13,6 +13,7 @@ import math
 import re
 
 import numpy as np
+from helpers import reject_constant  # noqa: F401 (re-exported for the fuzz suites)
 from hypothesis import strategies as st
 
 from dpra_pin.params import load_params
@@ -37,11 +38,6 @@ def report(request, line: str) -> None:
         return
     with capture.global_and_fixture_disabled():
         reporter.write_line(line)
-
-
-def reject_constant(name: str):
-    """``json.loads(..., parse_constant=reject_constant)``: NaN and Infinity are errors."""
-    raise ValueError(f"non-finite JSON constant {name}")
 
 
 @st.composite

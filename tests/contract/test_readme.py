@@ -24,6 +24,9 @@ SLOW = (
     "dpra torques",
     "dpra view",
 )
+#: Slow too (issue 20: make quick within 30 s of CPU): the calibration lines and the lines
+#: that read what they wrote, so that a quick run never reads a file it did not write.
+SLOW_PARTS = ("dpra calibrate", "out/poses", "out/calibrated.yaml")
 
 
 def _lines() -> list[str]:
@@ -36,7 +39,7 @@ def _marks(line: str) -> list:
     marks = []
     if "--screenshot" in line:
         marks.append(pytest.mark.browser)
-    if line.startswith(SLOW):
+    if line.startswith(SLOW) or any(part in line for part in SLOW_PARTS):
         marks.append(pytest.mark.slow)
     return marks
 

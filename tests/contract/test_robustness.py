@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fuzz_inputs import reject_constant
+from helpers import reject_constant
 
 import dpra_pin
 import dpra_pin.control.trajectory
@@ -195,6 +195,7 @@ def test_a_failed_screenshot_keeps_the_old_file_and_prints_no_gl_log(tmp_path, m
 _MAIN = "import sys; from dpra_pin.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
+@pytest.mark.slow
 def test_stdout_to_a_full_device_is_one_line_and_exit_2(tmp_path):
     with open("/dev/full", "w") as full:
         proc = subprocess.run(
@@ -209,6 +210,7 @@ def test_stdout_to_a_full_device_is_one_line_and_exit_2(tmp_path):
     assert proc.stderr.count("\n") == 1 and "stdout" in proc.stderr, proc.stderr
 
 
+@pytest.mark.slow
 def test_stdout_to_a_closed_pipe_is_one_line(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-c", _MAIN, "urdf"],

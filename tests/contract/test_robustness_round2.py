@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
-from fuzz_inputs import reject_constant
+from helpers import reject_constant
 
 import dpra_pin
 from dpra_pin.cli import main
@@ -323,6 +323,7 @@ def test_an_interrupt_a_library_turns_into_an_error_or_swallows(
 _MAIN = "import sys; from dpra_pin.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
+@pytest.mark.slow
 def test_a_closed_stdout_is_one_line(tmp_path):
     proc = subprocess.run(
         [sys.executable, "-c", _MAIN, "ik", "0", "0", "1.7", "0", "0", "0", "--json"],

@@ -54,6 +54,7 @@ def test_full_jacobian_deviation_is_the_euler_drift(params, full_1ms):
     assert full_1ms.cycles == 6100
 
 
+@pytest.mark.slow
 def test_deviation_grows_with_the_period(params, full_1ms):
     d2 = simulate(params, period=2e-3).max_deviation_mm
     d4 = simulate(params, period=4.3e-3).max_deviation_mm
@@ -61,6 +62,7 @@ def test_deviation_grows_with_the_period(params, full_1ms):
     assert d2 / full_1ms.max_deviation_mm == pytest.approx(2.0, rel=0.05)  # first order
 
 
+@pytest.mark.slow
 def test_delay_makes_it_worse(params, full_1ms):
     delayed = simulate(params, period=1e-3, delay=True)
     assert delayed.max_deviation_mm > full_1ms.max_deviation_mm
@@ -74,6 +76,7 @@ def test_tool_reaches_the_end_with_the_profile(params, full_1ms):
     assert v.max() == pytest.approx(0.2, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_simplified_jacobian_runs_slower_or_faster_but_off_speed(params, full_1ms):
     simp = simulate(params, jacobian="simplified", period=1e-3)
     # the simplified J ignores the offsets: the speed along the line is off by ~1 %
@@ -117,6 +120,7 @@ def test_bad_simulation_input(params):
         LinePath(speed=-1.0)
 
 
+@pytest.mark.slow
 def test_csv_round_trip(full_1ms, tmp_path, dm, params):
     f = write_csv(full_1ms, tmp_path / "out" / "traj.csv")  # the folder is created
     rows = list(csv.reader(f.open()))
@@ -143,6 +147,7 @@ def test_csv_round_trip(full_1ms, tmp_path, dm, params):
         np.testing.assert_allclose(R, tool[0], atol=1e-12)
 
 
+@pytest.mark.slow
 def test_simulate_reports_its_progress(params):
     seen = []
     result = simulate(params, period=1e-3, progress=seen.append)

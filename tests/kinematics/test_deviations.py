@@ -303,6 +303,7 @@ def test_home_reads_the_mid_stroke_on_leg_1(perturbed):
     np.testing.assert_allclose(home_actuators(perturbed)[:5], readings(perturbed, th), atol=1e-12)
 
 
+@pytest.mark.slow
 def test_positional_workspace_matches_the_reference(perturbed):
     rng = np.random.default_rng(5)
     box = ws.positional_box(perturbed)

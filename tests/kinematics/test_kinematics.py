@@ -124,6 +124,7 @@ def test_home_configuration(params):
     np.testing.assert_allclose(res.central_joints, th, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_leg_lengths_and_joints_match_reference(params, samples):
     for th in samples[:200]:
         np.testing.assert_allclose(pk.leg_lengths(params, th), ref_lengths(params, th), atol=1e-14)
@@ -237,6 +238,7 @@ def test_initial_values_close_for_real_dpra(params, samples):
 # --- direct kinematics --------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_dk_recovers_random_central_joints(params, samples):
     assert len(samples) >= 1000
     for th in samples:

@@ -283,6 +283,7 @@ def test_library_errors_are_typed(dm):
         torques_along_trajectory(dm, np.array([0.0, 0.1, 0.2]), rows, speed=-1.0)
 
 
+@pytest.mark.slow
 def test_the_s_curve_makes_the_dynamic_torques_continuous(dm):
     """The trapezoid's torques jump at the ends of the ramps (the change between two
     instants keeps its size as they come closer); the s-curve's change halves with the

@@ -93,6 +93,7 @@ def test_bad_designs_and_settings():
 # --- metrics -------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_metrics_match_independent_computations():
     """Volumes by the workspace functions on Params built the CLI's way; cond(J) by
     Pinocchio's condition_numbers (paper_jacobian + SVD); the worst motor torque by
@@ -186,6 +187,7 @@ def test_failing_designs_are_rows():
         sw.design_points(load_params(overrides={"L13_min": 1.1}), FAST)
 
 
+@pytest.mark.slow
 def test_run_sweep_serial_order_skip_and_callback():
     designs = sw.design_grid([sw.VaryRange("cp", 0.0, 0.04, 3)])
     seen = []

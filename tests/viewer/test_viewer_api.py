@@ -200,6 +200,7 @@ def test_refused_moves_leave_the_state_and_the_scene_unchanged(dm):
     assert session.state is state and session.recorder.count == count
 
 
+@pytest.mark.slow
 def test_a_pose_beyond_a_passive_joint_limit_is_refused(params):
     tight = load(params.replace(theta12_limit=0.2))
     session = InteractiveSession(tight)

@@ -52,6 +52,7 @@ def test_section_mask_is_the_limits_mask(params):
     assert np.array_equal(sec.mask, ref.mask)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("point", "rpy"), [("o3", None), ("tool", (0.0, 0.0, 0.0))])
 def test_statistics(params, dm, point, rpy):
     step = 0.04

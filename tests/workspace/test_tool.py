@@ -48,6 +48,7 @@ def test_tool_masks_equal_the_scalar_inverse_kinematics(params, rng, rpy):
     assert np.array_equal(limits, ref[:, 1])
 
 
+@pytest.mark.slow
 def test_interference_free_mask_agrees_with_pinocchio_distances(params, dm, rng):
     rpy = (0.0, -0.3, 0.0)
     R = pin.rpy.rpyToMatrix(*rpy)
@@ -73,6 +74,7 @@ def _forward_o6(params, t1, t2, t3, R):
     return th, central_chain(params, th)["tool"][1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rpy", [(0.0, 0.0, 0.0), (0.0, -0.3, 0.0)])
 def test_volume_with_limits_equals_the_integral_over_central_joints(params, rpy):
     """Vol = integral of |det dO6/d(t1, t2, t3)| over the central joints within every

@@ -39,6 +39,7 @@ def _reference_inside(p, O3, theta123, limits=False):
 # --- generic voxel counting ------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_voxel_volume_of_a_leg_half_shell(params):
     """|O - B| in [Lmin, Lmax], z > 0: (2/3) pi (Lmax^3 - Lmin^3)."""
     B = params.base1_anchors[0]
@@ -72,6 +73,7 @@ def test_voxel_count_of_an_off_grid_ball_and_extents():
 # --- positional workspace -----------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_positional_mask_matches_the_reference_chain(params, rng):
     box = ws.positional_box(params)
     P = rng.uniform(box.lo, box.hi, size=(4000, 3))
@@ -97,6 +99,7 @@ def _inverse(params, O3, theta123):
     return res
 
 
+@pytest.mark.slow
 def test_inside_points_pass_the_inverse_kinematics_and_just_outside_fail(params, rng):
     box = ws.positional_box(params)
     P = rng.uniform(box.lo, box.hi, size=(20000, 3))
@@ -145,6 +148,7 @@ def test_volume_converges_and_limits_shrink_it(params):
     assert 0.9 < ref.height < 1.3 and 1.5 < ref.width < 2.2
 
 
+@pytest.mark.slow
 def test_section_area_and_boundary_curves(params):
     sec = ws.positional_section(params, 0.83, 0.004)
     coarse = ws.positional_section(params, 0.83, 0.008)
@@ -242,6 +246,7 @@ def test_bad_steps_are_input_errors(params, step):
 # --- joint limits and interference ----------------------------------------------------
 
 
+@pytest.mark.slow
 def test_interference_free_volumes_nest_and_see_collisions(params):
     full, lim, free = ws.positional_workspace(params, 0.05, interference=True)
     assert free.volume <= lim.volume < full.volume
@@ -293,6 +298,7 @@ def test_orientational_interference_and_limits_nest(params):
     assert fat.area < free.area  # a fat post hits Platform-2 when it tilts
 
 
+@pytest.mark.slow
 def test_stewart_legs_geometry_and_clearance(params, rng):
     layout = ws.StewartLayout()
     base, plat = ws.stewart_anchors(params, layout)
