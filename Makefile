@@ -6,6 +6,7 @@
 #   make dev    an editable install with the test tools, for working on the code
 #   make docs   regenerate docs/img and docs/measured.md (scripts/make_docs.py, minutes)
 PY ?= python3
+JOBS ?= 2
 VENV ?= .venv
 BIN := $(VENV)/bin
 RUN_STAMP := $(VENV)/.dpra-run
@@ -37,8 +38,12 @@ lint: $(TEST_STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
+# make test: the suite on $(JOBS) processes (pytest-xdist, each file on one worker so that
+# its module fixtures are built once), then the timing-sensitive tests (signals, killed
+# Dask processes: marked serial) alone; plain `pytest` runs everything in one process.
 test: lint
-	$(BIN)/pytest
+	$(BIN)/pytest -n $(JOBS) --dist loadfile -m "not serial"
+	$(BIN)/pytest -m serial
 
 quick: $(TEST_STAMP)
 	$(BIN)/pytest -m "not slow and not browser"

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -60,15 +61,27 @@ def cluster():
                 p.wait()
 
 
+def _module_marks(text: str) -> set[str]:
+    """The marks a module's ``pytestmark = ...`` statement (one mark or a list, on one line
+    or several) gives every test in it: ``{"slow", "browser", ...}``."""
+    found = re.search(r"^pytestmark = (\[.*?^\]|.*?$)", text, re.MULTILINE | re.DOTALL)
+    if not found:
+        return set()
+    return set(re.findall(r"pytest\.mark\.(\w+)\b(?!\()", found.group(1)))
+
+
 def pytest_ignore_collect(collection_path, config):
-    """A module marked slow as a whole (``pytestmark = pytest.mark.slow``) is not even
-    imported by a run that deselects the slow tests (``make quick``): importing the fuzz
-    suites builds their strategies and input pools, about 1.5 s of CPU."""
-    if "not slow" not in (config.getoption("markexpr") or ""):
+    """A module marked slow (or browser) as a whole (``pytestmark = pytest.mark.slow``) is
+    not even imported by a run that deselects those tests (``make quick``): importing the
+    fuzz suites builds their strategies and input pools, about 1.5 s of CPU, the browser
+    suite imports playwright."""
+    markexpr = config.getoption("markexpr") or ""
+    skipped = {mark for mark in ("slow", "browser") if f"not {mark}" in markexpr}
+    if not skipped:
         return None
     path = Path(collection_path)
     if path.suffix != ".py" or not path.name.startswith("test_"):
         return None
-    if "\npytestmark = pytest.mark.slow\n" in path.read_text(encoding="utf-8"):
+    if skipped & _module_marks(path.read_text(encoding="utf-8")):
         return True
     return None

@@ -24,6 +24,8 @@ from helpers import DASK, free_port, start_worker
 from dpra_pin.cli import main
 from dpra_pin.sweep.lock import table_lock
 
+pytestmark = pytest.mark.serial  # killed workers and schedulers, timeouts: run alone
+
 DPRA = Path(sys.executable).with_name("dpra")
 FAST = ["--step", "0.25", "--angle-step", "0.17", "--points", "5", "--no-interference"]
 SWEEP = ["sweep", "--vary", "cp=0.01:0.03:3", "--no-plots", *FAST]
