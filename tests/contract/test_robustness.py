@@ -6,7 +6,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import os
+import random
 import signal
 import subprocess
 import sys
@@ -524,7 +524,7 @@ def test_view_refuses_a_truncated_or_malformed_trajectory(cut, words, tmp_path, 
 @pytest.mark.parametrize(
     ("content", "words"),
     [
-        (os.urandom(64) + b"\xff", "UTF-8"),
+        (random.Random(25).randbytes(64) + b"\xff", "UTF-8"),  # the same on every xdist worker
         ("cp: 0.02".encode("utf-16"), "UTF-8"),
         (b"cp: 0.02\ncp: 0.03\n", "duplicate key"),
         (b"a: &x [1, 2]\nb: *x\n", "aliases"),
