@@ -2,7 +2,7 @@
 #   make run    generate the URDF and run the closed-loop checks
 #   make test   lint, format check and the whole test suite
 # and, once set up:
-#   make quick  the tests without the slow and the browser ones (about 30 s of CPU)
+#   make quick  the tests without the slow and the browser ones (26 s of CPU, 2026-12-25)
 #   make dev    an editable install with the test tools, for working on the code
 #   make docs   regenerate docs/img and docs/measured.md (scripts/make_docs.py, minutes)
 PY ?= python3

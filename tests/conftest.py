@@ -74,14 +74,18 @@ def pytest_ignore_collect(collection_path, config):
     """A module marked slow (or browser) as a whole (``pytestmark = pytest.mark.slow``) is
     not even imported by a run that deselects those tests (``make quick``): importing the
     fuzz suites builds their strategies and input pools, about 1.5 s of CPU, the browser
-    suite imports playwright."""
+    suite imports playwright. ``-m serial`` (make test's second run) imports only the
+    modules that hold serial tests."""
     markexpr = config.getoption("markexpr") or ""
     skipped = {mark for mark in ("slow", "browser") if f"not {mark}" in markexpr}
-    if not skipped:
+    if not skipped and markexpr != "serial":
         return None
     path = Path(collection_path)
     if path.suffix != ".py" or not path.name.startswith("test_"):
         return None
-    if skipped & _module_marks(path.read_text(encoding="utf-8")):
+    text = path.read_text(encoding="utf-8")
+    if markexpr == "serial":  # make test's second run: only the modules with serial tests
+        return "pytest.mark.serial" not in text or None
+    if skipped & _module_marks(text):
         return True
     return None
