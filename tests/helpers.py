@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import math
 import re
 import socket
 import subprocess
@@ -60,3 +61,18 @@ def start_worker(address: str, name: str) -> subprocess.Popen:
 def reject_constant(name: str):
     """``json.loads(..., parse_constant=reject_constant)``: NaN and Infinity are errors."""
     raise ValueError(f"non-finite JSON constant {name}")
+
+
+def wide_limits(params):
+    """The design with the joint limits opened to 89 deg (and room on the central axis):
+    the leg cylinders then hit the central guide and Base-1 at the rim of the workspace."""
+    a = math.radians(89.0)
+    return params.replace(
+        theta12_limit=a,
+        theta45_limit=a,
+        leg_u_limit=a,
+        sph13_cone_limit=a,
+        sph45_cone_limit=a,
+        theta3_min=0.66,
+        central_guide_length=0.6,
+    )

@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yourdfpy
+from helpers import wide_limits
 
 from dpra_pin.control.velocity_control import LinePath
 from dpra_pin.kinematics import inverse_kinematics, leg_joints, leg_joints_batch
@@ -207,20 +208,6 @@ def test_pinocchio_total_mass_is_the_parameter_sum(dm, params):
 # --- the fast verdicts: proven bounds, the same answers ---------------------------------
 
 
-def _wide(params):
-    """The joint limits opened to 89 deg: the leg cylinders hit the central guide."""
-    a = math.radians(89.0)
-    return params.replace(
-        theta12_limit=a,
-        theta45_limit=a,
-        leg_u_limit=a,
-        sph13_cone_limit=a,
-        sph45_cone_limit=a,
-        theta3_min=0.66,
-        central_guide_length=0.6,
-    )
-
-
 def _clusters(params, rng, centres: int, members: int, spread: float):
     """``centres`` random central-joint vectors beyond the limits (collisions included),
     each with ``members`` small perturbations: configurations (n, 21) and group labels."""
@@ -295,7 +282,7 @@ def test_fast_verdicts_agree_with_coal(dm, params, batch, rng, margin):
 def test_fast_verdicts_equal_the_exact_path_on_colliding_designs(params, rng):
     """h2 = 0 (every configuration collides) and the limits opened to 89 deg (the rim
     collides): grouped verdicts equal the exact path's (cutoff inf) one by one."""
-    for design in (params.replace(h2=0.0), _wide(params)):
+    for design in (params.replace(h2=0.0), wide_limits(params)):
         dm0 = load(design)
         bc = BatchCollision(dm0)
         th, groups = _clusters(design, rng, 40, 8, 0.03)

@@ -3,10 +3,9 @@ grouped collision verdicts (colliding designs included), the Stewart legs' bound
 clearance verdicts, the multi-layer chunks of the voxel count, and the sections that
 evaluate the masks only where the lengths allow."""
 
-import math
-
 import numpy as np
 import pytest
+from helpers import wide_limits
 
 from dpra_pin import workspace as ws
 from dpra_pin.model.collision import BatchCollision
@@ -14,19 +13,6 @@ from dpra_pin.model.robot import load
 from dpra_pin.workspace.dpra import compute_positional_masks
 from dpra_pin.workspace.grid import GROUP_VOXELS, cell_centres, cell_groups
 from dpra_pin.workspace.stewart import stewart_legs
-
-
-def _wide(params):
-    a = math.radians(89.0)
-    return params.replace(
-        theta12_limit=a,
-        theta45_limit=a,
-        leg_u_limit=a,
-        sph13_cone_limit=a,
-        sph45_cone_limit=a,
-        theta3_min=0.66,
-        central_guide_length=0.6,
-    )
 
 
 def _grid(params, step):
@@ -40,7 +26,7 @@ def _grid(params, step):
 def test_grouped_interference_masks_equal_the_exact_path(params, design):
     """At 5 cm, the interference-free mask with the grouped verdicts equals the one with
     every pair computed exactly (cutoff inf), voxel by voxel, on designs that collide."""
-    d = params.replace(h2=0.0) if design == "h2=0" else _wide(params)
+    d = params.replace(h2=0.0) if design == "h2=0" else wide_limits(params)
     bc = BatchCollision(load(d))
     P = _grid(d, 0.05)
     fast = compute_positional_masks(d, P, bc, GROUP_VOXELS * 0.05)
