@@ -30,11 +30,11 @@ __all__ = [
     "DEFAULT_TIMEOUT",
     "SCHEMES",
     "check_workers",
-    "count_workers",
     "dask_available",
     "dask_client",
     "quiet_dask",
     "require_distributed",
+    "worker_heartbeats",
 ]
 
 #: Seconds to wait for a scheduler (and for its first worker).
@@ -177,8 +177,11 @@ def _probe(address: str, timeout: float) -> None:
             ) from None
 
 
-def count_workers(client, timeout: float) -> int:
-    """How many workers the scheduler of ``client`` has, asked within ``timeout`` s.
+def worker_heartbeats(client, timeout: float) -> dict[str, float]:
+    """Each worker of the scheduler of ``client`` and the scheduler's time of its last
+    heartbeat (s, the scheduler's clock), asked within ``timeout`` s. A worker killed
+    without a goodbye (``kill -9``, a lost machine) can stay listed until the scheduler's
+    time-to-live runs out (minutes); its heartbeat time stops advancing at once.
 
     Raises:
         SchedulerError: The scheduler does not answer.
@@ -186,8 +189,10 @@ def count_workers(client, timeout: float) -> int:
     address = str(getattr(client.scheduler, "address", "?"))
     try:
         with quiet_dask():
-            return len(client.nthreads(callback_timeout=timeout))
-    except Exception as exc:  # a lost connection, a timeout, a closed client
+            info = client.sync(client.scheduler.identity, n_workers=-1, callback_timeout=timeout)
+        return {str(a): float(w.get("last_seen", math.nan)) for a, w in info["workers"].items()}
+    except Exception as exc:  # a lost connection, a timeout, a closed client, a reply of
+        # another shape
         raise SchedulerError(address, timeout, f"stopped answering ({_failure(exc)})") from None
 
 

@@ -25,11 +25,11 @@ from ..params import Params, load_params
 from .cluster import (
     DEFAULT_TIMEOUT,
     check_workers,
-    count_workers,
     dask_available,
     dask_client,
     quiet_dask,
     require_distributed,
+    worker_heartbeats,
 )
 from .designs import MAX_DESIGNS
 from .evaluation import (
@@ -108,6 +108,8 @@ def _lost(index: int, values: Mapping[str, float], exc: BaseException) -> Design
     )
 
 
+#: The states of a Dask future whose ``result()`` returns (or raises) at once.
+_SETTLED = ("finished", "error", "cancelled")
 #: Seconds between two looks for results while none arrives (and for workers, each
 #: second of such a wait).
 _POLL = 0.02
@@ -138,8 +140,11 @@ def _dask_results(client, designs, todo, base, settings, timeout) -> Iterator[De
                 time.sleep(_POLL)
                 watch.check(len(futures))
                 continue
-            watch.progress()
             for fut in batch:
+                if fut.status not in _SETTLED:  # its worker was lost and it was queued again:
+                    pending.add(fut)  # its result() would wait for a worker, unwatched
+                    continue
+                watch.progress()
                 i = futures.pop(fut)
                 try:
                     result = fut.result()
@@ -148,15 +153,24 @@ def _dask_results(client, designs, todo, base, settings, timeout) -> Iterator[De
                     result = _lost(i, designs[i], exc)
                 fut.release()
                 yield result
+            time.sleep(_POLL)
+            watch.check(len(futures))
     finally:
         with quiet_dask():
             for fut in futures:
                 fut.cancel()
 
 
+#: A worker whose heartbeat has not advanced for this long (s, at least) counts as gone
+#: (Dask's workers beat every 0.5 s on small clusters, every few seconds on large ones).
+HEARTBEAT_GRACE = 5.0
+
+
 class _WorkerWatch:
-    """Bounds the wait for results: a scheduler with no worker for ``timeout`` seconds,
-    or one that no longer answers, ends the sweep with a :class:`SchedulerError`."""
+    """Bounds the wait for results: a scheduler with no live worker for ``timeout``
+    seconds, or one that no longer answers, ends the sweep with a
+    :class:`SchedulerError`. A worker is live while its heartbeat, as the scheduler
+    records it, advances (it may stay listed for minutes after a ``kill -9``)."""
 
     def __init__(self, client, timeout: float, total: int) -> None:
         self.client = client
@@ -164,6 +178,17 @@ class _WorkerWatch:
         self.total = total
         self.last_look = time.monotonic()
         self.idle_since: float | None = None
+        self.beats: dict[str, tuple[float, float]] = {}  # worker -> (last_seen, when seen)
+
+    def _live(self, now: float) -> int:
+        """How many workers beat within ``max(timeout, HEARTBEAT_GRACE)`` s."""
+        beats = worker_heartbeats(self.client, self.timeout)
+        for worker, seen in beats.items():
+            old = self.beats.get(worker)
+            if old is None or old[0] != seen:
+                self.beats[worker] = (seen, now)
+        grace = max(self.timeout, HEARTBEAT_GRACE)
+        return sum(1 for w in beats if now - self.beats[w][1] < grace)
 
     def progress(self) -> None:
         self.idle_since = None
@@ -187,7 +212,7 @@ class _WorkerWatch:
         self.last_look = now
         address = str(getattr(self.client.scheduler, "address", "?"))
         try:
-            n = count_workers(self.client, self.timeout)
+            n = self._live(now)
         except SchedulerError as exc:
             raise SchedulerError(
                 address,

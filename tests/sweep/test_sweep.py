@@ -334,3 +334,60 @@ def test_progress_bar_counts_failures(capsys):
     sw.run_sweep(designs, settings=FAST, workers=0, progress=True)
     err = capsys.readouterr().err
     assert "2/2" in err and "failed 1" in err
+
+
+class _Scheduler:
+    """A scheduler's rpc stand-in: ``identity`` lists workers and their heartbeat times."""
+
+    address = "tcp://fake:8786"
+
+    def __init__(self, beats):
+        self.beats = beats  # callable: look number -> {worker: last_seen}
+        self.looks = 0
+
+    def identity(self, n_workers=-1):
+        self.looks += 1
+        return {"workers": {w: {"last_seen": t} for w, t in self.beats(self.looks).items()}}
+
+
+class _Client:
+    status = "running"
+
+    def __init__(self, beats):
+        self.scheduler = _Scheduler(beats)
+
+    def sync(self, func, *args, callback_timeout=None, **kwargs):
+        return func(*args, **kwargs)
+
+
+def _watch_for(beats, seconds, monkeypatch):
+    """Run the sweep's worker watch on a fake clock for ``seconds``: the error it raises
+    (``None`` if none), and the fake time it took."""
+    from dpra_pin.errors import SchedulerError
+    from dpra_pin.sweep import run as sweep_run
+
+    clock = [0.0]
+    monkeypatch.setattr(sweep_run.time, "monotonic", lambda: clock[0])
+    watch = sweep_run._WorkerWatch(_Client(beats), 3.0, 10)
+    while clock[0] < seconds:
+        clock[0] += 0.5
+        try:
+            watch.check(7)
+        except SchedulerError as exc:
+            return exc, clock[0]
+    return None, clock[0]
+
+
+def test_a_worker_whose_heartbeat_stops_counts_as_gone(monkeypatch):
+    """A worker killed with kill -9 stays listed by the scheduler (until its time-to-live,
+    minutes) but its heartbeat stops: the sweep ends within the grace and --timeout."""
+    from dpra_pin.sweep.run import HEARTBEAT_GRACE
+
+    exc, t = _watch_for(lambda look: {"w1": 100.0, "w2": 100.0}, 60.0, monkeypatch)
+    assert exc is not None and "every worker left mid-sweep" in exc.reason
+    assert HEARTBEAT_GRACE + 3.0 <= t <= HEARTBEAT_GRACE + 3.0 + 2.0
+
+
+def test_workers_that_beat_keep_the_sweep_waiting(monkeypatch):
+    exc, _ = _watch_for(lambda look: {"w1": 100.0 + look, "w2": 50.0}, 60.0, monkeypatch)
+    assert exc is None  # w1 beats: a slow design is waited for
