@@ -135,12 +135,7 @@ def _dask_results(client, designs, todo, base, settings, timeout) -> Iterator[De
     try:
         watch = _WorkerWatch(client, timeout, len(futures))
         while not pending.is_empty():
-            batch = pending.next_batch(block=False)
-            if not batch:
-                time.sleep(_POLL)
-                watch.check(len(futures))
-                continue
-            for fut in batch:
+            for fut in pending.next_batch(block=False):
                 if fut.status not in _SETTLED:  # its worker was lost and it was queued again:
                     pending.add(fut)  # its result() would wait for a worker, unwatched
                     continue
