@@ -97,23 +97,32 @@ def solve_mechanism(
     ftol: float,
     max_iter: int,
     warm: Sequence[float] | None = None,
+    stop: ScalarStop | None = None,
 ) -> tuple:
     """Steps 1-3 for one mechanism: ``(x, iterations, max|F|, path)``.
 
     ``L`` are its true leg lengths (m: the readings plus the offsets) and ``Lsq`` their
     squares. ``warm``: a previous
     solution to start from (the Jacobian is then evaluated there); if that fails, or
-    ends outside :meth:`Mechanism.valid`, the cold start follows.
+    ends outside :meth:`Mechanism.valid`, the cold start follows. ``stop``: a
+    :class:`~.newton.ScalarStop` of ``(tol, ftol, max_iter)`` to use (and reset), so that
+    the two mechanisms of one solve share one (its construction costs a few percent of a
+    warm solve); by default a new one.
 
     Raises:
         NoAssemblyError: Even the line-search fallback did not converge.
     """
+    if stop is None:
+        stop = ScalarStop(tol, ftol, max_iter)
+    else:
+        stop.x = None
     if warm is not None:
-        stop = mech.iterate(SCALAR, k, warm, Lsq, newton, ScalarStop(tol, ftol, max_iter))
+        mech.iterate(SCALAR, k, warm, Lsq, newton, stop)
         if stop.x is not None and mech.valid(stop.x):
             return stop.x, stop.iterations, stop.residual, _WARM[newton]
+        stop.x = None
     x0 = mech.initial(SCALAR, k, *L)
-    stop = mech.iterate(SCALAR, k, x0, Lsq, newton, ScalarStop(tol, ftol, max_iter))
+    mech.iterate(SCALAR, k, x0, Lsq, newton, stop)
     if stop.x is not None:
         return stop.x, stop.iterations, stop.residual, _COLD[newton]
     x, it, fm = line_search(
@@ -350,11 +359,12 @@ def direct_kinematics(
         w1, w2 = x[0:3], x[3:5]
     o1, o2, o3, o4, o5 = k.offsets  # the true lengths: readings plus offsets
     L1, L2, L3, L4, L5 = a0 + o1, a1 + o2, a2 + o3, a3 + o4, a4 + o5
+    stop = ScalarStop(tol, ftol, max_iter)  # one for both mechanisms
     x1, it1, r1, m1 = solve_mechanism(
-        FIRST, k, (L1, L2, L3), (L1 * L1, L2 * L2, L3 * L3), newton, tol, ftol, max_iter, w1
+        FIRST, k, (L1, L2, L3), (L1 * L1, L2 * L2, L3 * L3), newton, tol, ftol, max_iter, w1, stop
     )
     x2, it2, r2, m2 = solve_mechanism(
-        SECOND, k, (L4, L5), (L4 * L4, L5 * L5), newton, tol, ftol, max_iter, w2
+        SECOND, k, (L4, L5), (L4 * L4, L5 * L5), newton, tol, ftol, max_iter, w2, stop
     )
     t = [x1[0], x1[1], x1[2], x2[0], x2[1], t6]
     return DirectKinematicsResult._lazy(t, av, (it1, it2), r1 if r1 > r2 else r2, (m1, m2), params)
