@@ -451,3 +451,19 @@ def test_check_jacobians_reports_small_errors(dm):
 # ------------------------------------------------------------------------------------
 # CLI
 # ------------------------------------------------------------------------------------
+
+
+def test_condition_1_is_the_product_of_numpys_1_norms(rng):
+    """condition_1 from columns and inverse rows equals numpy's 1-norms (a second method),
+    for 6x6 and padded smaller matrices, and is inf for non-finite entries."""
+    from dpra_pin.jacobians.common import condition_1
+
+    for n in (6, 6, 6, 3, 2):
+        M = rng.normal(size=(n, n))
+        inv = np.linalg.inv(M)
+        expected = np.linalg.norm(M, 1) * np.linalg.norm(inv, 1)
+        got = condition_1(M.T.tolist(), inv.tolist())
+        assert got == pytest.approx(expected, rel=1e-14)
+    M = np.eye(6)
+    M[2, 3] = np.inf
+    assert condition_1(M.T.tolist(), np.eye(6).tolist()) == math.inf

@@ -325,6 +325,14 @@ def test_dk_warm_start_falls_back_to_the_cold_start(params, samples):
     mixed = np.r_[th[:3], 3.0, 3.0]
     res = pk.direct_kinematics(params, a, initial=mixed)
     assert res.methods == ("constant-jacobian (warm)", "constant-jacobian")
+    # the cold mechanism is the cold solve's, to the last bit (nothing of the failed warm
+    # iteration is left over in the stop record the two share)
+    assert res.iterations[1] == cold.iterations[1]
+    assert res.central_joints[3:5].tolist() == cold.central_joints[3:5].tolist()
+    first_cold = pk.direct_kinematics(params, a, initial=np.r_[1.5, -1.5, 5.0, th[3:5]])
+    assert first_cold.methods == ("constant-jacobian", "constant-jacobian (warm)")
+    assert first_cold.iterations[0] == cold.iterations[0]
+    assert first_cold.central_joints[:3].tolist() == cold.central_joints[:3].tolist()
     assert res.method == "constant-jacobian"
     np.testing.assert_allclose(res.central_joints, th, atol=1e-10)
     assert pk.direct_kinematics(params, a, initial=th).iterations == (1, 1)  # exact already
