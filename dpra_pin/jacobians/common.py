@@ -28,8 +28,6 @@ __all__ = [
 
 _SWAP = np.r_[3:6, 0:3]
 _isfinite = math.isfinite
-#: ``abs`` for each of (up to) six rows, the first argument of ``map(map, _ABS, rows)``.
-_ABS = (abs,) * 6
 
 
 def to_motor_order(x: np.ndarray) -> np.ndarray:
@@ -59,16 +57,15 @@ def condition_1(columns, inverse_rows) -> float:
         pad = (0.0,) * (6 - len(columns))
         columns = [(*c, *pad) for c in columns]
         inverse_rows = [(*r, *pad) for r in inverse_rows] + [(0.0,) * 6] * len(pad)
-    # the absolute values by map (in C: a call of abs per entry would cost most of the
-    # time), summed left to right as written
     norm = 0.0
-    for a, b, c, d, e, f in map(map, _ABS, columns):
-        s = a + b + c + d + e + f
+    for a, b, c, d, e, f in columns:
+        s = abs(a) + abs(b) + abs(c) + abs(d) + abs(e) + abs(f)
         if s > norm:
             norm = s
+    r0, r1, r2, r3, r4, r5 = inverse_rows
     norm_inv = 0.0
-    for a, b, c, d, e, f in zip(*map(map, _ABS, inverse_rows), strict=True):
-        s = a + b + c + d + e + f
+    for j in range(6):
+        s = abs(r0[j]) + abs(r1[j]) + abs(r2[j]) + abs(r3[j]) + abs(r4[j]) + abs(r5[j])
         if s > norm_inv:
             norm_inv = s
     c = norm * norm_inv
