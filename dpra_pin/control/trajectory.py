@@ -19,7 +19,15 @@ import numpy as np
 from ..errors import InputError, InputTypeError, OutOfStrokeError
 from ..files import atomic_write, read_input_file
 from ..params import ACTUATOR_NAMES, Params
-from ..validation import check_actuators, check_params, is_float_text, real_array
+from ..validation import (
+    MAX_TIME,
+    MIN_TIME_STEP,
+    check_actuators,
+    check_params,
+    check_times,
+    is_float_text,
+    real_array,
+)
 
 __all__ = [
     "MAX_CSV_BYTES",
@@ -32,36 +40,6 @@ __all__ = [
 
 #: Largest trajectory file read (bytes): about 500 000 rows of full-precision floats.
 MAX_CSV_BYTES = 64 << 20
-#: Largest magnitude of a time in a trajectory (s): 11.6 days; beyond it rates and
-#: their finite differences overflow or lose every digit.
-MAX_TIME = 1e6
-#: Smallest step between two times of a trajectory (s): rates up to 1e9 times a
-#: displacement stay finite (the simulation's periods are above 1e-6 s).
-MIN_TIME_STEP = 1e-9
-
-
-def check_times(t: np.ndarray, what: str = "times") -> np.ndarray:
-    """The times of a trajectory (N,): finite, within ``+-MAX_TIME`` s, increasing by at
-    least ``MIN_TIME_STEP`` s from row to row.
-
-    Raises:
-        InputError: Anything else (the first bad row is named).
-    """
-    if not np.all(np.abs(t) <= MAX_TIME):
-        row = int(np.flatnonzero(~(np.abs(t) <= MAX_TIME))[0])
-        raise InputError(
-            what, float(t[row]), f"times[{row}]: each time must be finite, within +-{MAX_TIME:g} s"
-        )
-    steps = np.diff(t)
-    if not np.all(steps >= MIN_TIME_STEP):
-        row = int(np.flatnonzero(~(steps >= MIN_TIME_STEP))[0]) + 1
-        raise InputError(
-            what,
-            float(t[row]),
-            f"times[{row}]: the times must increase strictly, by at least "
-            f"{MIN_TIME_STEP:g} s a row",
-        )
-    return t
 
 
 def write_trajectory_csv(

@@ -174,6 +174,16 @@ class LinePath:
         s = self.arc_length(t)
         return np.asarray(self.start) + np.multiply.outer(s, self.direction)
 
+    def sample(self, points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The motion at ``points`` instants evenly spaced over :attr:`duration`:
+        ``(times (n,), O6 (n, 3), twists (n, 6), classical accelerations (n, 6))`` in s,
+        m, m/s, m/s^2 (``R`` is held: the angular halves are zero)."""
+        times = np.linspace(0.0, self.duration, points)
+        s, v, a, _ = self.state(times)
+        d, zero = self.direction, np.zeros((points, 3))
+        twists, accelerations = (np.hstack((np.outer(x, d), zero)) for x in (v, a))
+        return times, np.asarray(self.start) + np.multiply.outer(s, d), twists, accelerations
+
     def speed_at(self, t: np.ndarray | float) -> np.ndarray:
         """Desired speed along the path at ``t`` (m/s)."""
         return self.state(t)[1]

@@ -55,7 +55,6 @@ def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    directory = check_output_dir(directory, "plots folder")
     t = profile.times
     rated = profile.rated_motor_torques
     legs = np.concatenate(
@@ -136,6 +135,7 @@ def plot_torques(profile: TorqueProfile, directory: str | Path) -> list[Path]:
     buffer = io.BytesIO()
     fig.savefig(buffer, dpi=110, format="png")
     plt.close(fig)
+    directory = check_output_dir(directory, "plots folder")
     tag = (
         ""
         if profile.path is None or profile.path.profile == "trapezoid"

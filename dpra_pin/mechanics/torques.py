@@ -29,9 +29,14 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..control.trajectory import check_times
 from ..control.velocity_control import MAX_SPEED, MIN_SPEED, LinePath, WorkspaceExitError
-from ..errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
+from ..errors import (
+    DpraError,
+    DriveSpeedError,
+    InputError,
+    OutOfStrokeError,
+    UnreachablePoseError,
+)
 from ..kinematics.limits import limit_report
 from ..model.robot import DpraModel
 from ..paper import LOAD_CASE, MAX_MOTOR_TORQUE
@@ -43,6 +48,7 @@ from ..validation import (
     check_int,
     check_payload,
     check_real,
+    check_times,
     check_type,
     clip_strokes_array,
     collect_condition_warnings,
@@ -59,7 +65,9 @@ __all__ = [
     "MAX_POINTS",
     "MIN_POINTS",
     "TorqueProfile",
+    "check_trajectory",
     "compute_torques_along_path",
+    "compute_torques_along_samples",
     "compute_torques_along_trajectory",
     "torques_along_path",
     "torques_along_trajectory",
@@ -151,16 +159,20 @@ class TorqueProfile:
         }
 
 
-def _check_limits_at(dm: DpraModel, q: np.ndarray, t: float, position: np.ndarray) -> None:
-    """Refuse a point beyond a passive joint limit (the strokes are checked by the IK)."""
-    report = limit_report(dm.params, q[dm.central_idx], q[dm.leg_idx])
-    if not report.within_limits:
-        names = ", ".join(report.violations)
-        where = ", ".join(f"{x:.4f}" for x in position)
-        raise UnreachablePoseError(
-            f"the path leaves the workspace at t = {t:.4f} s, tool at ({where}) m: "
-            f"beyond the limit of {names}"
-        )
+def _check_limits(
+    dm: DpraModel, times: np.ndarray, states: list[ClosedLoopState], positions: np.ndarray
+) -> None:
+    """Refuse the first state beyond a passive joint limit (the strokes are checked by
+    the IK), ``positions`` (n, 3) the tool's there (m)."""
+    for t, st, position in zip(times, states, positions, strict=False):
+        report = limit_report(dm.params, st.q[dm.central_idx], st.q[dm.leg_idx])
+        if not report.within_limits:
+            names = ", ".join(report.violations)
+            where = ", ".join(f"{x:.4f}" for x in position)
+            raise UnreachablePoseError(
+                f"the path leaves the workspace at t = {t:.4f} s, tool at ({where}) m: "
+                f"beyond the limit of {names}"
+            )
 
 
 def _check_speeds(dm: DpraModel, times: np.ndarray, rates: np.ndarray, speed: float) -> None:
@@ -231,30 +243,47 @@ def compute_torques_along_path(
         WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
         DriveSpeedError: An actuator would be faster than its drive allows.
     """
+    return compute_torques_along_samples(dm, path, path.sample(points), wrench, payload)
+
+
+def compute_torques_along_samples(
+    dm: DpraModel,
+    path: LinePath,
+    samples: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    wrench: np.ndarray,
+    payload: float,
+) -> TorqueProfile:
+    """:func:`compute_torques_along_path` of the path sampled already
+    (:meth:`~dpra_pin.control.velocity_control.LinePath.sample`).
+
+    Raises:
+        WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
+        DriveSpeedError: An actuator would be faster than its drive allows.
+    """
+    times, positions, twists, accelerations = samples
     dyn = build_dynamics(dm, payload, True, DEFAULT_BAUMGARTE)
     ws = dyn.create_workspace()
-    times = np.linspace(0.0, path.duration, points)
-    _, speeds, accelerations, _ = path.state(times)
-    direction = path.direction
     rot = np.array(path.rotation)
-    zero = np.zeros(3)
-    states = []
-    for t, s, acc in zip(times, speeds, accelerations, strict=True):
-        pose = pin.SE3(rot, path.position(t))
-        twist = np.concatenate((s * direction, zero))
+    states, failure = [], None
+    for t, x, twist, acc in zip(times, positions, twists, accelerations, strict=True):
         try:
-            st = compute_tool_state(dyn, ws, pose, twist, np.concatenate((acc * direction, zero)))
+            states.append(compute_tool_state(dyn, ws, pin.SE3(rot, x), twist, acc))
         except OutOfStrokeError as exc:
-            raise WorkspaceExitError(exc.violations, float(t), pose.translation) from None
+            failure = WorkspaceExitError(exc.violations, float(t), x)
         except UnreachablePoseError as exc:
-            where = ", ".join(f"{x:.4f}" for x in pose.translation)
-            raise UnreachablePoseError(
+            where = ", ".join(f"{v:.4f}" for v in x)
+            failure = UnreachablePoseError(
                 f"the path leaves the workspace at t = {t:.4f} s, tool at ({where}) m: "
                 f"{exc.reason}",
                 exc.value,
-            ) from None
-        _check_limits_at(dm, st.q, float(t), pose.translation)
-        states.append(st)
+            )
+        except DpraError as exc:
+            failure = exc
+        if failure is not None:
+            break
+    _check_limits(dm, times, states, positions)  # a limit left before the IK fails
+    if failure is not None:
+        raise failure
     rates = np.array([st.da for st in states])
     _check_speeds(dm, times, rates, path.speed)
     with collect_condition_warnings("along the path"):
@@ -298,6 +327,21 @@ def torques_along_trajectory(
         DriveSpeedError: An actuator would be faster than its drive allows.
     """
     check_type(dm, DpraModel, "dm")
+    t, A, n, speed = check_trajectory(dm.params, times, actuators, points, speed)
+    wrench, mp = as_wrench(force, moment), check_payload(payload)
+    return compute_torques_along_trajectory(dm, t, A, n, speed, wrench, mp, str(source))
+
+
+def check_trajectory(
+    params: Params, times: object, actuators: object, points: int, speed: float | None
+) -> tuple[np.ndarray, np.ndarray, int, float | None]:
+    """The arguments of :func:`torques_along_trajectory`, checked: ``(times, actuators
+    clipped onto the strokes, points, speed)``.
+
+    Raises:
+        InputError: Time not increasing, too few rows, a bad number of points or speed.
+        OutOfStrokeError: A row outside the strokes.
+    """
     t = real_array(times, "times", "an (N,) array of times (s)")
     A = real_array(actuators, "actuators", "an (N, 6) array of actuator values")
     if t.ndim != 1 or A.shape != (t.size, 6):
@@ -311,13 +355,11 @@ def torques_along_trajectory(
     if speed is not None:
         speed = check_real(speed, "speed", MIN_SPEED, MAX_SPEED, unit="m/s")
     A = as_matrix(A, 6, "actuators")
-    p = dm.params
-    A, within = clip_strokes_array(p.stroke_low, p.stroke_high, A)
+    clipped, within = clip_strokes_array(params.stroke_low, params.stroke_high, A)
     if not within.all():
-        row = actuators[int(np.flatnonzero(~within)[0])]
-        raise OutOfStrokeError(stroke_violations(p.stroke_low, p.stroke_high, row))
-    wrench, mp = as_wrench(force, moment), check_payload(payload)
-    return compute_torques_along_trajectory(dm, t, A, n, speed, wrench, mp, str(source))
+        row = A[int(np.flatnonzero(~within)[0])]
+        raise OutOfStrokeError(stroke_violations(params.stroke_low, params.stroke_high, row))
+    return t, clipped, n, speed
 
 
 def compute_torques_along_trajectory(
@@ -343,11 +385,16 @@ def compute_torques_along_trajectory(
     rows = np.unique(np.linspace(0, t.size - 1, points).round().astype(int))
     dyn = build_dynamics(dm, payload, True, DEFAULT_BAUMGARTE)
     ws = dyn.create_workspace()
-    states = []
+    states, failure = [], None
     for k in rows:
-        st = compute_closed_loop_state(dyn, ws, A[k], dA[k], ddA[k])
-        _check_limits_at(dm, st.q, float(t[k]), st.tool_pose.translation)
-        states.append(st)
+        try:
+            states.append(compute_closed_loop_state(dyn, ws, A[k], dA[k], ddA[k]))
+        except DpraError as exc:
+            failure = exc
+            break
+    _check_limits(dm, t[rows], states, [st.tool_pose.translation for st in states])
+    if failure is not None:
+        raise failure
     peak = max(float(np.linalg.norm(st.tool_twist[:3])) for st in states)
     scale = 1.0
     if speed is not None:

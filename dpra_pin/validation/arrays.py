@@ -1,5 +1,6 @@
 """Checks of arrays: real numbers only (a complex array is refused, never cast), shapes,
-finite values, bounded vectors, the tool wrench, joint vectors, poses and rotations."""
+finite values, bounded vectors, the tool wrench, joint vectors, poses, rotations and the
+times of a trajectory."""
 
 from __future__ import annotations
 
@@ -9,7 +10,14 @@ import warnings
 import numpy as np
 
 from ..errors import InputError, InputTypeError
-from .bounds import MAX_ANGLE, MAX_FORCE, MAX_MOMENT, ROTATION_TOLERANCE
+from .bounds import (
+    MAX_ANGLE,
+    MAX_FORCE,
+    MAX_MOMENT,
+    MAX_TIME,
+    MIN_TIME_STEP,
+    ROTATION_TOLERANCE,
+)
 from .scalars import is_real_scalar
 
 __all__ = [
@@ -21,6 +29,7 @@ __all__ = [
     "as_theta",
     "as_vector",
     "as_wrench",
+    "check_times",
     "legs_list",
     "real_array",
     "theta_list",
@@ -237,3 +246,27 @@ def as_rotations(rotations: object, n: int) -> np.ndarray:
                 f"{row} is not (max |R^T R - I| = {err[row]:.3g})",
             )
     return R
+
+
+def check_times(t: np.ndarray, what: str = "times") -> np.ndarray:
+    """The times of a trajectory (N,): finite, within ``+-MAX_TIME`` s, increasing by at
+    least ``MIN_TIME_STEP`` s from row to row.
+
+    Raises:
+        InputError: Anything else (the first bad row is named).
+    """
+    if not np.all(np.abs(t) <= MAX_TIME):
+        row = int(np.flatnonzero(~(np.abs(t) <= MAX_TIME))[0])
+        raise InputError(
+            what, float(t[row]), f"times[{row}]: each time must be finite, within +-{MAX_TIME:g} s"
+        )
+    steps = np.diff(t)
+    if not np.all(steps >= MIN_TIME_STEP):
+        row = int(np.flatnonzero(~(steps >= MIN_TIME_STEP))[0]) + 1
+        raise InputError(
+            what,
+            float(t[row]),
+            f"times[{row}]: the times must increase strictly, by at least "
+            f"{MIN_TIME_STEP:g} s a row",
+        )
+    return t

@@ -11,6 +11,8 @@ __all__ = [
     "MAX_MOMENT",
     "MAX_PAYLOAD",
     "MAX_SEED",
+    "MAX_TIME",
+    "MIN_TIME_STEP",
     "ROTATION_TOLERANCE",
     "WARN_CONDITION",
 ]
@@ -42,3 +44,9 @@ MAX_MOMENT = 1e7
 MAX_PAYLOAD = 1e4
 #: Largest deviation from orthonormality (``max |R^T R - I|``) of a pose's rotation.
 ROTATION_TOLERANCE = 1e-9
+#: Largest magnitude of a time in a trajectory (s): 11.6 days; beyond it rates and
+#: their finite differences overflow or lose every digit.
+MAX_TIME = 1e6
+#: Smallest step between two times of a trajectory (s): rates up to 1e9 times a
+#: displacement stay finite (the simulation's periods are above 1e-6 s).
+MIN_TIME_STEP = 1e-9

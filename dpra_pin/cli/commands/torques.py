@@ -7,19 +7,9 @@ import argparse
 import json
 import sys
 
-import numpy as np
-
-from ...control.trajectory import read_actuator_csv
 from ...errors import InputError
-from ...files import check_output_dir
-from ...mechanics.torques import (
-    DEFAULT_POINTS,
-    MAX_POINTS,
-    MIN_POINTS,
-    compute_torques_along_path,
-    torques_along_trajectory,
-)
-from ...model.robot import load
+from ...mechanics.torque_request import TorqueRequest, compute_torques, read_torque_request
+from ...mechanics.torques import DEFAULT_POINTS, MAX_POINTS, MIN_POINTS
 from ...paper import LOAD_CASE
 from ...params import ACTUATOR_NAMES
 from ..options import (
@@ -30,7 +20,6 @@ from ..options import (
     add_params_options,
     add_path_options,
     add_plots_option,
-    params_from_args,
     path_from_args,
     path_options_given,
 )
@@ -69,35 +58,31 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_params_options(parser)
 
 
+def _request(args: argparse.Namespace) -> TorqueRequest:
+    """The request of the command line: the options read once, the files through
+    :func:`read_torque_request` (every number already checked by the parser)."""
+    given = path_options_given(args) if args.csv else []
+    if given:
+        raise InputError("--csv", args.csv, f"takes no {', '.join(given)}: the CSV is the path")
+    path = None if args.csv else path_from_args(args)
+    return read_torque_request(
+        args.params,
+        args.overrides,
+        points=args.points,
+        force=args.force,
+        moment=args.moment,
+        payload=args.payload,
+        path=path,
+        csv=args.csv,
+        speed=args.speed if args.csv else None,
+        plots=args.plots,
+    )
+
+
 def run(args: argparse.Namespace) -> int:
     """Compute the profile, print the maxima, write the plot on request."""
-    if args.plots:
-        check_output_dir(args.plots, "--plots")
-    params = params_from_args(args)
-    dm = load(params)
-    if args.csv:
-        given = path_options_given(args)
-        if given:
-            raise InputError("--csv", args.csv, f"takes no {', '.join(given)}: the CSV is the path")
-        t, A = read_actuator_csv(args.csv, params)
-        if t is None:
-            raise InputError(f"CSV {args.csv}", args.csv, "needs a time column t (s)")
-        profile = torques_along_trajectory(
-            dm,
-            t,
-            A,
-            points=args.points,
-            speed=args.speed,
-            source=args.csv,
-            force=args.force,
-            moment=args.moment,
-            payload=args.payload,
-        )
-    else:  # every value checked by the parser: the trusting path
-        wrench = np.array([*args.force, *args.moment])
-        profile = compute_torques_along_path(
-            dm, path_from_args(args), args.points, wrench, args.payload
-        )
+    request = _request(args)
+    profile = compute_torques(request)
     out = profile.summary()
     written = []
     if args.plots:
