@@ -17,6 +17,7 @@ from .common import condition_1
 
 __all__ = [
     "JACOBIAN_KINDS",
+    "compute_velocity_conditions",
     "compute_velocity_jacobian",
     "jacobian_rows",
     "velocity_jacobian",
@@ -97,6 +98,25 @@ def compute_velocity_jacobian(
         raise SingularityError("J_c", math.inf, check_threshold(threshold)) from None
     require_conditioned("J_c", condition_1(cols, X), threshold)
     return np.fromiter(J, float, 36).reshape(6, 6)
+
+
+def compute_velocity_conditions(k: KinematicConstants, theta: np.ndarray) -> np.ndarray:
+    """The 2-norm condition number of ``J`` (Eq. 28) at each row of ``theta`` (N, 6),
+    checked central joints: ``inf`` where ``J_c`` is singular or ``J`` not finite.
+
+    Returns:
+        (N,) condition numbers (the design sweep's ``jacobian_cond_*``).
+    """
+    conds = []
+    for t in theta.tolist():
+        try:
+            J = compute_velocity_jacobian(k, t, threshold=math.inf)
+        except SingularityError:
+            conds.append(math.inf)
+            continue
+        c = float(np.linalg.cond(J)) if np.all(np.isfinite(J)) else math.inf
+        conds.append(c if math.isfinite(c) else math.inf)
+    return np.array(conds)
 
 
 def velocity_jacobian_terms(xp, k: KinematicConstants, t: list, full: bool = True) -> tuple:

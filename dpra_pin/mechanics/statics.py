@@ -38,11 +38,13 @@ balance ``tau_a . da + w . (J_closed da) = 0`` for every ``da`` is this same ide
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
+from ..errors import SingularityError
 from ..jacobians.closed_chain import compute_closed_loop_jacobians
 from ..kinematics import inverse_kinematics, leg_joints
 from ..model.loops import actuator_loads
@@ -73,6 +75,7 @@ __all__ = [
     "LoadCaseResult",
     "StaticsResult",
     "compute_static_forces",
+    "compute_worst_leg_motor_torques",
     "load_case_along_path",
     "static_forces",
     "worst_case_loads",
@@ -234,6 +237,36 @@ def worst_case_loads(result: StaticsResult, force: float, moment: float) -> np.n
         + force * np.linalg.norm(Jc[:3], axis=0)
         + moment * np.linalg.norm(Jc[3:], axis=0)
     )
+
+
+def compute_worst_leg_motor_torques(
+    dm: DpraModel,
+    data: pin.Data,
+    cdatas: list,
+    qs: np.ndarray,
+    force: float,
+    moment: float,
+    payload: float,
+) -> np.ndarray:
+    """The largest ball-screw motor torque of legs 1-5 (N m) at each closed
+    configuration of ``qs`` (N, nv), with the robot's weight, ``payload`` (kg) at O6 and a
+    tool force and moment of magnitudes ``force``, ``moment`` (N, N m) in their worst
+    directions (:func:`worst_case_loads`); ``inf`` at a singular configuration.
+
+    Returns:
+        (N,) N m (the design sweep's ``motor_torque_*``).
+    """
+    at_rest = np.zeros(6)
+    torques = []
+    for q in qs:
+        try:
+            s = compute_static_forces(dm, data, cdatas, q, at_rest, payload)
+        except SingularityError:
+            torques.append(math.inf)
+            continue
+        loads = worst_case_loads(s, force, moment)
+        torques.append(float(np.max(motor_torques(dm.params, loads)[:5])))
+    return np.array(torques)
 
 
 # ------------------------------------------------------------------------------------

@@ -58,12 +58,11 @@ from importlib.metadata import version
 
 import numpy as np
 
-from ..errors import DpraError, SingularityError
-from ..jacobians.velocity import compute_velocity_jacobian
+from ..errors import DpraError
+from ..jacobians.velocity import compute_velocity_conditions
 from ..kinematics import leg_joints_batch
 from ..kinematics.geometry import constants
-from ..mechanics.drives import motor_torques
-from ..mechanics.statics import compute_static_forces, worst_case_loads
+from ..mechanics.statics import compute_worst_leg_motor_torques
 from ..model.collision import BatchCollision
 from ..model.robot import load
 from ..paper import LOAD_CASE
@@ -236,11 +235,9 @@ def nan_metrics() -> dict[str, float]:
     return dict.fromkeys(_METRIC_KEYS, math.nan)
 
 
-def _cond(J: np.ndarray) -> float:
-    if not np.all(np.isfinite(J)):
-        return math.inf
-    c = float(np.linalg.cond(J))
-    return c if math.isfinite(c) else math.inf
+def _points_rng(seed: int) -> np.random.Generator:
+    """The generator of a design's points: the same for every design of a sweep."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1,)))
 
 
 def design_points(
@@ -265,8 +262,9 @@ def design_points(
         collision = BatchCollision(load(params))
     elif not settings.interference:
         collision = None
-    rng = np.random.default_rng(np.random.SeedSequence(settings.seed, spawn_key=(1,)))
-    return sample_central_joints(params, settings.points, rng, collision=collision)
+    return sample_central_joints(
+        params, settings.points, _points_rng(settings.seed), collision=collision
+    )
 
 
 def design_metrics(
@@ -293,9 +291,10 @@ def design_metrics(
     """
     if out is None:
         out = nan_metrics()
-    dm = load(params)
+    rng = _points_rng(settings.seed)
+    dm = load(params)  # the model stage
     collision = BatchCollision(dm) if settings.interference else None
-    volumes = compute_positional_workspace(params, settings.step, collision)
+    volumes = compute_positional_workspace(params, settings.step, collision)  # the workspace
     for suffix, volume in zip(VARIANTS, volumes, strict=False):
         out[f"positional_volume{suffix}_m3"] = volume.volume
     regions = compute_orientational_workspaces(
@@ -304,27 +303,15 @@ def design_metrics(
     for suffix, orient in zip(VARIANTS, regions, strict=False):
         out[f"orientational_area{suffix}_rad2"] = orient.area
         out[f"orientational_half_square{suffix}_rad"] = orient.half_square
-    theta = design_points(params, settings, collision)
-    k = constants(params)
-    conds = []
-    for th in theta.tolist():
-        try:
-            conds.append(_cond(compute_velocity_jacobian(k, th, threshold=math.inf)))
-        except SingularityError:
-            conds.append(math.inf)
+    theta = sample_central_joints(params, settings.points, rng, collision=collision)
+    conds = compute_velocity_conditions(constants(params), theta)  # the conditioning
     out["jacobian_cond_median"] = float(np.median(conds))
     out["jacobian_cond_max"] = float(np.max(conds))
+    qs = dm.assemble(theta, leg_joints_batch(params, theta))  # the loads
     data, cdatas = dm.create_data()
-    torques = []
-    at_rest = np.zeros(6)
-    for q in dm.assemble(theta, leg_joints_batch(params, theta)):
-        try:
-            s = compute_static_forces(dm, data, cdatas, q, at_rest, settings.payload)
-        except SingularityError:
-            torques.append(math.inf)
-            continue
-        loads = worst_case_loads(s, settings.force, settings.moment)
-        torques.append(float(np.max(motor_torques(params, loads)[:5])))
+    torques = compute_worst_leg_motor_torques(
+        dm, data, cdatas, qs, settings.force, settings.moment, settings.payload
+    )
     out["motor_torque_median_Nm"] = float(np.median(torques))
     out["motor_torque_max_Nm"] = float(np.max(torques))
     return out

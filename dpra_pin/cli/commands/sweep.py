@@ -5,15 +5,12 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from pathlib import Path
 
 from ...benchmark.throughput import benchmark_sweep, format_benchmark
-from ...errors import InputError
 from ...paper import LOAD_CASE
-from ...sweep import MAX_DESIGNS, MAX_POINTS, SweepSettings, VaryRange, dask_available
-from ...sweep.designs import design_grid, design_samples
-from ...sweep.job import SweepJob, run_job
-from ...sweep.run import LOCAL_CLUSTER_MIN_SECONDS, estimated_seconds
+from ...sweep import MAX_DESIGNS, MAX_POINTS, SweepSettings
+from ...sweep.job import run_job
+from ...sweep.request import SweepRequest, read_sweep_plan, sweep_job
 from ...workspace.grid import MIN_STEP
 from ..options import (
     add_count_option,
@@ -23,7 +20,6 @@ from ..options import (
     add_params_options,
     add_plots_option,
     add_real_option,
-    params_from_args,
     seed,
 )
 from ..output import emit_json, report_written
@@ -133,16 +129,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_params_options(parser)
 
 
-def _designs(args: argparse.Namespace):
-    if not args.vary:
-        raise InputError("--vary", None, "give at least one NAME=START:STOP:COUNT")
-    sample = args.samples is not None
-    ranges = [VaryRange.parse(v, need_count=not sample) for v in args.vary]
-    if sample:
-        return ranges, design_samples(ranges, args.samples, args.seed)
-    return ranges, design_grid(ranges)
-
-
 def _finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
@@ -157,8 +143,8 @@ def _design_json(r) -> dict:
     return d
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run the sweep (or its benchmark) and report."""
+def _request(args: argparse.Namespace) -> SweepRequest:
+    """The request of the command line (every number checked by the parser)."""
     settings = SweepSettings(
         step=args.step,
         angle_step=args.angle_step,
@@ -166,41 +152,48 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         interference=not args.no_interference,
     )
-    ranges, designs = _designs(args)
-    base = params_from_args(args)
-    if args.bench:
-        return _bench(args, base, settings, designs)
-    workers = args.workers
-    if (
-        args.scheduler is None
-        and workers is None
-        and estimated_seconds(settings, len(designs)) >= LOCAL_CLUSTER_MIN_SECONDS
-        and not dask_available()
-    ):
-        workers = 0
-        if not args.json:
-            sys.stderr.write(
-                "dpra sweep: Dask distributed is not installed: running in this process "
-                "(pip install 'dpra_pin[dask]' for parallel sweeps)\n"
-            )
-    if args.no_plots and args.plots is not None:
-        raise InputError("--no-plots", args.plots, "and --plots exclude each other: give one")
-    output = Path(args.output)
-    plots = None if args.no_plots else Path(args.plots or output.with_name(output.stem + "_plots"))
-    job = SweepJob(
-        designs=designs,
-        names=[r.name for r in ranges],
-        base=base,
+    return SweepRequest(
+        vary=tuple(args.vary),
+        samples=args.samples,
         settings=settings,
-        output=output,
-        plots=plots,
+        params_file=args.params,
+        overrides=tuple(args.overrides),
+        output=args.output,
+        plots=args.plots,
+        no_plots=args.no_plots,
         resume=args.resume,
         overwrite=args.overwrite,
-        workers=workers,
+        workers=args.workers,
         scheduler=args.scheduler,
         timeout=args.timeout,
         progress=not (args.json or not sys.stderr.isatty()),
     )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sweep (or its benchmark) and report."""
+    request = _request(args)
+    plan = read_sweep_plan(request)
+    if args.bench:  # designs/s on each engine; writes no table
+        report = benchmark_sweep(
+            plan.designs,
+            plan.base,
+            plan.settings,
+            scheduler=args.scheduler,
+            timeout=args.timeout,
+            repeats=args.repeats,
+        )
+        if args.json:
+            emit_json(report)
+        else:
+            sys.stdout.write(format_benchmark(report) + "\n")
+        return 0
+    job = sweep_job(request, plan)
+    if job.workers == 0 and request.workers is None and not args.json:
+        sys.stderr.write(
+            "dpra sweep: Dask distributed is not installed: running in this process "
+            "(pip install 'dpra_pin[dask]' for parallel sweeps)\n"
+        )
     outcome = run_job(job)
     if args.json:
         emit_json(_json(outcome, job.names))
@@ -264,19 +257,3 @@ def _table(o) -> str:
 def _percent(v: float) -> str:
     """``v`` as a percentage, or ``n/a`` (no successful design to compare)."""
     return f"{100 * v:6.1f} %" if math.isfinite(v) else "   n/a  "
-
-
-def _bench(args, base, settings, designs) -> int:
-    report = benchmark_sweep(
-        designs,
-        base,
-        settings,
-        scheduler=args.scheduler,
-        timeout=args.timeout,
-        repeats=args.repeats,
-    )
-    if args.json:
-        emit_json(report)
-    else:
-        sys.stdout.write(format_benchmark(report) + "\n")
-    return 0
