@@ -307,7 +307,8 @@ def design_metrics(
     conds = compute_velocity_conditions(constants(params), theta)  # the conditioning
     out["jacobian_cond_median"] = float(np.median(conds))
     out["jacobian_cond_max"] = float(np.max(conds))
-    qs = dm.assemble(theta, leg_joints_batch(params, theta))  # the loads
+    legs = leg_joints_batch(params, theta)  # the loads
+    qs = dm.assemble(theta, legs)
     data, cdatas = dm.create_data()
     torques = compute_worst_leg_motor_torques(
         dm, data, cdatas, qs, settings.force, settings.moment, settings.payload
