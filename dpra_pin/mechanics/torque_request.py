@@ -21,9 +21,11 @@ from ..control.velocity_control import LinePath
 from ..errors import InputError
 from ..files import check_output_dir
 from ..model.robot import load
+from ..paper import LOAD_CASE
 from ..params import Params, load_params, parse_overrides
 from ..validation import as_wrench, check_instance, check_int, check_payload
 from .torques import (
+    DEFAULT_POINTS,
     MAX_POINTS,
     MIN_POINTS,
     TorqueProfile,
@@ -72,10 +74,10 @@ def read_torque_request(
     params_file: str | os.PathLike | None = None,
     overrides: Sequence[str] = (),
     *,
-    points: int,
-    force: object,
-    moment: object,
-    payload: float,
+    points: int = DEFAULT_POINTS,
+    force: object = LOAD_CASE.force_vector,
+    moment: object = LOAD_CASE.moment_vector,
+    payload: float = LOAD_CASE.payload,
     path: LinePath | None = None,
     csv: str | os.PathLike | None = None,
     speed: float | None = None,
@@ -86,8 +88,9 @@ def read_torque_request(
     Args:
         params_file: A YAML file of parameters, or ``None`` for the defaults.
         overrides: ``NAME=VALUE`` strings applied last (``--set``).
-        points: Instants evaluated.
-        force, moment: The wrench on the tool at O6, world axes (N, N m).
+        points: Instants evaluated (3 to 100000; at most the CSV's rows).
+        force, moment: The wrench on the tool at O6, world axes (N, N m); default the
+            paper's load case, as ``payload``.
         payload: Point mass at O6, kg.
         path: The straight path (default: the simulation's), when no ``csv``.
         csv: An actuator trajectory ``t,L1..theta6`` (``dpra simulate --csv``).
