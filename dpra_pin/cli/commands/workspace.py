@@ -195,6 +195,12 @@ def _orient(o) -> dict:
 def run(args: argparse.Namespace) -> int:
     """Compute and print (or emit as JSON) the workspace figures."""
     from ... import workspace as ws
+    from ...workspace.dpra import (
+        DEFAULT_THETA123,
+        collision_model,
+        compute_orientational_workspaces,
+        compute_positional_workspace,
+    )
 
     args.section_step, args.angle_step = grid_steps(args.step, args.section_step, args.angle_step)
     if args.point == "tool":
@@ -215,12 +221,11 @@ def run(args: argparse.Namespace) -> int:
     section_step, angle_step = args.section_step, args.angle_step
     t0 = time.perf_counter()
     with ProgressBar("dpra workspace", enabled=not args.json) as bar:
-        full, lim, *free = ws.positional_workspace(
-            params,
-            step,
-            progress=bar.part(0.0, 0.55, "DPRA positional"),
-            interference=interference,
-            allow_long=args.allow_long,
+        # one collision model for the positional and the orientational checks (the
+        # options are checked: the trusting compute_* functions)
+        collision = collision_model(params) if interference else None
+        full, lim, *free = compute_positional_workspace(
+            params, step, collision, bar.part(0.0, 0.55, "DPRA positional")
         )
         if full.sweep.counts[0] == 0:
             raise InputError(
@@ -232,8 +237,8 @@ def run(args: argparse.Namespace) -> int:
         bar.part(0.55, 0.6, "DPRA section")
         sec = ws.positional_section(params, z, section_step)
         bar.part(0.6, 0.7, "DPRA orientational")
-        orient, lim_or, *free_or = ws.orientational_workspaces(
-            params, step=angle_step, interference=interference
+        orient, lim_or, *free_or = compute_orientational_workspaces(
+            params, DEFAULT_THETA123, angle_step, collision
         )
         sp_full, sp_lim, *sp_free = ws.stewart_positional_workspace(
             params,
