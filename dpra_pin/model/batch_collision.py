@@ -50,7 +50,7 @@ from .robot import DpraModel
 __all__ = ["REPRESENTATIVE_CUTOFF", "BatchCollision"]
 
 _CHUNK = 2048  # configurations at a time in the exact path: the temporaries stay in cache
-_FAST_CHUNK = 8192  # configurations at a time in the bounds of the fast verdict
+_FAST_CHUNK = 2048  # configurations at a time in the bounds of the fast verdict (in cache)
 #: Distances at a group's representative are computed exactly up to ``margin +`` this
 #: (m); above it a lower bound, which the moves within a group (cm) never reach.
 REPRESENTATIVE_CUTOFF = 0.06
@@ -63,6 +63,20 @@ def _unit_axis(v: np.ndarray) -> tuple[int, float] | None:
     if abs(abs(v[k]) - 1.0) < 1e-15 and np.count_nonzero(v) == 1:
         return k, float(np.sign(v[k]))
     return None
+
+
+def _squared_norm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``|a - b|^2`` over the first axis (the coordinates' rows), in place in ``b``."""
+    np.subtract(a, b, out=b)
+    b *= b
+    return b.sum(axis=0)
+
+
+def _trace_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``trace(A^T B)`` of row-major rotations stacked along the first axis (9, ...),
+    in place in ``b``."""
+    b *= a
+    return b.sum(axis=0)
 
 
 def _check_pairs(pairs: object, comps: dict) -> tuple[tuple[str, str], ...]:
@@ -109,6 +123,7 @@ class BatchCollision:
             jm.calc(jd, np.zeros(1))
             S = np.array(jd.S).ravel()
             self._axes.append((S[:3], S[3:], int(jm.idx_q)))
+        self._plan = [self._joint_plan(j) for j in range(1, m.njoints)]
         comps = components(dm)
         self.pairs = link_pairs(dm) if pairs is None else _check_pairs(pairs, comps)
         self._caps, self._plates = [], []
@@ -177,32 +192,47 @@ class BatchCollision:
 
     # -- forward kinematics ----------------------------------------------------------
 
+    def _joint_plan(self, j: int) -> tuple:
+        """What :meth:`_frames` does for joint ``j``: ``(parent, placement rotation or
+        None for the identity, placement offset or None for zero, rotation axis,
+        translation axis, q index)``; an axis is ``(k, sign)`` for ``sign * e_k``, the
+        vector otherwise, the rotation axis ``None`` for a prismatic joint."""
+        lin, ang, iq = self._axes[j - 1]
+        Rj, pj = self._placements[j]
+        rot = None if np.array_equal(Rj, np.eye(3)) else Rj
+        off = None if not np.any(pj) else pj
+        if np.any(ang):
+            return int(self._parents[j]), rot, off, _unit_axis(ang) or ang, None, iq
+        return int(self._parents[j]), rot, off, None, _unit_axis(lin) or lin, iq
+
     def _frames(self, q: np.ndarray) -> tuple[list, list]:
         """Per joint, world rotations (N, 3, 3) and translations (N, 3), contiguous."""
         N = q.shape[0]
         Rs = [np.broadcast_to(np.eye(3), (N, 3, 3))]
         ps = [np.zeros((N, 3))]
-        for j in range(1, len(self._parents)):
-            lin, ang, iq = self._axes[j - 1]
-            Rp, pp = Rs[self._parents[j]], ps[self._parents[j]]
-            Rj, pj = self._placements[j]
-            if np.array_equal(Rj, np.eye(3)):
+        for parent, Rj, pj, ang, lin, iq in self._plan:
+            Rp, pp = Rs[parent], ps[parent]
+            if Rj is None:  # an identity rotation
                 Rb = Rp
             else:
                 Rb = (np.ascontiguousarray(Rp).reshape(-1, 3) @ Rj).reshape(N, 3, 3)
-            pb = pp + (np.ascontiguousarray(Rp).reshape(-1, 3) @ pj).reshape(N, 3)
+            # a zero offset adds nothing (the product is zero)
+            pb = (
+                pp
+                if pj is None
+                else pp + (np.ascontiguousarray(Rp).reshape(-1, 3) @ pj).reshape(N, 3)
+            )
             x = q[:, iq]
-            if np.any(ang):
-                unit = _unit_axis(ang)
+            if ang is not None:
                 s, c = np.sin(x), np.cos(x)
-                if unit is None:
+                if isinstance(ang, np.ndarray):
                     K = np.array(
                         [[0.0, -ang[2], ang[1]], [ang[2], 0.0, -ang[0]], [-ang[1], ang[0], 0.0]]
                     )
                     Rot = np.eye(3) + s[:, None, None] * K + (1.0 - c)[:, None, None] * (K @ K)
                     R = Rb @ Rot
                 else:
-                    k, sign = unit
+                    k, sign = ang
                     s = s * sign
                     i, jj = (k + 1) % 3, (k + 2) % 3
                     R = np.array(Rb)
@@ -213,9 +243,12 @@ class BatchCollision:
                 ps.append(pb)
             else:
                 Rs.append(Rb)
-                ps.append(
-                    pb + (np.ascontiguousarray(Rb).reshape(-1, 3) @ lin).reshape(N, 3) * x[:, None]
-                )
+                if isinstance(lin, np.ndarray):
+                    axis = (np.ascontiguousarray(Rb).reshape(-1, 3) @ lin).reshape(N, 3)
+                    ps.append(pb + axis * x[:, None])
+                else:  # along a unit axis: a column of the rotation, exactly the product
+                    k, sign = lin
+                    ps.append(pb + Rb[:, :, k] * (sign * x)[:, None])
         return Rs, ps
 
     def joint_placements(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -229,13 +262,16 @@ class BatchCollision:
         return np.stack(Rs, axis=1), np.stack(ps, axis=1)
 
     def _link_frames(self, Rs: list, ps: list) -> tuple[np.ndarray, np.ndarray]:
-        """Centres (links, N, 3) and rotations (links, N, 9) of the links' balls."""
+        """Centres (3, links, N) and row-major rotations (9, links, N) of the links'
+        balls: one contiguous row per coordinate, for the bounds' elementwise sums."""
         N = ps[0].shape[0]
         J = self._link_joint
-        R = np.stack([np.broadcast_to(Rs[j], (N, 3, 3)).reshape(N, 9) for j in J])
-        C = np.stack([ps[j] for j in J])
-        for k in range(J.size):
-            C[k] += (R[k].reshape(-1, 3) @ self._link_c[k]).reshape(N, 3)
+        C = np.empty((3, J.size, N))
+        R = np.empty((9, J.size, N))
+        for k, j in enumerate(J):
+            Rk = np.broadcast_to(Rs[j], (N, 3, 3)).reshape(N, 9)
+            R[:, k] = Rk.T
+            C[:, k] = (ps[j] + (Rk.reshape(-1, 3) @ self._link_c[k]).reshape(N, 3)).T
         return C, R
 
     # -- the exact path ----------------------------------------------------------------
@@ -448,10 +484,10 @@ class BatchCollision:
         size = np.diff(np.r_[start, n])
         gs = g[start]
         along = np.repeat(gs, size)
-        dc = C - np.take(C0, along, axis=1)
-        tr = np.einsum("lnj,lnj->ln", R, np.take(R0, along, axis=1))
-        move = np.sqrt(np.einsum("lnj,lnj->ln", dc, dc))
-        move += np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r[:, None]
+        move = _squared_norm(C, np.take(C0, along, axis=2))
+        np.sqrt(move, out=move)
+        tr = _trace_product(R, np.take(R0, along, axis=2))
+        move += np.sqrt(np.maximum(3.0 - tr, 0.0, out=tr), out=tr) * self._link_r[:, None]
         # first for each run at once: its members' largest moves
         worst = np.maximum.reduceat(move, start, axis=1).T
         bound = D0c[gs] - worst[:, la] - worst[:, lb]
@@ -473,15 +509,15 @@ class BatchCollision:
             swap = self._link_r[ar] < self._link_r[br]
             ar, br = np.where(swap, br, ar), np.where(swap, ar, br)
             g0 = gs[run]
-            c0, rot0 = relative_pose(C0[ar, g0].T, R0[ar, g0].T, C0[br, g0].T, R0[br, g0].T)
+            c0, rot0 = relative_pose(C0[:, ar, g0], R0[:, ar, g0], C0[:, br, g0], R0[:, br, g0])
             a, b = ar[e], br[e]
-            ia, ib = a * n + m, b * n + m  # rows of the flattened (links x n) arrays
-            Cf, Rf = C.reshape(-1, 3), R.reshape(-1, 9)
+            ia, ib = a * n + m, b * n + m  # columns of the flattened (links x n) rows
+            Cf, Rf = C.reshape(3, -1), R.reshape(9, -1)
             c, rot = relative_pose(
-                np.take(Cf, ia, axis=0).T,
-                np.take(Rf, ia, axis=0).T,
-                np.take(Cf, ib, axis=0).T,
-                np.take(Rf, ib, axis=0).T,
+                np.take(Cf, ia, axis=1),
+                np.take(Rf, ia, axis=1),
+                np.take(Cf, ib, axis=1),
+                np.take(Rf, ib, axis=1),
             )
             tr = sum(x * y[e] for x, y in zip(rot, rot0, strict=True))
             shift = np.sqrt(sum((x - y[e]) ** 2 for x, y in zip(c, c0, strict=True)))
