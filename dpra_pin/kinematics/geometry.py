@@ -44,6 +44,8 @@ __all__ = [
     "central_frames_batch",
     "chain_points",
     "constants",
+    "first_leg_lengths",
+    "first_leg_vectors",
     "frames",
     "kin_center",
     "leg_joint_terms",
@@ -56,6 +58,7 @@ __all__ = [
     "leg_vectors",
     "leg_vectors_batch",
     "rotation",
+    "second_leg_vectors",
     "tool_pose",
 ]
 
@@ -228,14 +231,26 @@ def leg_vectors(xp, k: KinematicConstants, t1, t2, t3, t4, t5) -> list[tuple]:
     ``u = Ry(t4)^T (b_i - l2 ez) - cp ez = (c4 b_x + s4 l, b_y, s4 b_x - c4 l - cp)``,
     ``l = l2 - b_z``, in the frame {4} = {2} Ry(t4) at O5.
     """
+    return first_leg_vectors(xp, k, t1, t2, t3) + second_leg_vectors(xp, k, t4, t5)
+
+
+def first_leg_vectors(xp, k: KinematicConstants, t1, t2, t3) -> list[tuple]:
+    """The leg vectors of legs 1-3 of :func:`leg_vectors` (they depend on ``t1..t3``)."""
     s1, c1, s2, c2 = xp.sin(t1), xp.cos(t1), xp.sin(t2), xp.cos(t2)
-    s4, c4, s5, c5 = xp.sin(t4), xp.cos(t4), xp.sin(t5), xp.cos(t5)
-    cp, l2 = k.cp, k.l2
+    cp = k.cp
     out = []
     for px, py, pz, Bx, By, Bz in k.legs_first:
         a = t3 + pz
         vz = cp + a * c2 - s2 * px
         out.append((a * s2 + c2 * px - Bx, c1 * py - s1 * vz - By, s1 * py + c1 * vz - Bz))
+    return out
+
+
+def second_leg_vectors(xp, k: KinematicConstants, t4, t5) -> list[tuple]:
+    """The leg vectors of legs 4-5 of :func:`leg_vectors` (they depend on ``t4, t5``)."""
+    s4, c4, s5, c5 = xp.sin(t4), xp.cos(t4), xp.sin(t5), xp.cos(t5)
+    cp, l2 = k.cp, k.l2
+    out = []
     for bx, by, bz, px, py, pz in k.legs_second:
         length = l2 - bz
         uz = s4 * bx - c4 * length - cp
@@ -333,6 +348,13 @@ def leg_lengths(params: Params, theta: Sequence[float] | np.ndarray) -> np.ndarr
     """
     t = as_vector(theta, 6, "theta").tolist()
     return np.array([leg[2] for leg in _legs(SCALAR, constants(params), t)])
+
+
+def first_leg_lengths(k: KinematicConstants, t1, t2, t3) -> list:
+    """The readings ``L1..L3`` of :func:`leg_joint_terms` (arrays), without the
+    universal-joint angles: ``L(d)`` of :func:`leg_length` minus the offsets."""
+    d = first_leg_vectors(ARRAY, k, t1, t2, t3)
+    return [leg_length(ARRAY, k.cp, di)[0] - off for di, off in zip(d, k.offsets, strict=False)]
 
 
 def leg_lengths_batch(params: Params, theta: np.ndarray) -> np.ndarray:

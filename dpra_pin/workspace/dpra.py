@@ -10,7 +10,8 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import leg_joints_batch, leg_lengths_batch
+from ..kinematics import leg_joints_batch
+from ..kinematics.geometry import constants, first_leg_lengths
 from ..kinematics.limits import compute_within_limits
 from ..model.collision import BatchCollision
 from ..params import Params
@@ -159,13 +160,17 @@ def compute_positional_masks(
     points: np.ndarray,
     collision: BatchCollision | None = None,
     cell: float | None = None,
+    *,
+    limits: bool = True,
 ) -> np.ndarray:
     """:func:`positional_mask` with ``both`` for checked points (N, 3): strokes only,
     with the limits and, with ``collision``, interference-free, shape (N, 2|3).
 
     With ``cell`` (m), the collision verdicts are those of the fast path of
     :meth:`~dpra_pin.model.collision.BatchCollision.compute_collision_free` over the
-    cells of that edge (the same verdicts, less work)."""
+    cells of that edge (the same verdicts, less work). Without ``limits`` (and
+    ``collision``) only the first column, strokes only, is computed (the others are
+    false)."""
     P = points
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
@@ -182,6 +187,8 @@ def compute_positional_masks(
     # in stroke, with each second U-joint angle inside (-90, 90) deg: the positive root
     ok = np.all((params.L13_min <= L) & (params.L13_max >= L) & (np.abs(u2) < _HALF_PI), axis=1)
     out[idx, 0] = ok
+    if not limits:
+        return out
     idx, theta, legs = idx[ok], theta[ok], legs[ok]
     lim = compute_within_limits(params, theta, legs)
     out[idx, 1] = lim
@@ -283,20 +290,20 @@ def positional_section(
     mask = np.zeros(P.shape[0], dtype=bool)
     lengths = np.full((3, P.shape[0]), np.nan)
     n = CHUNK_POINTS // 16
+    k = constants(params)
     tol = 1e-9  # m: the lengths of the masks and of the curves agree far better
     for lo in range(0, P.shape[0], n):
         sl = slice(lo, min(P.shape[0], lo + n))
         theta3, valid = central_from_platform1(params, P[sl])
-        theta = np.zeros((theta3.shape[0], 6))
-        theta[:, :3] = theta3
-        L = leg_lengths_batch(params, theta)[:, :3].T
+        L = np.array(first_leg_lengths(k, *np.ascontiguousarray(theta3.T)))  # as leg_lengths_batch
         L[:, ~valid] = np.nan
         lengths[:, sl] = L
         # only pixels with every length in its stroke can be inside
         near = valid & np.all((params.L13_min - tol <= L) & (L <= params.L13_max + tol), axis=0)
         cand = np.flatnonzero(near) + lo
         if cand.size:
-            mask[cand] = compute_positional_masks(params, P[cand])[:, 1 if limits else 0]
+            masks = compute_positional_masks(params, P[cand], limits=limits)
+            mask[cand] = masks[:, 1 if limits else 0]
     lengths = lengths.reshape(3, *shape)
     curves = LevelCurves(xs, ys, lengths, params.L13_min, params.L13_max)
     mask = mask.reshape(shape)

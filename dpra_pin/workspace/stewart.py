@@ -99,6 +99,8 @@ def stewart_positional_mask(
         L, e = leg_length(np, params.cp, (d[:, 0], d[:, 1], d[:, 2]))
         idx = idx[(e > 0.0) & (params.L13_min <= L) & (params.L13_max >= L)]
     out[idx, 0] = True
+    if not (both or limits or interference):
+        return out[:, 0]
     # the limits leg by leg too, as StewartLegs.within_limits has them (the platform
     # level: the cone is the angle of the leg's axis to ez, whose cosine is c1 c2)
     for k in range(6):

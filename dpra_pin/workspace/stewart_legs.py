@@ -274,8 +274,9 @@ def stewart_leg_lengths(
     if u_limit is None and rotations is None:  # the lengths alone, as stewart_legs has them
         P = as_matrix(positions, 3, "points")
         base, plat = stewart_anchors(params, layout)
-        d = P[:, None, :] + plat[None, :, :] - base[None, :, :]
-        L, e = leg_length(np, params.cp, (d[..., 0], d[..., 1], d[..., 2]))
+        # per coordinate (N, 6), contiguous: the same sums as stewart_legs
+        d = tuple(P[:, i, None] + plat[None, :, i] - base[None, :, i] for i in range(3))
+        L, e = leg_length(np, params.cp, d)
         return L, e > 0.0
     legs = stewart_legs(params, layout, positions, rotations)
     valid = legs.valid.copy()
