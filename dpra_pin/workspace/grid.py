@@ -224,10 +224,12 @@ def voxel_count(
                 counts = np.zeros(k, dtype=np.int64)
                 lo = np.full((k, 3), np.inf)
                 hi = np.full((k, 3), -np.inf)
-            counts += np.count_nonzero(mask, axis=0)
             for c in range(mask.shape[1]):
-                if mask[:, c].any():
-                    sel = p[mask[:, c]]
+                col = np.ascontiguousarray(mask[:, c])
+                n_in = np.count_nonzero(col)  # per column: far faster than along an axis
+                counts[c] += n_in
+                if n_in:
+                    sel = p[col]
                     lo[c] = np.minimum(lo[c], sel.min(axis=0))
                     hi[c] = np.maximum(hi[c], sel.max(axis=0))
             done += m

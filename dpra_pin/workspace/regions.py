@@ -89,9 +89,18 @@ def ball_prefilter(
     lo = max(params.L13_min - params.cp - params.rP1 - slack, 0.0) ** 2
     hi = (params.L13_max + params.cp + params.rP1 + slack) ** 2
     ok = np.ones(P.shape[0], dtype=bool)
+    xyz = P.T.copy()  # contiguous coordinates
+    d2, t = np.empty(P.shape[0]), np.empty(P.shape[0])
     for B in anchors:
-        d2 = (P[:, 0] - B[0]) ** 2 + (P[:, 1] - B[1]) ** 2 + (P[:, 2] - B[2]) ** 2
-        ok &= (d2 >= lo) & (d2 <= hi)
+        # (x - Bx)^2 + (y - By)^2 + (z - Bz)^2, in place
+        np.subtract(xyz[0], B[0], out=d2)
+        np.square(d2, out=d2)
+        for i in (1, 2):
+            np.subtract(xyz[i], B[i], out=t)
+            np.square(t, out=t)
+            d2 += t
+        ok &= d2 >= lo
+        ok &= d2 <= hi
     return ok
 
 

@@ -92,23 +92,26 @@ def stewart_positional_mask(
     out = np.zeros((P.shape[0], 3 if interference else 2), dtype=bool)
     base, plat = stewart_anchors(params, layout)
     idx = np.nonzero((P[:, 2] > 0.0) & ball_prefilter(params, P, base))[0]
-    # leg by leg, the same lengths as stewart_legs: only points with every leg valid
-    # and in stroke get all the legs' terms
+    # leg by leg, the same lengths as stewart_legs (d = (O3 + p_k) - B_k per coordinate):
+    # only points with every leg valid and in stroke get all the legs' terms
+    xyz = P[idx].T
     for k in range(6):
-        d = P[idx] + plat[k] - base[k]
-        L, e = leg_length(np, params.cp, (d[:, 0], d[:, 1], d[:, 2]))
-        idx = idx[(e > 0.0) & (params.L13_min <= L) & (params.L13_max >= L)]
+        d = tuple(xyz[i] + plat[k, i] - base[k, i] for i in range(3))
+        L, e = leg_length(np, params.cp, d)
+        ok = (e > 0.0) & (params.L13_min <= L) & (params.L13_max >= L)
+        idx, xyz = idx[ok], xyz[:, ok]
     out[idx, 0] = True
     if not (both or limits or interference):
         return out[:, 0]
     # the limits leg by leg too, as StewartLegs.within_limits has them (the platform
     # level: the cone is the angle of the leg's axis to ez, whose cosine is c1 c2)
     for k in range(6):
-        d = P[idx] + plat[k] - base[k]
-        u1, u2, _, e = leg_terms(np, params.cp, (d[:, 0], d[:, 1], d[:, 2]), True)
+        d = tuple(xyz[i] + plat[k, i] - base[k, i] for i in range(3))
+        u1, u2, _, e = leg_terms(np, params.cp, d, True)
         cone = np.arccos(np.clip(np.cos(u1) * np.cos(u2), -1.0, 1.0))
         ok = (np.abs(u1) <= params.leg_u_limit) & (np.abs(u2) <= params.leg_u_limit)
-        idx = idx[ok & (cone <= params.sph13_cone_limit) & (e > 0.0)]
+        ok &= (cone <= params.sph13_cone_limit) & (e > 0.0)
+        idx, xyz = idx[ok], xyz[:, ok]
     out[idx, 1] = True
     if interference and idx.size:
         legs = stewart_legs(params, layout, P[idx])

@@ -161,13 +161,16 @@ class StewartLegs:
             (tip - self.axis * (params.L13_min - rl - rr), tip, rr),
         )
 
-    def _pair_clearance(self, params: Params, n, ka, kb) -> np.ndarray:
-        """Clearance of the legs ``ka``, ``kb`` at the poses ``n`` (all index arrays)."""
-        segs = self._capsules(params)
+    @staticmethod
+    def _pair_clearance(segs, n, ka, kb) -> np.ndarray:
+        """Clearance of the legs ``ka``, ``kb`` at the poses ``n`` (all index arrays), from
+        the capsules ``segs`` of :meth:`_capsules`."""
+        ends_a = [(a0[n, ka], a1[n, ka], ra) for a0, a1, ra in segs]  # gathered once
+        ends_b = [(b0[n, kb], b1[n, kb], rb) for b0, b1, rb in segs]
         best = np.full(n.size, np.inf)
-        for a0, a1, ra in segs:
-            for b0, b1, rb in segs:
-                d = segment_distance(a0[n, ka], a1[n, ka], b0[n, kb], b1[n, kb])
+        for a0, a1, ra in ends_a:
+            for b0, b1, rb in ends_b:
+                d = segment_distance(a0, a1, b0, b1)
                 best = np.minimum(best, d - ra - rb)
         return best
 
@@ -187,6 +190,7 @@ class StewartLegs:
         free = np.ones(N, dtype=bool)
         if not N:
             return free
+        segs = self._capsules(params)
         if groups is None:
             rl, rr = params.visual_leg_radius, params.visual_rod_radius
             L = self.lengths[..., None]
@@ -199,9 +203,9 @@ class StewartLegs:
             inverse = inverse.ravel()
             reps = np.repeat(first, 15)
             pairs = np.tile(np.arange(15), first.size)
-            D0 = self._pair_clearance(params, reps, k[pairs], m[pairs]).reshape(-1, 15)
+            D0 = self._pair_clearance(segs, reps, k[pairs], m[pairs]).reshape(-1, 15)
             free[first] = D0.min(axis=1) > margin
-            ends = [e for a0, a1, _ in self._capsules(params) for e in (a0, a1)]
+            ends = [e for a0, a1, _ in segs for e in (a0, a1)]
             move = np.zeros((N, 6))
             for e in ends:
                 dv = e - e[first][inverse]
@@ -210,7 +214,7 @@ class StewartLegs:
             bound[first] = np.inf  # decided above
         n, p = np.nonzero(bound <= margin + 1e-9)
         if n.size:
-            best = self._pair_clearance(params, n, k[p], m[p])
+            best = self._pair_clearance(segs, n, k[p], m[p])
             free[n[best <= margin]] = False
         return free
 
