@@ -230,15 +230,19 @@ def _stewart_orientational_masks(params, layout, centre, step, interference: boo
         sl = slice(lo, min(al.size, lo + n))
         P = np.broadcast_to(c0, (al[sl].size, 3))
         R = yaw_pitch(al[sl], be[sl])
-        legs = stewart_legs(params, layout, P, R)
-        L, valid = legs.lengths.copy(), legs.valid
+        # the lengths everywhere, the legs' other terms only where the strokes hold
+        L, valid = stewart_leg_lengths(params, layout, P, R)
         strokes = np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), axis=1)
-        limits = strokes & legs.within_limits(params)
+        sel = np.flatnonzero(strokes)
+        legs = stewart_legs(params, layout, P[sel], R[sel])
+        inside = legs.within_limits(params)
+        limits = np.zeros_like(strokes)
+        limits[sel[inside]] = True
         free = limits.copy()
-        if interference and free.any():
-            row, col = np.divmod(np.flatnonzero(free) + lo, c.size)
+        if interference and inside.any():
+            row, col = np.divmod(sel[inside] + lo, c.size)
             cells = (row // GROUP_VOXELS) * c.size + col // GROUP_VOXELS
-            free[free] = legs.subset(free).clear(params, 0.0, cells)
+            free[sel[inside]] = legs.subset(inside).clear(params, 0.0, cells)
         masks[:, sl] = strokes, limits, free
         L[~valid] = np.nan
         lengths[:, sl] = L.T

@@ -238,20 +238,36 @@ def stewart_legs(
     """
     check_params(params)
     P = as_matrix(positions, 3, "points")
-    base, plat = stewart_anchors(params, layout)
+    base, d = _leg_vectors(params, layout, P, rotations)
     if rotations is None:
-        tips = P[:, None, :] + plat[None, :, :]
         normal = np.broadcast_to([0.0, 0.0, 1.0], (P.shape[0], 3))
     else:
-        tips = P[:, None, :] + np.einsum("nij,kj->nki", rotations, plat)
         normal = rotations[:, :, 2]
-    d = tips - base[None, :, :]
-    u1, u2, L, e = leg_terms(ARRAY, params.cp, (d[..., 0], d[..., 1], d[..., 2]), True)
+    u1, u2, L, e = leg_terms(ARRAY, params.cp, d, True)
     s1, c1, s2, c2 = np.sin(u1), np.cos(u1), np.sin(u2), np.cos(u2)
     axis = np.stack([s2, -s1 * c2, c1 * c2], axis=-1)
     cross = base[None, :, :] + params.cp * np.stack([0.0 * s1, -s1, c1], axis=-1)
     cone = np.arccos(np.clip(np.einsum("nki,ni->nk", axis, normal), -1.0, 1.0))
     return StewartLegs(L, e > 0.0, u1, u2, cone, cross, axis)
+
+
+def _leg_vectors(params: Params, layout: StewartLayout, P: np.ndarray, rotations):
+    """The base anchors (6, 3) and the leg vectors ``d_k = (O3 + R p_k) - B_k`` of
+    :func:`stewart_legs`, one (N, 6) array per coordinate; ``R p_k`` summed in the order
+    of its coordinates."""
+    base, plat = stewart_anchors(params, layout)
+    d = []
+    for i in range(3):
+        if rotations is None:
+            tip = P[:, i, None] + plat[None, :, i]
+        else:
+            Ri = rotations[:, i, :]
+            rp = Ri[:, 0, None] * plat[None, :, 0] + Ri[:, 1, None] * plat[None, :, 1]
+            rp += Ri[:, 2, None] * plat[None, :, 2]
+            tip = P[:, i, None] + rp
+        tip -= base[None, :, i]
+        d.append(tip)
+    return base, tuple(d)
 
 
 def stewart_leg_lengths(
@@ -275,11 +291,8 @@ def stewart_leg_lengths(
         ``(L (N, 6), valid (N, 6))``.
     """
     check_params(params)
-    if u_limit is None and rotations is None:  # the lengths alone, as stewart_legs has them
-        P = as_matrix(positions, 3, "points")
-        base, plat = stewart_anchors(params, layout)
-        # per coordinate (N, 6), contiguous: the same sums as stewart_legs
-        d = tuple(P[:, i, None] + plat[None, :, i] - base[None, :, i] for i in range(3))
+    if u_limit is None:  # the lengths alone, as stewart_legs has them
+        _, d = _leg_vectors(params, layout, as_matrix(positions, 3, "points"), rotations)
         L, e = leg_length(np, params.cp, d)
         return L, e > 0.0
     legs = stewart_legs(params, layout, positions, rotations)
