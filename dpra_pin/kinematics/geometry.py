@@ -54,10 +54,12 @@ __all__ = [
     "leg_length",
     "leg_lengths",
     "leg_lengths_batch",
+    "leg_readings",
     "leg_terms",
     "leg_vectors",
     "leg_vectors_batch",
     "rotation",
+    "second_leg_joint_terms",
     "second_leg_vectors",
     "tool_pose",
 ]
@@ -288,11 +290,21 @@ def leg_joint_terms(xp, k: KinematicConstants, t1, t2, t3, t4, t5) -> list[tuple
     """``(u1, u2, L, e)`` of the five legs at the central joints, with ``L`` the actuator
     reading: the prismatic joint's value, the geometric length of :func:`leg_terms` minus
     the leg's offset (``leg{i}_offset``, docs/calibration.md)."""
-    d = leg_vectors(xp, k, t1, t2, t3, t4, t5)
+    return leg_readings(xp, k, leg_vectors(xp, k, t1, t2, t3, t4, t5))
+
+
+def second_leg_joint_terms(xp, k: KinematicConstants, t4, t5) -> list[tuple]:
+    """:func:`leg_joint_terms` of legs 4-5 alone (they depend on ``t4, t5`` only)."""
+    return leg_readings(xp, k, second_leg_vectors(xp, k, t4, t5), 3)
+
+
+def leg_readings(xp, k: KinematicConstants, d: Sequence, first_leg: int = 0) -> list[tuple]:
+    """``(u1, u2, L, e)`` of :func:`leg_terms` with ``L`` the reading (minus the leg's
+    offset) for the leg vectors ``d`` of the legs ``first_leg``, ``first_leg + 1``, ..."""
     out = []
-    for i, off in enumerate(k.offsets):
-        u1, u2, L, e = leg_terms(xp, k.cp, d[i], i < 3)
-        out.append((u1, u2, L - off, e))
+    for i, di in enumerate(d, first_leg):
+        u1, u2, L, e = leg_terms(xp, k.cp, di, i < 3)
+        out.append((u1, u2, L - k.offsets[i], e))
     return out
 
 

@@ -11,8 +11,9 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics import leg_joints_batch
-from ..kinematics.geometry import constants, first_leg_lengths
+from ..kinematics.geometry import constants, first_leg_lengths, second_leg_joint_terms
 from ..kinematics.limits import compute_within_limits
+from ..kinematics.xp import ARRAY
 from ..model.collision import BatchCollision
 from ..params import Params
 from ..validation import as_matrix, as_vector, check_bool, check_params, check_real
@@ -329,25 +330,34 @@ def _orientational_masks(params: Params, t123, step: float, collision):
     L = np.empty((2, n))
     masks = np.zeros((3, n), dtype=bool)
     rows = max(1, CHUNK_POINTS // (16 * c.size))
+    k = constants(params)
+    # legs 1-3 depend on t123 alone: their joints once (those of leg_joints_batch)
+    first = leg_joints_batch(params, np.array([[*t123, 0.0, 0.0, 0.0]]))[:, :3]
     for r0 in range(0, c.size, rows):
         r1 = min(c.size, r0 + rows)
         sl = slice(r0 * c.size, r1 * c.size)
         ib, ia = np.divmod(np.arange(sl.start, sl.stop), c.size)  # theta5 row, theta4 column
-        theta = np.zeros((ia.size, 6))
-        theta[:, :3] = t123
-        theta[:, 3] = c[ia]
-        theta[:, 4] = c[ib]
-        legs = leg_joints_batch(params, theta)
-        Lc = legs[:, 3:, 2].T.copy()
-        positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
+        t4, t5 = c[ia], c[ib]
+        second = second_leg_joint_terms(ARRAY, k, t4, t5)
+        Lc = np.stack([leg[2] for leg in second])
+        positive = np.abs(np.stack([leg[1] for leg in second])) < _HALF_PI  # as for legs 1-3
         Lc[~positive] = np.nan
         L[:, sl] = Lc
         strokes = np.all(positive & (params.L45_min <= Lc) & (params.L45_max >= Lc), axis=0)
+        # the central joints and the five legs' joints (N, 5, 3) where the strokes hold
+        theta = np.zeros((int(strokes.sum()), 6))
+        theta[:, :3] = t123
+        theta[:, 3], theta[:, 4] = t4[strokes], t5[strokes]
+        legs = np.empty((theta.shape[0], 5, 3))
+        legs[:, :3] = first
+        for i, leg in enumerate(second):
+            legs[:, 3 + i] = np.stack([v[strokes] for v in leg[:3]], axis=1)
         limits = strokes.copy()
-        limits[strokes] = compute_within_limits(params, theta[strokes], legs[strokes])
+        limits[strokes] = compute_within_limits(params, theta, legs)
         masks[0, sl], masks[1, sl] = strokes, limits
         if collision is not None and limits.any():
-            q = collision.dm.assemble(theta[limits], legs[limits])
+            inside = limits[strokes]
+            q = collision.dm.assemble(theta[inside], legs[inside])
             cells = (ib[limits] // GROUP_VOXELS) * c.size + ia[limits] // GROUP_VOXELS
             free = limits.copy()
             free[limits] = collision.compute_collision_free(q, 0.0, cells)
