@@ -176,6 +176,14 @@ class BatchCollision:
             c = 0.5 * (np.min(pts, axis=0) + np.max(pts, axis=0))
             centres.append(c)
             radii.append(max(reach(sld, c) for sld in comps[n]))
+        # the distinct rotations of the links' joints: a prismatic joint (or one with an
+        # identity placement and no rotation) turns as its parent
+        source = [0]
+        for j, (parent, rot, _, ang, _, _) in enumerate(self._plan, start=1):
+            source.append(j if ang is not None or rot is not None else source[parent])
+        link_source = [source[j] for j in self._link_joint]
+        self._rot_joint = np.array(sorted(set(link_source)), dtype=int)
+        self._link_rot = np.searchsorted(self._rot_joint, link_source)
         self._link_c = np.array(centres)
         self._link_r = np.array(radii)
         pos = {n: k for k, n in enumerate(links)}
@@ -262,16 +270,19 @@ class BatchCollision:
         return np.stack(Rs, axis=1), np.stack(ps, axis=1)
 
     def _link_frames(self, Rs: list, ps: list) -> tuple[np.ndarray, np.ndarray]:
-        """Centres (3, links, N) and row-major rotations (9, links, N) of the links'
-        balls: one contiguous row per coordinate, for the bounds' elementwise sums."""
+        """Centres (3, links, N) of the links' balls and the distinct row-major rotations
+        (9, len(_rot_joint), N) of their joints (a prismatic joint's is its parent's; link
+        ``k`` has ``_rot_joint[_link_rot[k]]``'s): one contiguous row per coordinate, for
+        the bounds' elementwise sums."""
         N = ps[0].shape[0]
         J = self._link_joint
         C = np.empty((3, J.size, N))
-        R = np.empty((9, J.size, N))
+        R = np.empty((9, self._rot_joint.size, N))
+        for r, j in enumerate(self._rot_joint):
+            R[:, r] = np.broadcast_to(Rs[j], (N, 3, 3)).reshape(N, 9).T
         for k, j in enumerate(J):
-            Rk = np.broadcast_to(Rs[j], (N, 3, 3)).reshape(N, 9)
-            R[:, k] = Rk.T
-            C[:, k] = (ps[j] + (Rk.reshape(-1, 3) @ self._link_c[k]).reshape(N, 3)).T
+            Rk = np.ascontiguousarray(np.broadcast_to(Rs[j], (N, 3, 3))).reshape(-1, 3)
+            C[:, k] = (ps[j] + (Rk @ self._link_c[k]).reshape(N, 3)).T
         return C, R
 
     # -- the exact path ----------------------------------------------------------------
@@ -487,7 +498,8 @@ class BatchCollision:
         move = _squared_norm(C, np.take(C0, along, axis=2))
         np.sqrt(move, out=move)
         tr = _trace_product(R, np.take(R0, along, axis=2))
-        move += np.sqrt(np.maximum(3.0 - tr, 0.0, out=tr), out=tr) * self._link_r[:, None]
+        turn = np.sqrt(np.maximum(3.0 - tr, 0.0, out=tr), out=tr)  # ||R - R0||_2 per rotation
+        move += turn[self._link_rot] * self._link_r[:, None]
         # first for each run at once: its members' largest moves
         worst = np.maximum.reduceat(move, start, axis=1).T
         bound = D0c[gs] - worst[:, la] - worst[:, lb]
@@ -509,15 +521,17 @@ class BatchCollision:
             swap = self._link_r[ar] < self._link_r[br]
             ar, br = np.where(swap, br, ar), np.where(swap, ar, br)
             g0 = gs[run]
-            c0, rot0 = relative_pose(C0[:, ar, g0], R0[:, ar, g0], C0[:, br, g0], R0[:, br, g0])
+            ra, rb = self._link_rot[ar], self._link_rot[br]
+            c0, rot0 = relative_pose(C0[:, ar, g0], R0[:, ra, g0], C0[:, br, g0], R0[:, rb, g0])
             a, b = ar[e], br[e]
             ia, ib = a * n + m, b * n + m  # columns of the flattened (links x n) rows
+            ja, jb = ra[e] * n + m, rb[e] * n + m  # and of the (rotations x n) rows
             Cf, Rf = C.reshape(3, -1), R.reshape(9, -1)
             c, rot = relative_pose(
                 np.take(Cf, ia, axis=1),
-                np.take(Rf, ia, axis=1),
+                np.take(Rf, ja, axis=1),
                 np.take(Cf, ib, axis=1),
-                np.take(Rf, ib, axis=1),
+                np.take(Rf, jb, axis=1),
             )
             tr = sum(x * y[e] for x, y in zip(rot, rot0, strict=True))
             shift = np.sqrt(sum((x - y[e]) ** 2 for x, y in zip(c, c0, strict=True)))
