@@ -23,6 +23,7 @@ from .grid import (
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    GROUP_PIXELS,
     GROUP_VOXELS,
     MAX_ANGLE_STEP,
     MAX_STEP,
@@ -32,6 +33,7 @@ from .grid import (
     angle_grid,
     cell_chunk,
     cell_groups,
+    group_rows,
     voxel_count,
 )
 from .regions import (
@@ -323,13 +325,13 @@ def _check_theta123(theta123: object) -> list[float]:
 def _orientational_masks(params: Params, t123, step: float, collision):
     """The grid, leg lengths and masks (strokes, limits, interference-free or ``None``)
     of the orientational workspace at ``t123`` (checked inputs), a block of rows of the
-    grid at a time; the collision verdicts by cells of ``GROUP_VOXELS`` pixels."""
+    grid at a time; the collision verdicts by cells of ``GROUP_PIXELS`` pixels."""
     step, c = angle_grid(step)
     shape = (c.size, c.size)
     n = c.size * c.size
     L = np.empty((2, n))
     masks = np.zeros((3, n), dtype=bool)
-    rows = max(1, CHUNK_POINTS // (16 * c.size))
+    rows = group_rows(c.size, CHUNK_POINTS // 16)
     k = constants(params)
     # legs 1-3 depend on t123 alone: their joints once (those of leg_joints_batch)
     first = leg_joints_batch(params, np.array([[*t123, 0.0, 0.0, 0.0]]))[:, :3]
@@ -358,7 +360,7 @@ def _orientational_masks(params: Params, t123, step: float, collision):
         if collision is not None and limits.any():
             inside = limits[strokes]
             q = collision.dm.assemble(theta[inside], legs[inside])
-            cells = (ib[limits] // GROUP_VOXELS) * c.size + ia[limits] // GROUP_VOXELS
+            cells = (ib[limits] // GROUP_PIXELS) * c.size + ia[limits] // GROUP_PIXELS
             free = limits.copy()
             free[limits] = collision.compute_collision_free(q, 0.0, cells)
             masks[2, sl] = free

@@ -19,6 +19,7 @@ __all__ = [
     "DEFAULT_ANGLE_STEP",
     "DEFAULT_SECTION_STEP",
     "DEFAULT_STEP",
+    "GROUP_PIXELS",
     "GROUP_VOXELS",
     "MAX_ANGLE_STEP",
     "MAX_POINTS",
@@ -36,6 +37,7 @@ __all__ = [
     "cell_chunk",
     "cell_groups",
     "contours",
+    "group_rows",
     "half_square",
     "level_curves",
     "pixel_grid",
@@ -81,10 +83,22 @@ MAX_POINTS = 6_000_000_000
 CHUNK_POINTS = 1 << 19
 
 
-#: Edge of the cells (in voxels or pixels) whose configurations share a representative
-#: in the interference checks (:meth:`~dpra_pin.model.collision.BatchCollision.
-#: compute_collision_free`, :meth:`~dpra_pin.workspace.StewartLegs.clear`).
+#: Edge of the cells (in voxels) whose configurations share a representative in the
+#: interference checks of the volume sweeps (:meth:`~dpra_pin.model.collision.
+#: BatchCollision.compute_collision_free`, :meth:`~dpra_pin.workspace.StewartLegs.clear`).
 GROUP_VOXELS = 4
+#: The same in pixels for the orientational grids: 8 pixels (2 deg at the default 0.25
+#: deg) turn the links by about a centimetre, well under the representatives' cutoff
+#: (:data:`~dpra_pin.model.batch_collision.REPRESENTATIVE_CUTOFF`), so half as many
+#: cells in each direction save three quarters of the representatives' exact distances
+#: (the verdicts do not depend on the cells).
+GROUP_PIXELS = 8
+
+
+def group_rows(per_row: int, budget: int) -> int:
+    """Rows of a grid with ``per_row`` points per row to evaluate at once: a whole number
+    of rows of cells of :data:`GROUP_PIXELS` (at least one), about ``budget`` points."""
+    return GROUP_PIXELS * max(1, round(budget / (GROUP_PIXELS * per_row)))
 
 
 def cell_chunk(box: Box, step: float, cells: int = GROUP_VOXELS) -> int:

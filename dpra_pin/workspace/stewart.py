@@ -25,6 +25,7 @@ from .grid import (
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    GROUP_PIXELS,
     GROUP_VOXELS,
     MAX_STEP,
     MIN_STEP,
@@ -32,6 +33,7 @@ from .grid import (
     angle_grid,
     cell_chunk,
     cell_groups,
+    group_rows,
     voxel_count,
 )
 from .regions import (
@@ -225,7 +227,7 @@ def _stewart_orientational_masks(params, layout, centre, step, interference: boo
     al, be = A.ravel(), Bm.ravel()
     lengths = np.empty((6, al.size))
     masks = np.zeros((3, al.size), dtype=bool)
-    n = CHUNK_POINTS // 32
+    n = group_rows(c.size, CHUNK_POINTS // 32) * c.size  # whole rows of cells
     for lo in range(0, al.size, n):
         sl = slice(lo, min(al.size, lo + n))
         P = np.broadcast_to(c0, (al[sl].size, 3))
@@ -241,7 +243,7 @@ def _stewart_orientational_masks(params, layout, centre, step, interference: boo
         free = limits.copy()
         if interference and inside.any():
             row, col = np.divmod(sel[inside] + lo, c.size)
-            cells = (row // GROUP_VOXELS) * c.size + col // GROUP_VOXELS
+            cells = (row // GROUP_PIXELS) * c.size + col // GROUP_PIXELS
             free[sel[inside]] = legs.subset(inside).clear(params, 0.0, cells)
         masks[:, sl] = strokes, limits, free
         L[~valid] = np.nan
