@@ -44,6 +44,7 @@ __all__ = [
     "central_frames_batch",
     "chain_points",
     "constants",
+    "first_leg_joint_terms",
     "first_leg_lengths",
     "first_leg_vectors",
     "frames",
@@ -291,6 +292,11 @@ def leg_joint_terms(xp, k: KinematicConstants, t1, t2, t3, t4, t5) -> list[tuple
     reading: the prismatic joint's value, the geometric length of :func:`leg_terms` minus
     the leg's offset (``leg{i}_offset``, docs/calibration.md)."""
     return leg_readings(xp, k, leg_vectors(xp, k, t1, t2, t3, t4, t5))
+
+
+def first_leg_joint_terms(xp, k: KinematicConstants, t1, t2, t3) -> list[tuple]:
+    """:func:`leg_joint_terms` of legs 1-3 alone (they depend on ``t1..t3`` only)."""
+    return leg_readings(xp, k, first_leg_vectors(xp, k, t1, t2, t3))
 
 
 def second_leg_joint_terms(xp, k: KinematicConstants, t4, t5) -> list[tuple]:

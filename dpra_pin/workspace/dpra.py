@@ -11,7 +11,12 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics import leg_joints_batch
-from ..kinematics.geometry import constants, first_leg_lengths, second_leg_joint_terms
+from ..kinematics.geometry import (
+    constants,
+    first_leg_joint_terms,
+    first_leg_lengths,
+    second_leg_joint_terms,
+)
 from ..kinematics.limits import compute_within_limits
 from ..kinematics.xp import ARRAY
 from ..model.collision import BatchCollision
@@ -140,9 +145,16 @@ def _anchor_shells(params: Params, O3: np.ndarray, theta3: np.ndarray) -> np.nda
     """A necessary condition for legs 1-3 in stroke, cheaper than their joint terms: the
     platform anchor ``P_i = O3 + Rx(t1) Ry(t2) p_i`` within ``L - cp .. L + cp`` of
     ``B_i`` (the offset joint: ``|d|^2 = L^2 + cp^2 + 2 cp L cos(u2)``) for a true length
-    ``L`` (reading plus offset) in the stroke, 1 um of slack for the rounding."""
-    s1, c1 = np.sin(theta3[:, 0]), np.cos(theta3[:, 0])
-    s2, c2 = np.sin(theta3[:, 1]), np.cos(theta3[:, 1])
+    ``L`` (reading plus offset) in the stroke, 1 um of slack for the rounding. The sines
+    and cosines of ``t1``, ``t2`` come from O3 without trigonometry
+    (:func:`central_from_platform1`: ``t1 = atan2(-y, z)``, ``t2 = atan2(x, n - cp)``
+    with ``n = hypot(y, z)``, ``t3 = hypot(x, n - cp) > 0``), a relative rounding of
+    1e-16 that the slack covers."""
+    x, y, z = O3[:, 0], O3[:, 1], O3[:, 2]
+    n = np.hypot(y, z)
+    s1, c1 = -y / n, z / n
+    t3 = theta3[:, 2]
+    s2, c2 = x / t3, (n - params.cp) / t3
     ok = np.ones(O3.shape[0], dtype=bool)
     for (px, py, pz), B, off in zip(
         params.platform1_anchors, params.base1_anchors, params.leg_offsets[:3], strict=True
@@ -156,6 +168,18 @@ def _anchor_shells(params: Params, O3: np.ndarray, theta3: np.ndarray) -> np.nda
         hi = params.L13_max + off + params.cp + 1e-6
         ok &= (r2 >= lo * lo) & (r2 <= hi * hi)
     return ok
+
+
+def _legs_at_zero_second(params: Params, theta3: np.ndarray) -> np.ndarray:
+    """:func:`~dpra_pin.kinematics.leg_joints_batch` (N, 5, 3) at ``(theta3, 0, 0, 0)``:
+    legs 1-3 per point, legs 4-5 (which depend on ``theta4 = theta5 = 0`` only) once."""
+    legs = np.empty((theta3.shape[0], 5, 3))
+    t = np.ascontiguousarray(theta3.T)
+    for i, leg in enumerate(first_leg_joint_terms(ARRAY, constants(params), *t)):
+        for j in range(3):
+            legs[:, i, j] = leg[j]
+    legs[:, 3:] = leg_joints_batch(params, np.zeros((1, 6)))[:, 3:]
+    return legs
 
 
 def compute_positional_masks(
@@ -185,7 +209,7 @@ def compute_positional_masks(
     idx, theta3 = idx[near], theta3[near]
     theta = np.zeros((idx.size, 6))
     theta[:, :3] = theta3
-    legs = leg_joints_batch(params, theta)
+    legs = _legs_at_zero_second(params, theta3)
     L, u2 = legs[:, :3, 2], legs[:, :3, 1]
     # in stroke, with each second U-joint angle inside (-90, 90) deg: the positive root
     ok = np.all((params.L13_min <= L) & (params.L13_max >= L) & (np.abs(u2) < _HALF_PI), axis=1)

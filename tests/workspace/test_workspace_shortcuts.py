@@ -171,3 +171,22 @@ def test_ball_prefilter_is_the_distance_test(params, rng):
     got = ball_prefilter(params, P, params.base1_anchors, slack)
     np.testing.assert_array_equal(got, ref)
     assert ref.any() and (~ref).any()
+
+
+def test_positional_masks_equal_the_direct_evaluation(params, rng):
+    """Legs 4-5 computed once (``theta4 = theta5 = 0``) and the prefilters: the strokes
+    and limits masks of every point's five legs from its full central joints."""
+    for d in (params, wide_limits(params)):
+        box = ws.positional_box(d)
+        P = rng.uniform(box.lo, box.hi, (40_000, 3))
+        got = compute_positional_masks(d, P)
+        th, valid = ws.central_from_platform1_batch(d, P)
+        th = np.concatenate([th, np.zeros((P.shape[0], 3))], axis=1)
+        th[~valid] = [0.0, 0.0, 0.9, 0.0, 0.0, 0.0]  # any finite configuration
+        legs = leg_joints_batch(d, th)
+        L, u2 = legs[:, :3, 2], legs[:, :3, 1]
+        ok = (d.L13_min <= L) & (L <= d.L13_max) & (np.abs(u2) < 0.5 * math.pi)
+        strokes = valid & np.all(ok, axis=1)
+        np.testing.assert_array_equal(got[:, 0], strokes)
+        np.testing.assert_array_equal(got[:, 1], strokes & compute_within_limits(d, th, legs))
+        assert got[:, 1].sum() > 1000
