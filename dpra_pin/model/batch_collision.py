@@ -46,6 +46,7 @@ from .primitives import (
     segment_distance,
 )
 from .robot import DpraModel
+from .tree_kinematics import TreeKinematics
 
 __all__ = ["REPRESENTATIVE_CUTOFF", "BatchCollision"]
 
@@ -55,14 +56,6 @@ _FAST_CHUNK = 2048  # configurations at a time in the bounds of the fast verdict
 #: (m); above it a lower bound, which the moves within a group (cm) never reach.
 REPRESENTATIVE_CUTOFF = 0.06
 _SLACK = 1e-6  # m: a bound must beat the margin by this (rounding of traces, norms)
-
-
-def _unit_axis(v: np.ndarray) -> tuple[int, float] | None:
-    """``(k, sign)`` when ``v`` is ``sign * e_k``, else ``None``."""
-    k = int(np.argmax(np.abs(v)))
-    if abs(abs(v[k]) - 1.0) < 1e-15 and np.count_nonzero(v) == 1:
-        return k, float(np.sign(v[k]))
-    return None
 
 
 def _squared_norm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -91,7 +84,7 @@ def _check_pairs(pairs: object, comps: dict) -> tuple[tuple[str, str], ...]:
     return tuple(sorted(out))
 
 
-class BatchCollision:
+class BatchCollision(TreeKinematics):
     """Distances of every enabled link pair (or of the pairs given) for many
     configurations at once.
 
@@ -110,20 +103,9 @@ class BatchCollision:
     """
 
     def __init__(self, dm: DpraModel, pairs: object = None) -> None:
+        super().__init__(dm.model)
         self.dm = dm
         m = dm.model
-        self._parents = np.array(m.parents)
-        self._placements = [
-            (np.array(M.rotation), np.array(M.translation)) for M in m.jointPlacements
-        ]
-        self._axes = []
-        for j in range(1, m.njoints):
-            jm = m.joints[j]
-            jd = jm.createData()
-            jm.calc(jd, np.zeros(1))
-            S = np.array(jd.S).ravel()
-            self._axes.append((S[:3], S[3:], int(jm.idx_q)))
-        self._plan = [self._joint_plan(j) for j in range(1, m.njoints)]
         comps = components(dm)
         self.pairs = link_pairs(dm) if pairs is None else _check_pairs(pairs, comps)
         self._caps, self._plates = [], []
@@ -178,9 +160,7 @@ class BatchCollision:
             radii.append(max(reach(sld, c) for sld in comps[n]))
         # the distinct rotations of the links' joints: a prismatic joint (or one with an
         # identity placement and no rotation) turns as its parent
-        source = [0]
-        for j, (parent, rot, _, ang, _, _) in enumerate(self._plan, start=1):
-            source.append(j if ang is not None or rot is not None else source[parent])
+        source = self.rotation_sources()
         link_source = [source[j] for j in self._link_joint]
         self._rot_joint = np.array(sorted(set(link_source)), dtype=int)
         self._link_rot = np.searchsorted(self._rot_joint, link_source)
@@ -197,77 +177,6 @@ class BatchCollision:
             for j in supports[ja] ^ supports[jb]:
                 self._path[k, m.idx_qs[j]] = True
         self.stats: dict[str, int] = {}
-
-    # -- forward kinematics ----------------------------------------------------------
-
-    def _joint_plan(self, j: int) -> tuple:
-        """What :meth:`_frames` does for joint ``j``: ``(parent, placement rotation or
-        None for the identity, placement offset or None for zero, rotation axis,
-        translation axis, q index)``; an axis is ``(k, sign)`` for ``sign * e_k``, the
-        vector otherwise, the rotation axis ``None`` for a prismatic joint."""
-        lin, ang, iq = self._axes[j - 1]
-        Rj, pj = self._placements[j]
-        rot = None if np.array_equal(Rj, np.eye(3)) else Rj
-        off = None if not np.any(pj) else pj
-        if np.any(ang):
-            return int(self._parents[j]), rot, off, _unit_axis(ang) or ang, None, iq
-        return int(self._parents[j]), rot, off, None, _unit_axis(lin) or lin, iq
-
-    def _frames(self, q: np.ndarray) -> tuple[list, list]:
-        """Per joint, world rotations (N, 3, 3) and translations (N, 3), contiguous."""
-        N = q.shape[0]
-        Rs = [np.broadcast_to(np.eye(3), (N, 3, 3))]
-        ps = [np.zeros((N, 3))]
-        for parent, Rj, pj, ang, lin, iq in self._plan:
-            Rp, pp = Rs[parent], ps[parent]
-            if Rj is None:  # an identity rotation
-                Rb = Rp
-            else:
-                Rb = (np.ascontiguousarray(Rp).reshape(-1, 3) @ Rj).reshape(N, 3, 3)
-            # a zero offset adds nothing (the product is zero)
-            pb = (
-                pp
-                if pj is None
-                else pp + (np.ascontiguousarray(Rp).reshape(-1, 3) @ pj).reshape(N, 3)
-            )
-            x = q[:, iq]
-            if ang is not None:
-                s, c = np.sin(x), np.cos(x)
-                if isinstance(ang, np.ndarray):
-                    K = np.array(
-                        [[0.0, -ang[2], ang[1]], [ang[2], 0.0, -ang[0]], [-ang[1], ang[0], 0.0]]
-                    )
-                    Rot = np.eye(3) + s[:, None, None] * K + (1.0 - c)[:, None, None] * (K @ K)
-                    R = Rb @ Rot
-                else:
-                    k, sign = ang
-                    s = s * sign
-                    i, jj = (k + 1) % 3, (k + 2) % 3
-                    R = np.array(Rb)
-                    bi, bj = Rb[:, :, i], Rb[:, :, jj]
-                    R[:, :, i] = c[:, None] * bi + s[:, None] * bj
-                    R[:, :, jj] = c[:, None] * bj - s[:, None] * bi
-                Rs.append(R)
-                ps.append(pb)
-            else:
-                Rs.append(Rb)
-                if isinstance(lin, np.ndarray):
-                    axis = (np.ascontiguousarray(Rb).reshape(-1, 3) @ lin).reshape(N, 3)
-                    ps.append(pb + axis * x[:, None])
-                else:  # along a unit axis: a column of the rotation, exactly the product
-                    k, sign = lin
-                    ps.append(pb + Rb[:, :, k] * (sign * x)[:, None])
-        return Rs, ps
-
-    def joint_placements(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """World placements of every joint for configurations ``q`` (N, nq).
-
-        Returns:
-            Rotations (N, njoints, 3, 3) and translations (N, njoints, 3); joint 0 is the
-            world. ``oMi = oM(parent) jointPlacement exp(S q_i)``, as Pinocchio does.
-        """
-        Rs, ps = self._frames(q)
-        return np.stack(Rs, axis=1), np.stack(ps, axis=1)
 
     def _link_frames(self, Rs: list, ps: list) -> tuple[np.ndarray, np.ndarray]:
         """Centres (3, links, N) of the links' balls and the distinct row-major rotations
@@ -465,7 +374,7 @@ class BatchCollision:
         D0 = self.compute_link_distances(qv[rep], cutoff=margin + REPRESENTATIVE_CUTOFF)
         free = np.empty(N, dtype=bool)
         free[rep] = D0.min(axis=1) > margin
-        C0, R0 = self._link_frames(*self._frames(qv[rep]))
+        C0, R0 = self._link_frames(*self.frames(qv[rep]))
         is_rep = np.zeros(N, dtype=bool)
         is_rep[rep] = True
         others = order[~is_rep[order]]  # sorted by group
@@ -485,7 +394,7 @@ class BatchCollision:
         n = q.shape[0]
         if not cols.size:
             return np.ones(n, dtype=bool)
-        Rs, ps = self._frames(q)
+        Rs, ps = self.frames(q)
         C, R = self._link_frames(Rs, ps)
         la, lb = self._pair_links[cols].T
         # how far any point of each link moves from its place at the representative
