@@ -14,8 +14,6 @@ import sys
 from collections.abc import Callable
 from contextlib import AbstractContextManager
 
-from tqdm import tqdm
-
 __all__ = ["ProgressBar"]
 
 _STEPS = 1000  # resolution of the bar
@@ -32,23 +30,28 @@ class ProgressBar(AbstractContextManager["ProgressBar"]):
     """
 
     def __init__(self, desc: str, *, enabled: bool = True, delay: float = 1.0) -> None:
-        self._bar = tqdm(
-            total=_STEPS,
-            desc=desc,
-            file=sys.stderr,
-            disable=None if enabled else True,
-            delay=delay,
-            leave=False,
-            dynamic_ncols=True,
-            bar_format="{desc}: {percentage:3.0f}%|{bar}| {elapsed}<{remaining}{postfix}",
-        )
+        self._bar = None  # a silenced bar does not even import tqdm (start-up time)
+        if enabled:
+            from tqdm import tqdm
+
+            self._bar = tqdm(
+                total=_STEPS,
+                desc=desc,
+                file=sys.stderr,
+                disable=None,
+                delay=delay,
+                leave=False,
+                dynamic_ncols=True,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {elapsed}<{remaining}{postfix}",
+            )
         self._done = 0
 
     def __call__(self, fraction: float) -> None:
         """Set the fraction done (``0..1``; values outside are clamped)."""
         n = round(_STEPS * min(max(float(fraction), 0.0), 1.0))
         if n > self._done:
-            self._bar.update(n - self._done)
+            if self._bar is not None:
+                self._bar.update(n - self._done)
             self._done = n
 
     def part(self, start: float, end: float, label: str | None = None) -> Callable[[float], None]:
@@ -58,14 +61,15 @@ class ProgressBar(AbstractContextManager["ProgressBar"]):
             start, end: The stage's slice of the whole job (fractions).
             label: Shown after the bar while the stage runs.
         """
-        if label is not None:
+        if label is not None and self._bar is not None:
             self._bar.set_postfix_str(label, refresh=False)
         self(start)
         return lambda f: self(start + (end - start) * f)
 
     def close(self) -> None:
         """End the bar (its line is cleared)."""
-        self._bar.close()
+        if self._bar is not None:
+            self._bar.close()
 
     def __exit__(self, *exc: object) -> None:
         self.close()
