@@ -234,12 +234,18 @@ def run(args: argparse.Namespace) -> int:
                 "the positional workspace is empty: no Platform-1 position has L1..L3 "
                 "within their strokes",
             )
+        # only the reported figures are kept of the sections and orientational grids
+        # (their grids and lengths, tens of MiB each, are freed at once: the peak memory)
         bar.part(0.55, 0.6, "DPRA section")
         sec = ws.positional_section(params, z, section_step)
+        sec_area, sec_step = sec.area, sec.step
+        del sec
         bar.part(0.6, 0.7, "DPRA orientational")
-        orient, lim_or, *free_or = compute_orientational_workspaces(
-            params, DEFAULT_THETA123, angle_step, collision
+        orient, lim_or, *free_or = map(
+            _orient,
+            compute_orientational_workspaces(params, DEFAULT_THETA123, angle_step, collision),
         )
+        del collision
         sp_full, sp_lim, *sp_free = ws.stewart_positional_workspace(
             params,
             layout,
@@ -249,10 +255,13 @@ def run(args: argparse.Namespace) -> int:
             interference=interference,
         )
         bar.part(0.85, 0.9, "Stewart section")
-        sp_sec = ws.stewart_positional_section(params, layout, z, section_step)
+        sp_sec_area = ws.stewart_positional_section(params, layout, z, section_step).area
         bar.part(0.9, 0.93, "Stewart orientational")
-        sp_orient, sp_lor, *sp_for = ws.stewart_orientational_workspaces(
-            params, layout, step=angle_step, interference=interference
+        sp_orient, sp_lor, *sp_for = map(
+            _orient,
+            ws.stewart_orientational_workspaces(
+                params, layout, step=angle_step, interference=interference
+            ),
         )
         cond_step, map_step = conditioning_steps(step, args.conditioning_step)
         cond = conditioning_report(
@@ -273,7 +282,7 @@ def run(args: argparse.Namespace) -> int:
         "positional_volume_m3": full.volume,
         "positional_volume_limits_m3": lim.volume,
         "positional_volume_interference_free_m3": attr(free, "volume"),
-        "section": {"z": z, "area_m2": sec.area, "step_m": sec.step},
+        "section": {"z": z, "area_m2": sec_area, "step_m": sec_step},
         "height_m": full.height,
         "width_m": full.width,
         "height_limits_m": lim.height,
@@ -282,19 +291,19 @@ def run(args: argparse.Namespace) -> int:
         "width_interference_free_m": attr(free, "width"),
         "extent_lo_m": _pair(full.lo.tolist()),
         "extent_hi_m": _pair(full.hi.tolist()),
-        "orientational": _orient(orient),
-        "orientational_limits": _orient(lim_or),
-        "orientational_interference_free": None if free_or is None else _orient(free_or),
+        "orientational": orient,
+        "orientational_limits": lim_or,
+        "orientational_interference_free": free_or,
         "stewart": {
             "positional_volume_m3": sp_full.volume,
             "positional_volume_limits_m3": sp_lim.volume,
             "positional_volume_interference_free_m3": attr(sp_free, "volume"),
-            "section": {"z": z, "area_m2": sp_sec.area},
+            "section": {"z": z, "area_m2": sp_sec_area},
             "height_m": sp_full.height,
             "width_m": sp_full.width,
-            "orientational": _orient(sp_orient),
-            "orientational_limits": _orient(sp_lor),
-            "orientational_interference_free": None if sp_for is None else _orient(sp_for),
+            "orientational": sp_orient,
+            "orientational_limits": sp_lor,
+            "orientational_interference_free": sp_for,
             "layout": layout.as_dict(),
             "volume_ratio_dpra_over_stewart": ratio(full, sp_full),
             "volume_ratio_limits_dpra_over_stewart": ratio(lim, sp_lim),
@@ -342,7 +351,7 @@ def run(args: argparse.Namespace) -> int:
         f"DPRA positional workspace (O3, L1..L3 in stroke), voxel step {step * 1e3:g} mm:",
         f"  volume   {full.volume:.4f} m^3    height {full.height:.3f} m    "
         f"width {full.width:.3f} m",
-        f"  section z = {z:g} m: area {sec.area:.4f} m^2 (pixel {sec.step * 1e3:g} mm)",
+        f"  section z = {z:g} m: area {sec_area:.4f} m^2 (pixel {sec_step * 1e3:g} mm)",
         f"  sweep    {sweep.n_points} voxels in {sweep.elapsed:.2f} s "
         f"({sweep.points_per_second / 1e6:.2f} M points/s)",
         "DPRA orientational workspace (theta4, theta5; L4, L5 in stroke):",
@@ -352,7 +361,7 @@ def run(args: argparse.Namespace) -> int:
         f"{o['half_square_deg']:.2f} deg",
         f"Stewart platform (beta_B {math.degrees(layout.beta_B):.1f} deg, "
         f"beta_P {math.degrees(layout.beta_P):.1f} deg):",
-        f"  volume   {sp_full.volume:.4f} m^3    section area {sp_sec.area:.4f} m^2",
+        f"  volume   {sp_full.volume:.4f} m^3    section area {sp_sec_area:.4f} m^2",
         f"  alpha {_range_text(so['alpha_range_deg'])}, beta "
         f"{_range_text(so['beta_range_deg'])}, area {so['area_rad2']:.4f} rad^2",
     ]
