@@ -170,6 +170,12 @@ def _anchor_shells(params: Params, O3: np.ndarray, theta3: np.ndarray) -> np.nda
     return ok
 
 
+def _in_strokes(params: Params, L: np.ndarray, u2: np.ndarray) -> np.ndarray:
+    """Legs 1-3 (readings ``L``, second U-joint angles ``u2``, (N, 3)) in stroke, with
+    each ``u2`` inside (-90, 90) deg: the positive root. Shape (N,)."""
+    return np.all((params.L13_min <= L) & (params.L13_max >= L) & (np.abs(u2) < _HALF_PI), axis=1)
+
+
 def _legs_at_zero_second(params: Params, theta3: np.ndarray) -> np.ndarray:
     """:func:`~dpra_pin.kinematics.leg_joints_batch` (N, 5, 3) at ``(theta3, 0, 0, 0)``:
     legs 1-3 per point, legs 4-5 (which depend on ``theta4 = theta5 = 0`` only) once."""
@@ -210,9 +216,7 @@ def compute_positional_masks(
     theta = np.zeros((idx.size, 6))
     theta[:, :3] = theta3
     legs = _legs_at_zero_second(params, theta3)
-    L, u2 = legs[:, :3, 2], legs[:, :3, 1]
-    # in stroke, with each second U-joint angle inside (-90, 90) deg: the positive root
-    ok = np.all((params.L13_min <= L) & (params.L13_max >= L) & (np.abs(u2) < _HALF_PI), axis=1)
+    ok = _in_strokes(params, legs[:, :3, 2], legs[:, :3, 1])
     out[idx, 0] = ok
     if not limits:
         return out
@@ -327,10 +331,16 @@ def positional_section(
         lengths[:, sl] = L
         # only pixels with every length in its stroke can be inside
         near = valid & np.all((params.L13_min - tol <= L) & (L <= params.L13_max + tol), axis=0)
-        cand = np.flatnonzero(near) + lo
-        if cand.size:
-            masks = compute_positional_masks(params, P[cand], limits=limits)
-            mask[cand] = masks[:, 1 if limits else 0]
+        cand = np.flatnonzero(near)
+        if cand.size and limits:
+            mask[cand + lo] = compute_positional_masks(params, P[cand + lo])[:, 1]
+        elif cand.size:
+            # strokes only: the candidates' legs 1-3 as compute_positional_masks has them
+            # (its prefilters are necessary conditions, and valid holds)
+            legs = first_leg_joint_terms(ARRAY, k, *np.ascontiguousarray(theta3[cand].T))
+            L3 = np.stack([leg[2] for leg in legs], axis=1)
+            u2 = np.stack([leg[1] for leg in legs], axis=1)
+            mask[cand + lo] = _in_strokes(params, L3, u2)
     lengths = lengths.reshape(3, *shape)
     curves = LevelCurves(xs, ys, lengths, params.L13_min, params.L13_max)
     mask = mask.reshape(shape)

@@ -77,14 +77,22 @@ def test_strokes_only_masks_skip_nothing(params, rng):
     assert both[:, 0].sum() > 1000
 
 
-def test_strokes_only_section_equals_the_masks(params):
-    """The default section (strokes only) equals the positional masks of every pixel."""
-    for z in (0.4, 0.83):
-        sec = ws.positional_section(params, z, 0.01)
+def test_strokes_only_section_equals_the_masks(params, rng):
+    """The default section (strokes only: the candidates' legs without the prefilters)
+    equals the positional masks of every pixel, with calibration deviations and leg
+    offsets as well."""
+    changes = {}
+    for i in (1, 2, 3):
+        for ax in "xyz":
+            changes[f"leg{i}_base_d{ax}"] = float(rng.uniform(-0.005, 0.005))
+            changes[f"leg{i}_platform_d{ax}"] = float(rng.uniform(-0.005, 0.005))
+        changes[f"leg{i}_offset"] = float(rng.uniform(-0.005, 0.005))
+    for d, z in ((params, 0.4), (params, 0.83), (params.replace(**changes), 0.83)):
+        sec = ws.positional_section(d, z, 0.01)
         X, Y = np.meshgrid(sec.x, sec.y)
         P = np.stack([X.ravel(), Y.ravel(), np.full(X.size, z)], axis=1)
-        np.testing.assert_array_equal(sec.mask.ravel(), ws.positional_mask(params, P))
-        L = leg_lengths_batch(params, _central(params, P))[:, :3].T.reshape(3, *sec.mask.shape)
+        np.testing.assert_array_equal(sec.mask.ravel(), ws.positional_mask(d, P))
+        L = leg_lengths_batch(d, _central(d, P))[:, :3].T.reshape(3, *sec.mask.shape)
         inside = np.isfinite(sec.lengths)
         np.testing.assert_array_equal(sec.lengths[inside], L[inside])
         assert sec.mask.any()
