@@ -187,9 +187,13 @@ def stewart_positional_section(
         cand = np.flatnonzero(np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), 1))
         L[~valid] = np.nan
         lengths[:, sl] = L.T
-        if cand.size:
-            cand += lo
-            mask[cand] = stewart_positional_mask(params, layout, P[cand], limits=limits)
+        cand += lo
+        if cand.size and limits:
+            mask[cand] = stewart_positional_mask(params, layout, P[cand], limits=True)
+        elif cand.size:
+            # strokes only: the mask's stroke test is the one above (its ball prefilter a
+            # necessary condition), with the platform above the base
+            mask[cand] = P[cand, 2] > 0.0
     mask = mask.reshape(shape)
     lengths = lengths.reshape(6, *shape)
     curves = LevelCurves(xs, ys, lengths, params.L13_min, params.L13_max)

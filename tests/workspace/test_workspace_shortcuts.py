@@ -198,3 +198,16 @@ def test_positional_masks_equal_the_direct_evaluation(params, rng):
         np.testing.assert_array_equal(got[:, 0], strokes)
         np.testing.assert_array_equal(got[:, 1], strokes & compute_within_limits(d, th, legs))
         assert got[:, 1].sum() > 1000
+
+
+def test_stewart_strokes_only_section_equals_the_masks(params):
+    """The Stewart section (strokes only: the section's own stroke test) equals the
+    strokes mask of every pixel, in two layouts and at two heights."""
+    for layout in (ws.StewartLayout(), ws.StewartLayout(beta_B=0.0, beta_P=math.radians(40))):
+        for z in (0.3, 0.9):
+            sec = ws.stewart_positional_section(params, layout, z, 0.01)
+            X, Y = np.meshgrid(sec.x, sec.y)
+            P = np.stack([X.ravel(), Y.ravel(), np.full(X.size, z)], axis=1)
+            ref = ws.stewart_positional_mask(params, layout, P, both=True)[:, 0]
+            np.testing.assert_array_equal(sec.mask.ravel(), ref)
+            assert ref.any()
