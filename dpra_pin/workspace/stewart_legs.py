@@ -15,6 +15,9 @@ from ..model.collision import segment_distance
 from ..params import Params
 from ..validation import as_matrix, check_params, check_real
 
+#: The capsule pairs of two legs (0 the cylinder, 1 the rod of each).
+_CAPSULE_PAIRS = ((0, 0), (0, 1), (1, 0), (1, 1))
+
 __all__ = [
     "StewartLayout",
     "StewartLegs",
@@ -162,17 +165,23 @@ class StewartLegs:
         )
 
     @staticmethod
-    def _pair_clearance(segs, n, ka, kb) -> np.ndarray:
-        """Clearance of the legs ``ka``, ``kb`` at the poses ``n`` (all index arrays), from
-        the capsules ``segs`` of :meth:`_capsules`."""
-        ends_a = [(a0[n, ka], a1[n, ka], ra) for a0, a1, ra in segs]  # gathered once
-        ends_b = [(b0[n, kb], b1[n, kb], rb) for b0, b1, rb in segs]
-        best = np.full(n.size, np.inf)
-        for a0, a1, ra in ends_a:
-            for b0, b1, rb in ends_b:
-                d = segment_distance(a0, a1, b0, b1)
-                best = np.minimum(best, d - ra - rb)
-        return best
+    def _capsule_clearance(segs, ca: int, cb: int, n, ka, kb) -> np.ndarray:
+        """Clearance of capsule ``ca`` of the legs ``ka`` and capsule ``cb`` of the legs
+        ``kb`` at the poses ``n`` (index arrays), from the capsules ``segs`` of
+        :meth:`_capsules` (0 the cylinder, 1 the rod)."""
+        (a0, a1, ra), (b0, b1, rb) = segs[ca], segs[cb]
+        return segment_distance(a0[n, ka], a1[n, ka], b0[n, kb], b1[n, kb]) - ra - rb
+
+    @classmethod
+    def _pair_clearance(cls, segs, n, ka, kb) -> np.ndarray:
+        """Clearance of the legs ``ka``, ``kb`` at the poses ``n``: the smallest of their
+        four capsule pairs' (:data:`_CAPSULE_PAIRS`)."""
+        return np.min(cls._capsule_clearances(segs, n, ka, kb), axis=0)
+
+    @classmethod
+    def _capsule_clearances(cls, segs, n, ka, kb) -> np.ndarray:
+        """The four capsule pairs' clearances (4, len(n)), in :data:`_CAPSULE_PAIRS`' order."""
+        return np.stack([cls._capsule_clearance(segs, a, b, n, ka, kb) for a, b in _CAPSULE_PAIRS])
 
     def clear(self, params: Params, margin: float = 0.0, groups=None) -> np.ndarray:
         """``clearance(params) > margin`` (N,), with less work.
@@ -180,11 +189,12 @@ class StewartLegs:
         The two capsules of a leg lie on its axis, within the segment from
         ``cross + s_lo axis`` to ``cross + s_hi axis`` that spans both, so the distance
         between two legs' spans, less the larger radius twice, bounds all four capsule
-        distances from below. With ``groups`` (integer labels (N,) of nearby poses), a
-        pair's clearance at the group's representative less how far each leg's capsule
-        end points moved from there (a segment's points move no farther than its ends)
-        bounds it instead. Only the pairs of legs a bound does not prove apart get the
-        four capsule distances."""
+        distances from below. With ``groups`` (integer labels (N,) of nearby poses), each
+        capsule pair's clearance at the group's representative less how far each
+        capsule's end points moved from there (a segment's points move no farther than
+        its ends; a leg's cylinder, near its base joint, moves far less than its rod)
+        bounds that pair instead. Only what a bound does not prove apart gets the exact
+        capsule distances."""
         N = self.lengths.shape[0]
         k, m = np.triu_indices(6, 1)
         free = np.ones(N, dtype=bool)
@@ -203,15 +213,24 @@ class StewartLegs:
             inverse = inverse.ravel()
             reps = np.repeat(first, 15)
             pairs = np.tile(np.arange(15), first.size)
-            D0 = self._pair_clearance(segs, reps, k[pairs], m[pairs]).reshape(-1, 15)
-            free[first] = D0.min(axis=1) > margin
-            ends = [e for a0, a1, _ in segs for e in (a0, a1)]
-            move = np.zeros((N, 6))
-            for e in ends:
-                dv = e - e[first][inverse]
-                move = np.maximum(move, np.sqrt(np.einsum("nki,nki->nk", dv, dv)))
-            bound = D0[inverse] - move[:, k] - move[:, m]
-            bound[first] = np.inf  # decided above
+            D0 = self._capsule_clearances(segs, reps, k[pairs], m[pairs]).reshape(4, -1, 15)
+            free[first] = D0.min(axis=(0, 2)) > margin
+            move = []  # per capsule (N, 6): the farther of its two ends' moves
+            for a0, a1, _ in segs:
+                mv = np.zeros((N, 6))
+                for e in (a0, a1):
+                    dv = e - e[first][inverse]
+                    mv = np.maximum(mv, np.sqrt(np.einsum("nki,nki->nk", dv, dv)))
+                move.append(mv)
+            # capsule pair by capsule pair: only the ones a bound does not prove apart
+            for c, (ca, cb) in enumerate(_CAPSULE_PAIRS):
+                bound = D0[c][inverse] - move[ca][:, k] - move[cb][:, m]
+                bound[first] = np.inf  # decided above
+                n, p = np.nonzero(bound <= margin + 1e-9)
+                if n.size:
+                    d = self._capsule_clearance(segs, ca, cb, n, k[p], m[p])
+                    free[n[d <= margin]] = False
+            return free
         n, p = np.nonzero(bound <= margin + 1e-9)
         if n.size:
             best = self._pair_clearance(segs, n, k[p], m[p])

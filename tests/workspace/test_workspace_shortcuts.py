@@ -211,3 +211,22 @@ def test_stewart_strokes_only_section_equals_the_masks(params):
             ref = ws.stewart_positional_mask(params, layout, P, both=True)[:, 0]
             np.testing.assert_array_equal(sec.mask.ravel(), ref)
             assert ref.any()
+
+
+def test_stewart_clear_by_capsule_pairs_equals_the_clearance(params, rng):
+    """The bounds per capsule pair (cylinder and rod moves apart) in cells of a 1 cm grid
+    with rotated platforms, at three margins: the verdicts of ``clearance > margin``."""
+    from dpra_pin.workspace.grid import cell_groups
+
+    layout = ws.StewartLayout()
+    n = 4000
+    O = rng.uniform([-0.25, -0.25, 0.7], [0.25, 0.25, 1.0], (n, 3))
+    O = np.round(O / 0.01) * 0.01 + 0.005
+    A = rng.uniform(-0.6, 0.6, (n, 2))
+    legs = stewart_legs(params, layout, O, yaw_pitch(A[:, 0], A[:, 1]))
+    groups = cell_groups(O, 0.04)
+    d = legs.clearance(params)
+    for margin in (0.0, 0.002, float(np.quantile(d, 0.5))):
+        ref = d > margin
+        np.testing.assert_array_equal(legs.clear(params, margin, groups), ref)
+        assert ref.any() and (~ref).any()
