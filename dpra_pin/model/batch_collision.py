@@ -46,23 +46,30 @@ from .primitives import (
     segment_distance,
 )
 from .robot import DpraModel
+from .tree_kinematics import TreeKinematics
 
 __all__ = ["REPRESENTATIVE_CUTOFF", "BatchCollision"]
 
 _CHUNK = 2048  # configurations at a time in the exact path: the temporaries stay in cache
-_FAST_CHUNK = 8192  # configurations at a time in the bounds of the fast verdict
+_FAST_CHUNK = 2048  # configurations at a time in the bounds of the fast verdict (in cache)
 #: Distances at a group's representative are computed exactly up to ``margin +`` this
 #: (m); above it a lower bound, which the moves within a group (cm) never reach.
 REPRESENTATIVE_CUTOFF = 0.06
 _SLACK = 1e-6  # m: a bound must beat the margin by this (rounding of traces, norms)
 
 
-def _unit_axis(v: np.ndarray) -> tuple[int, float] | None:
-    """``(k, sign)`` when ``v`` is ``sign * e_k``, else ``None``."""
-    k = int(np.argmax(np.abs(v)))
-    if abs(abs(v[k]) - 1.0) < 1e-15 and np.count_nonzero(v) == 1:
-        return k, float(np.sign(v[k]))
-    return None
+def _squared_norm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``|a - b|^2`` over the first axis (the coordinates' rows), in place in ``b``."""
+    np.subtract(a, b, out=b)
+    b *= b
+    return b.sum(axis=0)
+
+
+def _trace_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``trace(A^T B)`` of row-major rotations stacked along the first axis (9, ...),
+    in place in ``b``."""
+    b *= a
+    return b.sum(axis=0)
 
 
 def _check_pairs(pairs: object, comps: dict) -> tuple[tuple[str, str], ...]:
@@ -77,7 +84,7 @@ def _check_pairs(pairs: object, comps: dict) -> tuple[tuple[str, str], ...]:
     return tuple(sorted(out))
 
 
-class BatchCollision:
+class BatchCollision(TreeKinematics):
     """Distances of every enabled link pair (or of the pairs given) for many
     configurations at once.
 
@@ -96,19 +103,9 @@ class BatchCollision:
     """
 
     def __init__(self, dm: DpraModel, pairs: object = None) -> None:
+        super().__init__(dm.model)
         self.dm = dm
         m = dm.model
-        self._parents = np.array(m.parents)
-        self._placements = [
-            (np.array(M.rotation), np.array(M.translation)) for M in m.jointPlacements
-        ]
-        self._axes = []
-        for j in range(1, m.njoints):
-            jm = m.joints[j]
-            jd = jm.createData()
-            jm.calc(jd, np.zeros(1))
-            S = np.array(jd.S).ravel()
-            self._axes.append((S[:3], S[3:], int(jm.idx_q)))
         comps = components(dm)
         self.pairs = link_pairs(dm) if pairs is None else _check_pairs(pairs, comps)
         self._caps, self._plates = [], []
@@ -161,6 +158,12 @@ class BatchCollision:
             c = 0.5 * (np.min(pts, axis=0) + np.max(pts, axis=0))
             centres.append(c)
             radii.append(max(reach(sld, c) for sld in comps[n]))
+        # the distinct rotations of the links' joints: a prismatic joint (or one with an
+        # identity placement and no rotation) turns as its parent
+        source = self.rotation_sources()
+        link_source = [source[j] for j in self._link_joint]
+        self._rot_joint = np.array(sorted(set(link_source)), dtype=int)
+        self._link_rot = np.searchsorted(self._rot_joint, link_source)
         self._link_c = np.array(centres)
         self._link_r = np.array(radii)
         pos = {n: k for k, n in enumerate(links)}
@@ -175,67 +178,20 @@ class BatchCollision:
                 self._path[k, m.idx_qs[j]] = True
         self.stats: dict[str, int] = {}
 
-    # -- forward kinematics ----------------------------------------------------------
-
-    def _frames(self, q: np.ndarray) -> tuple[list, list]:
-        """Per joint, world rotations (N, 3, 3) and translations (N, 3), contiguous."""
-        N = q.shape[0]
-        Rs = [np.broadcast_to(np.eye(3), (N, 3, 3))]
-        ps = [np.zeros((N, 3))]
-        for j in range(1, len(self._parents)):
-            lin, ang, iq = self._axes[j - 1]
-            Rp, pp = Rs[self._parents[j]], ps[self._parents[j]]
-            Rj, pj = self._placements[j]
-            if np.array_equal(Rj, np.eye(3)):
-                Rb = Rp
-            else:
-                Rb = (np.ascontiguousarray(Rp).reshape(-1, 3) @ Rj).reshape(N, 3, 3)
-            pb = pp + (np.ascontiguousarray(Rp).reshape(-1, 3) @ pj).reshape(N, 3)
-            x = q[:, iq]
-            if np.any(ang):
-                unit = _unit_axis(ang)
-                s, c = np.sin(x), np.cos(x)
-                if unit is None:
-                    K = np.array(
-                        [[0.0, -ang[2], ang[1]], [ang[2], 0.0, -ang[0]], [-ang[1], ang[0], 0.0]]
-                    )
-                    Rot = np.eye(3) + s[:, None, None] * K + (1.0 - c)[:, None, None] * (K @ K)
-                    R = Rb @ Rot
-                else:
-                    k, sign = unit
-                    s = s * sign
-                    i, jj = (k + 1) % 3, (k + 2) % 3
-                    R = np.array(Rb)
-                    bi, bj = Rb[:, :, i], Rb[:, :, jj]
-                    R[:, :, i] = c[:, None] * bi + s[:, None] * bj
-                    R[:, :, jj] = c[:, None] * bj - s[:, None] * bi
-                Rs.append(R)
-                ps.append(pb)
-            else:
-                Rs.append(Rb)
-                ps.append(
-                    pb + (np.ascontiguousarray(Rb).reshape(-1, 3) @ lin).reshape(N, 3) * x[:, None]
-                )
-        return Rs, ps
-
-    def joint_placements(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """World placements of every joint for configurations ``q`` (N, nq).
-
-        Returns:
-            Rotations (N, njoints, 3, 3) and translations (N, njoints, 3); joint 0 is the
-            world. ``oMi = oM(parent) jointPlacement exp(S q_i)``, as Pinocchio does.
-        """
-        Rs, ps = self._frames(q)
-        return np.stack(Rs, axis=1), np.stack(ps, axis=1)
-
     def _link_frames(self, Rs: list, ps: list) -> tuple[np.ndarray, np.ndarray]:
-        """Centres (links, N, 3) and rotations (links, N, 9) of the links' balls."""
+        """Centres (3, links, N) of the links' balls and the distinct row-major rotations
+        (9, len(_rot_joint), N) of their joints (a prismatic joint's is its parent's; link
+        ``k`` has ``_rot_joint[_link_rot[k]]``'s): one contiguous row per coordinate, for
+        the bounds' elementwise sums."""
         N = ps[0].shape[0]
         J = self._link_joint
-        R = np.stack([np.broadcast_to(Rs[j], (N, 3, 3)).reshape(N, 9) for j in J])
-        C = np.stack([ps[j] for j in J])
-        for k in range(J.size):
-            C[k] += (R[k].reshape(-1, 3) @ self._link_c[k]).reshape(N, 3)
+        C = np.empty((3, J.size, N))
+        R = np.empty((9, self._rot_joint.size, N))
+        for r, j in enumerate(self._rot_joint):
+            R[:, r] = np.broadcast_to(Rs[j], (N, 3, 3)).reshape(N, 9).T
+        for k, j in enumerate(J):
+            Rk = np.ascontiguousarray(np.broadcast_to(Rs[j], (N, 3, 3))).reshape(-1, 3)
+            C[:, k] = (ps[j] + (Rk @ self._link_c[k]).reshape(N, 3)).T
         return C, R
 
     # -- the exact path ----------------------------------------------------------------
@@ -418,7 +374,7 @@ class BatchCollision:
         D0 = self.compute_link_distances(qv[rep], cutoff=margin + REPRESENTATIVE_CUTOFF)
         free = np.empty(N, dtype=bool)
         free[rep] = D0.min(axis=1) > margin
-        C0, R0 = self._link_frames(*self._frames(qv[rep]))
+        C0, R0 = self._link_frames(*self.frames(qv[rep]))
         is_rep = np.zeros(N, dtype=bool)
         is_rep[rep] = True
         others = order[~is_rep[order]]  # sorted by group
@@ -438,7 +394,7 @@ class BatchCollision:
         n = q.shape[0]
         if not cols.size:
             return np.ones(n, dtype=bool)
-        Rs, ps = self._frames(q)
+        Rs, ps = self.frames(q)
         C, R = self._link_frames(Rs, ps)
         la, lb = self._pair_links[cols].T
         # how far any point of each link moves from its place at the representative
@@ -448,10 +404,11 @@ class BatchCollision:
         size = np.diff(np.r_[start, n])
         gs = g[start]
         along = np.repeat(gs, size)
-        dc = C - np.take(C0, along, axis=1)
-        tr = np.einsum("lnj,lnj->ln", R, np.take(R0, along, axis=1))
-        move = np.sqrt(np.einsum("lnj,lnj->ln", dc, dc))
-        move += np.sqrt(np.maximum(3.0 - tr, 0.0)) * self._link_r[:, None]
+        move = _squared_norm(C, np.take(C0, along, axis=2))
+        np.sqrt(move, out=move)
+        tr = _trace_product(R, np.take(R0, along, axis=2))
+        turn = np.sqrt(np.maximum(3.0 - tr, 0.0, out=tr), out=tr)  # ||R - R0||_2 per rotation
+        move += turn[self._link_rot] * self._link_r[:, None]
         # first for each run at once: its members' largest moves
         worst = np.maximum.reduceat(move, start, axis=1).T
         bound = D0c[gs] - worst[:, la] - worst[:, lb]
@@ -473,15 +430,17 @@ class BatchCollision:
             swap = self._link_r[ar] < self._link_r[br]
             ar, br = np.where(swap, br, ar), np.where(swap, ar, br)
             g0 = gs[run]
-            c0, rot0 = relative_pose(C0[ar, g0].T, R0[ar, g0].T, C0[br, g0].T, R0[br, g0].T)
+            ra, rb = self._link_rot[ar], self._link_rot[br]
+            c0, rot0 = relative_pose(C0[:, ar, g0], R0[:, ra, g0], C0[:, br, g0], R0[:, rb, g0])
             a, b = ar[e], br[e]
-            ia, ib = a * n + m, b * n + m  # rows of the flattened (links x n) arrays
-            Cf, Rf = C.reshape(-1, 3), R.reshape(-1, 9)
+            ia, ib = a * n + m, b * n + m  # columns of the flattened (links x n) rows
+            ja, jb = ra[e] * n + m, rb[e] * n + m  # and of the (rotations x n) rows
+            Cf, Rf = C.reshape(3, -1), R.reshape(9, -1)
             c, rot = relative_pose(
-                np.take(Cf, ia, axis=0).T,
-                np.take(Rf, ia, axis=0).T,
-                np.take(Cf, ib, axis=0).T,
-                np.take(Rf, ib, axis=0).T,
+                np.take(Cf, ia, axis=1),
+                np.take(Rf, ja, axis=1),
+                np.take(Cf, ib, axis=1),
+                np.take(Rf, jb, axis=1),
             )
             tr = sum(x * y[e] for x, y in zip(rot, rot0, strict=True))
             shift = np.sqrt(sum((x - y[e]) ** 2 for x, y in zip(c, c0, strict=True)))

@@ -10,8 +10,15 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import leg_joints_batch, leg_lengths_batch
+from ..kinematics import leg_joints_batch
+from ..kinematics.geometry import (
+    constants,
+    first_leg_joint_terms,
+    first_leg_lengths,
+    second_leg_joint_terms,
+)
 from ..kinematics.limits import compute_within_limits
+from ..kinematics.xp import ARRAY
 from ..model.collision import BatchCollision
 from ..params import Params
 from ..validation import as_matrix, as_vector, check_bool, check_params, check_real
@@ -21,6 +28,7 @@ from .grid import (
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    GROUP_PIXELS,
     GROUP_VOXELS,
     MAX_ANGLE_STEP,
     MAX_STEP,
@@ -30,6 +38,7 @@ from .grid import (
     angle_grid,
     cell_chunk,
     cell_groups,
+    group_rows,
     voxel_count,
 )
 from .regions import (
@@ -136,9 +145,16 @@ def _anchor_shells(params: Params, O3: np.ndarray, theta3: np.ndarray) -> np.nda
     """A necessary condition for legs 1-3 in stroke, cheaper than their joint terms: the
     platform anchor ``P_i = O3 + Rx(t1) Ry(t2) p_i`` within ``L - cp .. L + cp`` of
     ``B_i`` (the offset joint: ``|d|^2 = L^2 + cp^2 + 2 cp L cos(u2)``) for a true length
-    ``L`` (reading plus offset) in the stroke, 1 um of slack for the rounding."""
-    s1, c1 = np.sin(theta3[:, 0]), np.cos(theta3[:, 0])
-    s2, c2 = np.sin(theta3[:, 1]), np.cos(theta3[:, 1])
+    ``L`` (reading plus offset) in the stroke, 1 um of slack for the rounding. The sines
+    and cosines of ``t1``, ``t2`` come from O3 without trigonometry
+    (:func:`central_from_platform1`: ``t1 = atan2(-y, z)``, ``t2 = atan2(x, n - cp)``
+    with ``n = hypot(y, z)``, ``t3 = hypot(x, n - cp) > 0``), a relative rounding of
+    1e-16 that the slack covers."""
+    x, y, z = O3[:, 0], O3[:, 1], O3[:, 2]
+    n = np.hypot(y, z)
+    s1, c1 = -y / n, z / n
+    t3 = theta3[:, 2]
+    s2, c2 = x / t3, (n - params.cp) / t3
     ok = np.ones(O3.shape[0], dtype=bool)
     for (px, py, pz), B, off in zip(
         params.platform1_anchors, params.base1_anchors, params.leg_offsets[:3], strict=True
@@ -154,18 +170,40 @@ def _anchor_shells(params: Params, O3: np.ndarray, theta3: np.ndarray) -> np.nda
     return ok
 
 
+def _in_strokes(params: Params, L: np.ndarray, u2: np.ndarray) -> np.ndarray:
+    """Legs 1-3 (readings ``L``, second U-joint angles ``u2``, (N, 3)) in stroke, with
+    each ``u2`` inside (-90, 90) deg: the positive root. Shape (N,)."""
+    return np.all((params.L13_min <= L) & (params.L13_max >= L) & (np.abs(u2) < _HALF_PI), axis=1)
+
+
+def _legs_at_zero_second(params: Params, theta3: np.ndarray) -> np.ndarray:
+    """:func:`~dpra_pin.kinematics.leg_joints_batch` (N, 5, 3) at ``(theta3, 0, 0, 0)``:
+    legs 1-3 per point, legs 4-5 (which depend on ``theta4 = theta5 = 0`` only) once."""
+    legs = np.empty((theta3.shape[0], 5, 3))
+    t = np.ascontiguousarray(theta3.T)
+    for i, leg in enumerate(first_leg_joint_terms(ARRAY, constants(params), *t)):
+        for j in range(3):
+            legs[:, i, j] = leg[j]
+    legs[:, 3:] = leg_joints_batch(params, np.zeros((1, 6)))[:, 3:]
+    return legs
+
+
 def compute_positional_masks(
     params: Params,
     points: np.ndarray,
     collision: BatchCollision | None = None,
     cell: float | None = None,
+    *,
+    limits: bool = True,
 ) -> np.ndarray:
     """:func:`positional_mask` with ``both`` for checked points (N, 3): strokes only,
     with the limits and, with ``collision``, interference-free, shape (N, 2|3).
 
     With ``cell`` (m), the collision verdicts are those of the fast path of
     :meth:`~dpra_pin.model.collision.BatchCollision.compute_collision_free` over the
-    cells of that edge (the same verdicts, less work)."""
+    cells of that edge (the same verdicts, less work). Without ``limits`` (and
+    ``collision``) only the first column, strokes only, is computed (the others are
+    false)."""
     P = points
     N = P.shape[0]
     out = np.zeros((N, 2 if collision is None else 3), dtype=bool)
@@ -177,11 +215,11 @@ def compute_positional_masks(
     idx, theta3 = idx[near], theta3[near]
     theta = np.zeros((idx.size, 6))
     theta[:, :3] = theta3
-    legs = leg_joints_batch(params, theta)
-    L, u2 = legs[:, :3, 2], legs[:, :3, 1]
-    # in stroke, with each second U-joint angle inside (-90, 90) deg: the positive root
-    ok = np.all((params.L13_min <= L) & (params.L13_max >= L) & (np.abs(u2) < _HALF_PI), axis=1)
+    legs = _legs_at_zero_second(params, theta3)
+    ok = _in_strokes(params, legs[:, :3, 2], legs[:, :3, 1])
     out[idx, 0] = ok
+    if not limits:
+        return out
     idx, theta, legs = idx[ok], theta[ok], legs[ok]
     lim = compute_within_limits(params, theta, legs)
     out[idx, 1] = lim
@@ -283,20 +321,26 @@ def positional_section(
     mask = np.zeros(P.shape[0], dtype=bool)
     lengths = np.full((3, P.shape[0]), np.nan)
     n = CHUNK_POINTS // 16
+    k = constants(params)
     tol = 1e-9  # m: the lengths of the masks and of the curves agree far better
     for lo in range(0, P.shape[0], n):
         sl = slice(lo, min(P.shape[0], lo + n))
         theta3, valid = central_from_platform1(params, P[sl])
-        theta = np.zeros((theta3.shape[0], 6))
-        theta[:, :3] = theta3
-        L = leg_lengths_batch(params, theta)[:, :3].T
+        L = np.array(first_leg_lengths(k, *np.ascontiguousarray(theta3.T)))  # as leg_lengths_batch
         L[:, ~valid] = np.nan
         lengths[:, sl] = L
         # only pixels with every length in its stroke can be inside
         near = valid & np.all((params.L13_min - tol <= L) & (L <= params.L13_max + tol), axis=0)
-        cand = np.flatnonzero(near) + lo
-        if cand.size:
-            mask[cand] = compute_positional_masks(params, P[cand])[:, 1 if limits else 0]
+        cand = np.flatnonzero(near)
+        if cand.size and limits:
+            mask[cand + lo] = compute_positional_masks(params, P[cand + lo])[:, 1]
+        elif cand.size:
+            # strokes only: the candidates' legs 1-3 as compute_positional_masks has them
+            # (its prefilters are necessary conditions, and valid holds)
+            legs = first_leg_joint_terms(ARRAY, k, *np.ascontiguousarray(theta3[cand].T))
+            L3 = np.stack([leg[2] for leg in legs], axis=1)
+            u2 = np.stack([leg[1] for leg in legs], axis=1)
+            mask[cand + lo] = _in_strokes(params, L3, u2)
     lengths = lengths.reshape(3, *shape)
     curves = LevelCurves(xs, ys, lengths, params.L13_min, params.L13_max)
     mask = mask.reshape(shape)
@@ -315,33 +359,42 @@ def _check_theta123(theta123: object) -> list[float]:
 def _orientational_masks(params: Params, t123, step: float, collision):
     """The grid, leg lengths and masks (strokes, limits, interference-free or ``None``)
     of the orientational workspace at ``t123`` (checked inputs), a block of rows of the
-    grid at a time; the collision verdicts by cells of ``GROUP_VOXELS`` pixels."""
+    grid at a time; the collision verdicts by cells of ``GROUP_PIXELS`` pixels."""
     step, c = angle_grid(step)
     shape = (c.size, c.size)
     n = c.size * c.size
     L = np.empty((2, n))
     masks = np.zeros((3, n), dtype=bool)
-    rows = max(1, CHUNK_POINTS // (16 * c.size))
+    rows = group_rows(c.size, CHUNK_POINTS // 16)
+    k = constants(params)
+    # legs 1-3 depend on t123 alone: their joints once (those of leg_joints_batch)
+    first = leg_joints_batch(params, np.array([[*t123, 0.0, 0.0, 0.0]]))[:, :3]
     for r0 in range(0, c.size, rows):
         r1 = min(c.size, r0 + rows)
         sl = slice(r0 * c.size, r1 * c.size)
         ib, ia = np.divmod(np.arange(sl.start, sl.stop), c.size)  # theta5 row, theta4 column
-        theta = np.zeros((ia.size, 6))
-        theta[:, :3] = t123
-        theta[:, 3] = c[ia]
-        theta[:, 4] = c[ib]
-        legs = leg_joints_batch(params, theta)
-        Lc = legs[:, 3:, 2].T.copy()
-        positive = np.abs(legs[:, 3:, 1]).T < _HALF_PI  # the positive root, as for legs 1-3
+        t4, t5 = c[ia], c[ib]
+        second = second_leg_joint_terms(ARRAY, k, t4, t5)
+        Lc = np.stack([leg[2] for leg in second])
+        positive = np.abs(np.stack([leg[1] for leg in second])) < _HALF_PI  # as for legs 1-3
         Lc[~positive] = np.nan
         L[:, sl] = Lc
         strokes = np.all(positive & (params.L45_min <= Lc) & (params.L45_max >= Lc), axis=0)
+        # the central joints and the five legs' joints (N, 5, 3) where the strokes hold
+        theta = np.zeros((int(strokes.sum()), 6))
+        theta[:, :3] = t123
+        theta[:, 3], theta[:, 4] = t4[strokes], t5[strokes]
+        legs = np.empty((theta.shape[0], 5, 3))
+        legs[:, :3] = first
+        for i, leg in enumerate(second):
+            legs[:, 3 + i] = np.stack([v[strokes] for v in leg[:3]], axis=1)
         limits = strokes.copy()
-        limits[strokes] = compute_within_limits(params, theta[strokes], legs[strokes])
+        limits[strokes] = compute_within_limits(params, theta, legs)
         masks[0, sl], masks[1, sl] = strokes, limits
         if collision is not None and limits.any():
-            q = collision.dm.assemble(theta[limits], legs[limits])
-            cells = (ib[limits] // GROUP_VOXELS) * c.size + ia[limits] // GROUP_VOXELS
+            inside = limits[strokes]
+            q = collision.dm.assemble(theta[inside], legs[inside])
+            cells = (ib[limits] // GROUP_PIXELS) * c.size + ia[limits] // GROUP_PIXELS
             free = limits.copy()
             free[limits] = collision.compute_collision_free(q, 0.0, cells)
             masks[2, sl] = free

@@ -25,6 +25,7 @@ from .grid import (
     DEFAULT_ANGLE_STEP,
     DEFAULT_SECTION_STEP,
     DEFAULT_STEP,
+    GROUP_PIXELS,
     GROUP_VOXELS,
     MAX_STEP,
     MIN_STEP,
@@ -32,6 +33,7 @@ from .grid import (
     angle_grid,
     cell_chunk,
     cell_groups,
+    group_rows,
     voxel_count,
 )
 from .regions import (
@@ -92,21 +94,26 @@ def stewart_positional_mask(
     out = np.zeros((P.shape[0], 3 if interference else 2), dtype=bool)
     base, plat = stewart_anchors(params, layout)
     idx = np.nonzero((P[:, 2] > 0.0) & ball_prefilter(params, P, base))[0]
-    # leg by leg, the same lengths as stewart_legs: only points with every leg valid
-    # and in stroke get all the legs' terms
+    # leg by leg, the same lengths as stewart_legs (d = (O3 + p_k) - B_k per coordinate):
+    # only points with every leg valid and in stroke get all the legs' terms
+    xyz = P[idx].T
     for k in range(6):
-        d = P[idx] + plat[k] - base[k]
-        L, e = leg_length(np, params.cp, (d[:, 0], d[:, 1], d[:, 2]))
-        idx = idx[(e > 0.0) & (params.L13_min <= L) & (params.L13_max >= L)]
+        d = tuple(xyz[i] + plat[k, i] - base[k, i] for i in range(3))
+        L, e = leg_length(np, params.cp, d)
+        ok = (e > 0.0) & (params.L13_min <= L) & (params.L13_max >= L)
+        idx, xyz = idx[ok], xyz[:, ok]
     out[idx, 0] = True
+    if not (both or limits or interference):
+        return out[:, 0]
     # the limits leg by leg too, as StewartLegs.within_limits has them (the platform
     # level: the cone is the angle of the leg's axis to ez, whose cosine is c1 c2)
     for k in range(6):
-        d = P[idx] + plat[k] - base[k]
-        u1, u2, _, e = leg_terms(np, params.cp, (d[:, 0], d[:, 1], d[:, 2]), True)
+        d = tuple(xyz[i] + plat[k, i] - base[k, i] for i in range(3))
+        u1, u2, _, e = leg_terms(np, params.cp, d, True)
         cone = np.arccos(np.clip(np.cos(u1) * np.cos(u2), -1.0, 1.0))
         ok = (np.abs(u1) <= params.leg_u_limit) & (np.abs(u2) <= params.leg_u_limit)
-        idx = idx[ok & (cone <= params.sph13_cone_limit) & (e > 0.0)]
+        ok &= (cone <= params.sph13_cone_limit) & (e > 0.0)
+        idx, xyz = idx[ok], xyz[:, ok]
     out[idx, 1] = True
     if interference and idx.size:
         legs = stewart_legs(params, layout, P[idx])
@@ -180,9 +187,13 @@ def stewart_positional_section(
         cand = np.flatnonzero(np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), 1))
         L[~valid] = np.nan
         lengths[:, sl] = L.T
-        if cand.size:
-            cand += lo
-            mask[cand] = stewart_positional_mask(params, layout, P[cand], limits=limits)
+        cand += lo
+        if cand.size and limits:
+            mask[cand] = stewart_positional_mask(params, layout, P[cand], limits=True)
+        elif cand.size:
+            # strokes only: the mask's stroke test is the one above (its ball prefilter a
+            # necessary condition), with the platform above the base
+            mask[cand] = P[cand, 2] > 0.0
     mask = mask.reshape(shape)
     lengths = lengths.reshape(6, *shape)
     curves = LevelCurves(xs, ys, lengths, params.L13_min, params.L13_max)
@@ -220,20 +231,24 @@ def _stewart_orientational_masks(params, layout, centre, step, interference: boo
     al, be = A.ravel(), Bm.ravel()
     lengths = np.empty((6, al.size))
     masks = np.zeros((3, al.size), dtype=bool)
-    n = CHUNK_POINTS // 32
+    n = group_rows(c.size, CHUNK_POINTS // 32) * c.size  # whole rows of cells
     for lo in range(0, al.size, n):
         sl = slice(lo, min(al.size, lo + n))
         P = np.broadcast_to(c0, (al[sl].size, 3))
         R = yaw_pitch(al[sl], be[sl])
-        legs = stewart_legs(params, layout, P, R)
-        L, valid = legs.lengths.copy(), legs.valid
+        # the lengths everywhere, the legs' other terms only where the strokes hold
+        L, valid = stewart_leg_lengths(params, layout, P, R)
         strokes = np.all(valid & (params.L13_min <= L) & (params.L13_max >= L), axis=1)
-        limits = strokes & legs.within_limits(params)
+        sel = np.flatnonzero(strokes)
+        legs = stewart_legs(params, layout, P[sel], R[sel])
+        inside = legs.within_limits(params)
+        limits = np.zeros_like(strokes)
+        limits[sel[inside]] = True
         free = limits.copy()
-        if interference and free.any():
-            row, col = np.divmod(np.flatnonzero(free) + lo, c.size)
-            cells = (row // GROUP_VOXELS) * c.size + col // GROUP_VOXELS
-            free[free] = legs.subset(free).clear(params, 0.0, cells)
+        if interference and inside.any():
+            row, col = np.divmod(sel[inside] + lo, c.size)
+            cells = (row // GROUP_PIXELS) * c.size + col // GROUP_PIXELS
+            free[sel[inside]] = legs.subset(inside).clear(params, 0.0, cells)
         masks[:, sl] = strokes, limits, free
         L[~valid] = np.nan
         lengths[:, sl] = L.T
