@@ -23,21 +23,25 @@ def _disabled():
     )
 
 
-def _coal_all_pairs(dm, q):
-    """Per link pair (every pair, the disabled ones too), the distance at each of ``q``."""
+def _coal_all_pairs(dm, q, links=None):
+    """Per link pair (every pair, the disabled ones too; only those of ``links``, a set of
+    sorted name pairs, when given), the distance at each of ``q``: the smallest over
+    every pair of their geometries."""
     gm = dm.collision_model.copy()
     gm.removeAllCollisionPairs()
     objs = gm.geometryObjects
+    names = [dm.model.frames[o.parentFrame].name for o in objs]
     # every pair of geometries on two links, rigidly joined ones too (base_2, platform_1)
     for i in range(len(objs)):
         for j in range(i + 1, len(objs)):
-            if objs[i].parentFrame != objs[j].parentFrame:
+            if objs[i].parentFrame == objs[j].parentFrame:
+                continue
+            if links is None or tuple(sorted((names[i], names[j]))) in links:
                 gm.addCollisionPair(pin.CollisionPair(i, j))
     gd = pin.GeometryData(gm)
     for request in gd.distanceRequests:
         request.gjk_tolerance = GJK_TOLERANCE
     data = dm.model.createData()
-    names = [dm.model.frames[o.parentFrame].name for o in gm.geometryObjects]
     keys = [tuple(sorted((names[cp.first], names[cp.second]))) for cp in gm.collisionPairs]
     out = {k: np.full(len(q), math.inf) for k in keys}
     for n in range(len(q)):
@@ -47,12 +51,20 @@ def _coal_all_pairs(dm, q):
     return out
 
 
+#: The bodies behind the universal joints: enabled pairs, apart from their plates.
+BEHIND = [("base_1", "central_guide"), ("base_2", "platform_2")]
+BEHIND += [("base_1", f"leg{i}_cylinder") for i in (1, 2, 3)]
+BEHIND += [(f"leg{i}_cylinder", "platform_2") for i in (4, 5)]
+
+
 def _survey(dm, params, n, seed):
+    """The disabled pairs, their batch distances and coal's distances of the pairs that
+    :func:`_check` reads (the disabled ones and :data:`BEHIND`) at ``n`` samples."""
     theta = sample_central_joints(params, n, np.random.default_rng(seed))
     q = dm.configuration(theta, leg_joints_batch(params, theta))
     disabled = _disabled()
     batch = BatchCollision(dm, disabled).link_distances(q)
-    return disabled, batch, _coal_all_pairs(dm, q)
+    return disabled, batch, _coal_all_pairs(dm, q, {*disabled, *BEHIND})
 
 
 def _check(disabled, batch, coal):
@@ -60,10 +72,7 @@ def _check(disabled, batch, coal):
         assert coal[pair].min() <= 0.0, pair  # it touches somewhere (coal)
         assert batch[:, k].min() <= 0.0, pair  # and the batch path agrees
     # the bodies behind the universal joints are enabled and apart from their plates
-    behind = [("base_1", "central_guide"), ("base_2", "platform_2")]
-    behind += [("base_1", f"leg{i}_cylinder") for i in (1, 2, 3)]
-    behind += [(f"leg{i}_cylinder", "platform_2") for i in (4, 5)]
-    for pair in behind:
+    for pair in BEHIND:
         assert pair not in disabled
         assert coal[pair].min() > 0.0, pair
 
