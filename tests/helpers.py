@@ -8,6 +8,7 @@ import re
 import socket
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -56,6 +57,15 @@ def start_worker(address: str, name: str) -> subprocess.Popen:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
+
+
+def at_once(*calls):
+    """The results of the zero-argument ``calls``, run on a thread each: for calls that
+    mostly wait on a process of their own (a headless Chromium's screenshot spends most
+    of its seconds waiting, not computing). An exception of any call is raised here."""
+    with ThreadPoolExecutor(len(calls)) as pool:
+        futures = [pool.submit(call) for call in calls]
+        return [f.result() for f in futures]
 
 
 def reject_constant(name: str):

@@ -15,7 +15,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import umsgpack
-from helpers import COMMAND, OTHER, scene_commands
+from helpers import COMMAND, OTHER, at_once, scene_commands
 from matplotlib.colors import rgb_to_hsv
 from matplotlib.image import imread
 
@@ -279,16 +279,18 @@ def assert_robot_drawn(png: Path) -> dict[str, int]:
 @needs_chromium
 def test_static_html_renders_the_robot_in_headless_chromium(dm, home_view, tmp_path):
     html = home_view.static_html()
-    home_png = home_view.screenshot(tmp_path / "home.png", html=html)
-    empty_png = screenshot_html(without_robot(html), tmp_path / "empty.png")
+    with show(dm, actuators=OTHER) as dv:  # the three renders at once (each mostly waits)
+        home_png, empty_png, other_png = at_once(
+            lambda: home_view.screenshot(tmp_path / "home.png", html=html),
+            lambda: screenshot_html(without_robot(html), tmp_path / "empty.png"),
+            lambda: dv.screenshot(tmp_path / "other.png"),
+        )
     home_img, empty_img = imread(home_png)[..., :3], imread(empty_png)[..., :3]
     assert home_img.shape == (768, 1024, 3)
     assert_robot_drawn(home_png)
     assert max(colour_counts(empty_png).values()) < 50  # no robot, only grid lines
     changed = np.abs(home_img - empty_img).max(axis=2) > 0.1
     assert changed.mean() > 0.03
-    with show(dm, actuators=OTHER) as dv:
-        other_png = dv.screenshot(tmp_path / "other.png")
     assert_robot_drawn(other_png)
     moved = np.abs(imread(other_png)[..., :3] - home_img).max(axis=2) > 0.1
     assert moved.sum() > 2000
@@ -297,10 +299,13 @@ def test_static_html_renders_the_robot_in_headless_chromium(dm, home_view, tmp_p
 @pytest.mark.browser
 @needs_chromium
 def test_live_server_page_renders_the_robot(dm, tmp_path):
-    with show(dm, actuators=OTHER) as dv:
-        png = screenshot_url(dv.url, tmp_path / "live.png")
-        counts = assert_robot_drawn(png)
-        static = colour_counts(dv.screenshot(tmp_path / "static.png"))
+    with show(dm, actuators=OTHER) as dv:  # the two renders at once (each mostly waits)
+        png, static_png = at_once(
+            lambda: screenshot_url(dv.url, tmp_path / "live.png"),
+            lambda: dv.screenshot(tmp_path / "static.png"),
+        )
+    counts = assert_robot_drawn(png)
+    static = colour_counts(static_png)
     # the page built from websocket messages shows the same scene as the static file
     for name, n in counts.items():
         assert abs(n - static[name]) <= 0.05 * static[name] + 50, name
