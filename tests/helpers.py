@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import csv
 import math
 import re
 import socket
@@ -18,6 +19,8 @@ import umsgpack
 OTHER = np.array([1.02, 0.88, 0.97, 0.76, 0.67, 0.7])
 #: The ``dask`` command of this environment.
 DASK = Path(sys.executable).with_name("dask")
+#: A sweep's coarsest settings, for tests of its table and engine (not of its metrics).
+SWEEP_FAST = ["--step", "0.25", "--angle-step", "0.17", "--points", "5", "--no-interference"]
 #: One meshcat command embedded in a static HTML page.
 COMMAND = re.compile(
     r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)\s*'
@@ -66,6 +69,22 @@ def at_once(*calls):
     with ThreadPoolExecutor(len(calls)) as pool:
         futures = [pool.submit(call) for call in calls]
         return [f.result() for f in futures]
+
+
+def run_cli(capsys, argv):
+    """``main(argv)`` through the CLI, with no traceback on stderr: ``(status, out, err)``."""
+    from dpra_pin.cli import main
+
+    status = main(argv)
+    cap = capsys.readouterr()
+    assert "Traceback" not in cap.err
+    return status, cap.out, cap.err
+
+
+def table_rows(path: Path) -> list[dict]:
+    """The rows of a sweep table without their wall times (the results only)."""
+    with path.open() as f:
+        return [{k: v for k, v in r.items() if k != "time_s"} for r in csv.DictReader(f)]
 
 
 def reject_constant(name: str):
