@@ -41,6 +41,21 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def wait_for_port(port: int, timeout: float = 60.0) -> None:
+    """Return once something accepts TCP connections on 127.0.0.1:``port`` (polled)."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
+            return
+        except OSError:
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.05)
+
+
 def start_worker(address: str, name: str) -> subprocess.Popen:
     """A single-threaded Dask worker (no nanny) for the scheduler at ``address``."""
     return subprocess.Popen(

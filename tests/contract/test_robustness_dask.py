@@ -12,7 +12,15 @@ import time
 from pathlib import Path
 
 import pytest
-from helpers import DASK, SWEEP_FAST, free_port, run_cli, start_worker, table_rows
+from helpers import (
+    DASK,
+    SWEEP_FAST,
+    free_port,
+    run_cli,
+    start_worker,
+    table_rows,
+    wait_for_port,
+)
 
 from dpra_pin.cli import main
 
@@ -82,7 +90,7 @@ def test_a_scheduler_killed_mid_sweep_is_one_line_without_dask_logs(tmp_path):
     )
     workers = []
     try:
-        time.sleep(2)
+        wait_for_port(port)  # the scheduler listens
         workers = [start_worker(address, f"w{i}") for i in (1, 2)]
         out = tmp_path / "s.csv"
         argv = [*TEN, "--scheduler", address, "--timeout", "30", "-o", str(out)]

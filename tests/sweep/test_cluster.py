@@ -9,6 +9,7 @@ import math
 import os
 import signal
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 from helpers import start_worker
@@ -40,8 +41,16 @@ DESIGNS = [
 
 
 @pytest.fixture(scope="module")
-def serial():
-    return sw.run_sweep(DESIGNS, load_params(), SETTINGS, workers=0)
+def serial_started():
+    """The sweep of DESIGNS in this process, started on a thread: it computes while the
+    cluster's processes start (``serial`` asks for this fixture before ``cluster``)."""
+    with ThreadPoolExecutor(1) as pool:
+        yield pool.submit(sw.run_sweep, DESIGNS, load_params(), SETTINGS, workers=0)
+
+
+@pytest.fixture(scope="module")
+def serial(serial_started, cluster):
+    return serial_started.result()
 
 
 def _same(a, b) -> None:
@@ -53,7 +62,7 @@ def _same(a, b) -> None:
             assert v == y.metrics[k] or (math.isnan(v) and math.isnan(y.metrics[k])), k
 
 
-def test_scheduler_results_identical_to_serial(cluster, serial):
+def test_scheduler_results_identical_to_serial(serial, cluster):
     address, _ = cluster
     assert [r.error_kind for r in serial].count("design") == 2
     assert sum(r.ok for r in serial) == 7
@@ -61,7 +70,7 @@ def test_scheduler_results_identical_to_serial(cluster, serial):
     _same(remote, serial)
 
 
-def test_worker_killed_mid_task_costs_a_retry(cluster, serial):
+def test_worker_killed_mid_task_costs_a_retry(serial, cluster):
     address, procs = cluster
     ours = {p.pid: p for p in procs}
     killed = {}
