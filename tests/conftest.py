@@ -30,9 +30,11 @@ def rng():
 
 
 @pytest.fixture(scope="module")
-def cluster():
-    """``(address, [Popen])`` of a Dask scheduler with two workers on 127.0.0.1 (the
-    sweep's cluster tests); stopped afterwards, the workers first."""
+def cluster_starting():
+    """``(address, [Popen], wait)`` of a Dask scheduler with two workers on 127.0.0.1
+    (the sweep's cluster tests), their processes started, not waited for: ``wait()``
+    returns once both workers are in (a test may compute meanwhile). Stopped afterwards,
+    the workers first."""
     distributed = pytest.importorskip("distributed")
     from helpers import DASK, free_port, start_worker
 
@@ -45,11 +47,14 @@ def cluster():
             stderr=subprocess.DEVNULL,
         )
     ]
-    try:
-        procs += [start_worker(address, f"w{i}") for i in (1, 2)]
+
+    def wait() -> None:
         with distributed.Client(address, timeout=60, set_as_default=False) as c:
             c.wait_for_workers(2, timeout=60)
-        yield address, procs
+
+    try:
+        procs += [start_worker(address, f"w{i}") for i in (1, 2)]
+        yield address, procs, wait
     finally:  # the workers first, then the scheduler; each by its own process handle
         for p in [*procs[1:], procs[0]]:
             if p.poll() is None:
@@ -59,6 +64,14 @@ def cluster():
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
+
+
+@pytest.fixture(scope="module")
+def cluster(cluster_starting):
+    """``(address, [Popen])`` of :func:`cluster_starting`'s cluster, both workers in."""
+    address, procs, wait = cluster_starting
+    wait()
+    return address, procs
 
 
 def _module_marks(text: str) -> set[str]:

@@ -149,8 +149,8 @@ def _all_rows(path: Path) -> list[dict]:
 
 
 @pytest.mark.slow
-def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
-    address, _ = cluster
+def test_cli_on_scheduler_and_sigkill_then_resume(cluster_starting, tmp_path, capsys):
+    address, _, wait_for_cluster = cluster_starting  # its processes start meanwhile
     out = tmp_path / "s.csv"
     args = ["sweep", "--vary", "rB1=0.21:0.29:9", "-o", str(out), "--no-plots"]
     args += ["--step", "0.02", "--angle-step", str(math.radians(0.5)), "--points", "40"]
@@ -168,7 +168,12 @@ def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
     proc.wait(timeout=20)
     kept = _all_rows(out)
     assert 3 <= len(kept) < 9  # interrupted, and what finished is there
+    # the whole sweep in this process, to compare with (while the cluster starts)
+    fresh = tmp_path / "fresh.csv"
+    assert main([*args[:4], str(fresh), *args[5:], "--workers", "0"]) == 0
+    capsys.readouterr()
     # resumed on the cluster: only the missing designs run there
+    wait_for_cluster()
     assert main([*args, "--resume", "--scheduler", address, "--json"]) == 0
     import json
 
@@ -176,9 +181,6 @@ def test_cli_on_scheduler_and_sigkill_then_resume(cluster, tmp_path, capsys):
     assert data["resumed"] == len(kept) and len(data["designs"]) == 9
     full = _all_rows(out)
     assert [r["design"] for r in full] == [str(i) for i in range(9)]
-    fresh = tmp_path / "fresh.csv"
-    assert main([*args[:4], str(fresh), *args[5:], "--workers", "0"]) == 0
-    capsys.readouterr()
 
     def strip(rows):
         return [{k: v for k, v in r.items() if k != "time_s"} for r in rows]

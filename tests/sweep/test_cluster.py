@@ -9,7 +9,6 @@ import math
 import os
 import signal
 import time
-from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 from helpers import start_worker
@@ -41,16 +40,10 @@ DESIGNS = [
 
 
 @pytest.fixture(scope="module")
-def serial_started():
-    """The sweep of DESIGNS in this process, started on a thread: it computes while the
-    cluster's processes start (``serial`` asks for this fixture before ``cluster``)."""
-    with ThreadPoolExecutor(1) as pool:
-        yield pool.submit(sw.run_sweep, DESIGNS, load_params(), SETTINGS, workers=0)
-
-
-@pytest.fixture(scope="module")
-def serial(serial_started, cluster):
-    return serial_started.result()
+def serial(cluster_starting):
+    """The sweep of DESIGNS in this process, computed while the cluster's processes start
+    (the tests ask for it before ``cluster``, which waits for the workers)."""
+    return sw.run_sweep(DESIGNS, load_params(), SETTINGS, workers=0)
 
 
 def _same(a, b) -> None:
