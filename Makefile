@@ -39,10 +39,11 @@ lint: $(TEST_STAMP)
 	$(BIN)/ruff format --check .
 
 # make test: the suite on $(JOBS) processes (pytest-xdist, each file on one worker so that
-# its module fixtures are built once), then the timing-sensitive tests (signals, killed
-# Dask processes: marked serial) alone; plain `pytest` runs everything in one process.
+# its module fixtures are built once; the files with the most slow tests handed out first,
+# tests/conftest.py), then the timing-sensitive tests (signals, killed Dask processes:
+# marked serial) alone; plain `pytest` runs everything in one process.
 test: lint
-	$(BIN)/pytest -n $(JOBS) --dist loadfile -m "not serial"
+	$(BIN)/pytest -n $(JOBS) --dist loadfile --no-loadscope-reorder -m "not serial"
 	$(BIN)/pytest -m serial
 
 quick: $(TEST_STAMP)

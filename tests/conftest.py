@@ -3,6 +3,7 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -102,3 +103,19 @@ def pytest_ignore_collect(collection_path, config):
     if skipped & _module_marks(text):
         return True
     return None
+
+
+def pytest_collection_modifyitems(config, items):
+    """On a pytest-xdist worker (``make test``: ``--dist loadfile --no-loadscope-reorder``,
+    modules handed out in this order), the modules with the most slow or browser tests
+    first: the long ones start early and the short ones fill in at the end, so that the two
+    workers finish together. The order within a module is kept (a stable sort on the
+    module); every worker sorts the same collection the same way."""
+    if not hasattr(config, "workerinput"):
+        return
+    heavy = Counter(
+        item.path
+        for item in items
+        if item.get_closest_marker("slow") or item.get_closest_marker("browser")
+    )
+    items.sort(key=lambda item: -heavy[item.path])
