@@ -3,6 +3,7 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -30,9 +31,11 @@ def rng():
 
 
 @pytest.fixture(scope="module")
-def cluster():
-    """``(address, [Popen])`` of a Dask scheduler with two workers on 127.0.0.1 (the
-    sweep's cluster tests); stopped afterwards, the workers first."""
+def cluster_starting():
+    """``(address, [Popen], wait)`` of a Dask scheduler with two workers on 127.0.0.1
+    (the sweep's cluster tests), their processes started, not waited for: ``wait()``
+    returns once both workers are in (a test may compute meanwhile). Stopped afterwards,
+    the workers first."""
     distributed = pytest.importorskip("distributed")
     from helpers import DASK, free_port, start_worker
 
@@ -45,11 +48,14 @@ def cluster():
             stderr=subprocess.DEVNULL,
         )
     ]
-    try:
-        procs += [start_worker(address, f"w{i}") for i in (1, 2)]
+
+    def wait() -> None:
         with distributed.Client(address, timeout=60, set_as_default=False) as c:
             c.wait_for_workers(2, timeout=60)
-        yield address, procs
+
+    try:
+        procs += [start_worker(address, f"w{i}") for i in (1, 2)]
+        yield address, procs, wait
     finally:  # the workers first, then the scheduler; each by its own process handle
         for p in [*procs[1:], procs[0]]:
             if p.poll() is None:
@@ -59,6 +65,14 @@ def cluster():
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
+
+
+@pytest.fixture(scope="module")
+def cluster(cluster_starting):
+    """``(address, [Popen])`` of :func:`cluster_starting`'s cluster, both workers in."""
+    address, procs, wait = cluster_starting
+    wait()
+    return address, procs
 
 
 def _module_marks(text: str) -> set[str]:
@@ -89,3 +103,19 @@ def pytest_ignore_collect(collection_path, config):
     if skipped & _module_marks(text):
         return True
     return None
+
+
+def pytest_collection_modifyitems(config, items):
+    """On a pytest-xdist worker (``make test``: ``--dist loadfile --no-loadscope-reorder``,
+    modules handed out in this order), the modules with the most slow or browser tests
+    first: the long ones start early and the short ones fill in at the end, so that the two
+    workers finish together. The order within a module is kept (a stable sort on the
+    module); every worker sorts the same collection the same way."""
+    if not hasattr(config, "workerinput"):
+        return
+    heavy = Counter(
+        item.path
+        for item in items
+        if item.get_closest_marker("slow") or item.get_closest_marker("browser")
+    )
+    items.sort(key=lambda item: -heavy[item.path])

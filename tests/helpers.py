@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import base64
+import csv
 import math
 import re
 import socket
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +19,8 @@ import umsgpack
 OTHER = np.array([1.02, 0.88, 0.97, 0.76, 0.67, 0.7])
 #: The ``dask`` command of this environment.
 DASK = Path(sys.executable).with_name("dask")
+#: A sweep's coarsest settings, for tests of its table and engine (not of its metrics).
+SWEEP_FAST = ["--step", "0.25", "--angle-step", "0.17", "--points", "5", "--no-interference"]
 #: One meshcat command embedded in a static HTML page.
 COMMAND = re.compile(
     r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)\s*'
@@ -35,6 +39,21 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def wait_for_port(port: int, timeout: float = 60.0) -> None:
+    """Return once something accepts TCP connections on 127.0.0.1:``port`` (polled)."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
+            return
+        except OSError:
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.05)
 
 
 def start_worker(address: str, name: str) -> subprocess.Popen:
@@ -56,6 +75,31 @@ def start_worker(address: str, name: str) -> subprocess.Popen:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
+
+
+def at_once(*calls):
+    """The results of the zero-argument ``calls``, run on a thread each: for calls that
+    mostly wait on a process of their own (a headless Chromium's screenshot spends most
+    of its seconds waiting, not computing). An exception of any call is raised here."""
+    with ThreadPoolExecutor(len(calls)) as pool:
+        futures = [pool.submit(call) for call in calls]
+        return [f.result() for f in futures]
+
+
+def run_cli(capsys, argv):
+    """``main(argv)`` through the CLI, with no traceback on stderr: ``(status, out, err)``."""
+    from dpra_pin.cli import main
+
+    status = main(argv)
+    cap = capsys.readouterr()
+    assert "Traceback" not in cap.err
+    return status, cap.out, cap.err
+
+
+def table_rows(path: Path) -> list[dict]:
+    """The rows of a sweep table without their wall times (the results only)."""
+    with path.open() as f:
+        return [{k: v for k, v in r.items() if k != "time_s"} for r in csv.DictReader(f)]
 
 
 def reject_constant(name: str):

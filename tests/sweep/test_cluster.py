@@ -40,7 +40,9 @@ DESIGNS = [
 
 
 @pytest.fixture(scope="module")
-def serial():
+def serial(cluster_starting):
+    """The sweep of DESIGNS in this process, computed while the cluster's processes start
+    (the tests ask for it before ``cluster``, which waits for the workers)."""
     return sw.run_sweep(DESIGNS, load_params(), SETTINGS, workers=0)
 
 
@@ -53,7 +55,7 @@ def _same(a, b) -> None:
             assert v == y.metrics[k] or (math.isnan(v) and math.isnan(y.metrics[k])), k
 
 
-def test_scheduler_results_identical_to_serial(cluster, serial):
+def test_scheduler_results_identical_to_serial(serial, cluster):
     address, _ = cluster
     assert [r.error_kind for r in serial].count("design") == 2
     assert sum(r.ok for r in serial) == 7
@@ -61,7 +63,7 @@ def test_scheduler_results_identical_to_serial(cluster, serial):
     _same(remote, serial)
 
 
-def test_worker_killed_mid_task_costs_a_retry(cluster, serial):
+def test_worker_killed_mid_task_costs_a_retry(serial, cluster):
     address, procs = cluster
     ours = {p.pid: p for p in procs}
     killed = {}
