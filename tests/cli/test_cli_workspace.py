@@ -106,6 +106,7 @@ def test_cli_tool_bad_input_is_one_line_exit_2_nothing_written(tmp_path, capsys,
     assert captured.out == "" and not d.exists()
 
 
+@pytest.mark.slow
 def test_cli_no_interference_and_steps_that_scale(capsys):
     """--no-interference: the same volumes, null interference-free figures; the section
     and angle steps follow --step unless given."""

@@ -45,6 +45,7 @@ def _euler_bound(params, path, dt, n=400):
     return 0.5 * dt * np.trapezoid(acc, ts)
 
 
+@pytest.mark.slow
 def test_full_jacobian_deviation_is_the_euler_drift(params, full_1ms):
     bound = _euler_bound(params, full_1ms.path, 1e-3)
     dev = full_1ms.deviation.max()

@@ -260,7 +260,7 @@ def test_golden_minimum_stops_only_when_proven_above(rng):
     assert counter["golden"] < 62 * 500
 
 
-@pytest.mark.parametrize("margin", [0.0, 0.005])
+@pytest.mark.parametrize("margin", [0.0, pytest.param(0.005, marks=pytest.mark.slow)])
 def test_fast_verdicts_agree_with_coal(dm, params, batch, rng, margin):
     """Clusters of nearby configurations beyond the limits, many of them colliding: the
     grouped verdicts equal coal's, pair by pair through the smallest distance."""
@@ -279,6 +279,7 @@ def test_fast_verdicts_agree_with_coal(dm, params, batch, rng, margin):
     assert 0 < fast.sum() < len(q)
 
 
+@pytest.mark.slow  # make test; make quick keeps the 89-degree masks of the workspace
 def test_fast_verdicts_equal_the_exact_path_on_colliding_designs(params, rng):
     """h2 = 0 (every configuration collides) and the limits opened to 89 deg (the rim
     collides): grouped verdicts equal the exact path's (cutoff inf) one by one."""

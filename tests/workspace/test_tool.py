@@ -163,7 +163,7 @@ def test_bad_arguments_raise_input_error(params, kwargs):
         tool.tool_workspace(params, **{"rpy": (0.0, 0.0, 0.0), "step": 0.05, **kwargs})
 
 
-@pytest.mark.parametrize("h2", [0.0, None])
+@pytest.mark.parametrize("h2", [0.0, pytest.param(None, marks=pytest.mark.slow)])
 def test_grouped_tool_verdicts_equal_the_exact_path(params, h2):
     """The tool sweep's grouped collision verdicts (cells of O6 points) equal the exact
     path (every pair's distance, no grouping) point by point, on a design whose housings

@@ -104,7 +104,14 @@ def _central(params, P):
     return th
 
 
-@pytest.mark.parametrize("design", ["default", "h2=0", "89deg"])
+@pytest.mark.parametrize(
+    "design",
+    [
+        pytest.param("default", marks=pytest.mark.slow),
+        pytest.param("h2=0", marks=pytest.mark.slow),
+        "89deg",
+    ],
+)
 def test_dpra_orientational_masks_equal_the_direct_evaluation(params, design):
     """Every pixel's five legs from its full central joints, the limits everywhere and
     the interference by the exact path: the same strokes, limits and interference-free

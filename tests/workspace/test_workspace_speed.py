@@ -22,7 +22,7 @@ def _grid(params, step):
     return np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
 
 
-@pytest.mark.parametrize("design", ["h2=0", "89deg"])
+@pytest.mark.parametrize("design", [pytest.param("h2=0", marks=pytest.mark.slow), "89deg"])
 def test_grouped_interference_masks_equal_the_exact_path(params, design):
     """At 5 cm, the interference-free mask with the grouped verdicts equals the one with
     every pair computed exactly (cutoff inf), voxel by voxel, on designs that collide."""
