@@ -20,6 +20,9 @@ import pytest
 matplotlib.use("Agg")  # as a script run without a display
 import matplotlib.pyplot as plt
 
+from dpra_pin import BrowserNotFoundError
+from dpra_pin.viewer import find_chromium
+
 EXAMPLES_DIR = Path(__file__).parents[2] / "examples"
 EXAMPLES = sorted(EXAMPLES_DIR.glob("*.py"))
 
@@ -67,6 +70,17 @@ def test_example_runs_and_writes_into_out(script, tmp_path):
     assert not _files(again), sorted(map(str, _files(again)))
     given = _files(tmp_path / "given")
     assert {p.name for p in given} == {p.name for p in written}
+    if script.name == "view_robot.py":  # the page holds the scene; with Chromium, a PNG
+        _check_view_robot(tmp_path / "given")
+
+
+def _check_view_robot(folder: Path) -> None:
+    assert (folder / "dpra.html").stat().st_size > 500_000
+    try:
+        find_chromium()
+    except BrowserNotFoundError:
+        return
+    assert (folder / "dpra.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 @pytest.mark.slow

@@ -6,8 +6,6 @@ import base64
 import os
 import re
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -230,20 +228,6 @@ def test_find_chromium_raises_when_absent(monkeypatch, tmp_path):
     monkeypatch.setenv("DPRA_CHROMIUM", str(tmp_path / "no-such-browser"))
     with pytest.raises(BrowserNotFoundError, match="DPRA_CHROMIUM"):
         find_chromium()
-
-
-@pytest.mark.browser
-def test_example_script_runs(tmp_path):
-    proc = subprocess.run(
-        [sys.executable, str(REPO / "examples" / "view_robot.py"), str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=180,
-    )
-    assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "dpra.html").stat().st_size > 500_000
-    if CHROMIUM is not None:
-        assert (tmp_path / "dpra.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 # --- real renders in headless Chromium ------------------------------------------------------
