@@ -16,9 +16,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from helpers import wide_limits
 
 from dpra_pin.params import load_params
 from dpra_pin.workspace.dpra import collision_model, compute_positional_masks
@@ -29,20 +32,7 @@ FULL_SEARCH = 64  # evaluations of a golden-section search without early exit (2
 
 
 def designs(params):
-    a = math.radians(89.0)
-    return {
-        "default": params,
-        "h2=0": params.replace(h2=0.0),
-        "89deg": params.replace(
-            theta12_limit=a,
-            theta45_limit=a,
-            leg_u_limit=a,
-            sph13_cone_limit=a,
-            sph45_cone_limit=a,
-            theta3_min=0.66,
-            central_guide_length=0.6,
-        ),
-    }
+    return {"default": params, "h2=0": params.replace(h2=0.0), "89deg": wide_limits(params)}
 
 
 def main() -> None:

@@ -107,6 +107,18 @@ def reject_constant(name: str):
     raise ValueError(f"non-finite JSON constant {name}")
 
 
+def first_legs_deviations(rng, size: float = 0.005) -> dict[str, float]:
+    """Random calibration deviations of legs 1-3 (anchor offsets on both plates and leg
+    length offsets, uniform in +-``size`` m), as ``Params.replace`` keywords."""
+    changes = {}
+    for i in (1, 2, 3):
+        for ax in "xyz":
+            changes[f"leg{i}_base_d{ax}"] = float(rng.uniform(-size, size))
+            changes[f"leg{i}_platform_d{ax}"] = float(rng.uniform(-size, size))
+        changes[f"leg{i}_offset"] = float(rng.uniform(-size, size))
+    return changes
+
+
 def wide_limits(params):
     """The design with the joint limits opened to 89 deg (and room on the central axis):
     the leg cylinders then hit the central guide and Base-1 at the rim of the workspace."""

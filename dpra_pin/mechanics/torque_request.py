@@ -30,7 +30,7 @@ from .torques import (
     MIN_POINTS,
     TorqueProfile,
     check_trajectory,
-    compute_torques_along_samples,
+    compute_torques_along_path,
     compute_torques_along_trajectory,
 )
 
@@ -41,8 +41,8 @@ __all__ = ["TorqueRequest", "compute_torques", "read_torque_request"]
 class TorqueRequest:
     """What to compute, checked: the design, the motion and the load case.
 
-    The motion is ``path`` (with its ``samples``) or, when ``times`` is given, the
-    actuator trajectory ``(times, actuators)``.
+    The motion is ``path`` or, when ``times`` is given, the actuator trajectory
+    ``(times, actuators)``.
 
     Attributes:
         params: The design parameters.
@@ -50,8 +50,6 @@ class TorqueRequest:
         wrench: (6,) ``(f, m)`` of the environment on the tool at O6, world axes (N, N m).
         payload: Point mass at O6, kg.
         path: The straight tool path (used when ``times`` is ``None``).
-        samples: The path at the instants evaluated, ``(times, O6, twists,
-            accelerations)`` (:meth:`~dpra_pin.control.velocity_control.LinePath.sample`).
         times: (N,) the trajectory's strictly increasing times (s), or ``None``.
         actuators: (N, 6) its actuator values within the strokes (m, rad), or ``None``.
         speed: Peak tool speed the trajectory is rescaled to (m/s), or ``None``.
@@ -63,7 +61,6 @@ class TorqueRequest:
     wrench: np.ndarray
     payload: float
     path: LinePath | None = None
-    samples: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
     times: np.ndarray | None = None
     actuators: np.ndarray | None = None
     speed: float | None = None
@@ -112,7 +109,7 @@ def read_torque_request(
     if csv is None:
         path = path if path is not None else LinePath()
         check_instance(path, LinePath, "path", "a LinePath")
-        return TorqueRequest(params, n, wrench, mp, path=path, samples=path.sample(n))
+        return TorqueRequest(params, n, wrench, mp, path=path)
     t, A = read_actuator_csv(csv, params)
     if t is None:
         raise InputError(f"CSV {csv}", csv, "needs a time column t (s)")
@@ -132,7 +129,7 @@ def compute_torques(request: TorqueRequest) -> TorqueProfile:
     r = request
     dm = load(r.params)
     if r.times is None:
-        return compute_torques_along_samples(dm, r.path, r.samples, r.wrench, r.payload)
+        return compute_torques_along_path(dm, r.path, r.points, r.wrench, r.payload)
     return compute_torques_along_trajectory(
         dm, r.times, r.actuators, r.points, r.speed, r.wrench, r.payload, r.source
     )

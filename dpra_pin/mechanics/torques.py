@@ -30,13 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..control.velocity_control import MAX_SPEED, MIN_SPEED, LinePath, WorkspaceExitError
-from ..errors import (
-    DpraError,
-    DriveSpeedError,
-    InputError,
-    OutOfStrokeError,
-    UnreachablePoseError,
-)
+from ..errors import DriveSpeedError, InputError, OutOfStrokeError, UnreachablePoseError
 from ..kinematics.limits import limit_report
 from ..model.robot import DpraModel
 from ..paper import LOAD_CASE, MAX_MOTOR_TORQUE
@@ -67,7 +61,6 @@ __all__ = [
     "TorqueProfile",
     "check_trajectory",
     "compute_torques_along_path",
-    "compute_torques_along_samples",
     "compute_torques_along_trajectory",
     "torques_along_path",
     "torques_along_trajectory",
@@ -159,20 +152,16 @@ class TorqueProfile:
         }
 
 
-def _check_limits(
-    dm: DpraModel, times: np.ndarray, states: list[ClosedLoopState], positions: np.ndarray
-) -> None:
-    """Refuse the first state beyond a passive joint limit (the strokes are checked by
-    the IK), ``positions`` (n, 3) the tool's there (m)."""
-    for t, st, position in zip(times, states, positions, strict=False):
-        report = limit_report(dm.params, st.q[dm.central_idx], st.q[dm.leg_idx])
-        if not report.within_limits:
-            names = ", ".join(report.violations)
-            where = ", ".join(f"{x:.4f}" for x in position)
-            raise UnreachablePoseError(
-                f"the path leaves the workspace at t = {t:.4f} s, tool at ({where}) m: "
-                f"beyond the limit of {names}"
-            )
+def _check_limits_at(dm: DpraModel, q: np.ndarray, t: float, position: np.ndarray) -> None:
+    """Refuse a point beyond a passive joint limit (the strokes are checked by the IK)."""
+    report = limit_report(dm.params, q[dm.central_idx], q[dm.leg_idx])
+    if not report.within_limits:
+        names = ", ".join(report.violations)
+        where = ", ".join(f"{x:.4f}" for x in position)
+        raise UnreachablePoseError(
+            f"the path leaves the workspace at t = {t:.4f} s, tool at ({where}) m: "
+            f"beyond the limit of {names}"
+        )
 
 
 def _check_speeds(dm: DpraModel, times: np.ndarray, rates: np.ndarray, speed: float) -> None:
@@ -243,47 +232,25 @@ def compute_torques_along_path(
         WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
         DriveSpeedError: An actuator would be faster than its drive allows.
     """
-    return compute_torques_along_samples(dm, path, path.sample(points), wrench, payload)
-
-
-def compute_torques_along_samples(
-    dm: DpraModel,
-    path: LinePath,
-    samples: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
-    wrench: np.ndarray,
-    payload: float,
-) -> TorqueProfile:
-    """:func:`compute_torques_along_path` of the path sampled already
-    (:meth:`~dpra_pin.control.velocity_control.LinePath.sample`).
-
-    Raises:
-        WorkspaceExitError, UnreachablePoseError: The path leaves the workspace.
-        DriveSpeedError: An actuator would be faster than its drive allows.
-    """
-    times, positions, twists, accelerations = samples
+    times, positions, twists, accelerations = path.sample(points)
     dyn = build_dynamics(dm, payload, True, DEFAULT_BAUMGARTE)
     ws = dyn.create_workspace()
     rot = np.array(path.rotation)
-    states, failure = [], None
+    states = []
     for t, x, twist, acc in zip(times, positions, twists, accelerations, strict=True):
         try:
-            states.append(compute_tool_state(dyn, ws, pin.SE3(rot, x), twist, acc))
+            st = compute_tool_state(dyn, ws, pin.SE3(rot, x), twist, acc)
         except OutOfStrokeError as exc:
-            failure = WorkspaceExitError(exc.violations, float(t), x)
+            raise WorkspaceExitError(exc.violations, float(t), x) from None
         except UnreachablePoseError as exc:
             where = ", ".join(f"{v:.4f}" for v in x)
-            failure = UnreachablePoseError(
+            raise UnreachablePoseError(
                 f"the path leaves the workspace at t = {t:.4f} s, tool at ({where}) m: "
                 f"{exc.reason}",
                 exc.value,
-            )
-        except DpraError as exc:
-            failure = exc
-        if failure is not None:
-            break
-    _check_limits(dm, times, states, positions)  # a limit left before the IK fails
-    if failure is not None:
-        raise failure
+            ) from None
+        _check_limits_at(dm, st.q, float(t), x)
+        states.append(st)
     rates = np.array([st.da for st in states])
     _check_speeds(dm, times, rates, path.speed)
     with collect_condition_warnings("along the path"):
@@ -385,16 +352,11 @@ def compute_torques_along_trajectory(
     rows = np.unique(np.linspace(0, t.size - 1, points).round().astype(int))
     dyn = build_dynamics(dm, payload, True, DEFAULT_BAUMGARTE)
     ws = dyn.create_workspace()
-    states, failure = [], None
+    states = []
     for k in rows:
-        try:
-            states.append(compute_closed_loop_state(dyn, ws, A[k], dA[k], ddA[k]))
-        except DpraError as exc:
-            failure = exc
-            break
-    _check_limits(dm, t[rows], states, [st.tool_pose.translation for st in states])
-    if failure is not None:
-        raise failure
+        st = compute_closed_loop_state(dyn, ws, A[k], dA[k], ddA[k])
+        _check_limits_at(dm, st.q, float(t[k]), st.tool_pose.translation)
+        states.append(st)
     peak = max(float(np.linalg.norm(st.tool_twist[:3])) for st in states)
     scale = 1.0
     if speed is not None:

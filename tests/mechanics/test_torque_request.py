@@ -45,7 +45,6 @@ def test_path_request_carries_its_inputs_to_the_profile(dm):
     )
     rated = 1.5 * dm.params.leg_motor_rated_torque
     assert request.params == load_params(overrides={"leg_motor_rated_torque": rated})
-    np.testing.assert_array_equal(request.samples[0], np.linspace(0.0, path.duration, 5))
     profile = compute_torques(request)
     assert profile.points == 5 and profile.path == path and profile.source == "path"
     assert (profile.force, profile.moment, profile.payload) == (
@@ -53,7 +52,8 @@ def test_path_request_carries_its_inputs_to_the_profile(dm):
         LOAD["moment"],
         LOAD["payload"],
     )
-    np.testing.assert_allclose(profile.positions, request.samples[1], atol=1e-9)
+    np.testing.assert_array_equal(profile.times, np.linspace(0.0, path.duration, 5))
+    np.testing.assert_allclose(profile.positions, path.position(profile.times), atol=1e-9)
     np.testing.assert_allclose(
         profile.rated_motor_torques[0], 1.5 * dm.params.leg_motor_rated_torque
     )
@@ -72,7 +72,7 @@ def test_trajectory_request_equals_the_public_function(dm, tmp_path):
     A = np.array(inverse_kinematics_batch(dm.params, x, np.tile(np.eye(3), (60, 1, 1))).actuators)
     csv = write_trajectory_csv(times, A, tmp_path / "t.csv")
     request = read_torque_request(points=20, csv=csv, speed=0.1, **LOAD)
-    assert request.source == str(csv) and request.samples is None
+    assert request.source == str(csv) and request.path is None
     got = compute_torques(request)
     ref = torques_along_trajectory(dm, times, A, points=20, speed=0.1, source=str(csv), **LOAD)
     assert got.speed == pytest.approx(0.1)

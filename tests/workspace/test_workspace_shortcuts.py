@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from helpers import wide_limits
+from helpers import first_legs_deviations, wide_limits
 
 from dpra_pin import workspace as ws
 from dpra_pin.kinematics import leg_joints, leg_joints_batch, leg_lengths_batch
@@ -81,12 +81,7 @@ def test_strokes_only_section_equals_the_masks(params, rng):
     """The default section (strokes only: the candidates' legs without the prefilters)
     equals the positional masks of every pixel, with calibration deviations and leg
     offsets as well."""
-    changes = {}
-    for i in (1, 2, 3):
-        for ax in "xyz":
-            changes[f"leg{i}_base_d{ax}"] = float(rng.uniform(-0.005, 0.005))
-            changes[f"leg{i}_platform_d{ax}"] = float(rng.uniform(-0.005, 0.005))
-        changes[f"leg{i}_offset"] = float(rng.uniform(-0.005, 0.005))
+    changes = first_legs_deviations(rng)
     for d, z in ((params, 0.4), (params, 0.83), (params.replace(**changes), 0.83)):
         sec = ws.positional_section(d, z, 0.01)
         X, Y = np.meshgrid(sec.x, sec.y)

@@ -5,7 +5,7 @@ evaluate the masks only where the lengths allow."""
 
 import numpy as np
 import pytest
-from helpers import wide_limits
+from helpers import first_legs_deviations, wide_limits
 
 from dpra_pin import workspace as ws
 from dpra_pin.model.collision import BatchCollision
@@ -106,12 +106,7 @@ def test_anchor_shells_only_skip_points_outside(params, rng, monkeypatch):
     and leg offsets as well."""
     import dpra_pin.workspace.dpra as dpra_module
 
-    changes = {}
-    for i in (1, 2, 3):
-        for ax in "xyz":
-            changes[f"leg{i}_base_d{ax}"] = float(rng.uniform(-0.005, 0.005))
-            changes[f"leg{i}_platform_d{ax}"] = float(rng.uniform(-0.005, 0.005))
-        changes[f"leg{i}_offset"] = float(rng.uniform(-0.005, 0.005))
+    changes = first_legs_deviations(rng)
     for d in (params, params.replace(**changes)):
         box = ws.positional_box(d)
         P = rng.uniform(box.lo, box.hi, (100_000, 3))
