@@ -235,11 +235,6 @@ def nan_metrics() -> dict[str, float]:
     return dict.fromkeys(_METRIC_KEYS, math.nan)
 
 
-def _points_rng(seed: int) -> np.random.Generator:
-    """The generator of a design's points: the same for every design of a sweep."""
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1,)))
-
-
 def design_points(
     params: Params, settings: SweepSettings, collision: BatchCollision | None = None
 ) -> np.ndarray:
@@ -262,9 +257,8 @@ def design_points(
         collision = BatchCollision(load(params))
     elif not settings.interference:
         collision = None
-    return sample_central_joints(
-        params, settings.points, _points_rng(settings.seed), collision=collision
-    )
+    rng = np.random.default_rng(np.random.SeedSequence(settings.seed, spawn_key=(1,)))
+    return sample_central_joints(params, settings.points, rng, collision=collision)
 
 
 def design_metrics(
@@ -291,7 +285,6 @@ def design_metrics(
     """
     if out is None:
         out = nan_metrics()
-    rng = _points_rng(settings.seed)
     dm = load(params)  # the model stage
     collision = BatchCollision(dm) if settings.interference else None
     volumes = compute_positional_workspace(params, settings.step, collision)  # the workspace
@@ -303,7 +296,7 @@ def design_metrics(
     for suffix, orient in zip(VARIANTS, regions, strict=False):
         out[f"orientational_area{suffix}_rad2"] = orient.area
         out[f"orientational_half_square{suffix}_rad"] = orient.half_square
-    theta = sample_central_joints(params, settings.points, rng, collision=collision)
+    theta = design_points(params, settings, collision)  # the points
     conds = compute_velocity_conditions(constants(params), theta)  # the conditioning
     out["jacobian_cond_median"] = float(np.median(conds))
     out["jacobian_cond_max"] = float(np.max(conds))

@@ -66,13 +66,11 @@ class SweepPlan:
         names: The varied parameters.
         designs: One ``{name: value}`` per design.
         base: The base parameters.
-        settings: How each design is evaluated.
     """
 
     names: tuple[str, ...]
     designs: Sequence[Mapping[str, float]]
     base: Params
-    settings: SweepSettings
 
 
 def read_sweep_plan(request: SweepRequest) -> SweepPlan:
@@ -90,7 +88,7 @@ def read_sweep_plan(request: SweepRequest) -> SweepPlan:
     designs = design_samples(ranges, request.samples, seed) if sample else design_grid(ranges)
     overrides = parse_overrides(request.overrides)
     base = load_params(request.params_file, overrides)
-    return SweepPlan(tuple(r.name for r in ranges), designs, base, request.settings)
+    return SweepPlan(tuple(r.name for r in ranges), designs, base)
 
 
 def sweep_job(request: SweepRequest, plan: SweepPlan) -> SweepJob:
@@ -104,7 +102,7 @@ def sweep_job(request: SweepRequest, plan: SweepPlan) -> SweepJob:
     if (
         request.scheduler is None
         and workers is None
-        and estimated_seconds(plan.settings, len(plan.designs)) >= LOCAL_CLUSTER_MIN_SECONDS
+        and estimated_seconds(request.settings, len(plan.designs)) >= LOCAL_CLUSTER_MIN_SECONDS
         and not dask_available()
     ):
         workers = 0
@@ -117,7 +115,7 @@ def sweep_job(request: SweepRequest, plan: SweepPlan) -> SweepJob:
         designs=plan.designs,
         names=list(plan.names),
         base=plan.base,
-        settings=plan.settings,
+        settings=request.settings,
         output=output,
         plots=plots,
         resume=request.resume,

@@ -27,7 +27,6 @@ def test_plan_of_a_grid_and_its_base():
     want = sorted((a, c) for a in np.linspace(0.2, 0.3, 3) for c in np.linspace(0.0, 0.02, 2))
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
     assert plan.base == load_params(overrides={"h2": 0.1})
-    assert plan.settings == SweepSettings()
 
 
 def test_plan_of_a_sample_follows_its_seed():

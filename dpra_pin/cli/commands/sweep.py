@@ -178,7 +178,7 @@ def run(args: argparse.Namespace) -> int:
         report = benchmark_sweep(
             plan.designs,
             plan.base,
-            plan.settings,
+            request.settings,
             scheduler=args.scheduler,
             timeout=args.timeout,
             repeats=args.repeats,
