@@ -149,7 +149,14 @@ def test_the_browser_dies_with_the_command(tmp_path):
         except psutil.NoSuchProcess:
             break
         browsers = [k.pid for k in kids if "dpra-chromium-" in " ".join(_cmdline(k))]
-    assert browsers, "Chromium did not start"
+    if not browsers:  # say why: the command's status and its last words
+        alive = proc.poll() is None
+        proc.kill()
+        err = proc.communicate(timeout=30)[1]
+        pytest.fail(
+            f"Chromium did not start (command alive: {alive}, status "
+            f"{proc.returncode}); stderr: {err[-2000:]!r}"
+        )
     time.sleep(0.5)
     everything = sorted({*browsers, *(_group(browsers[0]))})
     proc.kill()
