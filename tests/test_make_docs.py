@@ -117,7 +117,9 @@ def test_quick_run_of_realtime_dynamics_calibration(tmp_path, params):
     base = float(speed[0].split("|")[2])
     for line in speed:
         med, ratio = (float(c) for c in line.split("|")[2:4])
-        assert ratio == pytest.approx(med / base, rel=0.03, abs=0.06)  # cells rounded
+        # every cell is rounded to 0.1: the true ratio lies between these bounds
+        low, high = (med - 0.05) / (base + 0.05), (med + 0.05) / (base - 0.05)
+        assert low - 0.05 - 1e-9 <= ratio <= high + 0.05 + 1e-9
 
     cal = _section(text, "calibration")
     for case in ("full pose, random", "positions only, planned"):
