@@ -1,63 +1,22 @@
 """SIGINT and SIGTERM (issue 25): whenever one arrives, the ``dpra`` executable ends with
 one line and 130 or 143, never a traceback, never a swallowed interrupt, and leaves no
-temporary file, worker process or browser behind. Each case runs the real executable
-(its console script, whose first instruction installs the handlers) with a private
-``TMPDIR``, so that what it leaves there is seen."""
+temporary file or browser behind. Each case runs the real executable (its console
+script, whose first instruction installs the handlers) with a private ``TMPDIR``, so that
+what it leaves there is seen (signal_runs.py); the signals while a local Dask cluster
+starts are in test_robustness_cluster_signals.py."""
 
 from __future__ import annotations
 
 import os
 import signal
 import subprocess
-import sys
 import time
-from pathlib import Path
 
 import psutil
 import pytest
+from signal_runs import DPRA, Run, descendants_gone, ended_by
 
 pytestmark = [pytest.mark.slow, pytest.mark.serial]
-
-DPRA = Path(sys.executable).with_name("dpra")
-STATUS = {signal.SIGINT: (130, "interrupted"), signal.SIGTERM: (143, "terminated")}
-
-
-def _start(argv, tmp_path, **kwargs) -> subprocess.Popen:
-    env = {**os.environ, "TMPDIR": str(tmp_path / "tmp")}
-    (tmp_path / "tmp").mkdir(exist_ok=True)
-    return subprocess.Popen(
-        [str(DPRA), *argv],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=tmp_path,
-        env=env,
-        **kwargs,
-    )
-
-
-def _ended(proc: subprocess.Popen, signum: int, command: str) -> None:
-    """The run ended as a signal must end it: one line, its status."""
-    err = proc.communicate(timeout=120)[1]
-    status, word = STATUS[signum]
-    assert proc.returncode == status, (proc.returncode, err)
-    assert err == f"dpra {command}: {word}\n", err
-
-
-def _descendants_gone(pids: list[int]) -> bool:
-    deadline = time.monotonic() + 10
-    while time.monotonic() < deadline:
-        if not [p for p in pids if psutil.pid_exists(p) and _alive(p)]:
-            return True
-        time.sleep(0.2)
-    return False
-
-
-def _alive(pid: int) -> bool:
-    try:
-        return psutil.Process(pid).status() != psutil.STATUS_ZOMBIE
-    except psutil.NoSuchProcess:
-        return False
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
@@ -65,11 +24,11 @@ def _alive(pid: int) -> bool:
 def test_a_signal_at_any_time_is_one_line(signum, delay, tmp_path):
     """During the imports (the first second: no traceback, no swallowed interrupt, which
     an imported library once caused) and during the work: the same one line."""
-    proc = _start(["simulate", "--period", "2e-5", "--csv", "traj.csv"], tmp_path)
+    run = Run(["simulate", "--period", "2e-5", "--csv", "traj.csv"], tmp_path)
     time.sleep(delay)
-    assert proc.poll() is None  # the simulation takes about 30 s
-    proc.send_signal(signum)
-    _ended(proc, signum, "simulate")
+    assert run.poll() is None  # the simulation takes about 30 s
+    run.send_signal(signum)
+    ended_by(run, signum, "simulate")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["tmp"]  # no CSV, no temporary
     assert list((tmp_path / "tmp").iterdir()) == []
 
@@ -78,12 +37,12 @@ def test_a_signal_at_any_time_is_one_line(signum, delay, tmp_path):
 def test_sigterm_removes_the_temporary_files(delay, tmp_path):
     """xacro reads the parameters from a temporary dpra_XXXX/params.yaml: a SIGTERM while
     it exists removes it (it was left behind before)."""
-    proc = _start(["urdf", "--set", "cp=0.021", "-o", "out.urdf"], tmp_path)
+    run = Run(["urdf", "--set", "cp=0.021", "-o", "out.urdf"], tmp_path)
     time.sleep(delay)
-    proc.send_signal(signal.SIGTERM)
-    err = proc.communicate(timeout=120)[1]
-    assert proc.returncode in (0, 143), err
-    if proc.returncode == 143:
+    run.send_signal(signal.SIGTERM)
+    status, err = run.finish()
+    assert status in (0, 143), err
+    if status == 143:
         assert err == "dpra urdf: terminated\n"
         assert not (tmp_path / "out.urdf").exists()
     assert list((tmp_path / "tmp").iterdir()) == []
@@ -103,32 +62,6 @@ def test_ctrl_c_stops_the_viewer_with_130(tmp_path):
     assert "Traceback" not in err
 
 
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
-@pytest.mark.parametrize("delay", [1.5, 2.2, 3.0])
-def test_a_signal_while_the_local_cluster_starts(signum, delay, tmp_path):
-    """The cluster starts on a thread of its own and is closed once up: one line, no
-    Dask traceback, no worker process left, no dask-scratch-space, no hang at exit."""
-    pytest.importorskip("distributed")
-    argv = ["sweep", "--vary", "cp=0.01:0.03:16", "--workers", "2", "--no-plots", "-o", "s.csv"]
-    proc = _start([*argv, "--points", "20", "--no-interference"], tmp_path)
-    children: list[int] = []
-    deadline = time.monotonic() + delay
-    while time.monotonic() < deadline:  # the worker processes, as they come
-        try:
-            children = sorted(
-                {*children, *(c.pid for c in psutil.Process(proc.pid).children(True))}
-            )
-        except psutil.NoSuchProcess:
-            break
-        time.sleep(0.05)
-    if proc.poll() is not None:
-        pytest.skip("the sweep ended before the signal")
-    proc.send_signal(signum)
-    _ended(proc, signum, "sweep")
-    assert _descendants_gone(children)
-    assert list((tmp_path / "tmp").iterdir()) == []  # no dpra-dask-*, no dask-scratch-space
-
-
 @pytest.mark.browser
 def test_the_browser_dies_with_the_command(tmp_path):
     """``kill -9`` of a ``dpra view --screenshot``: its Chromium (in a session of its own,
@@ -139,29 +72,29 @@ def test_the_browser_dies_with_the_command(tmp_path):
         find_chromium()
     except Exception:
         pytest.skip("no Chromium")
-    proc = _start(["view", "--screenshot", "x.png"], tmp_path)
+    run = Run(["view", "--screenshot", "x.png"], tmp_path)
     browsers: list[int] = []
     deadline = time.monotonic() + 60
-    while not browsers and time.monotonic() < deadline:
+    while not browsers and run.poll() is None and time.monotonic() < deadline:
         time.sleep(0.1)
         try:
-            kids = psutil.Process(proc.pid).children(True)
+            kids = psutil.Process(run.pid).children(True)
         except psutil.NoSuchProcess:
             break
         browsers = [k.pid for k in kids if "dpra-chromium-" in " ".join(_cmdline(k))]
     if not browsers:  # say why: the command's status and its last words
-        alive = proc.poll() is None
-        proc.kill()
-        err = proc.communicate(timeout=30)[1]
+        alive = run.poll() is None
+        run.kill()
+        status, err = run.finish(timeout=30)
         pytest.fail(
-            f"Chromium did not start (command alive: {alive}, status "
-            f"{proc.returncode}); stderr: {err[-2000:]!r}"
+            f"Chromium was not seen (command alive: {alive}, status {status}); "
+            f"stderr: {err[-2000:]!r}"
         )
     time.sleep(0.5)
     everything = sorted({*browsers, *(_group(browsers[0]))})
-    proc.kill()
-    proc.communicate(timeout=30)
-    assert _descendants_gone(everything)
+    run.kill()
+    run.finish(timeout=30)
+    assert descendants_gone(everything)
 
 
 def _cmdline(p: psutil.Process) -> list[str]:
