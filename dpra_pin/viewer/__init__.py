@@ -1,6 +1,7 @@
 """A meshcat view of the DPRA in its closed-loop configuration, with headless screenshots.
 
-* :mod:`.scene`: the scene (:func:`show`, :class:`DpraViewer`, the demo trajectory);
+* :mod:`.scene`: the scene (:func:`show`, :class:`DpraViewer`);
+* :mod:`.animation`: the bounds of an animation and the demo trajectory;
 * :mod:`.server`: a meshcat server bound to 127.0.0.1 on free ports;
 * :mod:`.screenshot`: PNG screenshots in headless Chromium;
 * :mod:`.interactive`, :mod:`.recorder`, :mod:`.webapp`: ``dpra view --interactive``, the
@@ -13,6 +14,7 @@ from __future__ import annotations
 
 from ..control.trajectory import read_actuator_csv
 from ..errors import ViewerError
+from .animation import demo_trajectory
 from .interactive import InteractiveSession, ViewerState
 from .recorder import SceneRecorder
 from .scene import (
@@ -24,7 +26,6 @@ from .scene import (
     GROUND_PATH,
     ROOT,
     DpraViewer,
-    demo_trajectory,
     show,
 )
 from .screenshot import (

@@ -39,16 +39,15 @@ from ..model.closed_loop import ClosedLoopSolution, closure_distances, solve_clo
 from ..model.collision import Clearance, clearance, make_geometry_data
 from ..model.home import home_configuration
 from ..model.robot import DpraModel, check_model, load
-from ..params import Params
 from ..validation import (
     as_vector,
     check_actuators,
     check_bool,
     check_int,
-    check_params,
     check_real,
     real_array,
 )
+from .animation import MAX_DT, MAX_FRAMES, MIN_DT
 from .screenshot import screenshot_html
 from .server import MeshcatServer, connect, start_server, stop_process
 
@@ -59,13 +58,8 @@ __all__ = [
     "DEFAULT_CAMERA_TARGET",
     "FRAME_NAMES",
     "GROUND_PATH",
-    "MAX_DEMO_DURATION",
-    "MAX_DT",
-    "MAX_FRAMES",
-    "MIN_DT",
     "ROOT",
     "DpraViewer",
-    "demo_trajectory",
     "show",
 ]
 
@@ -92,12 +86,6 @@ COLLISION_COLOR = (1.0, 0.0, 0.0, 1.0)
 _AXIS_LENGTH = 0.2
 #: The floor grid (z = 0, 3 m x 3 m, 0.25 m spacing).
 GROUND_PATH = "ground"
-#: Range of an animation's time step (s) and its largest number of frames (each one a
-#: closed-loop solve and a meshcat keyframe).
-MIN_DT, MAX_DT = 1e-3, 10.0
-MAX_FRAMES = 20_000
-#: Longest demo trajectory (s).
-MAX_DEMO_DURATION = 600.0
 
 
 def _floor_grid(half: float = 1.5, step: float = 0.25) -> mg.PointsGeometry:
@@ -106,49 +94,6 @@ def _floor_grid(half: float = 1.5, step: float = 0.25) -> mg.PointsGeometry:
     for v in ticks:
         segments += [[v, -half, 0.0], [v, half, 0.0], [-half, v, 0.0], [half, v, 0.0]]
     return mg.PointsGeometry(np.array(segments, dtype=np.float32).T)
-
-
-# --- configurations ------------------------------------------------------------------------
-
-
-def demo_trajectory(
-    params: Params, home: Sequence[float], *, duration: float = 6.0, dt: float = 0.05
-) -> np.ndarray:
-    """A smooth built-in actuator trajectory (N, 6) starting and ending at ``home``.
-
-    Legs 1-3 rise and tilt the first platform, legs 4-5 tilt the second one and theta6
-    rolls the tool; amplitudes stay well inside the strokes.
-
-    Args:
-        params: Design parameters.
-        home: The actuators to start and end at, within the strokes.
-        duration: Length of the motion (s), in (0, MAX_DEMO_DURATION].
-        dt: Time step (s), in [MIN_DT, MAX_DT], at most ``duration``, and at most
-            :data:`MAX_FRAMES` rows.
-
-    Raises:
-        InputError: A bad ``home``, ``duration`` or ``dt``.
-    """
-    check_params(params)
-    home = check_actuators(params, home)
-    duration = check_real(duration, "duration", 0.0, MAX_DEMO_DURATION, low_open=True, unit="s")
-    dt = check_real(dt, "dt", MIN_DT, min(MAX_DT, duration), unit="s")
-    if duration / dt + 1 > MAX_FRAMES:
-        raise InputError(
-            "dt", dt, f"gives more than {MAX_FRAMES} frames over {duration:g} s: use a larger dt"
-        )
-    t = np.arange(0.0, duration + 0.5 * dt, dt)
-    s = np.sin(np.pi * t / duration) ** 2  # 0 -> 1 -> 0, zero slope at both ends
-    w = 2.0 * np.pi * t / duration
-    traj = np.tile(home, (t.size, 1))
-    half13 = 0.5 * (params.L13_max - params.L13_min)
-    half45 = 0.5 * (params.L45_max - params.L45_min)
-    for k, phase in enumerate((0.0, 2.0 * np.pi / 3.0, 4.0 * np.pi / 3.0)):
-        traj[:, k] += half13 * s * (0.25 + 0.2 * np.sin(w + phase))
-    traj[:, 3] += 0.5 * half45 * s * np.sin(w)
-    traj[:, 4] -= 0.5 * half45 * s * np.sin(w)
-    traj[:, 5] += 0.8 * s * np.sin(w)
-    return traj
 
 
 # --- the viewer -----------------------------------------------------------------------------

@@ -8,7 +8,7 @@ import time
 
 from ...errors import InputError
 from ...files import atomic_write, check_distinct_outputs, check_output_file
-from ...viewer.scene import MAX_DT, MIN_DT
+from ...viewer.animation import MAX_DT, MIN_DT
 from ...viewer.screenshot import MAX_SIZE, MIN_SIZE
 from ...viewer.webapp import MAX_PORT
 from ..options import (
