@@ -47,7 +47,15 @@ from ..validation import (
     check_real,
     real_array,
 )
-from .animation import MAX_DT, MAX_FRAMES, MIN_DT
+from .animation import (
+    DEFAULT_FPS,
+    MAX_DT,
+    MAX_FPS,
+    MAX_FRAMES,
+    MIN_DT,
+    MIN_FPS,
+    compute_keyframes,
+)
 from .screenshot import screenshot_html
 from .server import MeshcatServer, connect, start_server, stop_process
 
@@ -216,6 +224,7 @@ class DpraViewer:
         actuator_trajectory: np.ndarray,
         dt: float,
         *,
+        fps: float | None = DEFAULT_FPS,
         play: bool = True,
         repetitions: int = 1,
         progress: Callable[[float], None] | None = None,
@@ -223,21 +232,35 @@ class DpraViewer:
         """Record a meshcat animation of an actuator trajectory.
 
         Each row is closed with :func:`solve_closed_loop`, warm-started from the previous
-        one; the animation moves every visual, frame axis and anchor. The first row is
-        also displayed, so the static scene (and :meth:`static_html`) starts there.
+        one, and checked (strokes, convergence); the animation moves every visual, frame
+        axis and anchor. The first row is also displayed, so the static scene (and
+        :meth:`static_html`) starts there.
+
+        A browser draws at most about 60 frames per second, so only every ``step``-th
+        row is recorded as a keyframe, ``step = max(1, round(1 / (fps * dt)))``, and the
+        clip runs at ``1 / (step * dt)`` keyframes per second (three.js interpolates in
+        between): row ``k`` still plays at ``k * dt`` s. The last row is always the last
+        keyframe: when ``N - 1`` is not a multiple of ``step`` it is added after the
+        last multiple, and the clip's last interval is then shorter than the others by
+        less than one step (``(N - 1) mod step`` rows, ``((N - 1) mod step) * dt`` s),
+        so the clip lasts ``(N - 1) * dt`` s (:func:`~.animation.compute_keyframes`).
 
         Args:
             actuator_trajectory: (N, 6) actuator vectors, m and rad.
-            dt: Time between rows, s.
+            dt: Time between rows, s, in ``[MIN_DT, MAX_DT]``.
+            fps: Keyframes recorded per second, Hz, in ``[MIN_FPS, MAX_FPS]`` (the rate
+                got is the nearest that a whole number of rows per keyframe gives; a
+                trajectory coarser than ``fps`` is recorded whole); ``None``: every row.
             play: Start playing when a page loads.
             repetitions: How many times the clip plays.
             progress: Called with the fraction of the rows closed and recorded.
 
         Returns:
-            The closed configurations, (N, 21).
+            The closed configurations of all N rows, recorded or not, (N, 21).
 
         Raises:
-            InputError: Bad shape, or ``dt`` outside ``[MIN_DT, MAX_DT]``.
+            InputError: Bad shape, ``dt`` outside ``[MIN_DT, MAX_DT]`` s or ``fps``
+                outside ``[MIN_FPS, MAX_FPS]`` Hz.
             OutOfStrokeError: Some row outside the strokes (the row is named).
             ConvergenceError: A row whose loops do not close.
         """
@@ -247,6 +270,8 @@ class DpraViewer:
                 "actuator trajectory", A.shape, f"expected shape (N, 6), 1 <= N <= {MAX_FRAMES}"
             )
         dt = check_real(dt, "dt", MIN_DT, MAX_DT, unit="s")
+        if fps is not None:
+            fps = check_real(fps, "fps", MIN_FPS, MAX_FPS, unit="Hz")
         play = check_bool(play, "play")
         repetitions = check_int(repetitions, "repetitions", 1, 1_000_000)
         data, cdatas = self.dm.create_data()
@@ -263,10 +288,11 @@ class DpraViewer:
             qs[k] = q
             if progress is not None and k % 16 == 0:
                 progress(0.8 * k / len(A))
-        anim = meshcat.animation.Animation(default_framerate=1.0 / dt)
-        for k, qk in enumerate(qs):
-            with anim.at_frame(self.viewer, k) as frame:
-                for path, T in self._transforms(qk).items():
+        keys = compute_keyframes(len(qs), dt, fps)
+        anim = meshcat.animation.Animation(default_framerate=keys.framerate)
+        for row, key in zip(keys.rows, keys.frames, strict=True):
+            with anim.at_frame(self.viewer, key) as frame:
+                for path, T in self._transforms(qs[row]).items():
                     frame[path].set_transform(T)
         if progress is not None:
             progress(0.9)
