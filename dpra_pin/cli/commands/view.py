@@ -8,7 +8,7 @@ import time
 
 from ...errors import InputError
 from ...files import atomic_write, check_distinct_outputs, check_output_file
-from ...viewer.animation import MAX_DT, MIN_DT
+from ...viewer.animation import DEFAULT_FPS, MAX_DT, MAX_FPS, MIN_DT, MIN_FPS
 from ...viewer.screenshot import MAX_SIZE, MIN_SIZE
 from ...viewer.webapp import MAX_PORT
 from ..options import (
@@ -35,6 +35,7 @@ INCOMPATIBLE: tuple[tuple[str, str], ...] = (
     ("screenshot", "--screenshot"),
     ("animate", "--animate"),
     ("dt", "--dt"),
+    ("fps", "--fps"),
     ("size", "--size"),
     ("collisions", "--collisions"),
 )
@@ -86,7 +87,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--animate",
         "FILE.csv|demo",
         "play an actuator trajectory: a CSV with columns [t,]L1,L2,L3,L4,L5,theta6 "
-        "(header optional), or 'demo' for a built-in one",
+        "(header optional), or 'demo' for a built-in one; every row is closed and "
+        "checked, and about --fps of them per second are recorded as keyframes",
     )
     add_real_option(
         parser,
@@ -97,6 +99,18 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help=f"animation time step, s, {MIN_DT:g} to {MAX_DT:g} (default: from the t column, "
         f"else {DEFAULT_DT})",
+    )
+    add_real_option(
+        parser,
+        "--fps",
+        MIN_FPS,
+        MAX_FPS,
+        unit="Hz",
+        metavar="FPS",
+        help=f"animation keyframes per second, {MIN_FPS:g} to {MAX_FPS:g}: every "
+        "round(1/(FPS*dt))-th row and the last one are recorded, the browser "
+        f"interpolates in between; {MAX_FPS:g} records every row (default "
+        f"{DEFAULT_FPS:g}, about what a browser draws)",
     )
     parser.add_argument(
         "--size",
@@ -220,7 +234,11 @@ def run(args: argparse.Namespace) -> int:
             traj, dt = animation
             with ProgressBar("dpra view: closing the loops of the animation") as bar:
                 dv.animate(
-                    traj, dt, repetitions=1000 if args.animate == "demo" else 1, progress=bar
+                    traj,
+                    dt,
+                    fps=args.fps if args.fps is not None else DEFAULT_FPS,
+                    repetitions=1000 if args.animate == "demo" else 1,
+                    progress=bar,
                 )
         if not serving:
             html = dv.static_html() if args.html or args.screenshot else None
