@@ -34,6 +34,66 @@ def scene_commands(html: str) -> list[dict]:
     return [umsgpack.unpackb(base64.b64decode(b)) for b in COMMAND.findall(html)]
 
 
+def recorded_animation(html: str) -> dict[str, dict]:
+    """The one animation of a static page, by scene path: the clip's ``fps`` (keyframes
+    per second), each key's ``seconds`` (its time over ``fps``), ``positions`` (K, 3) and
+    ``quaternions`` (K, 4, x y z w) of the node's transform tracks."""
+    (anim,) = [c for c in scene_commands(html) if c["type"] == "set_animation"]
+    out = {}
+    for entry in anim["animations"]:
+        clip = entry["clip"]
+        keys = {t["name"]: t["keys"] for t in clip["tracks"]}
+        pos, quat = keys[".position"], keys[".quaternion"]
+        assert [k["time"] for k in pos] == [k["time"] for k in quat]
+        out[entry["path"]] = {
+            "fps": clip["fps"],
+            "seconds": np.array([k["time"] for k in pos], dtype=float) / clip["fps"],
+            "positions": np.array([k["value"] for k in pos], dtype=float),
+            "quaternions": np.array([k["value"] for k in quat], dtype=float),
+        }
+    return out
+
+
+def world_placements(dm, q) -> dict[str, object]:
+    """The world placements (``pin.SE3``) of the viewer's animated nodes at ``q``, by scene
+    path, from Pinocchio's forward kinematics: the frame axes, the anchors and the visuals
+    (unscaled meshes)."""
+    import pinocchio as pin
+
+    from dpra_pin.viewer import ANCHOR_NAMES, FRAME_NAMES, ROOT
+
+    data = dm.model.createData()
+    gdata = pin.GeometryData(dm.visual_model)
+    pin.framesForwardKinematics(dm.model, data, q)
+    pin.updateGeometryPlacements(dm.model, data, dm.visual_model, gdata)
+    out = {}
+    for group, names in (("frames", FRAME_NAMES), ("anchors", ANCHOR_NAMES)):
+        for name in names:
+            out[f"/meshcat/{ROOT}/{group}/{name}"] = data.oMf[dm.model.getFrameId(name)]
+    for gid, obj in enumerate(dm.visual_model.geometryObjects):
+        assert np.allclose(obj.meshScale, 1.0)
+        out[f"/meshcat/{ROOT}/visuals/{obj.name}"] = gdata.oMg[gid]
+    return out
+
+
+def assert_keyframes_at_rows(animation: dict, dm, qs, rows, dt: float) -> None:
+    """Every node of ``animation`` (:func:`recorded_animation`) has one key per row of
+    ``rows``, at ``row * dt`` s, whose transform is the node's placement at ``qs[row]``
+    (:func:`world_placements`; a quaternion and its opposite are the same rotation)."""
+    import pinocchio as pin
+
+    expected = [world_placements(dm, qs[r]) for r in rows]
+    assert set(animation) == set(expected[0])
+    for path, clip in animation.items():
+        np.testing.assert_allclose(clip["seconds"], np.asarray(rows) * dt, rtol=1e-12, atol=1e-12)
+        for k, M in enumerate(expected):
+            placement = M[path]
+            np.testing.assert_allclose(clip["positions"][k], placement.translation, atol=1e-9)
+            want = pin.Quaternion(placement.rotation).coeffs()
+            got = clip["quaternions"][k]
+            assert min(np.linalg.norm(got - want), np.linalg.norm(got + want)) < 1e-9, path
+
+
 def free_port() -> int:
     """A TCP port on 127.0.0.1 that nothing listens on (now)."""
     with socket.socket() as s:

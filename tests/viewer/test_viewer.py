@@ -13,7 +13,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import umsgpack
-from helpers import COMMAND, OTHER, at_once, scene_commands
+from helpers import (
+    COMMAND,
+    OTHER,
+    assert_keyframes_at_rows,
+    at_once,
+    recorded_animation,
+    scene_commands,
+)
 from matplotlib.colors import rgb_to_hsv
 from matplotlib.image import imread
 
@@ -167,6 +174,45 @@ def test_animation_is_recorded_in_the_static_html(dm, params):
         assert clip["fps"] == pytest.approx(4.0)
         (pos,) = [t for t in clip["tracks"] if t["name"] == ".position"]
         assert [k["time"] for k in pos["keys"]] == list(range(traj.shape[0]))
+
+
+@pytest.mark.parametrize(
+    ("n", "fps", "step", "rows"),
+    [
+        # 11 intervals: every 3rd row, then the last one, 2 rows after the 9th
+        (12, 30.0, 3, [0, 3, 6, 9, 11]),
+        (10, 30.0, 3, [0, 3, 6, 9]),  # 9 intervals = 3 steps: no extra keyframe
+        (12, 60.0, 2, [0, 2, 4, 6, 8, 10, 11]),  # the default: round(1 / 0.6) = 2
+        (12, None, 1, list(range(12))),  # every row
+        (12, 1000.0, 1, list(range(12))),  # finer than the trajectory: every row
+        (12, 1.0, 100, [0, 11]),  # one step is longer than the clip: first and last
+    ],
+)
+def test_animation_records_the_rows_a_step_apart_and_the_last(dm, params, n, fps, step, rows):
+    dt = 0.01
+    traj = demo_trajectory(params, home_actuators(dm=dm), duration=0.11, dt=dt)[:n]
+    assert traj.shape == (n, 6)
+    with show(dm) as dv:
+        qs = dv.animate(traj, dt, **({} if fps == 60.0 else {"fps": fps}))
+        html = dv.static_html()
+    # every row is still closed and returned, recorded or not
+    assert qs.shape == (n, dm.model.nq)
+    for a, q in zip(traj, qs, strict=True):
+        assert closure_distances(dm, q).max() < 1e-10
+        np.testing.assert_allclose(q[dm.actuated_idx], a, atol=1e-12)
+    animation = recorded_animation(html)
+    for clip in animation.values():
+        assert clip["fps"] == pytest.approx(1.0 / (step * dt), rel=1e-12)
+        assert clip["seconds"][-1] == pytest.approx((n - 1) * dt, rel=1e-12)  # the whole clip
+    assert_keyframes_at_rows(animation, dm, qs, rows, dt)
+
+
+def test_animate_rejects_a_bad_fps_naming_its_range(dm, home_view):
+    traj = np.tile(home_view.actuators, (3, 1))
+    for bad in (0.0, 0.5, 1000.5, -60.0, float("nan"), float("inf"), "60", True):
+        with pytest.raises(InputError, match=r"fps.*\[1, 1000\] Hz") as info:
+            home_view.animate(traj, 0.1, fps=bad)
+        assert info.value.value is bad
 
 
 def test_animate_names_the_bad_row(dm, home_view):
