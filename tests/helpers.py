@@ -76,10 +76,13 @@ def world_placements(dm, q) -> dict[str, object]:
     return out
 
 
-def assert_keyframes_at_rows(animation: dict, dm, qs, rows, dt: float) -> None:
+def assert_keyframes_at_rows(
+    animation: dict, dm, qs, rows, dt: float, *, atol: float = 1e-9
+) -> None:
     """Every node of ``animation`` (:func:`recorded_animation`) has one key per row of
     ``rows``, at ``row * dt`` s, whose transform is the node's placement at ``qs[row]``
-    (:func:`world_placements`; a quaternion and its opposite are the same rotation)."""
+    (:func:`world_placements`, within ``atol``; a quaternion and its opposite are the
+    same rotation)."""
     import pinocchio as pin
 
     expected = [world_placements(dm, qs[r]) for r in rows]
@@ -88,10 +91,10 @@ def assert_keyframes_at_rows(animation: dict, dm, qs, rows, dt: float) -> None:
         np.testing.assert_allclose(clip["seconds"], np.asarray(rows) * dt, rtol=1e-12, atol=1e-12)
         for k, M in enumerate(expected):
             placement = M[path]
-            np.testing.assert_allclose(clip["positions"][k], placement.translation, atol=1e-9)
+            np.testing.assert_allclose(clip["positions"][k], placement.translation, atol=atol)
             want = pin.Quaternion(placement.rotation).coeffs()
             got = clip["quaternions"][k]
-            assert min(np.linalg.norm(got - want), np.linalg.norm(got + want)) < 1e-9, path
+            assert min(np.linalg.norm(got - want), np.linalg.norm(got + want)) < atol, path
 
 
 def free_port() -> int:
