@@ -1,7 +1,8 @@
 """A meshcat view of the DPRA in its closed-loop configuration, with headless screenshots.
 
 * :mod:`.scene`: the scene (:func:`show`, :class:`DpraViewer`);
-* :mod:`.animation`: the bounds of an animation and the demo trajectory;
+* :mod:`.animation`: the bounds of an animation, the rows it records as keyframes and
+  the demo trajectory;
 * :mod:`.server`: a meshcat server bound to 127.0.0.1 on free ports;
 * :mod:`.screenshot`: PNG screenshots in headless Chromium;
 * :mod:`.interactive`, :mod:`.recorder`, :mod:`.webapp`: ``dpra view --interactive``, the

@@ -248,9 +248,10 @@ class DpraViewer:
         Args:
             actuator_trajectory: (N, 6) actuator vectors, m and rad.
             dt: Time between rows, s, in ``[MIN_DT, MAX_DT]``.
-            fps: Keyframes recorded per second, Hz, in ``[MIN_FPS, MAX_FPS]`` (the rate
-                got is the nearest that a whole number of rows per keyframe gives; a
-                trajectory coarser than ``fps`` is recorded whole); ``None``: every row.
+            fps: Keyframes to record per second, Hz, in ``[MIN_FPS, MAX_FPS]``: the
+                clip's rate is ``1 / (step * dt)``, ``step`` being the whole number of
+                rows nearest to ``1 / (fps * dt)`` (at least 1, so a trajectory coarser
+                than ``fps`` is recorded whole); ``None``: every row.
             play: Start playing when a page loads.
             repetitions: How many times the clip plays.
             progress: Called with the fraction of the rows closed and recorded.
