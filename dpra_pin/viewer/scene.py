@@ -39,15 +39,22 @@ from ..model.closed_loop import ClosedLoopSolution, closure_distances, solve_clo
 from ..model.collision import Clearance, clearance, make_geometry_data
 from ..model.home import home_configuration
 from ..model.robot import DpraModel, check_model, load
-from ..params import Params
 from ..validation import (
     as_vector,
     check_actuators,
     check_bool,
     check_int,
-    check_params,
     check_real,
     real_array,
+)
+from .animation import (
+    DEFAULT_FPS,
+    MAX_DT,
+    MAX_FPS,
+    MAX_FRAMES,
+    MIN_DT,
+    MIN_FPS,
+    compute_keyframes,
 )
 from .screenshot import screenshot_html
 from .server import MeshcatServer, connect, start_server, stop_process
@@ -59,13 +66,8 @@ __all__ = [
     "DEFAULT_CAMERA_TARGET",
     "FRAME_NAMES",
     "GROUND_PATH",
-    "MAX_DEMO_DURATION",
-    "MAX_DT",
-    "MAX_FRAMES",
-    "MIN_DT",
     "ROOT",
     "DpraViewer",
-    "demo_trajectory",
     "show",
 ]
 
@@ -92,12 +94,6 @@ COLLISION_COLOR = (1.0, 0.0, 0.0, 1.0)
 _AXIS_LENGTH = 0.2
 #: The floor grid (z = 0, 3 m x 3 m, 0.25 m spacing).
 GROUND_PATH = "ground"
-#: Range of an animation's time step (s) and its largest number of frames (each one a
-#: closed-loop solve and a meshcat keyframe).
-MIN_DT, MAX_DT = 1e-3, 10.0
-MAX_FRAMES = 20_000
-#: Longest demo trajectory (s).
-MAX_DEMO_DURATION = 600.0
 
 
 def _floor_grid(half: float = 1.5, step: float = 0.25) -> mg.PointsGeometry:
@@ -106,49 +102,6 @@ def _floor_grid(half: float = 1.5, step: float = 0.25) -> mg.PointsGeometry:
     for v in ticks:
         segments += [[v, -half, 0.0], [v, half, 0.0], [-half, v, 0.0], [half, v, 0.0]]
     return mg.PointsGeometry(np.array(segments, dtype=np.float32).T)
-
-
-# --- configurations ------------------------------------------------------------------------
-
-
-def demo_trajectory(
-    params: Params, home: Sequence[float], *, duration: float = 6.0, dt: float = 0.05
-) -> np.ndarray:
-    """A smooth built-in actuator trajectory (N, 6) starting and ending at ``home``.
-
-    Legs 1-3 rise and tilt the first platform, legs 4-5 tilt the second one and theta6
-    rolls the tool; amplitudes stay well inside the strokes.
-
-    Args:
-        params: Design parameters.
-        home: The actuators to start and end at, within the strokes.
-        duration: Length of the motion (s), in (0, MAX_DEMO_DURATION].
-        dt: Time step (s), in [MIN_DT, MAX_DT], at most ``duration``, and at most
-            :data:`MAX_FRAMES` rows.
-
-    Raises:
-        InputError: A bad ``home``, ``duration`` or ``dt``.
-    """
-    check_params(params)
-    home = check_actuators(params, home)
-    duration = check_real(duration, "duration", 0.0, MAX_DEMO_DURATION, low_open=True, unit="s")
-    dt = check_real(dt, "dt", MIN_DT, min(MAX_DT, duration), unit="s")
-    if duration / dt + 1 > MAX_FRAMES:
-        raise InputError(
-            "dt", dt, f"gives more than {MAX_FRAMES} frames over {duration:g} s: use a larger dt"
-        )
-    t = np.arange(0.0, duration + 0.5 * dt, dt)
-    s = np.sin(np.pi * t / duration) ** 2  # 0 -> 1 -> 0, zero slope at both ends
-    w = 2.0 * np.pi * t / duration
-    traj = np.tile(home, (t.size, 1))
-    half13 = 0.5 * (params.L13_max - params.L13_min)
-    half45 = 0.5 * (params.L45_max - params.L45_min)
-    for k, phase in enumerate((0.0, 2.0 * np.pi / 3.0, 4.0 * np.pi / 3.0)):
-        traj[:, k] += half13 * s * (0.25 + 0.2 * np.sin(w + phase))
-    traj[:, 3] += 0.5 * half45 * s * np.sin(w)
-    traj[:, 4] -= 0.5 * half45 * s * np.sin(w)
-    traj[:, 5] += 0.8 * s * np.sin(w)
-    return traj
 
 
 # --- the viewer -----------------------------------------------------------------------------
@@ -271,6 +224,7 @@ class DpraViewer:
         actuator_trajectory: np.ndarray,
         dt: float,
         *,
+        fps: float | None = DEFAULT_FPS,
         play: bool = True,
         repetitions: int = 1,
         progress: Callable[[float], None] | None = None,
@@ -278,21 +232,36 @@ class DpraViewer:
         """Record a meshcat animation of an actuator trajectory.
 
         Each row is closed with :func:`solve_closed_loop`, warm-started from the previous
-        one; the animation moves every visual, frame axis and anchor. The first row is
-        also displayed, so the static scene (and :meth:`static_html`) starts there.
+        one, and checked (strokes, convergence); the animation moves every visual, frame
+        axis and anchor. The first row is also displayed, so the static scene (and
+        :meth:`static_html`) starts there.
+
+        A browser draws at most about 60 frames per second, so only every ``step``-th
+        row is recorded as a keyframe, ``step = max(1, round(1 / (fps * dt)))``, and the
+        clip runs at ``1 / (step * dt)`` keyframes per second (three.js interpolates in
+        between): row ``k`` still plays at ``k * dt`` s. The last row is always the last
+        keyframe: when ``N - 1`` is not a multiple of ``step`` it is added after the
+        last multiple, and the clip's last interval is then shorter than the others by
+        less than one step (``(N - 1) mod step`` rows, ``((N - 1) mod step) * dt`` s),
+        so the clip lasts ``(N - 1) * dt`` s (:func:`~.animation.compute_keyframes`).
 
         Args:
             actuator_trajectory: (N, 6) actuator vectors, m and rad.
-            dt: Time between rows, s.
+            dt: Time between rows, s, in ``[MIN_DT, MAX_DT]``.
+            fps: Keyframes to record per second, Hz, in ``[MIN_FPS, MAX_FPS]``: the
+                clip's rate is ``1 / (step * dt)``, ``step`` being the whole number of
+                rows nearest to ``1 / (fps * dt)`` (at least 1, so a trajectory coarser
+                than ``fps`` is recorded whole); ``None``: every row.
             play: Start playing when a page loads.
             repetitions: How many times the clip plays.
             progress: Called with the fraction of the rows closed and recorded.
 
         Returns:
-            The closed configurations, (N, 21).
+            The closed configurations of all N rows, recorded or not, (N, 21).
 
         Raises:
-            InputError: Bad shape, or ``dt`` outside ``[MIN_DT, MAX_DT]``.
+            InputError: Bad shape, ``dt`` outside ``[MIN_DT, MAX_DT]`` s or ``fps``
+                outside ``[MIN_FPS, MAX_FPS]`` Hz.
             OutOfStrokeError: Some row outside the strokes (the row is named).
             ConvergenceError: A row whose loops do not close.
         """
@@ -302,6 +271,8 @@ class DpraViewer:
                 "actuator trajectory", A.shape, f"expected shape (N, 6), 1 <= N <= {MAX_FRAMES}"
             )
         dt = check_real(dt, "dt", MIN_DT, MAX_DT, unit="s")
+        if fps is not None:
+            fps = check_real(fps, "fps", MIN_FPS, MAX_FPS, unit="Hz")
         play = check_bool(play, "play")
         repetitions = check_int(repetitions, "repetitions", 1, 1_000_000)
         data, cdatas = self.dm.create_data()
@@ -318,10 +289,11 @@ class DpraViewer:
             qs[k] = q
             if progress is not None and k % 16 == 0:
                 progress(0.8 * k / len(A))
-        anim = meshcat.animation.Animation(default_framerate=1.0 / dt)
-        for k, qk in enumerate(qs):
-            with anim.at_frame(self.viewer, k) as frame:
-                for path, T in self._transforms(qk).items():
+        keys = compute_keyframes(len(qs), dt, fps)
+        anim = meshcat.animation.Animation(default_framerate=keys.framerate)
+        for row, key in zip(keys.rows, keys.frames, strict=True):
+            with anim.at_frame(self.viewer, key) as frame:
+                for path, T in self._transforms(qs[row]).items():
                     frame[path].set_transform(T)
         if progress is not None:
             progress(0.9)
