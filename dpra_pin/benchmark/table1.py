@@ -10,6 +10,7 @@ load).
 from __future__ import annotations
 
 import math
+import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -44,6 +45,10 @@ __all__ = [
 ]
 
 
+#: Runs of the batch direct kinematics (N = 100 000 each) whose median rate is reported.
+BATCH_REPEATS = 5
+
+
 @dataclass(frozen=True)
 class BenchmarkReport:
     """Everything ``dpra bench`` measured, in one run.
@@ -60,7 +65,8 @@ class BenchmarkReport:
             Jacobian, the paper's DK; each with its ``*_wall_us``.
         ratios: Ratios of the baselines to the paper's method (CPU time; and
             ``wall_pinocchio_warm_over_paper_dk``, the wall-clock one, for comparison).
-        batch_solves_per_s: Batch direct kinematics throughput (its default method),
+        batch_solves_per_s: Batch direct kinematics throughput (its default method; the
+            median over :data:`BATCH_REPEATS` runs, 3 with ``quick``),
             solves per CPU second.
         batch_n: Size of the batch.
         machine: :func:`machine_info`.
@@ -116,11 +122,16 @@ def _median_us(
     return cpu
 
 
-def _batch_rates(run: Callable[[], object], n: int) -> tuple[float, float]:
-    """``(solves/s in CPU time, solves/s by the wall clock)`` of one ``run`` of ``n``."""
-    c0, w0 = time.thread_time(), time.perf_counter()
-    run()
-    return n / (time.thread_time() - c0), n / (time.perf_counter() - w0)
+def _batch_rates(run: Callable[[], object], n: int, repeats: int) -> tuple[float, float]:
+    """``(solves/s in CPU time, solves/s by the wall clock)`` of ``run`` (``n`` solves),
+    each the median over ``repeats`` runs."""
+    cpu, wall = [], []
+    for _ in range(repeats):
+        c0, w0 = time.thread_time(), time.perf_counter()
+        run()
+        cpu.append(n / (time.thread_time() - c0))
+        wall.append(n / (time.perf_counter() - w0))
+    return statistics.median(cpu), statistics.median(wall)
 
 
 def _table_rows(params: Params, A: np.ndarray, reps: int) -> list[dict]:
@@ -231,6 +242,7 @@ def run_benchmark(
     seed = check_seed(seed)
     quick = check_bool(quick, "quick")
     n_cfg, reps, n_cycle, n_batch = (10, 3, 200, 10_000) if quick else (200, 20, 5000, 100_000)
+    batch_repeats = 3 if quick else BATCH_REPEATS
     rng = np.random.default_rng(seed)
     A = sample_actuators(p, n_cfg, rng)
     rows = _table_rows(p, A, reps)
@@ -324,11 +336,13 @@ def run_benchmark(
     methods = {}
     for method in ("paper", "newton"):
         direct_kinematics_batch(p, Ab[:1000], method=method)
-        solved = []
-        batch_rate, batch_wall = _batch_rates(
-            lambda m=method, s=solved: s.append(direct_kinematics_batch(p, Ab, method=m)), n_batch
-        )
-        its = solved[0].iterations
+        solved: dict = {}
+
+        def solve(m: str = method, out: dict = solved) -> None:
+            out["last"] = direct_kinematics_batch(p, Ab, method=m)
+
+        batch_rate, batch_wall = _batch_rates(solve, n_batch, batch_repeats)
+        its = solved["last"].iterations
         mw: dict = {}
         methods[method] = {
             "dk_us": _median_us(
@@ -356,7 +370,7 @@ def run_benchmark(
             "iterations_p99": np.percentile(its, 99, axis=0).tolist(),
             "iterations_max": its.max(axis=0).tolist(),
         }
-    batch, batch_wall = _batch_rates(lambda: direct_kinematics_batch(p, Ab), n_batch)
+    batch, batch_wall = _batch_rates(lambda: direct_kinematics_batch(p, Ab), n_batch, batch_repeats)
     done(1.0)
     return BenchmarkReport(
         rows=rows,
@@ -449,7 +463,8 @@ def format_report(report: BenchmarkReport) -> str:
     lines.append("")
     lines.append(
         f"batch direct kinematics: {report.batch_solves_per_s:,.0f} solves per CPU second "
-        f"({report.batch_solves_per_s_wall:,.0f} by the wall clock; N = {report.batch_n})"
+        f"({report.batch_solves_per_s_wall:,.0f} by the wall clock; N = {report.batch_n}, "
+        "median of its runs)"
     )
     if report.methods:
         lines.append("")
