@@ -41,7 +41,13 @@ from .evaluation import (
     nan_metrics,
 )
 
-__all__ = ["LOCAL_CLUSTER_MIN_SECONDS", "choose_workers", "estimated_seconds", "run_sweep"]
+__all__ = [
+    "LOCAL_CLUSTER_MIN_SECONDS",
+    "choose_workers",
+    "estimated_seconds",
+    "run_sweep",
+    "settled_result",
+]
 
 #: A local Dask cluster is started by default only for a sweep whose estimated time in
 #: this process (:func:`estimated_seconds`) is at least this (s): starting one costs
@@ -115,6 +121,52 @@ _SETTLED = ("finished", "error", "cancelled")
 _POLL = 0.02
 
 
+def settled_result(future, timeout: float) -> tuple[str, object]:
+    """What a Dask future that :class:`distributed.as_completed` handed out holds, without
+    waiting for a worker: ``("ok", result)``, ``("error", exception)`` (the task failed,
+    or its comms did), or ``("lost", None)``: it is not settled, or it was when looked at
+    but its result lived on a worker that left before it was fetched, and it is queued to
+    be computed again (``result()`` would then wait for a worker with no bound). The
+    fetch is bounded by ``timeout`` s; the waits a timed-out fetch leaves behind end
+    unreported (:func:`_quiet_orphan_gathers`).
+    """
+    if future.status not in _SETTLED:
+        return "lost", None
+    _quiet_orphan_gathers(future.client)
+    try:
+        return "ok", future.result(timeout=timeout)
+    except (Exception, asyncio.CancelledError) as exc:  # KilledWorker, lost comms, timeout
+        if isinstance(exc, TimeoutError) and future.status != "error":
+            return "lost", None
+        return "error", exc
+
+
+def _quiet_orphan_gathers(client) -> None:
+    """Drop, on the loop of ``client``, the "Task exception was never retrieved" report of
+    the waits a timed-out result fetch (:func:`settled_result`) leaves behind: when the
+    client closes they end with Dask's internal ``AllExit``, which nobody awaits any more.
+    Every other report goes to the handler the loop had (set once per loop)."""
+    from distributed.client import AllExit
+
+    loop = getattr(getattr(client, "loop", None), "asyncio_loop", None)
+    if loop is None:
+        return
+    previous = loop.get_exception_handler()
+    if getattr(previous, "dpra_orphan_gathers", False):
+        return
+
+    def handler(lp, context) -> None:
+        if isinstance(context.get("exception"), AllExit):
+            return
+        if previous is None:
+            lp.default_exception_handler(context)
+        else:
+            previous(lp, context)
+
+    handler.dpra_orphan_gathers = True
+    loop.set_exception_handler(handler)
+
+
 def _dask_results(client, designs, todo, base, settings, timeout) -> Iterator[DesignResult]:
     distributed = require_distributed()
     token = uuid.uuid4().hex[:8]
@@ -136,18 +188,17 @@ def _dask_results(client, designs, todo, base, settings, timeout) -> Iterator[De
         watch = _WorkerWatch(client, timeout, len(futures))
         while not pending.is_empty():
             for fut in pending.next_batch(block=False):
-                if fut.status not in _SETTLED:  # its worker was lost and it was queued again:
-                    pending.add(fut)  # its result() would wait for a worker, unwatched
+                kind, value = settled_result(fut, timeout)
+                if kind == "lost":  # queued again (its worker left before its result was
+                    pending.add(fut)  # fetched): its result() would wait, unwatched
                     continue
                 watch.progress()
                 i = futures.pop(fut)
-                try:
-                    result = fut.result()
-                except (Exception, asyncio.CancelledError) as exc:  # KilledWorker, lost comms
+                if kind == "error":  # KilledWorker, lost comms
                     watch.require_scheduler(len(futures) + 1)
-                    result = _lost(i, designs[i], exc)
+                    value = _lost(i, designs[i], value)
                 fut.release()
-                yield result
+                yield value
             time.sleep(_POLL)
             watch.check(len(futures))
     finally:

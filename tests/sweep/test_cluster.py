@@ -130,3 +130,80 @@ def test_benchmark_runs_on_a_local_cluster_and_the_scheduler(cluster):
     assert report["local_1"]["workers"] == 1 and report["scheduler"]["workers"] >= 1
     assert report["scheduler"]["overhead"]["round_trip_s"] > 0
     assert "dask scheduler" in format_benchmark(report)
+
+
+def test_a_result_lost_with_its_worker_is_not_awaited(caplog):
+    """A future seen finished whose worker stops answering before its result is fetched:
+    ``result()`` would wait with no bound (a sweep hung there after all its workers were
+    killed, 3 times in 13 runs, when a design finished just before the kill);
+    :func:`settled_result` says "lost" within its timeout, and still tells results from
+    errors (a task's own TimeoutError is an error, not a lost result). The waits the
+    timed-out fetch leaves behind end unreported when the client closes (a sweep's
+    "Task exception was never retrieved" on stderr, after its one line)."""
+    import logging
+    import subprocess
+    import threading
+
+    from distributed.client import AllExit
+    from helpers import DASK, free_port, wait_for_port
+
+    from dpra_pin.sweep.run import settled_result
+
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    scheduler = subprocess.Popen(
+        [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    worker = None
+    try:
+        wait_for_port(port)
+        worker = start_worker(address, "doomed")
+        with distributed.Client(address, timeout=60, set_as_default=False) as client:
+            client.wait_for_workers(1, timeout=60)
+            done = client.submit(sum, [1, 2], pure=False)
+            failed = client.submit(divmod, 1, 0, pure=False)
+            timed_out = client.submit(
+                lambda: (_ for _ in ()).throw(TimeoutError("the task's own")), pure=False
+            )
+            held = client.submit(sum, [3, 4], pure=False)
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and any(
+                f.status == "pending" for f in (done, failed, timed_out, held)
+            ):
+                time.sleep(0.05)
+            assert settled_result(done, 5.0) == ("ok", 3)
+            kind, exc = settled_result(failed, 5.0)
+            assert kind == "error" and isinstance(exc, ZeroDivisionError)
+            kind, exc = settled_result(timed_out, 5.0)
+            assert kind == "error" and str(exc) == "the task's own"
+            assert held.status == "finished"
+            # frozen (SIGSTOP): the scheduler does not know yet, the future still reads
+            # finished, and fetching its result from the worker gets no answer
+            worker.send_signal(signal.SIGSTOP)
+            answer: list = []
+            fetch = threading.Thread(
+                target=lambda: answer.append(settled_result(held, 1.0)), daemon=True
+            )
+            fetch.start()
+            fetch.join(20)  # one bounded fetch, not a wait for the worker
+            assert answer == [("lost", None)]
+            worker.send_signal(signal.SIGKILL)
+            # the waits the timed-out fetch left end with Dask's AllExit when the client
+            # closes: their report is dropped, every other report still made
+            loop = client.loop.asyncio_loop
+            report = loop.get_exception_handler()
+            with caplog.at_level(logging.ERROR, logger="asyncio"):
+                report(
+                    loop, {"message": "Task exception was never retrieved", "exception": AllExit()}
+                )
+                assert caplog.records == []
+                report(loop, {"message": "another failure", "exception": ValueError("kept")})
+            assert [r.getMessage() for r in caplog.records] == ["another failure"]
+    finally:
+        for p in (worker, scheduler):
+            if p is not None and p.poll() is None:
+                p.kill()
+            if p is not None:
+                p.wait(timeout=30)
