@@ -41,10 +41,11 @@ lint: $(TEST_STAMP)
 # make test: the suite on $(JOBS) processes (pytest-xdist, each file on one worker so that
 # its module fixtures are built once; the files with the most slow tests handed out first,
 # tests/conftest.py), then the timing-sensitive tests (signals, killed Dask processes:
-# marked serial) alone; plain `pytest` runs everything in one process.
+# marked serial) after it, by themselves, their files on $(JOBS) processes too; plain
+# `pytest` runs everything in one process.
 test: lint
 	$(BIN)/pytest -n $(JOBS) --dist loadfile --no-loadscope-reorder -m "not serial"
-	$(BIN)/pytest -m serial
+	$(BIN)/pytest -n $(JOBS) --dist loadfile --no-loadscope-reorder -m serial
 
 quick: $(TEST_STAMP)
 	$(BIN)/pytest -m "not slow and not browser"

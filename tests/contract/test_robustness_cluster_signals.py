@@ -11,7 +11,7 @@ import psutil
 import pytest
 from signal_runs import Run, descendants_gone, ended_by
 
-pytestmark = [pytest.mark.slow, pytest.mark.serial, pytest.mark.xdist_group("dask")]
+pytestmark = [pytest.mark.slow, pytest.mark.serial]
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])

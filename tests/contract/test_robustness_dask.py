@@ -24,7 +24,7 @@ from helpers import (
 
 from dpra_pin.cli import main
 
-pytestmark = [pytest.mark.serial, pytest.mark.xdist_group("dask")]  # killed workers, timeouts
+pytestmark = pytest.mark.serial  # killed workers and schedulers, timeouts
 
 DPRA = Path(sys.executable).with_name("dpra")
 TEN = ["sweep", "--vary", "cp=0.01:0.03:10", "--no-plots", *SWEEP_FAST]

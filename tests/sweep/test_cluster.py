@@ -18,7 +18,7 @@ from dpra_pin.params import load_params
 
 distributed = pytest.importorskip("distributed")
 
-pytestmark = [pytest.mark.slow, pytest.mark.serial, pytest.mark.xdist_group("dask")]  # a cluster
+pytestmark = [pytest.mark.slow, pytest.mark.serial]  # a Dask cluster of processes
 
 SETTINGS = sw.SweepSettings(step=0.04, angle_step=math.radians(1.0), points=40, seed=11)
 # seven designs that evaluate, one with a parameter out of range, one with no
