@@ -117,6 +117,16 @@ def test_server_listens_on_loopback_free_ports_and_stops(home_view):
     assert proc.poll() is not None  # closed by the context manager
 
 
+def test_the_server_process_loads_neither_pinocchio_nor_scipy(home_view):
+    # it only relays meshcat's messages: the compiled libraries it maps are meshcat's
+    # (numpy, zmq, tornado), not the model's (Pinocchio, coal) nor trimesh's (scipy)
+    maps = Path(f"/proc/{home_view.server.process.pid}/maps").read_text()
+    libraries = {line.split()[-1] for line in maps.splitlines() if ".so" in line}
+    assert any("zmq" in lib for lib in libraries)  # a library it does load is listed
+    for name in ("pinocchio", "coal", "scipy/"):
+        assert not [lib for lib in libraries if name in lib], name
+
+
 # --- scene contents -----------------------------------------------------------------------
 
 
