@@ -88,10 +88,11 @@ def pytest_ignore_collect(collection_path, config):
     """A module marked slow (or browser) as a whole (``pytestmark = pytest.mark.slow``) is
     not even imported by a run that deselects those tests (``make quick``): importing the
     fuzz suites builds their strategies and input pools, about 1.5 s of CPU, the browser
-    suite imports playwright. ``-m serial`` (make test's second run) imports only the
-    modules that hold serial tests."""
+    suite imports playwright. Likewise a module marked serial as a whole in make test's
+    first run (``-m "not serial"``, on every worker: the Dask suites import distributed).
+    ``-m serial`` (make test's second run) imports only the modules that hold serial tests."""
     markexpr = config.getoption("markexpr") or ""
-    skipped = {mark for mark in ("slow", "browser") if f"not {mark}" in markexpr}
+    skipped = {mark for mark in ("slow", "browser", "serial") if f"not {mark}" in markexpr}
     if not skipped and markexpr != "serial":
         return None
     path = Path(collection_path)
