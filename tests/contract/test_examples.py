@@ -51,9 +51,27 @@ def _run(script: Path, cwd: Path, *args: str) -> None:
         plt.close("all")
 
 
+@pytest.fixture(scope="module")
+def run_into_folder(tmp_path_factory):
+    """``run(script) -> (cwd, folder)``: the script run from an empty working directory
+    with a folder given as its argument; each script once per module (the measurements
+    example's run serves both tests that need it)."""
+    runs: dict[str, tuple[Path, Path]] = {}
+
+    def run(script: Path) -> tuple[Path, Path]:
+        if script.name not in runs:
+            root = tmp_path_factory.mktemp(script.stem)
+            (root / "again").mkdir()
+            _run(script, root / "again", str(root / "given"))
+            runs[script.name] = (root / "again", root / "given")
+        return runs[script.name]
+
+    return run
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("script", EXAMPLES, ids=[p.name for p in EXAMPLES])
-def test_example_runs_and_writes_into_out(script, tmp_path):
+def test_example_runs_and_writes_into_out(script, tmp_path, run_into_folder):
     before = _snapshot(EXAMPLES_DIR)
     work = tmp_path / "work"
     work.mkdir()
@@ -64,14 +82,12 @@ def test_example_runs_and_writes_into_out(script, tmp_path):
     if not written:
         return
     # with a folder given, everything goes there instead (relative to out/'s layout)
-    again = tmp_path / "again"
-    again.mkdir()
-    _run(script, again, str(tmp_path / "given"))
+    again, folder = run_into_folder(script)
     assert not _files(again), sorted(map(str, _files(again)))
-    given = _files(tmp_path / "given")
+    given = _files(folder)
     assert {p.name for p in given} == {p.name for p in written}
     if script.name == "view_robot.py":  # the page holds the scene; with Chromium, a PNG
-        _check_view_robot(tmp_path / "given")
+        _check_view_robot(folder)
 
 
 def _check_view_robot(folder: Path) -> None:
@@ -84,8 +100,8 @@ def _check_view_robot(folder: Path) -> None:
 
 
 @pytest.mark.slow
-def test_the_measurements_example_makes_the_tracked_file(tmp_path):
+def test_the_measurements_example_makes_the_tracked_file(run_into_folder):
     """``examples/measurements.csv`` is what ``calibration_measurements.py`` writes."""
-    _run(EXAMPLES_DIR / "calibration_measurements.py", tmp_path, str(tmp_path))
-    made = (tmp_path / "measurements.csv").read_text()
+    _, folder = run_into_folder(EXAMPLES_DIR / "calibration_measurements.py")
+    made = (folder / "measurements.csv").read_text()
     assert made == (EXAMPLES_DIR / "measurements.csv").read_text()

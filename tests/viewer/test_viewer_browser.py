@@ -25,8 +25,6 @@ from dpra_pin.model.home import home_actuators
 from dpra_pin.params import ACTUATOR_NAMES
 from dpra_pin.viewer import CHROMIUM_FLAGS, InteractiveServer, InteractiveSession, find_chromium
 
-sync_api = pytest.importorskip("playwright.sync_api")
-
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
 POSE_NAMES = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -42,7 +40,14 @@ SET_SLIDERS = """(values) => {
 
 
 @pytest.fixture(scope="module")
-def browser():
+def sync_api():
+    """playwright's sync API, imported here: the worker that does not run this module
+    does not import it at collection."""
+    return pytest.importorskip("playwright.sync_api")
+
+
+@pytest.fixture(scope="module")
+def browser(sync_api):
     try:
         exe = find_chromium()
     except BrowserNotFoundError as exc:
@@ -240,7 +245,7 @@ def test_several_tabs_stay_in_sync(open_page, server, params):
     assert second.locator("#r-position").text_content() == expected.replace("-0.00", "0.00")
 
 
-def test_the_latency_script_runs():
+def test_the_latency_script_runs(sync_api):
     script = Path(__file__).resolve().parents[2] / "scripts" / "viewer_latency.py"
     proc = subprocess.run(
         [sys.executable, str(script), "--moves", "3", "--size", "640", "480", "--json"],
