@@ -21,8 +21,10 @@ against the plates included, must keep a positive distance.
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
+import numpy as np
 import pinocchio as pin
 
 from .batch_collision import BatchCollision
@@ -104,14 +106,36 @@ def clearance(
     data = data if data is not None else dm.model.createData()
     gd = geometry_data if geometry_data is not None else make_geometry_data(dm)
     pin.computeDistances(dm.model, data, dm.collision_model, gd, qv)
-    dist: dict[tuple[str, str], float] = {}
-    for k, cp in enumerate(dm.collision_model.collisionPairs):
-        a, b = link_of(dm, cp.first), link_of(dm, cp.second)
-        key = (a, b) if a < b else (b, a)
-        d = float(gd.distanceResults[k].min_distance)
-        if d < dist.get(key, math.inf):
-            dist[key] = d
+    keys, group = _pair_links(dm)
+    # one pass over coal's results (indexing them one by one costs 2 us each, and there
+    # are ~2000): the smallest distance of each link pair
+    found = np.fromiter((r.min_distance for r in gd.distanceResults), float, len(group))
+    smallest_of = np.full(len(keys), math.inf)
+    np.minimum.at(smallest_of, group, found)
+    dist = {key: d for key, d in zip(keys, smallest_of.tolist(), strict=True) if d < math.inf}
     smallest = min(dist.values())
     tied = tuple(sorted(k for k, v in dist.items() if v <= smallest + TIE_TOLERANCE))
     colliding = tuple(sorted((k for k, v in dist.items() if v <= 0.0), key=dist.__getitem__))
     return Clearance(dist, smallest, tied[0], colliding, tied)
+
+
+#: Per model: the link pairs of its collision pairs (see :func:`_pair_links`).
+_PAIR_LINKS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _pair_links(dm: DpraModel) -> tuple[tuple[tuple[str, str], ...], np.ndarray]:
+    """``(keys, group)``: the link pairs ``(a, b)`` (a < b) of ``dm``'s collision pairs,
+    in the order they first appear, and the index in ``keys`` of each collision pair.
+    Computed once per model (a Python loop over ~2000 pairs, ~2.5 ms) and again if the
+    number of its collision pairs has changed."""
+    n = len(dm.collision_model.collisionPairs)
+    cached = _PAIR_LINKS.get(dm)
+    if cached is not None and len(cached[1]) == n:
+        return cached
+    index: dict[tuple[str, str], int] = {}
+    group = np.empty(n, dtype=np.intp)
+    for k, cp in enumerate(dm.collision_model.collisionPairs):
+        a, b = link_of(dm, cp.first), link_of(dm, cp.second)
+        group[k] = index.setdefault((a, b) if a < b else (b, a), len(index))
+    _PAIR_LINKS[dm] = cached = (tuple(index), group)
+    return cached

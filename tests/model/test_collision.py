@@ -1,6 +1,7 @@
 """The collision model: SRDF, coal queries, the batch distances, and the description as
 other engines read it (yourdfpy, MuJoCo)."""
 
+import dataclasses
 import itertools
 import math
 import xml.etree.ElementTree as ET
@@ -112,6 +113,48 @@ def _brute_segment_distance(p1, q1, p2, q2, n=201):
     a = p1 + np.outer(s, q1 - p1)
     b = p2 + np.outer(s, q2 - p2)
     return np.min(np.linalg.norm(a[:, None] - b[None], axis=-1))
+
+
+def _coal_link_distances(dm, q) -> dict:
+    """Reference of :func:`clearance`: coal's distance of every geometry pair, read one
+    result at a time, the smallest per link pair (named by each geometry's parent frame)
+    in the order the pairs first appear."""
+    data, gd = dm.model.createData(), make_geometry_data(dm)
+    pin.computeDistances(dm.model, data, dm.collision_model, gd, q)
+    objects, out = dm.collision_model.geometryObjects, {}
+    for k, cp in enumerate(dm.collision_model.collisionPairs):
+        names = [dm.model.frames[objects[g].parentFrame].name for g in (cp.first, cp.second)]
+        key = tuple(sorted(names))
+        out[key] = min(out.get(key, math.inf), gd.distanceResults[k].min_distance)
+    return out
+
+
+def test_clearance_is_the_smallest_coal_distance_of_each_link_pair(dm, params):
+    rng = np.random.default_rng(3)
+    th = sample_central_joints(params, 3, rng)
+    wide = rng.uniform([-1.2, -1.2, 0.7, -1.3, -1.3, -3], [1.2, 1.2, 1.15, 1.3, 1.3, 3], (5, 6))
+    qs = dm.configuration(np.vstack([th, wide]), leg_joints_batch(params, np.vstack([th, wide])))
+    collided = 0
+    for q in qs:
+        c = clearance(dm, q)  # fresh workspaces, as the reference's: the same GJK runs
+        ref = _coal_link_distances(dm, q)
+        assert list(c.distances) == list(ref) and c.distances == ref  # same order, exact
+        assert c.min_distance == min(ref.values())
+        collided += bool(c.colliding_pairs)
+    assert collided > 0  # the wide samples collide in places
+    # a model whose collision pairs change after a query: the link pairs follow them
+    other = dataclasses.replace(dm, collision_model=pin.GeometryModel(dm.collision_model))
+    first = clearance(other, qs[0]).distances
+    assert first == _coal_link_distances(dm, qs[0])
+    gone = next(iter(first))
+    objects = other.collision_model.geometryObjects
+    pairs = [(cp.first, cp.second) for cp in other.collision_model.collisionPairs]
+    for pair in pairs:  # (the pairs as numbers: the vector's elements move on removal)
+        names = [dm.model.frames[objects[g].parentFrame].name for g in pair]
+        if tuple(sorted(names)) == gone:
+            other.collision_model.removeCollisionPair(pin.CollisionPair(*pair))
+    after = clearance(other, qs[0]).distances
+    assert gone not in after and after == _coal_link_distances(other, qs[0])
 
 
 def test_segment_distance(rng):
