@@ -524,6 +524,29 @@ def _read_yaml(path: object) -> dict:
     return data
 
 
+#: The packaged defaults as last parsed, by (path, size, modification time) of the file.
+_DEFAULTS: dict[tuple[str, int, int], dict] = {}
+
+
+def _default_values() -> dict:
+    """A fresh copy of the packaged defaults: the file is parsed again only when it has
+    changed (its path, size or modification time), not by every :func:`load_params`
+    (PyYAML's parser takes ~6 ms of CPU for it, and the CLI and the library load the
+    parameters many times)."""
+    path = default_params_path()
+    try:
+        st = os.stat(path)
+    except OSError:
+        return _read_yaml(path)  # the reason, as for any parameter file
+    key = (str(path), st.st_size, st.st_mtime_ns)
+    values = _DEFAULTS.get(key)
+    if values is None:
+        values = _read_yaml(path)
+        _DEFAULTS.clear()
+        _DEFAULTS[key] = values
+    return dict(values)
+
+
 def parse_overrides(items: Iterable[str]) -> dict[str, float]:
     """Parse ``NAME=VALUE`` strings (the CLI's ``--set``) into a mapping.
 
@@ -564,7 +587,7 @@ def load_params(
     Raises:
         ParameterError: Unknown key, non-number, or a value out of range.
     """
-    values = _read_yaml(default_params_path())
+    values = _default_values()
     if path is not None:
         values.update(_read_yaml(path))
     if overrides is not None and not isinstance(overrides, Mapping):

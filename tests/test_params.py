@@ -1,4 +1,5 @@
 import math
+import os
 
 import numpy as np
 import pytest
@@ -26,6 +27,31 @@ def test_defaults_are_the_paper_values_in_si(params):
 def test_yaml_file_is_the_source(params):
     raw = yaml.safe_load(default_params_path().read_text())
     assert raw == params.as_dict()
+
+
+def test_every_load_starts_from_the_packaged_file_as_it_is(tmp_path, monkeypatch):
+    """The packaged defaults are parsed once per version of the file: a load's overrides
+    or user file never carry over into the next load, and an edited file is read again."""
+    import dpra_pin.params as params_module
+
+    assert load_params(overrides={"cp": 0.03}).cp == 0.03
+    f = tmp_path / "mine.yaml"
+    f.write_text("rP2: 0.2\n")
+    assert load_params(f).rP2 == 0.2
+    raw = yaml.safe_load(default_params_path().read_text())
+    assert load_params().as_dict() == raw  # neither change stayed
+    copy = tmp_path / "dpra.yaml"
+    copy.write_text(default_params_path().read_text())
+    monkeypatch.setattr(params_module, "default_params_path", lambda: copy)
+    assert load_params().as_dict() == raw
+    copy.write_text(copy.read_text().replace("rB1: 0.250 ", "rB1: 0.2625"))  # same size
+    os.utime(copy, ns=(0, 10**9))  # and a modification time of its own
+    assert load_params().rB1 == 0.2625
+    copy.write_text(copy.read_text().replace("rB1: 0.2625", "rB1: 0.27"))  # a new size
+    assert load_params().rB1 == 0.27
+    copy.unlink()
+    with pytest.raises(ParameterError, match="cannot read"):
+        load_params()
 
 
 def test_override_and_user_file(tmp_path):
