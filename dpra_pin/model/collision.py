@@ -127,7 +127,10 @@ def _pair_links(dm: DpraModel) -> tuple[tuple[tuple[str, str], ...], np.ndarray]
     """``(keys, group)``: the link pairs ``(a, b)`` (a < b) of ``dm``'s collision pairs,
     in the order they first appear, and the index in ``keys`` of each collision pair.
     Computed once per model (a Python loop over ~2000 pairs, ~2.5 ms) and again if the
-    number of its collision pairs has changed."""
+    number of its collision pairs has changed. An edit that keeps their number (one pair
+    removed, another added) is not seen: edit a copy in a new model instead
+    (``dataclasses.replace(dm, collision_model=...)``); reading every pair to tell would
+    cost 1.9 ms a call, most of what this saves."""
     n = len(dm.collision_model.collisionPairs)
     cached = _PAIR_LINKS.get(dm)
     if cached is not None and len(cached[1]) == n:
