@@ -37,17 +37,10 @@ def cluster_starting():
     returns once both workers are in (a test may compute meanwhile). Stopped afterwards,
     the workers first."""
     distributed = pytest.importorskip("distributed")
-    from helpers import DASK, free_port, start_worker
+    from helpers import start_scheduler, start_worker
 
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    procs = [
-        subprocess.Popen(
-            [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-    ]
+    address, _, scheduler = start_scheduler()
+    procs = [scheduler]
 
     def wait() -> None:
         with distributed.Client(address, timeout=60, set_as_default=False) as c:

@@ -119,6 +119,18 @@ def wait_for_port(port: int, timeout: float = 60.0) -> None:
             time.sleep(0.05)
 
 
+def start_scheduler() -> tuple[str, int, subprocess.Popen]:
+    """``(address, port, process)`` of a ``dask scheduler`` started on a free port of
+    127.0.0.1 (not waited for: :func:`wait_for_port`)."""
+    port = free_port()
+    proc = subprocess.Popen(
+        [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    return f"tcp://127.0.0.1:{port}", port, proc
+
+
 def start_worker(address: str, name: str) -> subprocess.Popen:
     """A single-threaded Dask worker (no nanny) for the scheduler at ``address``."""
     return subprocess.Popen(

@@ -13,10 +13,9 @@ from pathlib import Path
 
 import pytest
 from helpers import (
-    DASK,
     SWEEP_FAST,
-    free_port,
     run_cli,
+    start_scheduler,
     start_worker,
     table_rows,
     wait_for_port,
@@ -81,13 +80,7 @@ def test_workers_killed_mid_sweep_end_it_in_one_line(cluster, tmp_path, capsys):
 @pytest.mark.slow
 def test_a_scheduler_killed_mid_sweep_is_one_line_without_dask_logs(tmp_path):
     pytest.importorskip("distributed")
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    scheduler = subprocess.Popen(
-        [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    address, port, scheduler = start_scheduler()
     workers = []
     try:
         wait_for_port(port)  # the scheduler listens

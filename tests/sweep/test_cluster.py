@@ -141,21 +141,14 @@ def test_a_result_lost_with_its_worker_is_not_awaited(caplog):
     timed-out fetch leaves behind end unreported when the client closes (a sweep's
     "Task exception was never retrieved" on stderr, after its one line)."""
     import logging
-    import subprocess
     import threading
 
     from distributed.client import AllExit
-    from helpers import DASK, free_port, wait_for_port
+    from helpers import start_scheduler, wait_for_port
 
     from dpra_pin.sweep.run import settled_result
 
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    scheduler = subprocess.Popen(
-        [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    address, port, scheduler = start_scheduler()
     worker = None
     try:
         wait_for_port(port)
